@@ -1,0 +1,68 @@
+//! The `janssen` subcommands: one file each, each with an `Args` struct (clap derive) and `run`.
+
+pub mod accuracy;
+pub mod accuracy_continuum;
+pub mod accuracy_dem;
+pub mod figures;
+pub mod fit;
+pub mod lammps;
+pub mod predict;
+pub mod scaling;
+pub mod simulate;
+pub mod sweep;
+pub mod synth;
+pub mod util;
+
+use crate::error::Result;
+use clap::{Parser, Subcommand};
+
+/// janssen: the reverse Janssen effect in narrow granular columns — continuum model, fits to
+/// scale readings, a 2D disk DEM, LAMMPS decks for 3D, and the paper's figures.
+#[derive(Debug, Parser)]
+#[command(name = "janssen", version, about, long_about = None)]
+pub struct Cli {
+    /// Suppress progress bars and informational output.
+    #[arg(long, global = true)]
+    pub quiet: bool,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// All subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Predict m_a/m(h) and the characteristic heights for one column from a model file.
+    Predict(predict::Args),
+    /// Maximum of m_a/m and its excess over 1 against diameter (the 1/D law).
+    Scaling(scaling::Args),
+    /// What accuracy costs in time: work–precision reports for the solvers.
+    Accuracy(accuracy::Args),
+    /// Fit models to scale readings or simulated data; compare models.
+    Fit(fit::Args),
+    /// Make synthetic readings from a model (labelled synthetic in the file).
+    Synth(synth::Args),
+    /// Run a 2D disk DEM scene.
+    Simulate(simulate::Args),
+    /// Run a DEM scene over a parameter sweep and several seeds.
+    Sweep(sweep::Args),
+    /// Write LAMMPS input decks and read LAMMPS output back.
+    Lammps(lammps::Args),
+    /// Rebuild every figure of the project.
+    Figures(figures::Args),
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    let quiet = cli.quiet;
+    match cli.command {
+        Command::Predict(a) => predict::run(a, quiet),
+        Command::Scaling(a) => scaling::run(a, quiet),
+        Command::Accuracy(a) => accuracy::run(a, quiet),
+        Command::Fit(a) => fit::run(a, quiet),
+        Command::Synth(a) => synth::run(a, quiet),
+        Command::Simulate(a) => simulate::run(a, quiet),
+        Command::Sweep(a) => sweep::run(a, quiet),
+        Command::Lammps(a) => lammps::run(a, quiet),
+        Command::Figures(a) => figures::run(a, quiet),
+    }
+}

@@ -1,0 +1,1 @@
+//! Fitting toolkit: readings, least-squares problems with argmin, uncertainties, comparison.

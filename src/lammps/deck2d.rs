@@ -1,0 +1,1 @@
+//! 2D LAMMPS decks written from a DEM scene.

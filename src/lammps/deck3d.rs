@@ -1,0 +1,1 @@
+//! 3D LAMMPS decks for sequential deposition in a cylinder.

@@ -1,0 +1,1 @@
+//! Reading LAMMPS logs and dumps back into readings and wall-force profiles.

@@ -1,0 +1,4 @@
+//! SVG figures with plotters. `style` holds the shared look; one file per family of figures.
+
+pub mod continuum;
+pub mod style;
