@@ -1,1 +1,15 @@
-//! The continuum model: dΣ/dz = ρg − (P/A) τ(z) with the paper's piecewise wall-force profile.
+//! The continuum model: dΣ/dz = ρg − (P/A) τ(z) with the paper's piecewise wall-force profile
+//! (PHYSICS.md §3), its three solver paths, and derived quantities.
+
+pub mod accuracy;
+pub mod geometry;
+pub mod model;
+pub mod params;
+pub mod profile;
+pub mod solve;
+
+pub use geometry::{Column, Geometry};
+pub use model::{Model, Summary};
+pub use params::{KSource, ModelFile, Params};
+pub use profile::Profile;
+pub use solve::{solve, solve_with_estimate, Solution, Solver, SolverKind, Work};

@@ -1,0 +1,1 @@
+//! Work–precision of the Σ(z) solvers.

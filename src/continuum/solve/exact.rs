@@ -1,0 +1,167 @@
+//! The `exact` path: closed form up to h*, then the integrating-factor solution of the linear
+//! ODE Σ' = ρg − c(1 − e^{−u/ξ}) Σ, u = z − h*:
+//!
+//! ```text
+//! Σ(u₁) = Σ(u₀) e^{−(G(u₁)−G(u₀))} + ρ g ∫_{u₀}^{u₁} e^{−(G(u₁)−G(s))} ds,
+//! G(u) = ∫₀ᵘ c(1 − e^{−t/ξ}) dt,
+//! ```
+//!
+//! stepping from one requested height to the next. Every exponent is −(G(u₁) − G(s)) ≤ 0, so
+//! nothing overflows for tall columns or stiff walls, and G(u₁) − G(s) is evaluated without
+//! cancellation ([`Profile::delta_g`]). The integrand rises monotonically towards s = u₁, so the
+//! integral is cut into panels laid backwards from u₁ with doubling lengths, starting at the local
+//! e-folding length 1/(c(1 − e^{−u₁/ξ})); each panel is integrated with adaptive Gauss–Kronrod
+//! (G7/K15) to relative tolerance rtol, and the remote tail is dropped once its bound is below
+//! 1e-3 rtol of the integral. Since both terms are positive and the propagator is ≤ 1, relative
+//! errors do not grow from one height to the next: the reported estimate is the accumulated
+//! quadrature error bound.
+
+use super::super::profile::Profile;
+use super::{Raw, Work};
+use crate::error::Result;
+
+/// Kronrod K15 nodes on [-1, 1] (positive half, descending; the last is 0). QUADPACK qk15.
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+/// Kronrod K15 weights.
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_2,
+    0.140_653_259_715_525_9,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_8,
+];
+/// Gauss G7 weights for the K15 nodes with odd index (1, 3, 5, 7).
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
+];
+
+/// One G7/K15 panel: (K15 value, |K15 − G7|).
+#[inline]
+fn gk15<F: FnMut(f64) -> f64>(f: &mut F, a: f64, b: f64) -> (f64, f64) {
+    let c = 0.5 * (a + b);
+    let h = 0.5 * (b - a);
+    let fc = f(c);
+    let mut k = fc * WGK[7];
+    let mut g = fc * WG[3];
+    for j in 0..7 {
+        let dx = h * XGK[j];
+        let s = f(c - dx) + f(c + dx);
+        k += WGK[j] * s;
+        if j % 2 == 1 {
+            g += WG[j / 2] * s;
+        }
+    }
+    (k * h, ((k - g) * h).abs())
+}
+
+/// Adaptive bisection of one panel to relative tolerance `rtol`.
+fn adapt<F: FnMut(f64) -> f64>(
+    f: &mut F,
+    a: f64,
+    b: f64,
+    rtol: f64,
+    depth: u32,
+    work: &mut Work,
+) -> (f64, f64) {
+    let (v, e) = gk15(f, a, b);
+    work.evaluations += 15;
+    work.steps += 1;
+    if e <= rtol * v.abs() || e <= f64::MIN_POSITIVE || depth >= 40 || (b - a) <= 1e-14 * b.abs() {
+        return (v, e);
+    }
+    work.rejected += 1;
+    let m = 0.5 * (a + b);
+    let (v1, e1) = adapt(f, a, m, rtol, depth + 1, work);
+    let (v2, e2) = adapt(f, m, b, rtol, depth + 1, work);
+    (v1 + v2, e1 + e2)
+}
+
+/// ∫_{u₀}^{u₁} e^{−(G(u₁)−G(s))} ds with its error bound.
+fn propagator_integral(p: &Profile, u0: f64, u1: f64, rtol: f64, work: &mut Work) -> (f64, f64) {
+    let len = u1 - u0;
+    if len <= 0.0 {
+        return (0.0, 0.0);
+    }
+    if p.c == 0.0 {
+        return (len, 0.0);
+    }
+    let mut f = |s: f64| (-p.delta_g(s, u1)).exp();
+    let r_end = p.rate(u1);
+    let mut width = if r_end > 0.0 {
+        (1.0 / r_end).min(len)
+    } else {
+        len
+    };
+    let mut total = 0.0;
+    let mut err = 0.0;
+    let mut b = u1;
+    loop {
+        let a = (b - width).max(u0);
+        let (v, e) = adapt(&mut f, a, b, rtol, 0, work);
+        total += v;
+        err += e;
+        if a <= u0 {
+            break;
+        }
+        // The integrand increases with s: the rest is at most f(a) (a − u₀).
+        let tail = f(a) * (a - u0);
+        work.evaluations += 1;
+        if tail <= 1e-3 * rtol * total {
+            err += tail;
+            break;
+        }
+        b = a;
+        width *= 2.0;
+    }
+    (total, err)
+}
+
+/// Δ at sorted heights.
+pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], rtol: f64) -> Result<Raw> {
+    let mut deviation = Vec::with_capacity(hs.len());
+    let mut work = Work::default();
+    // State at depth h* + u0: Σ and its absolute error bound.
+    let mut u0 = 0.0;
+    let mut s0 = p.closed_form(p.h_star);
+    let mut e0 = 0.0;
+    let mut max_rel: f64 = 0.0;
+    for &h in hs {
+        if h <= p.h_star {
+            deviation.push(p.band_deviation(h));
+            continue;
+        }
+        let u1 = h - p.h_star;
+        if u1 > u0 {
+            let prop = (-p.delta_g(u0, u1)).exp();
+            let (i, ie) = propagator_integral(p, u0, u1, rtol, &mut work);
+            s0 = s0 * prop + p.rho * i;
+            e0 = e0 * prop + p.rho * ie + 4.0 * f64::EPSILON * s0;
+            work.evaluations += 1;
+            u0 = u1;
+        }
+        if s0 > 0.0 {
+            max_rel = max_rel.max(e0 / s0);
+        }
+        deviation.push(s0 - p.rho * h);
+    }
+    Ok(Raw {
+        deviation,
+        work,
+        error_estimate: Some(max_rel),
+    })
+}

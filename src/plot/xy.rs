@@ -1,0 +1,328 @@
+//! A small, general x–y figure: lines, markers, error bars, reference lines, linear or log axes.
+//! Most of the project's panels are instances of it.
+
+use super::style::{color, e2s, render_svg, FONT, SIZE};
+use crate::error::Result;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    /// A polyline.
+    Line,
+    /// A dashed polyline.
+    Dashed,
+    /// Circles.
+    Points,
+    /// Polyline with circles.
+    LinePoints,
+}
+
+/// One data series.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend text (empty: not in the legend).
+    pub label: String,
+    /// (x, y) points.
+    pub points: Vec<(f64, f64)>,
+    /// Optional symmetric y error bars, one per point.
+    pub y_err: Option<Vec<f64>>,
+    /// How it is drawn.
+    pub mark: Mark,
+    /// Palette index.
+    pub color: usize,
+}
+
+impl Series {
+    /// A series with a label, points, a mark and a palette colour.
+    pub fn new(
+        label: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        mark: Mark,
+        color: usize,
+    ) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            y_err: None,
+            mark,
+            color,
+        }
+    }
+    /// Adds symmetric y error bars.
+    pub fn with_errors(mut self, err: Vec<f64>) -> Self {
+        self.y_err = Some(err);
+        self
+    }
+}
+
+/// A figure with one panel.
+#[derive(Debug, Clone, Default)]
+pub struct XyPlot {
+    /// Title on top.
+    pub title: String,
+    /// x-axis label, with units.
+    pub x_label: String,
+    /// y-axis label, with units.
+    pub y_label: String,
+    /// Log x axis.
+    pub x_log: bool,
+    /// Log y axis.
+    pub y_log: bool,
+    /// Data.
+    pub series: Vec<Series>,
+    /// Horizontal reference lines (y, label).
+    pub h_lines: Vec<(f64, String)>,
+    /// Vertical reference lines (x, label).
+    pub v_lines: Vec<(f64, String)>,
+    /// Fixed x range (else from data).
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range (else from data).
+    pub y_range: Option<(f64, f64)>,
+    /// Legend position: true = upper right, false = lower right.
+    pub legend_upper: bool,
+}
+
+impl XyPlot {
+    /// An empty plot with title and axis labels.
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> Self {
+        XyPlot {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            legend_upper: true,
+            ..Default::default()
+        }
+    }
+
+    fn data_range(
+        &self,
+        pick: impl Fn(&(f64, f64)) -> f64,
+        log: bool,
+        with_err: bool,
+    ) -> (f64, f64) {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for s in &self.series {
+            for (i, p) in s.points.iter().enumerate() {
+                let v = pick(p);
+                let e = if with_err {
+                    s.y_err.as_ref().map(|e| e[i]).unwrap_or(0.0)
+                } else {
+                    0.0
+                };
+                for w in [v - e, v + e] {
+                    if w.is_finite() && (!log || w > 0.0) {
+                        lo = lo.min(w);
+                        hi = hi.max(w);
+                    }
+                }
+            }
+        }
+        if !lo.is_finite() {
+            return if log { (1.0, 10.0) } else { (0.0, 1.0) };
+        }
+        if log {
+            let (a, b) = (lo.log10(), hi.log10());
+            let pad = ((b - a) * 0.05).max(0.05);
+            (10f64.powf(a - pad), 10f64.powf(b + pad))
+        } else {
+            let pad = ((hi - lo) * 0.05).max(1e-12 * hi.abs().max(1.0));
+            (lo - pad, hi + pad)
+        }
+    }
+
+    /// Renders to an SVG file (atomically).
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
+        let xr = self
+            .x_range
+            .unwrap_or_else(|| self.data_range(|p| p.0, self.x_log, false));
+        let mut yr = self
+            .y_range
+            .unwrap_or_else(|| self.data_range(|p| p.1, self.y_log, true));
+        if self.y_range.is_none() {
+            for (y, _) in &self.h_lines {
+                if !self.y_log || *y > 0.0 {
+                    yr.0 = yr.0.min(*y);
+                    yr.1 = yr.1.max(*y);
+                }
+            }
+        }
+        render_svg(path, SIZE, |root| match (self.x_log, self.y_log) {
+            (false, false) => self.draw(root, xr.0..xr.1, yr.0..yr.1),
+            (true, false) => self.draw(root, (xr.0..xr.1).log_scale(), yr.0..yr.1),
+            (false, true) => self.draw(root, xr.0..xr.1, (yr.0..yr.1).log_scale()),
+            (true, true) => self.draw(root, (xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale()),
+        })
+    }
+
+    /// Draws into an existing area (for multi-panel figures).
+    pub fn draw_into(
+        &self,
+        area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    ) -> std::result::Result<(), String> {
+        let xr = self
+            .x_range
+            .unwrap_or_else(|| self.data_range(|p| p.0, self.x_log, false));
+        let yr = self
+            .y_range
+            .unwrap_or_else(|| self.data_range(|p| p.1, self.y_log, true));
+        match (self.x_log, self.y_log) {
+            (false, false) => self.draw(area, xr.0..xr.1, yr.0..yr.1),
+            (true, false) => self.draw(area, (xr.0..xr.1).log_scale(), yr.0..yr.1),
+            (false, true) => self.draw(area, xr.0..xr.1, (yr.0..yr.1).log_scale()),
+            (true, true) => self.draw(area, (xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale()),
+        }
+    }
+
+    fn draw<X, Y>(
+        &self,
+        root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+        xr: X,
+        yr: Y,
+    ) -> std::result::Result<(), String>
+    where
+        X: AsRangedCoord<Value = f64>,
+        Y: AsRangedCoord<Value = f64>,
+        X::CoordDescType: ValueFormatter<f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 22))
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(72)
+            .build_cartesian_2d(xr, yr)
+            .map_err(e2s)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(e2s)?;
+        let (x0, x1) = {
+            let r = chart.x_range();
+            (r.start, r.end)
+        };
+        let (y0, y1) = {
+            let r = chart.y_range();
+            (r.start, r.end)
+        };
+        for (y, label) in &self.h_lines {
+            let s = chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x0, *y), (x1, *y)],
+                    6,
+                    4,
+                    RGBColor(90, 90, 90).stroke_width(1),
+                ))
+                .map_err(e2s)?;
+            if !label.is_empty() {
+                s.label(label.clone()).legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(90, 90, 90))
+                });
+            }
+        }
+        for (i, (x, label)) in self.v_lines.iter().enumerate() {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(*x, y0), (*x, y1)],
+                    3,
+                    3,
+                    RGBColor(150, 150, 150).stroke_width(1),
+                ))
+                .map_err(e2s)?;
+            if !label.is_empty() {
+                let frac = 0.97 - 0.05 * (i % 3) as f64;
+                let ypos = if chart.y_range().start > 0.0 && self.y_log {
+                    (y0.ln() + frac * (y1.ln() - y0.ln())).exp()
+                } else {
+                    y0 + frac * (y1 - y0)
+                };
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        label.clone(),
+                        (*x, ypos),
+                        (FONT, 14).into_font().color(&RGBColor(80, 80, 80)),
+                    )))
+                    .map_err(e2s)?;
+            }
+        }
+        for s in &self.series {
+            let c = color(s.color);
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
+            if let Some(err) = &s.y_err {
+                chart
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .zip(err)
+                            .filter(|(p, e)| p.1.is_finite() && e.is_finite())
+                            .map(|(&(x, y), &e)| {
+                                ErrorBar::new_vertical(x, y - e, y, y + e, c.stroke_width(1), 6)
+                            }),
+                    )
+                    .map_err(e2s)?;
+            }
+            if s.mark == Mark::LinePoints {
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
+                    .map_err(e2s)?;
+            }
+            let anno = match s.mark {
+                Mark::Line | Mark::LinePoints => chart
+                    .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                    .map_err(e2s)?,
+                Mark::Dashed => chart
+                    .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, c.stroke_width(2)))
+                    .map_err(e2s)?,
+                Mark::Points => chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                    .map_err(e2s)?,
+            };
+            if !s.label.is_empty() {
+                let mark = s.mark;
+                anno.label(s.label.clone()).legend(
+                    move |(x, y)| -> DynElement<'static, SVGBackend, (i32, i32)> {
+                        match mark {
+                            Mark::Points => Circle::new((x + 10, y), 4, c.filled()).into_dyn(),
+                            _ => PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                                .into_dyn(),
+                        }
+                    },
+                );
+            }
+        }
+        if self.series.iter().any(|s| !s.label.is_empty())
+            || self.h_lines.iter().any(|h| !h.1.is_empty())
+        {
+            chart
+                .configure_series_labels()
+                .position(if self.legend_upper {
+                    SeriesLabelPosition::UpperRight
+                } else {
+                    SeriesLabelPosition::LowerRight
+                })
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(180, 180, 180))
+                .label_font((FONT, 15))
+                .draw()
+                .map_err(e2s)?;
+        }
+        Ok(())
+    }
+}
+
+/// Linear coordinate alias, for callers that build their own charts.
+pub type Lin = RangedCoordf64;
