@@ -77,7 +77,11 @@ pub fn parse_list(text: &str, flag: &str, log: bool) -> Result<Vec<f64>> {
         Ok((0..n)
             .map(|i| {
                 let t = i as f64 / (n - 1) as f64;
-                if log {
+                if i == 0 {
+                    a
+                } else if i == n - 1 {
+                    b
+                } else if log {
                     (a.ln() + t * (b.ln() - a.ln())).exp()
                 } else {
                     a + t * (b - a)

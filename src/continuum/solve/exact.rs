@@ -11,7 +11,7 @@
 //! cancellation ([`Profile::delta_g`]). The integrand rises monotonically towards s = u₁, so the
 //! integral is cut into panels laid backwards from u₁ with doubling lengths, starting at the local
 //! e-folding length 1/(c(1 − e^{−u₁/ξ})); each panel is integrated with adaptive Gauss–Kronrod
-//! (G7/K15) to relative tolerance rtol, and the remote tail is dropped once its bound is below
+//! (G3/K7; G7/K15 for the reference solution) to relative tolerance rtol, and the remote tail is dropped once its bound is below
 //! 1e-3 rtol of the integral. Since both terms are positive and the propagator is ≤ 1, relative
 //! errors do not grow from one height to the next: the reported estimate is the accumulated
 //! quadrature error bound.
@@ -50,6 +50,46 @@ const WG: [f64; 4] = [
     0.417_959_183_673_469_4,
 ];
 
+/// Kronrod K7 nodes (positive half, descending; the last is 0); G3 uses indices 1 and 3.
+const XK7: [f64; 4] = [
+    0.960_491_268_708_020_3,
+    0.774_596_669_241_483_4,
+    0.434_243_749_346_802_6,
+    0.0,
+];
+/// Kronrod K7 weights.
+const WK7: [f64; 4] = [
+    0.104_656_226_026_467_3,
+    0.268_488_089_868_333_4,
+    0.401_397_414_775_962_2,
+    0.450_916_538_658_474_1,
+];
+/// Gauss G3 weights (nodes ±√(3/5) and 0).
+const WG3: [f64; 2] = [0.555_555_555_555_555_6, 0.888_888_888_888_888_9];
+
+/// Which embedded pair a panel uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Rule {
+    /// G3/K7: 7 evaluations, the default (panels are short next to the solution's scales).
+    K7,
+    /// G7/K15: 15 evaluations, used for the reference solution.
+    K15,
+}
+
+/// One G3/K7 panel: (K7 value, |K7 − G3|).
+#[inline]
+fn gk7<F: FnMut(f64) -> f64>(f: &mut F, a: f64, b: f64) -> (f64, f64) {
+    let c = 0.5 * (a + b);
+    let h = 0.5 * (b - a);
+    let fc = f(c);
+    let f0 = f(c - h * XK7[0]) + f(c + h * XK7[0]);
+    let f1 = f(c - h * XK7[1]) + f(c + h * XK7[1]);
+    let f2 = f(c - h * XK7[2]) + f(c + h * XK7[2]);
+    let k = WK7[0] * f0 + WK7[1] * f1 + WK7[2] * f2 + WK7[3] * fc;
+    let g = WG3[0] * f1 + WG3[1] * fc;
+    (k * h, ((k - g) * h).abs())
+}
+
 /// One G7/K15 panel: (K15 value, |K15 − G7|).
 #[inline]
 fn gk15<F: FnMut(f64) -> f64>(f: &mut F, a: f64, b: f64) -> (f64, f64) {
@@ -75,24 +115,40 @@ fn adapt<F: FnMut(f64) -> f64>(
     a: f64,
     b: f64,
     rtol: f64,
+    rule: Rule,
     depth: u32,
     work: &mut Work,
 ) -> (f64, f64) {
-    let (v, e) = gk15(f, a, b);
-    work.evaluations += 15;
+    let (v, e) = match rule {
+        Rule::K7 => {
+            work.evaluations += 7;
+            gk7(f, a, b)
+        }
+        Rule::K15 => {
+            work.evaluations += 15;
+            gk15(f, a, b)
+        }
+    };
     work.steps += 1;
     if e <= rtol * v.abs() || e <= f64::MIN_POSITIVE || depth >= 40 || (b - a) <= 1e-14 * b.abs() {
         return (v, e);
     }
     work.rejected += 1;
     let m = 0.5 * (a + b);
-    let (v1, e1) = adapt(f, a, m, rtol, depth + 1, work);
-    let (v2, e2) = adapt(f, m, b, rtol, depth + 1, work);
+    let (v1, e1) = adapt(f, a, m, rtol, rule, depth + 1, work);
+    let (v2, e2) = adapt(f, m, b, rtol, rule, depth + 1, work);
     (v1 + v2, e1 + e2)
 }
 
 /// ∫_{u₀}^{u₁} e^{−(G(u₁)−G(s))} ds with its error bound.
-fn propagator_integral(p: &Profile, u0: f64, u1: f64, rtol: f64, work: &mut Work) -> (f64, f64) {
+fn propagator_integral(
+    p: &Profile,
+    u0: f64,
+    u1: f64,
+    rtol: f64,
+    rule: Rule,
+    work: &mut Work,
+) -> (f64, f64) {
     let len = u1 - u0;
     if len <= 0.0 {
         return (0.0, 0.0);
@@ -112,7 +168,7 @@ fn propagator_integral(p: &Profile, u0: f64, u1: f64, rtol: f64, work: &mut Work
     let mut b = u1;
     loop {
         let a = (b - width).max(u0);
-        let (v, e) = adapt(&mut f, a, b, rtol, 0, work);
+        let (v, e) = adapt(&mut f, a, b, rtol, rule, 0, work);
         total += v;
         err += e;
         if a <= u0 {
@@ -133,7 +189,13 @@ fn propagator_integral(p: &Profile, u0: f64, u1: f64, rtol: f64, work: &mut Work
 
 /// Δ at sorted heights.
 pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], rtol: f64) -> Result<Raw> {
+    solve_sorted_with(p, hs, rtol, Rule::K7)
+}
+
+/// Δ at sorted heights with a chosen panel rule.
+pub(crate) fn solve_sorted_with(p: &Profile, hs: &[f64], rtol: f64, rule: Rule) -> Result<Raw> {
     let mut deviation = Vec::with_capacity(hs.len());
+    let mut sigma = Vec::with_capacity(hs.len());
     let mut work = Work::default();
     // State at depth h* + u0: Σ and its absolute error bound.
     let mut u0 = 0.0;
@@ -143,12 +205,13 @@ pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], rtol: f64) -> Result<Raw> {
     for &h in hs {
         if h <= p.h_star {
             deviation.push(p.band_deviation(h));
+            sigma.push(p.closed_form(h));
             continue;
         }
         let u1 = h - p.h_star;
         if u1 > u0 {
             let prop = (-p.delta_g(u0, u1)).exp();
-            let (i, ie) = propagator_integral(p, u0, u1, rtol, &mut work);
+            let (i, ie) = propagator_integral(p, u0, u1, rtol, rule, &mut work);
             s0 = s0 * prop + p.rho * i;
             e0 = e0 * prop + p.rho * ie + 4.0 * f64::EPSILON * s0;
             work.evaluations += 1;
@@ -158,9 +221,11 @@ pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], rtol: f64) -> Result<Raw> {
             max_rel = max_rel.max(e0 / s0);
         }
         deviation.push(s0 - p.rho * h);
+        sigma.push(s0);
     }
     Ok(Raw {
         deviation,
+        sigma,
         work,
         error_estimate: Some(max_rel),
     })

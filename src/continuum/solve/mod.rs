@@ -163,6 +163,7 @@ pub struct Solution {
 /// Raw result of a solver on sorted heights.
 pub(crate) struct Raw {
     pub deviation: Vec<f64>,
+    pub sigma: Vec<f64>,
     pub work: Work,
     pub error_estimate: Option<f64>,
 }
@@ -207,14 +208,11 @@ pub fn solve(profile: &Profile, heights: &[f64], solver: &Solver) -> Result<Solu
         Solver::Rk4 { steps } => rk4::solve_sorted(profile, &sorted, steps)?,
     };
     let mut deviation = vec![0.0; heights.len()];
+    let mut sigma = vec![0.0; heights.len()];
     for (k, &i) in order.iter().enumerate() {
         deviation[i] = raw.deviation[k];
+        sigma[i] = raw.sigma[k];
     }
-    let sigma: Vec<f64> = heights
-        .iter()
-        .zip(&deviation)
-        .map(|(h, d)| profile.rho * h + d)
-        .collect();
     if let Some(i) = sigma.iter().position(|s| !s.is_finite()) {
         return Err(Error::runtime(format!(
             "{} produced a non-finite stress at h = {} (solver failure)",
@@ -228,6 +226,21 @@ pub fn solve(profile: &Profile, heights: &[f64], solver: &Solver) -> Result<Solu
         work: raw.work,
         error_estimate: raw.error_estimate,
     })
+}
+
+/// A reference solution for accuracy studies: the exact path with G7/K15 panels at
+/// rtol = 1e-15, a computation independent of the default G3/K7 path.
+pub fn reference(profile: &Profile, heights: &[f64]) -> Result<Vec<f64>> {
+    check_heights(heights)?;
+    let mut order: Vec<usize> = (0..heights.len()).collect();
+    order.sort_by(|&a, &b| heights[a].total_cmp(&heights[b]));
+    let sorted: Vec<f64> = order.iter().map(|&i| heights[i]).collect();
+    let raw = exact::solve_sorted_with(profile, &sorted, 1e-15, exact::Rule::K15)?;
+    let mut dev = vec![0.0; heights.len()];
+    for (k, &i) in order.iter().enumerate() {
+        dev[i] = raw.deviation[k];
+    }
+    Ok(dev)
 }
 
 /// Like [`solve`], and fills `error_estimate` for the ODE paths by a second, more accurate solve

@@ -36,7 +36,8 @@ pub(crate) enum Branch {
     Flat,
     /// h_a ≤ z < h*: Δ' = C.
     Band,
-    /// z ≥ h*: Δ' = −c(1 − e^{−(z−h*)/ξ})(ρz + Δ).
+    /// z ≥ h*: here the state is Σ itself, Σ' = ρ − c(1 − e^{−(z−h*)/ξ}) Σ (deep down Δ ≈ −ρz
+    /// would cancel against ρz in Σ = ρz + Δ).
     Deep,
 }
 
@@ -53,7 +54,7 @@ impl Piece {
         match self.branch {
             Branch::Flat => 0.0,
             Branch::Band => self.p.band,
-            Branch::Deep => -self.p.rate(z - self.p.h_star) * (self.p.rho * z + d),
+            Branch::Deep => self.p.rho - self.p.rate(z - self.p.h_star) * d,
         }
     }
 }
@@ -96,6 +97,12 @@ fn integrate(
     atol: f64,
     work: &mut Work,
 ) -> Result<Vec<(f64, f64)>> {
+    if dx.is_none() && x1 - x0 <= 1e-9 * x1.abs().max(1.0) {
+        // A sliver (a height a rounding error away from a kink): one Euler step is exact to
+        // round-off, and an adaptive integrator would report step-size underflow.
+        work.evaluations += 1;
+        return Ok(vec![(x1, y0 + piece.rhs(x0, y0) * (x1 - x0))]);
+    }
     let y = State::new(y0, x0);
     let fail = |e: ode_solvers::dop_shared::IntegrationError| {
         Error::runtime(format!(
@@ -149,15 +156,20 @@ pub(crate) fn solve_sorted(
     let mut uniq: Vec<f64> = hs.iter().copied().filter(|&h| h > 0.0).collect();
     uniq.dedup();
     let mut vals: Vec<f64> = Vec::with_capacity(uniq.len());
+    let mut is_sigma: Vec<bool> = Vec::with_capacity(uniq.len());
     let mut x = 0.0;
     let mut y = 0.0;
     let mut next = 0; // index into uniq
     for (start, end, branch) in pieces(p, h_max) {
         debug_assert!((x - start).abs() <= 1e-12 * start.max(1.0));
         let piece = Piece { p: *p, branch };
+        if branch == Branch::Deep {
+            y += p.rho * x; // Δ → Σ
+        }
         let mut pts: Vec<f64> = Vec::new();
         while next < uniq.len() && uniq[next] <= end {
             pts.push(uniq[next]);
+            is_sigma.push(branch == Branch::Deep);
             next += 1;
         }
         let mut i = 0;
@@ -181,8 +193,14 @@ pub(crate) fn solve_sorted(
                 }
                 let qm = pts[j];
                 let out = integrate(method, piece, x, y, qm, Some(dq), rtol, atol, &mut work)?;
-                for &q in &pts[i + 1..=j] {
-                    vals.push(value_at(&out, q)?);
+                // Dense output k sits at q0 + k dq (output 0 is q0 itself).
+                for (k, &q) in pts[i + 1..=j].iter().enumerate() {
+                    match out.get(k + 1) {
+                        Some(&(xo, yo)) if (xo - q).abs() <= 1e-9 * q.abs().max(1.0) => {
+                            vals.push(yo)
+                        }
+                        _ => vals.push(value_at(&out, q)?),
+                    }
                 }
                 y = *vals.last().expect("run has points");
                 x = qm;
@@ -199,19 +217,28 @@ pub(crate) fn solve_sorted(
     }
     // Map back to the (sorted, possibly repeated, possibly zero) heights.
     let mut deviation = Vec::with_capacity(hs.len());
+    let mut sigma = Vec::with_capacity(hs.len());
     let mut k = 0;
     for &h in hs {
         if h <= 0.0 {
             deviation.push(0.0);
+            sigma.push(0.0);
             continue;
         }
         while uniq[k] < h {
             k += 1;
         }
-        deviation.push(vals[k]);
+        if is_sigma[k] {
+            sigma.push(vals[k]);
+            deviation.push(vals[k] - p.rho * h);
+        } else {
+            deviation.push(vals[k]);
+            sigma.push(p.rho * h + vals[k]);
+        }
     }
     Ok(Raw {
         deviation,
+        sigma,
         work,
         error_estimate: None,
     })

@@ -1,9 +1,11 @@
 //! The `rk4` path: classical fourth-order Runge–Kutta on the deviation form, with a nominal step
 //! H = h_max / steps, shortened so that every requested height and both kinks (h_a, h*) are hit
-//! exactly (so the kinks cost no order of accuracy).
+//! exactly (so the kinks cost no order of accuracy). When ξ is shorter than the step, the
+//! boundary layer below h* (where c(1 − e^{−u/ξ}) rises from 0 to c) gets a node of its own at
+//! h* + 40ξ, so a step-like profile does not cost a first-order error.
 
 use super::super::profile::Profile;
-use super::ode::{pieces, Piece};
+use super::ode::{pieces, Branch, Piece};
 use super::{Raw, Work};
 use crate::error::Result;
 
@@ -15,6 +17,7 @@ pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], steps: usize) -> Result<Raw>
     if h_max <= 0.0 {
         deviation.resize(hs.len(), 0.0);
         return Ok(Raw {
+            sigma: deviation.clone(),
             deviation,
             work,
             error_estimate: None,
@@ -24,22 +27,38 @@ pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], steps: usize) -> Result<Raw>
     let mut x = 0.0;
     let mut y = 0.0;
     let mut k = 0;
+    let mut sigma = Vec::with_capacity(hs.len());
     while k < hs.len() && hs[k] <= 0.0 {
         deviation.push(0.0);
+        sigma.push(0.0);
         k += 1;
     }
-    for (_, end, branch) in pieces(p, h_max) {
+    for (start, end, branch) in pieces(p, h_max) {
         let piece = Piece { p: *p, branch };
+        let deep = branch == Branch::Deep;
+        if deep {
+            y += p.rho * x; // Δ → Σ
+        }
+        let layer = start + 40.0 * p.xi;
         loop {
-            // Next stop: the next requested height inside this piece, or the piece's end.
-            let target = if k < hs.len() && hs[k] <= end {
+            // Next stop: the next requested height inside this piece, the boundary-layer node,
+            // or the piece's end.
+            let mut target = if k < hs.len() && hs[k] <= end {
                 hs[k]
             } else {
                 end
             };
+            if deep && layer > x && layer < target && 40.0 * p.xi < nominal {
+                target = layer;
+            }
             let span = target - x;
             if span > 0.0 {
-                let n = (span / nominal).ceil().max(1.0) as usize;
+                // Inside the boundary layer: 40 steps of about ξ.
+                let n = if target == layer && deep {
+                    40
+                } else {
+                    (span / nominal).ceil().max(1.0) as usize
+                };
                 let dz = span / n as f64;
                 for i in 0..n {
                     let z = x + i as f64 * dz;
@@ -54,7 +73,13 @@ pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], steps: usize) -> Result<Raw>
                 x = target;
             }
             while k < hs.len() && hs[k] <= x {
-                deviation.push(y);
+                if deep {
+                    sigma.push(y);
+                    deviation.push(y - p.rho * hs[k]);
+                } else {
+                    deviation.push(y);
+                    sigma.push(p.rho * hs[k] + y);
+                }
                 k += 1;
             }
             if x >= end {
@@ -64,6 +89,7 @@ pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], steps: usize) -> Result<Raw>
     }
     Ok(Raw {
         deviation,
+        sigma,
         work,
         error_estimate: None,
     })
