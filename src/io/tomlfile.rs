@@ -22,16 +22,17 @@ pub fn load_toml<T: DeserializeOwned>(path: impl AsRef<Path>) -> Result<T> {
 /// Parses TOML `text` (named `origin` in messages) into `T`.
 pub fn parse_toml<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T> {
     toml::from_str(text).map_err(|e| {
-        let loc = match e.span() {
+        let (loc, snippet) = match e.span() {
             Some(span) => {
                 let (line, col) = line_col(text, span.start);
-                format!("{origin}:{line}:{col}")
+                let src = text.lines().nth(line - 1).unwrap_or("").trim();
+                (format!("{origin}:{line}:{col}"), format!(" (in `{src}`)"))
             }
-            None => origin.to_string(),
+            None => (origin.to_string(), String::new()),
         };
         Error::input(
             loc,
-            e.message().trim().to_string(),
+            format!("{}{snippet}", e.message().trim()),
             "fix the key or value named above; see the model/scene documentation in README.md",
         )
     })

@@ -197,8 +197,13 @@ impl XyPlot {
             .y_label_area_size(72)
             .build_cartesian_2d(xr, yr)
             .map_err(e2s)?;
+        let (xl, yl) = (self.x_log, self.y_log);
+        let fx = move |v: &f64| tick(*v, xl);
+        let fy = move |v: &f64| tick(*v, yl);
         chart
             .configure_mesh()
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
             .label_style((FONT, 15))
@@ -322,6 +327,32 @@ impl XyPlot {
         }
         Ok(())
     }
+}
+
+/// Tick label: powers of ten only on log axes ("1e-6", "100"), compact numbers on linear ones.
+pub fn tick(v: f64, log: bool) -> String {
+    if log {
+        let e = v.log10();
+        if (e - e.round()).abs() > 1e-6 {
+            return String::new();
+        }
+        let e = e.round() as i32;
+        return if (-2..=3).contains(&e) {
+            format!("{}", 10f64.powi(e))
+        } else {
+            format!("1e{e}")
+        };
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.1e}");
+    }
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
 }
 
 /// Linear coordinate alias, for callers that build their own charts.
