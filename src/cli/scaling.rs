@@ -61,6 +61,8 @@ pub struct Row {
     pub h_star: f64,
     /// h_d (σ), None when it never returns to 1.
     pub h_d: Option<f64>,
+    /// F_c taken as 0 because D < anomaly_min_diameter.
+    pub suppressed: bool,
 }
 
 /// Least-squares slope of ln y against ln x over points with x, y > 0; None with < 2 points.
@@ -105,6 +107,7 @@ pub fn table(args: &Args) -> Result<(Vec<Row>, String)> {
             excess_analytic: s.excess_analytic,
             h_star: s.h_star,
             h_d: s.h_d,
+            suppressed: s.anomaly_suppressed,
         });
     }
     Ok((rows, name))
@@ -140,8 +143,9 @@ pub fn run(args: Args, _quiet: bool) -> Result<()> {
     );
     for r in &rows {
         println!(
-            "{:>14.6} {:>16.12} {:>14.6e} {:>14.6e} {:>8.3} {:>10}",
+            "{:>13.6}{} {:>16.12} {:>14.6e} {:>14.6e} {:>8.3} {:>10}",
             r.diameter,
+            if r.suppressed { "*" } else { " " },
             r.max_ratio,
             r.excess,
             r.excess_analytic,
@@ -150,6 +154,9 @@ pub fn run(args: Args, _quiet: bool) -> Result<()> {
                 .map(|h| format!("{h:.4}"))
                 .unwrap_or_else(|| "none".into())
         );
+    }
+    if rows.iter().any(|r| r.suppressed) {
+        println!("  * D < anomaly_min_diameter: no wedge can form, F_c taken as 0 (paper SM)");
     }
     let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.diameter, r.excess)).collect();
     let half = &pts[pts.len() / 2..];
