@@ -145,7 +145,7 @@ impl Model {
         let p = self.profile();
         let dev = |h: f64| -> Result<f64> { Ok(self.stress(&[h], solver)?.deviation[0]) };
         let mut lo = p.h_star;
-        let mut step = p.xi.max(1.0 / p.c.max(1e-300)).min(1e9).max(1e-6);
+        let mut step = p.xi.max(1.0 / p.c.max(1e-300)).clamp(1e-6, 1e9);
         let mut hi = lo + step;
         let mut found = false;
         for _ in 0..80 {

@@ -65,7 +65,7 @@ const WK7: [f64; 4] = [
     0.450_916_538_658_474_1,
 ];
 /// Gauss G3 weights (nodes ±√(3/5) and 0).
-const WG3: [f64; 2] = [0.555_555_555_555_555_6, 0.888_888_888_888_888_9];
+const WG3: [f64; 2] = [5.0 / 9.0, 8.0 / 9.0];
 
 /// Which embedded pair a panel uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
