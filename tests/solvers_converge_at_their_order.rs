@@ -20,7 +20,8 @@ fn errors_fall_at_the_promised_rates() {
         Column::new(Geometry::Cylinder, 8.0).unwrap(),
     )
     .unwrap();
-    // A coarse grid so that RK4's step is set by `steps`, not by the output points.
+    // A coarse grid so that RK4's step is set by `steps` (h_max/steps = 0.5σ and 0.25σ divide
+    // the 1σ output spacing), not by the output points.
     let hs: Vec<f64> = (1..=40).map(|i| i as f64).collect();
     let r = accuracy::reference(&m, &hs).unwrap();
     // The reference agrees with an independent path (dop853, tight) to ~1e-13.
@@ -34,8 +35,8 @@ fn errors_fall_at_the_promised_rates() {
         },
     );
     assert!(e853 < 1e-12, "dop853 vs reference {e853:e}");
-    let e1 = max_err(&m, &hs, &r, &Solver::Rk4 { steps: 50 });
-    let e2 = max_err(&m, &hs, &r, &Solver::Rk4 { steps: 100 });
+    let e1 = max_err(&m, &hs, &r, &Solver::Rk4 { steps: 80 });
+    let e2 = max_err(&m, &hs, &r, &Solver::Rk4 { steps: 160 });
     let ratio = e1 / e2;
     assert!(
         (10.0..24.0).contains(&ratio),

@@ -151,10 +151,11 @@ mod tests {
 
     #[test]
     fn g_is_continuous_and_accurate() {
-        // Around the switch point both forms agree.
-        let a = g_fn(0.5 - 1e-12);
-        let b = g_fn(0.5 + 1e-12);
-        assert!((a - b).abs() < 1e-14);
+        // Around the switch point the series agrees with the direct form.
+        let x = 0.5 - 1e-12;
+        assert!((g_fn(x) - (x + (-x).exp_m1())).abs() < 1e-16);
+        let x = 0.3;
+        assert!((g_fn(x) / (x + (-x).exp_m1()) - 1.0).abs() < 1e-14);
         // Tiny x: x²/2.
         assert!((g_fn(1e-9) / 5e-19 - 1.0).abs() < 1e-8);
         // Large x: x − 1.
