@@ -1,2 +1,25 @@
 //! The 2D disk DEM engine: scenes, LAMMPS `gran/hooke/history` contact law, walls, neighbours,
 //! the `nve/sphere disc` integrator, protocols and observers.
+//!
+//! - [`scene`]: the TOML scene (plain data, `validate()`);
+//! - [`normal`], [`tangential`], [`contact`]: the contact law, split by role;
+//! - [`walls`], [`neighbours`], [`integrator`]: geometry, Verlet/brute lists, time stepping;
+//! - [`engine`]: the engine assembled from a scene (only the terms asked for);
+//! - [`protocols`]: run, relax, FIRE, deposit, add-one;
+//! - [`output`]: final.csv, summary.json, contacts, LAMMPS dumps, checkpoints;
+//! - [`accuracy`]: what accuracy costs in time.
+
+pub mod accuracy;
+pub mod contact;
+pub mod engine;
+pub mod integrator;
+pub mod neighbours;
+pub mod normal;
+pub mod output;
+pub mod protocols;
+pub mod scene;
+pub mod tangential;
+pub mod walls;
+
+pub use engine::{Engine, Term};
+pub use scene::Scene;

@@ -1,0 +1,1 @@
+//! Protocols (filled below).

@@ -1,0 +1,640 @@
+//! A DEM scene: plain data loaded from TOML (`deny_unknown_fields`), with `--set section.key=value`
+//! overrides and one `validate()` that names the offending key. Reduced units: σ = M = g = 1.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A whole scene file.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Name written into outputs.
+    #[serde(default = "default_name")]
+    pub name: String,
+    /// Seed of every random choice (generator, insertion positions).
+    #[serde(default)]
+    pub seed: u64,
+    /// The box.
+    #[serde(default)]
+    pub container: Container,
+    /// Contact-law parameters.
+    #[serde(default)]
+    pub material: Material,
+    /// Which terms the engine assembles.
+    #[serde(default)]
+    pub effects: Effects,
+    /// Time step and neighbour-list skin.
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// Explicit disks.
+    #[serde(default)]
+    pub particles: Vec<Particle>,
+    /// Optional generated packing (added after the explicit disks).
+    #[serde(default)]
+    pub generator: Option<Generator>,
+    /// What to do.
+    #[serde(default)]
+    pub protocol: Protocol,
+    /// Optional outputs.
+    #[serde(default)]
+    pub output: Output,
+    /// Blow-up detection.
+    #[serde(default)]
+    pub safety: Safety,
+}
+
+fn default_name() -> String {
+    "scene".into()
+}
+
+/// The container: side walls at x = 0 and x = width, floor at y = 0.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Container {
+    /// Distance between the side walls [σ].
+    pub width: f64,
+    /// Whether the floor y = 0 exists.
+    pub bottom: bool,
+    /// Whether the side walls x = 0 and x = width exist.
+    pub side_walls: bool,
+    /// Disks above this height [σ] count as escaped (a blow-up).
+    pub escape_height: f64,
+}
+
+impl Default for Container {
+    fn default() -> Self {
+        Container {
+            width: 10.0,
+            bottom: true,
+            side_walls: true,
+            escape_height: 1.0e4,
+        }
+    }
+}
+
+/// Material: `pair_style gran/hooke/history kn kt gamma_n gamma_t mu 1`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    /// Normal stiffness k_n [Mg/σ].
+    pub kn: f64,
+    /// Tangential stiffness k_t [Mg/σ]; default 2/7 k_n.
+    pub kt: Option<f64>,
+    /// Normal damping γ_n [√(g/σ)].
+    pub gamma_n: f64,
+    /// Tangential damping γ_t [√(g/σ)]; default γ_n/2.
+    pub gamma_t: Option<f64>,
+    /// Disk–disk friction coefficient.
+    pub mu: f64,
+    /// Disk–wall friction coefficient; default μ.
+    pub mu_wall: Option<f64>,
+    /// Areal density [M/σ²]; default 4/π (a diameter-1 disk has mass 1).
+    pub density: f64,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            kn: 2.0e5,
+            kt: None,
+            gamma_n: 50.0,
+            gamma_t: None,
+            mu: 0.2,
+            mu_wall: None,
+            density: 4.0 / std::f64::consts::PI,
+        }
+    }
+}
+
+impl Material {
+    /// k_t with its default.
+    pub fn kt(&self) -> f64 {
+        self.kt.unwrap_or(self.kn * 2.0 / 7.0)
+    }
+    /// γ_t with its default.
+    pub fn gamma_t(&self) -> f64 {
+        self.gamma_t.unwrap_or(0.5 * self.gamma_n)
+    }
+    /// μ_wall with its default.
+    pub fn mu_wall(&self) -> f64 {
+        self.mu_wall.unwrap_or(self.mu)
+    }
+    /// Mass of a disk of diameter `d`.
+    pub fn mass(&self, d: f64) -> f64 {
+        let r = 0.5 * d;
+        std::f64::consts::PI * r * r * self.density
+    }
+}
+
+/// Which terms exist.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Effects {
+    /// Gravity g = 1 along −y.
+    pub gravity: bool,
+    /// Disk–disk friction (shear history, tangential force).
+    pub friction: bool,
+    /// Disk–wall friction.
+    pub wall_friction: bool,
+    /// Angular velocity and torques.
+    pub rotation: bool,
+    /// Velocity damping γ_n, γ_t (off: elastic contacts).
+    pub damping: bool,
+}
+
+impl Default for Effects {
+    fn default() -> Self {
+        Effects {
+            gravity: true,
+            friction: true,
+            wall_friction: true,
+            rotation: true,
+            damping: true,
+        }
+    }
+}
+
+/// Time integration.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Integrator {
+    /// Time step [√(σ/g)].
+    pub dt: f64,
+    /// Verlet-list skin [σ]; the list is rebuilt when a disk moved more than skin/2.
+    pub skin: f64,
+    /// Largest allowed dt as a fraction of the collision time t_c.
+    pub max_dt_fraction: f64,
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator {
+            dt: 1.0e-4,
+            skin: 0.1,
+            max_dt_fraction: 0.1,
+        }
+    }
+}
+
+/// One explicit disk.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Particle {
+    /// Centre x [σ].
+    pub x: f64,
+    /// Centre y [σ].
+    pub y: f64,
+    /// Diameter [σ].
+    #[serde(default = "one")]
+    pub diameter: f64,
+    /// Velocity x [√(gσ)].
+    #[serde(default)]
+    pub vx: f64,
+    /// Velocity y [√(gσ)].
+    #[serde(default)]
+    pub vy: f64,
+    /// Angular velocity about z [√(g/σ)].
+    #[serde(default)]
+    pub omega: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Generated initial packing.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Generator {
+    /// "lattice" (hexagonal rows) or "random" (non-overlapping random positions).
+    pub kind: String,
+    /// Number of disks.
+    pub n: usize,
+    /// Mean diameter [σ].
+    #[serde(default = "one")]
+    pub diameter: f64,
+    /// Diameters uniform in diameter·[1 − p, 1 + p].
+    #[serde(default)]
+    pub polydispersity: f64,
+    /// Lowest y of the region [σ] (default: 0).
+    #[serde(default)]
+    pub y_min: f64,
+    /// Height of the region for "random" [σ] (default: enough for packing fraction 0.3).
+    #[serde(default)]
+    pub height: Option<f64>,
+    /// Extra spacing between lattice sites [σ].
+    #[serde(default = "default_gap")]
+    pub gap: f64,
+}
+
+fn default_gap() -> f64 {
+    0.05
+}
+
+/// What the simulation does.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Protocol {
+    /// "run" | "relax" | "fire" | "deposit" | "add-one".
+    pub kind: String,
+    /// run: number of steps.
+    pub steps: u64,
+    /// relax/deposit/add-one: kinetic energy per disk threshold [Mgσ].
+    pub ke_per_disk: f64,
+    /// relax/deposit/add-one: max |net force| on a disk threshold [Mg] (0 = not checked).
+    pub max_force: f64,
+    /// Check the thresholds every this many steps.
+    pub check_every: u64,
+    /// Give up a relaxation after this many steps (error).
+    pub max_steps: u64,
+    /// Use FIRE instead of damped dynamics in relax / add-one (frictionless scenes only).
+    pub fire: bool,
+    /// deposit: number of disks to insert.
+    pub n_insert: usize,
+    /// deposit: gap between the pile top and the bottom of the new disk [σ].
+    pub drop_height: f64,
+    /// deposit: diameter of inserted disks [σ].
+    pub insert_diameter: f64,
+    /// deposit: diameters uniform in insert_diameter·[1 − p, 1 + p].
+    pub insert_polydispersity: f64,
+    /// deposit: initial downward speed of an inserted disk [√(gσ)].
+    pub insert_speed: f64,
+    /// add-one: the disk to add (x, y, diameter) — y is ignored when `add_on_top`.
+    pub add_x: f64,
+    /// add-one: y of the added disk [σ].
+    pub add_y: f64,
+    /// add-one: diameter of the added disk [σ].
+    pub add_diameter: f64,
+    /// add-one: drop it just above the pile top at add_x instead of at add_y.
+    pub add_on_top: bool,
+}
+
+impl Default for Protocol {
+    fn default() -> Self {
+        Protocol {
+            kind: "run".into(),
+            steps: 1000,
+            ke_per_disk: 1.0e-8,
+            max_force: 0.0,
+            check_every: 1000,
+            max_steps: 100_000,
+            fire: false,
+            n_insert: 10,
+            drop_height: 0.5,
+            insert_diameter: 1.0,
+            insert_polydispersity: 0.0,
+            insert_speed: 0.0,
+            add_x: 0.0,
+            add_y: 0.0,
+            add_diameter: 1.0,
+            add_on_top: true,
+        }
+    }
+}
+
+/// Optional outputs.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Write a LAMMPS-dump trajectory every this many steps (0 = none).
+    pub dump_every: u64,
+    /// Write contacts.csv.
+    pub contacts: bool,
+    /// Write snapshot.svg.
+    pub snapshot: bool,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            dump_every: 0,
+            contacts: true,
+            snapshot: true,
+        }
+    }
+}
+
+/// Blow-up detection.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Safety {
+    /// Stop when the kinetic energy per disk exceeds this [Mgσ].
+    pub max_ke_per_disk: f64,
+    /// Check for NaN, runaway energy and escaped disks every this many steps.
+    pub check_every: u64,
+}
+
+impl Default for Safety {
+    fn default() -> Self {
+        Safety {
+            max_ke_per_disk: 1.0e3,
+            check_every: 1000,
+        }
+    }
+}
+
+/// The protocol kinds.
+pub const PROTOCOLS: [&str; 5] = ["run", "relax", "fire", "deposit", "add-one"];
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            name: default_name(),
+            seed: 0,
+            container: Container::default(),
+            material: Material::default(),
+            effects: Effects::default(),
+            integrator: Integrator::default(),
+            particles: vec![],
+            generator: None,
+            protocol: Protocol::default(),
+            output: Output::default(),
+            safety: Safety::default(),
+        }
+    }
+}
+
+impl Scene {
+    /// Loads `path`, applies `--set` overrides (`section.key=value`, value in TOML syntax), validates.
+    pub fn load(path: impl AsRef<Path>, sets: &[String]) -> Result<Scene> {
+        let path = path.as_ref();
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            Error::input(
+                &origin,
+                format!("cannot read scene: {e}"),
+                "give the path of a scene TOML file, e.g. models/scenes/pile.toml",
+            )
+        })?;
+        Scene::parse(&text, &origin, sets)
+    }
+
+    /// Parses scene text (named `origin`), applies overrides, validates.
+    pub fn parse(text: &str, origin: &str, sets: &[String]) -> Result<Scene> {
+        // Parse first as a typed scene so errors carry file:line:col.
+        let scene: Scene = crate::io::parse_toml(text, origin)?;
+        if sets.is_empty() {
+            scene.validate(origin, &[])?;
+            return Ok(scene);
+        }
+        let mut value: toml::Value = toml::Value::try_from(&scene)
+            .map_err(|e| Error::runtime(format!("scene serialisation: {e}")))?;
+        let mut keys = Vec::new();
+        for s in sets {
+            let key = apply_set(&mut value, s)?;
+            keys.push(key);
+        }
+        let scene: Scene = value.try_into().map_err(|e: toml::de::Error| {
+            Error::input(
+                format!("--set {}", keys.join(",")),
+                e.message().trim().to_string(),
+                "check the key and value type (numbers, true/false, \"strings\")",
+            )
+        })?;
+        scene.validate(origin, &keys)?;
+        Ok(scene)
+    }
+
+    /// Checks every value; the error location is `--set key` when the key was overridden.
+    pub fn validate(&self, origin: &str, overridden: &[String]) -> Result<()> {
+        let loc = |key: &str| {
+            if overridden.iter().any(|k| k == key) {
+                format!("--set {key}")
+            } else {
+                format!("{origin}: {key}")
+            }
+        };
+        let pos = |key: &str, v: f64, hint: &str| -> Result<()> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::input(loc(key), format!("{key} = {v} must be a finite number > 0"), hint))
+            }
+        };
+        let nonneg = |key: &str, v: f64, hint: &str| -> Result<()> {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(Error::input(loc(key), format!("{key} = {v} must be a finite number >= 0"), hint))
+            }
+        };
+        let c = &self.container;
+        pos("container.width", c.width, "width of the slot in σ, e.g. 10")?;
+        pos("container.escape_height", c.escape_height, "e.g. 1e4")?;
+        let m = &self.material;
+        pos("material.kn", m.kn, "default 2e5 Mg/σ")?;
+        if self.effects.friction || self.effects.wall_friction {
+            pos("material.kt", m.kt(), "default 2/7 kn; must be > 0 with friction on")?;
+        }
+        nonneg("material.gamma_n", m.gamma_n, "default 50")?;
+        nonneg("material.gamma_t", m.gamma_t(), "default gamma_n/2")?;
+        nonneg("material.mu", m.mu, "default 0.2")?;
+        nonneg("material.mu_wall", m.mu_wall(), "default mu")?;
+        pos("material.density", m.density, "areal density, default 4/π")?;
+        let it = &self.integrator;
+        pos("integrator.dt", it.dt, "default 1e-4")?;
+        nonneg("integrator.skin", it.skin, "default 0.1 σ")?;
+        if !(it.max_dt_fraction > 0.0 && it.max_dt_fraction <= 0.5) {
+            return Err(Error::input(
+                loc("integrator.max_dt_fraction"),
+                format!("max_dt_fraction = {} must be in (0, 0.5]", it.max_dt_fraction),
+                "default 0.1 (dt ≤ t_c/10)",
+            ));
+        }
+        for (k, p) in self.particles.iter().enumerate() {
+            let key = format!("particles[{k}]");
+            if !(p.x.is_finite() && p.y.is_finite() && p.vx.is_finite() && p.vy.is_finite() && p.omega.is_finite()) {
+                return Err(Error::input(loc(&key), "non-finite coordinate or velocity", "use finite numbers"));
+            }
+            pos(&format!("{key}.diameter"), p.diameter, "diameter in σ, e.g. 1")?;
+        }
+        if let Some(g) = &self.generator {
+            if g.kind != "lattice" && g.kind != "random" {
+                return Err(Error::input(
+                    loc("generator.kind"),
+                    format!("unknown generator kind '{}'", g.kind),
+                    "allowed: \"lattice\", \"random\"",
+                ));
+            }
+            pos("generator.diameter", g.diameter, "mean diameter in σ")?;
+            if !(0.0..0.9).contains(&g.polydispersity) {
+                return Err(Error::input(
+                    loc("generator.polydispersity"),
+                    format!("polydispersity = {} must be in [0, 0.9)", g.polydispersity),
+                    "e.g. 0.1 for diameters in [0.9, 1.1]·diameter",
+                ));
+            }
+            nonneg("generator.gap", g.gap, "extra lattice spacing, e.g. 0.05")?;
+            if g.diameter * (1.0 + g.polydispersity) >= c.width {
+                return Err(Error::input(
+                    loc("generator.diameter"),
+                    "generated disks do not fit between the side walls",
+                    format!("largest diameter must be < container.width = {}", c.width),
+                ));
+            }
+        }
+        let p = &self.protocol;
+        if !PROTOCOLS.contains(&p.kind.as_str()) {
+            return Err(Error::input(
+                loc("protocol.kind"),
+                format!("unknown protocol '{}'", p.kind),
+                format!("allowed: {}", PROTOCOLS.join(", ")),
+            ));
+        }
+        nonneg("protocol.ke_per_disk", p.ke_per_disk, "e.g. 1e-8")?;
+        nonneg("protocol.max_force", p.max_force, "e.g. 1e-4 (0 = not checked)")?;
+        if p.check_every == 0 {
+            return Err(Error::input(loc("protocol.check_every"), "check_every must be >= 1", "e.g. 1000"))?;
+        }
+        if self.safety.check_every == 0 {
+            return Err(Error::input(loc("safety.check_every"), "check_every must be >= 1", "e.g. 1000"))?;
+        }
+        pos("safety.max_ke_per_disk", self.safety.max_ke_per_disk, "e.g. 1e3")?;
+        nonneg("protocol.drop_height", p.drop_height, "gap above the pile top in σ, e.g. 0.5")?;
+        pos("protocol.insert_diameter", p.insert_diameter, "e.g. 1")?;
+        pos("protocol.add_diameter", p.add_diameter, "e.g. 1")?;
+        if !(0.0..0.9).contains(&p.insert_polydispersity) {
+            return Err(Error::input(
+                loc("protocol.insert_polydispersity"),
+                "insert_polydispersity must be in [0, 0.9)",
+                "e.g. 0.1",
+            ));
+        }
+        if p.kind == "deposit" && p.insert_diameter * (1.0 + p.insert_polydispersity) >= c.width {
+            return Err(Error::input(
+                loc("protocol.insert_diameter"),
+                "inserted disks do not fit between the side walls",
+                format!("must be < container.width = {}", c.width),
+            ));
+        }
+        if (p.kind == "fire" || p.fire) && (self.effects.friction || self.effects.wall_friction) {
+            return Err(Error::input(
+                loc("protocol.kind"),
+                "FIRE minimisation needs a frictionless scene (friction history is not an energy)",
+                "set effects.friction = false and effects.wall_friction = false, or use kind = \"relax\"",
+            ));
+        }
+        // Time step against the collision time of the lightest pair.
+        let dmin = self.min_diameter();
+        let tc = self.collision_time(dmin);
+        if tc.is_nan() {
+            return Err(Error::input(
+                loc("material.gamma_n"),
+                "overdamped contact: kn/m_eff − γn²/4 ≤ 0, no collision time",
+                "lower gamma_n or raise kn",
+            ));
+        }
+        let limit = it.max_dt_fraction * tc;
+        if it.dt > limit {
+            return Err(Error::input(
+                loc("integrator.dt"),
+                format!(
+                    "dt = {} exceeds {} t_c = {limit:.4e} (t_c = {tc:.4e} for two disks of diameter {dmin})",
+                    it.dt, it.max_dt_fraction
+                ),
+                format!("use dt <= {limit:.4e}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Smallest diameter the scene will contain.
+    pub fn min_diameter(&self) -> f64 {
+        let mut d = f64::INFINITY;
+        for p in &self.particles {
+            d = d.min(p.diameter);
+        }
+        if let Some(g) = &self.generator {
+            d = d.min(g.diameter * (1.0 - g.polydispersity));
+        }
+        let p = &self.protocol;
+        if p.kind == "deposit" {
+            d = d.min(p.insert_diameter * (1.0 - p.insert_polydispersity));
+        }
+        if p.kind == "add-one" {
+            d = d.min(p.add_diameter);
+        }
+        if d.is_finite() {
+            d
+        } else {
+            1.0
+        }
+    }
+
+    /// Collision time t_c = π/√(kn/m_eff − γn²/4) of two disks of diameter `d`.
+    pub fn collision_time(&self, d: f64) -> f64 {
+        let m = self.material.mass(d);
+        let meff = 0.5 * m;
+        let g = if self.effects.damping { self.material.gamma_n } else { 0.0 };
+        std::f64::consts::PI / (self.material.kn / meff - 0.25 * g * g).sqrt()
+    }
+}
+
+/// Applies one `section.key=value` to a TOML value tree; returns the key.
+fn apply_set(root: &mut toml::Value, text: &str) -> Result<String> {
+    let (key, raw) = text.split_once('=').ok_or_else(|| {
+        Error::input(
+            "--set",
+            format!("'{text}' is not section.key=value"),
+            "write e.g. --set material.kn=1e5 or --set effects.friction=false",
+        )
+    })?;
+    let key = key.trim().to_string();
+    let parsed: toml::Value = {
+        let doc = format!("v = {}", raw.trim());
+        match doc.parse::<toml::Table>() {
+            Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.trim().into())),
+            Err(_) => toml::Value::String(raw.trim().to_string()),
+        }
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    let allowed_sections = [
+        "name", "seed", "container", "material", "effects", "integrator", "generator", "protocol",
+        "output", "safety",
+    ];
+    if !allowed_sections.contains(&parts[0]) {
+        return Err(Error::input(
+            format!("--set {key}"),
+            format!("unknown section '{}'", parts[0]),
+            format!("allowed: {}", allowed_sections.join(", ")),
+        ));
+    }
+    let mut cur = root;
+    for (k, part) in parts.iter().enumerate() {
+        let table = cur.as_table_mut().ok_or_else(|| {
+            Error::input(format!("--set {key}"), format!("'{part}' is not inside a table"), "write section.key=value")
+        })?;
+        if k + 1 == parts.len() {
+            // Integers given for float keys are fine: toml's deserializer accepts them.
+            table.insert(part.to_string(), parsed.clone());
+            break;
+        }
+        cur = table
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(Default::default()));
+    }
+    Ok(key)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_and_overrides() {
+        let s = Scene::parse("name = \"t\"\n", "t.toml", &["material.kn=1e5".into()]).unwrap();
+        assert_eq!(s.material.kn, 1e5);
+        assert_eq!(s.material.kt(), 1e5 * 2.0 / 7.0);
+        assert!((s.material.mass(1.0) - 1.0).abs() < 1e-15);
+        let e = Scene::parse("", "t.toml", &["integrator.dt=1e-2".into()]).unwrap_err();
+        assert!(e.to_string().contains("--set integrator.dt"), "{e}");
+        assert!(e.to_string().contains("use dt <="), "{e}");
+        let e = Scene::parse("[material]\nkn = 1\nzz = 2\n", "t.toml", &[]).unwrap_err();
+        assert!(e.to_string().starts_with("t.toml:3"), "{e}");
+        let e = Scene::parse("", "t.toml", &["material.zz=1".into()]).unwrap_err();
+        assert!(e.to_string().contains("zz"), "{e}");
+        let e = Scene::parse("", "t.toml", &["protocol.kind=\"dance\"".into()]).unwrap_err();
+        assert!(e.to_string().contains("allowed"), "{e}");
+    }
+}
