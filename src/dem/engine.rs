@@ -823,13 +823,22 @@ fn generate(eng: &mut Engine, scene: &Scene, g: &super::scene::Generator) -> Res
             let a = dmax + g.gap;
             let per_row = (((w - dmax) / a).floor() as usize + 1).max(1);
             let rowh = a * 3f64.sqrt() / 2.0;
-            for (k, &d) in ds.iter().enumerate() {
-                let row = k / per_row;
-                let col = k % per_row;
-                let shift = if row % 2 == 1 && (per_row as f64 - 0.5) * a + 0.5 * dmax <= w { 0.5 * a } else { 0.0 };
+            // Odd rows are shifted by a/2 and hold one disk fewer when the shift does not fit.
+            let odd_fits = (per_row as f64 - 0.5) * a + dmax + 0.5 * g.gap <= w;
+            let per_odd = if odd_fits || per_row == 1 { per_row } else { per_row - 1 };
+            let (mut row, mut col) = (0usize, 0usize);
+            for &d in &ds {
+                let count = if row % 2 == 1 { per_odd } else { per_row };
+                let shift = if row % 2 == 1 && per_row > 1 { 0.5 * a } else { 0.0 };
+                let rh = if per_row > 1 { rowh } else { a };
                 let x = 0.5 * dmax + g.gap * 0.5 + col as f64 * a + shift;
-                let y = g.y_min + 0.5 * dmax + g.gap * 0.5 + row as f64 * rowh;
+                let y = g.y_min + 0.5 * dmax + g.gap * 0.5 + row as f64 * rh;
                 eng.add_disk(x.min(w - 0.5 * d), y, d, 0.0, 0.0, 0.0);
+                col += 1;
+                if col == count {
+                    col = 0;
+                    row += 1;
+                }
             }
         }
         _ => {

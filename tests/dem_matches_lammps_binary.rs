@@ -1,0 +1,70 @@
+//! The same scene run in this engine and in the real `lmp` (Debian LAMMPS, GRANULAR) from
+//! bit-identical initial states must agree to round-off: gran/hooke/history with friction and
+//! rotation, side walls and floor with wall friction, gravity, `nve/sphere disc`. Forces are
+//! summed in a different order in the two codes, so agreement is to round-off, not bits; the
+//! collisions amplify round-off slowly, so the run is kept short (0.2 time units).
+//! Skipped, with a printed reason, when `lmp` is not on PATH.
+
+mod common;
+use common::scene;
+use janssen::dem::Engine;
+use janssen::lammps::deck2d::{lmp_available, read_last_frame, run_lmp, write_deck, DeckOptions};
+
+fn compare(text: &str, steps: u64) -> (f64, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let s = scene(text);
+    let mut e = Engine::from_scene(&s).unwrap();
+    let opts = DeckOptions { steps, dump_every: steps, skin: s.integrator.skin, ..Default::default() };
+    write_deck(&e, dir.path(), &opts).unwrap();
+    run_lmp(dir.path()).unwrap();
+    let f = read_last_frame(&dir.path().join(&opts.dump_file)).unwrap();
+    assert_eq!(f.step, steps);
+    e.run(steps);
+    let c = e.contacts();
+    eprintln!("contacts at the end: {} ({} with walls)", c.len(), c.iter().filter(|c| c.j.is_none()).count());
+    let (mut dx, mut dv) = (0.0f64, 0.0f64);
+    for i in 0..e.n() {
+        let a = f.atoms[i];
+        dx = dx.max((a[0] - e.x[i]).abs()).max((a[1] - e.y[i]).abs());
+        dv = dv.max((a[2] - e.vx[i]).abs()).max((a[3] - e.vy[i]).abs());
+        if e.flags.rotation {
+            dv = dv.max((a[4] - e.omega[i]).abs());
+        }
+    }
+    (dx, dv)
+}
+
+#[test]
+fn settling_slot_agrees_with_lmp() {
+    if !lmp_available() {
+        eprintln!("SKIPPED: lmp is not on PATH (install Debian's lammps to run this comparison)");
+        return;
+    }
+    let text = "name = \"lmp-compare\"\nseed = 3\n[container]\nwidth = 5.0\n\
+        [generator]\nkind = \"lattice\"\nn = 40\npolydispersity = 0.1\n\
+        [[particles]]\nx = 2.5\ny = 14.0\nvx = 0.3\nvy = -2.0\nomega = 1.5\n";
+    let (dx, dv) = compare(text, 20000);
+    eprintln!("lmp vs engine after 20000 steps (40+1 disks, friction, rotation, walls): max |Δx| = {dx:.3e}, max |Δv| = {dv:.3e}");
+    assert!(dx < 1e-10, "positions differ by {dx}");
+}
+
+#[test]
+fn collisions_agree_with_lmp_bitwise() {
+    if !lmp_available() {
+        eprintln!("SKIPPED: lmp is not on PATH");
+        return;
+    }
+    // Two-body collision and a wall collision: a single force per disk, so the sums cannot
+    // be reordered and agreement must be exact.
+    let base = "[material]\ndensity=1.0\ngamma_t=0.0\nmu=0.0\n[effects]\ngravity=false\nfriction=false\nwall_friction=false\n";
+    let pair = format!("{base}[container]\nside_walls=false\nbottom=false\n[[particles]]\nx=3.0\ny=5.0\nvx=0.5\n[[particles]]\nx=4.0\ny=5.0\nvx=-0.5\n");
+    let (dx, dv) = compare(&pair, 200);
+    eprintln!("pair collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
+    assert_eq!(dx, 0.0);
+    assert_eq!(dv, 0.0);
+    let wall = format!("{base}[container]\nside_walls=false\nbottom=true\n[[particles]]\nx=3.0\ny=0.6\nvy=-1.0\n");
+    let (dx, dv) = compare(&wall, 1200);
+    eprintln!("wall collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
+    assert_eq!(dx, 0.0);
+    assert_eq!(dv, 0.0);
+}
