@@ -249,6 +249,9 @@ impl Engine {
         for p in &scene.particles {
             eng.add_disk(p.x, p.y, p.diameter, p.vx, p.vy, p.omega);
         }
+        if let Some(path) = &scene.particles_csv {
+            load_csv(&mut eng, path)?;
+        }
         if let Some(g) = &scene.generator {
             generate(&mut eng, scene, g)?;
         }
@@ -869,6 +872,26 @@ fn generate(eng: &mut Engine, scene: &Scene, g: &super::scene::Generator) -> Res
                 eng.add_disk(x, y, 2.0 * r, 0.0, 0.0, 0.0);
             }
         }
+    }
+    Ok(())
+}
+
+/// Adds the disks of a `final.csv` (columns id,x,y,vx,vy,omega,diameter,mass).
+fn load_csv(eng: &mut Engine, path: &str) -> Result<()> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Error::input("particles_csv", format!("cannot read '{path}': {e}"), "give the path of a final.csv written by janssen simulate")
+    })?;
+    for (k, line) in text.lines().enumerate().skip(1) {
+        if line.trim().is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let v: Vec<f64> = line.split(',').map(|s| s.trim().parse::<f64>()).collect::<std::result::Result<_, _>>().map_err(|_| {
+            Error::input(format!("{path}:{}", k + 1), "not a row of numbers", "expected id,x,y,vx,vy,omega,diameter,mass")
+        })?;
+        if v.len() < 7 {
+            return Err(Error::input(format!("{path}:{}", k + 1), "too few columns", "expected id,x,y,vx,vy,omega,diameter,mass"));
+        }
+        eng.add_disk(v[1], v[2], v[6], v[3], v[4], v[5]);
     }
     Ok(())
 }

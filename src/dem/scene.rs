@@ -30,6 +30,10 @@ pub struct Scene {
     /// Explicit disks.
     #[serde(default)]
     pub particles: Vec<Particle>,
+    /// Disks read from a `final.csv` of an earlier run (path relative to the working folder),
+    /// added after `[[particles]]` and before the generator.
+    #[serde(default)]
+    pub particles_csv: Option<String>,
     /// Optional generated packing (added after the explicit disks).
     #[serde(default)]
     pub generator: Option<Generator>,
@@ -347,6 +351,7 @@ impl Default for Scene {
             effects: Effects::default(),
             integrator: Integrator::default(),
             particles: vec![],
+            particles_csv: None,
             generator: None,
             protocol: Protocol::default(),
             output: Output::default(),
@@ -590,7 +595,7 @@ fn apply_set(root: &mut toml::Value, text: &str) -> Result<String> {
     };
     let parts: Vec<&str> = key.split('.').collect();
     let allowed_sections = [
-        "name", "seed", "container", "material", "effects", "integrator", "generator", "protocol",
+        "name", "seed", "particles_csv", "container", "material", "effects", "integrator", "generator", "protocol",
         "output", "safety",
     ];
     if !allowed_sections.contains(&parts[0]) {

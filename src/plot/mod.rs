@@ -2,3 +2,4 @@
 
 pub mod continuum;
 pub mod style;
+pub mod dem;

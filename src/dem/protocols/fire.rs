@@ -1,0 +1,84 @@
+//! FIRE energy minimisation (Bitzek et al., PRL 97, 170201 (2006)) on the engine's own
+//! velocity-Verlet step, for frictionless scenes: after each step, with P = F·v,
+//! P > 0: v ← (1 − α) v + α |v| F̂, and after N_min such steps dt ← min(1.1 dt, dt_max),
+//! α ← 0.99 α; P ≤ 0: v ← 0, dt ← dt/2, α ← α_start. Stops when the relax thresholds are met.
+
+use super::{Guard, RelaxParams, RelaxReport};
+use crate::dem::engine::Engine;
+use crate::error::Result;
+
+/// FIRE parameters (Bitzek's defaults).
+#[derive(Debug, Clone, Copy)]
+pub struct FireParams {
+    /// Largest time step as a multiple of the scene's dt.
+    pub dt_max_factor: f64,
+    /// Steps with P > 0 before dt may grow.
+    pub n_min: u32,
+    /// Initial mixing α.
+    pub alpha_start: f64,
+}
+
+impl Default for FireParams {
+    fn default() -> Self {
+        FireParams { dt_max_factor: 4.0, n_min: 5, alpha_start: 0.1 }
+    }
+}
+
+/// Minimises; restores the scene's dt afterwards.
+pub fn fire(eng: &mut Engine, guard: &mut Guard, p: &RelaxParams, fp: &FireParams) -> Result<RelaxReport> {
+    let dt0 = eng.dt;
+    let dt_max = fp.dt_max_factor * dt0;
+    let mut dt = dt0;
+    let mut alpha = fp.alpha_start;
+    let mut npos = 0u32;
+    let mut steps = 0u64;
+    let res = (|| -> Result<RelaxReport> {
+        loop {
+            eng.step();
+            steps += 1;
+            let n = eng.n();
+            let (mut pw, mut vv, mut ff) = (0.0, 0.0, 0.0);
+            for i in 0..n {
+                pw += eng.fx[i] * eng.vx[i] + eng.fy[i] * eng.vy[i];
+                vv += eng.vx[i] * eng.vx[i] + eng.vy[i] * eng.vy[i];
+                ff += eng.fx[i] * eng.fx[i] + eng.fy[i] * eng.fy[i];
+            }
+            if pw > 0.0 {
+                let s = if ff > 0.0 { (vv / ff).sqrt() } else { 0.0 };
+                for i in 0..n {
+                    eng.vx[i] = (1.0 - alpha) * eng.vx[i] + alpha * s * eng.fx[i];
+                    eng.vy[i] = (1.0 - alpha) * eng.vy[i] + alpha * s * eng.fy[i];
+                }
+                npos += 1;
+                if npos > fp.n_min {
+                    dt = (dt * 1.1).min(dt_max);
+                    alpha *= 0.99;
+                    eng.set_dt(dt);
+                }
+            } else {
+                for i in 0..n {
+                    eng.vx[i] = 0.0;
+                    eng.vy[i] = 0.0;
+                }
+                dt *= 0.5;
+                alpha = fp.alpha_start;
+                npos = 0;
+                eng.set_dt(dt);
+            }
+            if steps % p.check_every == 0 || steps >= p.max_steps {
+                guard.check(eng)?;
+                let met = p.met(eng);
+                if met || steps >= p.max_steps {
+                    return Ok(RelaxReport {
+                        steps,
+                        converged: met,
+                        ke_per_disk: eng.kinetic_energy() / n.max(1) as f64,
+                        max_force: eng.max_net_force(),
+                    });
+                }
+            }
+        }
+    })();
+    eng.set_dt(dt0);
+    res
+}

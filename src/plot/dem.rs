@@ -1,0 +1,86 @@
+//! DEM figures: a snapshot of the disks in the slot (coloured by contact count) and the
+//! accuracy-vs-cost figure of `janssen accuracy dem`.
+
+use crate::dem::Engine;
+use crate::error::Result;
+use crate::plot::style::{color, e2s, render_svg, FONT, SIZE};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Draws the disks to scale, the walls, and a title with the step and kinetic energy.
+pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
+    let n = eng.n();
+    let w = eng.walls.width;
+    let top = eng.top().max(1.0);
+    let (x0, x1) = (-0.5, w + 0.5);
+    let (y0, y1) = (-0.5, top + 0.5);
+    // Keep σ square: pick the figure height from the aspect ratio.
+    let plot_w = 560.0;
+    let plot_h = (plot_w * (y1 - y0) / (x1 - x0)).clamp(200.0, 1400.0);
+    let size = (plot_w as u32 + 140, plot_h as u32 + 110);
+    let mut ncont = vec![0usize; n];
+    for c in eng.contacts() {
+        ncont[c.i] += 1;
+        if let Some(j) = c.j {
+            ncont[j] += 1;
+        }
+    }
+    render_svg(path, size, |root| {
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, (FONT, 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(e2s)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x [σ]")
+            .y_desc("y [σ]")
+            .label_style((FONT, 13))
+            .draw()
+            .map_err(e2s)?;
+        let xr = chart.plotting_area().get_pixel_range().0;
+        let (px0, px1) = (xr.start, xr.end);
+        let scale = (px1 - px0) as f64 / (x1 - x0);
+        let wall = ShapeStyle::from(&BLACK).stroke_width(3);
+        if eng.walls.side {
+            chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (0.0, y1)], wall)).map_err(e2s)?;
+            chart.draw_series(LineSeries::new(vec![(w, 0.0), (w, y1)], wall)).map_err(e2s)?;
+        }
+        if eng.walls.bottom {
+            chart
+                .draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], wall))
+                .map_err(e2s)?
+                .label("walls")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(3)));
+        }
+        for k in 0..4 {
+            let label = match k {
+                0 => "0 contacts".to_string(),
+                3 => "3+ contacts".to_string(),
+                k => format!("{k} contacts"),
+            };
+            let col = color(k);
+            chart
+                .draw_series((0..n).filter(|&i| ncont[i].min(3) == k).map(|i| {
+                    Circle::new((eng.x[i], eng.y[i]), (eng.radius[i] * scale).max(1.0) as i32, col.mix(0.55).filled())
+                }))
+                .map_err(e2s)?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 6, col.mix(0.55).filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 13))
+            .draw()
+            .map_err(e2s)?;
+        Ok(())
+    })?;
+    let _ = SIZE;
+    Ok(())
+}
