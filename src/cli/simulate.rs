@@ -72,6 +72,9 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     let mut insertions = 0usize;
     let result = run_protocol(&scene, &args, &out, &mut eng, &mut guard, &mut relax_reports, &mut insertions, quiet);
     if let Err(e) = result {
+        if matches!(e, Error::Input { .. }) {
+            return Err(e);
+        }
         if let Some(s) = &guard.last_good {
             write_atomic(out.join("final.csv"), output::final_csv(s, eng.density).as_bytes())?;
             return Err(Error::runtime(format!(
@@ -116,10 +119,19 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         );
         println!("  wrote {}", out.display());
     }
-    for r in &relax_reports {
-        if !r.converged {
-            return Err(protocols::not_converged(r, "relaxation"));
+    // Deposition caps each insertion at protocol.max_steps (as the paper's LAMMPS runs do) and
+    // records the steps taken; other protocols must reach equilibrium.
+    let capped = relax_reports.iter().filter(|r| !r.converged).count();
+    if scene.protocol.kind == "deposit" {
+        if capped > 0 && !quiet {
+            eprintln!(
+                "note: {capped} of {} insertions stopped at protocol.max_steps = {} before the thresholds were met",
+                relax_reports.len(),
+                scene.protocol.max_steps
+            );
         }
+    } else if let Some(r) = relax_reports.iter().find(|r| !r.converged) {
+        return Err(protocols::not_converged(r, "relaxation"));
     }
     Ok(())
 }

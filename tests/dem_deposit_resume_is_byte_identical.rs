@@ -1,0 +1,75 @@
+//! A `deposit` run killed with SIGKILL mid-run and continued with `--resume` must end with a
+//! per-insertion CSV (and final state) byte-identical to an uninterrupted run: the checkpoint
+//! stores the exact state (floats as bits, forces, pair and wall shear history) and insertion n
+//! draws from an RNG derived from (seed, n) only.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_janssen");
+const SETS: [&str; 4] = [
+    "--set=protocol.n_insert=30",
+    "--set=protocol.max_steps=30000",
+    "--set=protocol.ke_per_disk=1e-12",
+    "--set=protocol.check_every=500",
+];
+
+fn simulate(out: &Path, resume: bool) -> Command {
+    let mut c = Command::new(BIN);
+    c.args(["--quiet", "simulate", "models/scenes/deposit-small.toml", "--out"]).arg(out).args(SETS);
+    if resume {
+        c.arg("--resume");
+    }
+    c
+}
+
+fn rows(p: &Path) -> usize {
+    std::fs::read_to_string(p).map(|t| t.lines().filter(|l| !l.starts_with('#')).count().saturating_sub(1)).unwrap_or(0)
+}
+
+#[test]
+fn killed_and_resumed_deposit_matches_uninterrupted() {
+    let dir = tempfile::tempdir().unwrap();
+    let (full, cut) = (dir.path().join("full"), dir.path().join("cut"));
+    let st = simulate(&full, false).status().unwrap();
+    assert!(st.success());
+    assert_eq!(rows(&full.join("deposit.csv")), 30);
+
+    let mut child = simulate(&cut, false).spawn().unwrap();
+    let t0 = Instant::now();
+    while rows(&cut.join("deposit.csv")) < 5 {
+        assert!(t0.elapsed() < Duration::from_secs(60), "run did not progress");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    child.wait().unwrap();
+    let done = rows(&cut.join("deposit.csv"));
+    assert!(done < 30, "the run finished before it was killed ({done} rows)");
+
+    let st = simulate(&cut, true).status().unwrap();
+    assert!(st.success());
+    for f in ["deposit.csv", "deposit_wall_contacts.csv", "final.csv"] {
+        let a = std::fs::read(full.join(f)).unwrap();
+        let b = std::fs::read(cut.join(f)).unwrap();
+        assert!(a == b, "{f} differs after kill at {done} insertions + resume");
+    }
+    let csv = std::fs::read_to_string(full.join("deposit.csv")).unwrap();
+    assert!(csv.starts_with("# janssen deposit: scene=deposit-small seed=11 (simulated, 2D DEM)\n# geometry=slot diameter_sigma=5\nn,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps\n"));
+}
+
+#[test]
+fn resume_refuses_a_different_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let mut c = simulate(&out, false);
+    c.arg("--set=protocol.n_insert=3");
+    assert!(c.status().unwrap().success());
+    let st = Command::new(BIN)
+        .args(["--quiet", "simulate", "models/scenes/deposit-small.toml", "--resume", "--set=material.mu=0.5", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(st.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&st.stderr).contains("different scene"));
+}
