@@ -348,7 +348,7 @@ impl Engine {
     /// LAMMPS `setup`: forces at the current state without updating any history.
     pub fn setup(&mut self) {
         if self.list.needs_rebuild(&self.x, &self.y) {
-            self.list.build(&self.x, &self.y, &self.radius);
+            self.list.build(&self.x, &self.y, &self.radius, &self.mass);
         }
         self.compute_forces(false);
         self.forces_ready = true;
@@ -373,7 +373,7 @@ impl Engine {
         }
         let t1 = Instant::now();
         if self.list.needs_rebuild(&self.x, &self.y) {
-            self.list.build(&self.x, &self.y, &self.radius);
+            self.list.build(&self.x, &self.y, &self.radius, &self.mass);
         }
         let t2 = Instant::now();
         self.compute_forces(true);
@@ -419,22 +419,30 @@ impl Engine {
         let np = self.normal;
         let tp = self.tangential;
         let mut dummy = [0.0; 2];
+        if self.list.start.len() != n + 1 {
+            self.list.build(&self.x, &self.y, &self.radius, &self.mass);
+        }
         let list = &mut self.list;
-        let (x, y, vx, vy, rad, mass) = (&self.x, &self.y, &self.vx, &self.vy, &self.radius, &self.mass);
-        let (fx, fy, om, tq) = (&mut self.fx, &mut self.fy, &self.omega, &mut self.torque);
+        let (x, y, vx, vy, rad) = (&self.x[..n], &self.y[..n], &self.vx[..n], &self.vy[..n], &self.radius[..n]);
+        let (fx, fy) = (&mut self.fx[..n], &mut self.fy[..n]);
+        let (om, tq) = (&self.omega[..], &mut self.torque[..]);
         for i in 0..n {
-            let (xi, yi, vxi, vyi, radi, mi) = (x[i], y[i], vx[i], vy[i], rad[i], mass[i]);
+            let (xi, yi, vxi, vyi, radi) = (x[i], y[i], vx[i], vy[i], rad[i]);
             let omi = if R { om[i] } else { 0.0 };
             let (mut fxi, mut fyi) = (fx[i], fy[i]);
             let mut tqi = if R { tq[i] } else { 0.0 };
             let (a, b) = (list.start[i] as usize, list.start[i + 1] as usize);
-            for k in a..b {
-                let j = list.nbr[k] as usize;
-                let delx = xi - x[j];
-                let dely = yi - y[j];
+            let nbr = &list.nbr[a..b];
+            let meffs = &list.meff[a..b];
+            for (kk, (&j, &meff)) in nbr.iter().zip(meffs).enumerate() {
+                let j = j as usize;
+                // SAFETY: the list is built for these n disks (checked above), so j < n.
+                let (xj, yj, radj) = unsafe { (*x.get_unchecked(j), *y.get_unchecked(j), *rad.get_unchecked(j)) };
+                let delx = xi - xj;
+                let dely = yi - yj;
                 let rsq = delx * delx + dely * dely;
-                let radj = rad[j];
                 let radsum = radi + radj;
+                let k = a + kk;
                 if rsq >= radsum * radsum {
                     if F && list.touch[k] {
                         list.touch[k] = false;
@@ -442,8 +450,7 @@ impl Engine {
                     }
                     continue;
                 }
-                let mj = mass[j];
-                let meff = mi * mj / (mi + mj);
+                let (vxj, vyj) = unsafe { (*vx.get_unchecked(j), *vy.get_unchecked(j)) };
                 let wsum = if R { radi * omi + radj * om[j] } else { 0.0 };
                 let shear = if F {
                     list.touch[k] = true;
@@ -452,12 +459,14 @@ impl Engine {
                     &mut dummy
                 };
                 let c = contact::<F, R, D>(
-                    &np, &tp, delx, dely, rsq, radsum, vxi - vx[j], vyi - vy[j], wsum, meff, shear, update,
+                    &np, &tp, delx, dely, rsq, radsum, vxi - vxj, vyi - vyj, wsum, meff, shear, update,
                 );
                 fxi += c.fx;
                 fyi += c.fy;
-                fx[j] -= c.fx;
-                fy[j] -= c.fy;
+                unsafe {
+                    *fx.get_unchecked_mut(j) -= c.fx;
+                    *fy.get_unchecked_mut(j) -= c.fy;
+                }
                 if R {
                     tqi -= radi * c.tor3;
                     tq[j] -= radj * c.tor3;
@@ -469,6 +478,8 @@ impl Engine {
                 tq[i] = tqi;
             }
         }
+        let mass = &self.mass;
+        let (fy, n) = (&mut self.fy, self.x.len());
         if self.flags.gravity {
             let ga = -self.g;
             for i in 0..n {
@@ -514,7 +525,7 @@ impl Engine {
                     &mut dummy
                 };
                 if rsq > radi * radi {
-                    if WF {
+                    if WF && *hist != [0.0; 2] {
                         *hist = [0.0; 2];
                     }
                     continue;
@@ -545,7 +556,7 @@ impl Engine {
         let fl = self.flags;
         let n = self.n();
         if eng.list.needs_rebuild(&eng.x, &eng.y) {
-            eng.list.build(&eng.x, &eng.y, &eng.radius);
+            eng.list.build(&eng.x, &eng.y, &eng.radius, &eng.mass);
         }
         for i in 0..n {
             let omi = if fl.rotation { self.omega[i] } else { 0.0 };
@@ -751,7 +762,7 @@ impl Engine {
                 e.floor_hist[i] = [h[2], h[3]];
             }
         }
-        e.list.build(&e.x, &e.y, &e.radius);
+        e.list.build(&e.x, &e.y, &e.radius, &e.mass);
         e.list.restore_history(&s.pair_history);
         e.step = s.step;
         e.forces_ready = true;

@@ -22,6 +22,9 @@ pub struct NeighbourList {
     pub start: Vec<u32>,
     /// Neighbour indices j > i.
     pub nbr: Vec<u32>,
+    /// Effective mass m_i m_j/(m_i + m_j) per entry (computed once per build, same bits as
+    /// computing it per contact).
+    pub meff: Vec<f64>,
     /// Shear history per entry (empty when friction is off).
     pub shear: Vec<[f64; 2]>,
     /// Whether the entry touched at the last force evaluation (empty when friction is off).
@@ -46,6 +49,7 @@ impl NeighbourList {
             mode,
             start: vec![0],
             nbr: vec![],
+            meff: vec![],
             shear: vec![],
             touch: vec![],
             history,
@@ -80,7 +84,7 @@ impl NeighbourList {
     }
 
     /// Rebuilds the list for positions x, y and radii, carrying the history of touching pairs.
-    pub fn build(&mut self, x: &[f64], y: &[f64], radius: &[f64]) {
+    pub fn build(&mut self, x: &[f64], y: &[f64], radius: &[f64], mass: &[f64]) {
         let n = x.len();
         let old_start = std::mem::take(&mut self.start);
         let old_nbr = std::mem::take(&mut self.nbr);
@@ -125,6 +129,15 @@ impl NeighbourList {
             self.shear = shear;
             self.touch = touch;
         }
+        let mut meff = Vec::with_capacity(nbr.len());
+        for i in 0..n {
+            let mi = mass[i];
+            for &j in &nbr[start[i] as usize..start[i + 1] as usize] {
+                let mj = mass[j as usize];
+                meff.push(mi * mj / (mi + mj));
+            }
+        }
+        self.meff = meff;
         self.start = start;
         self.nbr = nbr;
         self.x0 = x.to_vec();

@@ -53,7 +53,8 @@ pub fn history_force(
         s[0] += vtr1 * p.dt;
         s[1] += vtr2 * p.dt;
     }
-    let shrmag = (s[0] * s[0] + s[1] * s[1]).sqrt();
+    // LAMMPS tests sqrt(|s|²) != 0, which holds exactly when |s|² != 0: the sqrt is skipped.
+    let shrmag2 = s[0] * s[0] + s[1] * s[1];
     let rsht = (s[0] * delx + s[1] * dely) * rsqinv;
     if update {
         s[0] -= rsht * delx;
@@ -65,7 +66,7 @@ pub fn history_force(
     let fs = (fs1 * fs1 + fs2 * fs2).sqrt();
     let fnc = p.mu * fn_abs;
     if fs > fnc {
-        if shrmag != 0.0 {
+        if shrmag2 != 0.0 {
             let c1 = mg * vtr1 / p.kt;
             let c2 = mg * vtr2 / p.kt;
             s[0] = (fnc / fs) * (s[0] + c1) - c1;
