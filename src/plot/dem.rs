@@ -84,3 +84,91 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
     let _ = SIZE;
     Ok(())
 }
+
+/// The accuracy figure: left, error vs dt/t_c; right, base-force error vs wall time for
+/// relax and FIRE. Log–log axes; zero errors are drawn at the axis floor.
+pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
+    let floor = 1e-16; // errors at round-off are drawn at this floor
+    let series = |study: &str, q: &str, by_time: bool| -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter(|r| r.study == study && r.quantity == q)
+            .filter(|r| !(r.quantity == "base_force_vs_finest" && r.error == 0.0))
+            .map(|r| (if by_time { r.seconds.max(1e-5) } else { r.x }, r.error.max(floor)))
+            .collect()
+    };
+    let size = (SIZE.0 + 400, SIZE.1);
+    render_svg(path, size, |root| {
+        let (left, right) = root.split_horizontally(size.0 / 2);
+        let mut c = ChartBuilder::on(&left)
+            .caption("time step: error vs dt / t_c", (FONT, 18))
+            .margin(14)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d((5e-4f64..0.2f64).log_scale(), (1e-17f64..1f64).log_scale())
+            .map_err(e2s)?;
+        c.configure_mesh()
+            .x_desc("dt / t_c")
+            .y_desc("error (relative)")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .x_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style((FONT, 13))
+            .draw()
+            .map_err(e2s)?;
+        for (k, (q, label)) in [
+            ("restitution", "restitution e_n vs analytic"),
+            ("base_force_vs_finest", "pile base force vs finest dt (/ weight)"),
+            ("base_force_balance", "pile |F_base + F_wall − W| / W"),
+        ]
+        .iter()
+        .enumerate()
+        {
+            let pts = series("dt", q, false);
+            let col = color(k);
+            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
+                .map_err(e2s)?
+                .label(*label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled()))).map_err(e2s)?;
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 12))
+            .draw()
+            .map_err(e2s)?;
+
+        let mut c = ChartBuilder::on(&right)
+            .caption("thresholds: base-force error vs wall time", (FONT, 18))
+            .margin(14)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d((1e-4f64..30f64).log_scale(), (1e-14f64..1f64).log_scale())
+            .map_err(e2s)?;
+        c.configure_mesh()
+            .x_desc("wall time [s]")
+            .y_desc("|F_base − W| / W (frictionless pile)")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .x_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style((FONT, 13))
+            .draw()
+            .map_err(e2s)?;
+        for (k, (study, label)) in [("relax", "damped dynamics (relax)"), ("fire", "FIRE")].iter().enumerate() {
+            let pts = series(study, "base_force", true);
+            let col = color(k + 3);
+            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
+                .map_err(e2s)?
+                .label(format!("{label}, max force 1e-2 … 1e-8"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled()))).map_err(e2s)?;
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 12))
+            .draw()
+            .map_err(e2s)?;
+        Ok(())
+    })
+}
