@@ -11,10 +11,22 @@ fn settled() -> Vec<Particle> {
     let s = Scene::load("models/scenes/channel300.toml", &[]).unwrap();
     let mut e = Engine::from_scene(&s).unwrap();
     let mut g = Guard::from_scene(&s);
-    let p = RelaxParams { ke_per_disk: 1e-5, max_force: 0.0, check_every: 2000, max_steps: 80_000 };
+    let p = RelaxParams {
+        ke_per_disk: 1e-5,
+        max_force: 0.0,
+        check_every: 2000,
+        max_steps: 80_000,
+    };
     relax(&mut e, &mut g, &p).unwrap();
     (0..e.n())
-        .map(|i| Particle { x: e.x[i], y: e.y[i], diameter: 2.0 * e.radius[i], vx: 0.0, vy: 0.0, omega: 0.0 })
+        .map(|i| Particle {
+            x: e.x[i],
+            y: e.y[i],
+            diameter: 2.0 * e.radius[i],
+            vx: 0.0,
+            vy: 0.0,
+            omega: 0.0,
+        })
         .collect()
 }
 
@@ -37,7 +49,14 @@ fn bench(c: &mut Criterion) {
     for (name, sets) in [
         ("frictional", vec![]),
         ("frictional_no_rotation", vec!["effects.rotation=false"]),
-        ("frictionless", vec!["effects.friction=false", "effects.wall_friction=false", "effects.rotation=false"]),
+        (
+            "frictionless",
+            vec![
+                "effects.friction=false",
+                "effects.wall_friction=false",
+                "effects.rotation=false",
+            ],
+        ),
     ] {
         let mut e = engine(&p, &sets);
         g.bench_function(name, |b| b.iter(|| e.run(steps)));

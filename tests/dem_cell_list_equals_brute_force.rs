@@ -26,7 +26,14 @@ fn verlet_list_equals_brute_force() {
         assert_eq!(a.x, b.x);
         max_contacts = max_contacts.max(a.contacts().iter().filter(|c| c.j.is_some()).count());
     }
-    assert!(a.list.builds > 10, "the Verlet list should have been rebuilt: {}", a.list.builds);
+    assert!(
+        a.list.builds > 10,
+        "the Verlet list should have been rebuilt: {}",
+        a.list.builds
+    );
     assert!(a.list.len() < b.list.len() / 5);
-    assert!(max_contacts > 40, "the test must exercise contacts: {max_contacts}");
+    assert!(
+        max_contacts > 40,
+        "the test must exercise contacts: {max_contacts}"
+    );
 }

@@ -17,7 +17,14 @@ const SETS: [&str; 4] = [
 
 fn simulate(out: &Path, resume: bool) -> Command {
     let mut c = Command::new(BIN);
-    c.args(["--quiet", "simulate", "models/scenes/deposit-small.toml", "--out"]).arg(out).args(SETS);
+    c.args([
+        "--quiet",
+        "simulate",
+        "models/scenes/deposit-small.toml",
+        "--out",
+    ])
+    .arg(out)
+    .args(SETS);
     if resume {
         c.arg("--resume");
     }
@@ -25,7 +32,14 @@ fn simulate(out: &Path, resume: bool) -> Command {
 }
 
 fn rows(p: &Path) -> usize {
-    std::fs::read_to_string(p).map(|t| t.lines().filter(|l| !l.starts_with('#')).count().saturating_sub(1)).unwrap_or(0)
+    std::fs::read_to_string(p)
+        .map(|t| {
+            t.lines()
+                .filter(|l| !l.starts_with('#'))
+                .count()
+                .saturating_sub(1)
+        })
+        .unwrap_or(0)
 }
 
 #[test]
@@ -39,20 +53,29 @@ fn killed_and_resumed_deposit_matches_uninterrupted() {
     let mut child = simulate(&cut, false).spawn().unwrap();
     let t0 = Instant::now();
     while rows(&cut.join("deposit.csv")) < 5 {
-        assert!(t0.elapsed() < Duration::from_secs(60), "run did not progress");
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "run did not progress"
+        );
         std::thread::sleep(Duration::from_millis(2));
     }
     child.kill().unwrap(); // SIGKILL on Unix
     child.wait().unwrap();
     let done = rows(&cut.join("deposit.csv"));
-    assert!(done < 30, "the run finished before it was killed ({done} rows)");
+    assert!(
+        done < 30,
+        "the run finished before it was killed ({done} rows)"
+    );
 
     let st = simulate(&cut, true).status().unwrap();
     assert!(st.success());
     for f in ["deposit.csv", "deposit_wall_contacts.csv", "final.csv"] {
         let a = std::fs::read(full.join(f)).unwrap();
         let b = std::fs::read(cut.join(f)).unwrap();
-        assert!(a == b, "{f} differs after kill at {done} insertions + resume");
+        assert!(
+            a == b,
+            "{f} differs after kill at {done} insertions + resume"
+        );
     }
     let csv = std::fs::read_to_string(full.join("deposit.csv")).unwrap();
     assert!(csv.starts_with("# janssen deposit: scene=deposit-small seed=11 (simulated, 2D DEM)\n# geometry=slot diameter_sigma=5\nn,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps\n"));
@@ -66,7 +89,14 @@ fn resume_refuses_a_different_scene() {
     c.arg("--set=protocol.n_insert=3");
     assert!(c.status().unwrap().success());
     let st = Command::new(BIN)
-        .args(["--quiet", "simulate", "models/scenes/deposit-small.toml", "--resume", "--set=material.mu=0.5", "--out"])
+        .args([
+            "--quiet",
+            "simulate",
+            "models/scenes/deposit-small.toml",
+            "--resume",
+            "--set=material.mu=0.5",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();

@@ -7,7 +7,12 @@ use janssen::dem::{Engine, Scene, Term};
 
 fn engine(sets: &[&str]) -> Engine {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let s = Scene::parse("[container]\nwidth = 5.0\n[generator]\nkind = \"lattice\"\nn = 20\npolydispersity = 0.1\n", "t.toml", &sets).unwrap();
+    let s = Scene::parse(
+        "[container]\nwidth = 5.0\n[generator]\nkind = \"lattice\"\nn = 20\npolydispersity = 0.1\n",
+        "t.toml",
+        &sets,
+    )
+    .unwrap();
     Engine::from_scene(&s).unwrap()
 }
 
@@ -16,19 +21,38 @@ fn full_scene_has_all_terms() {
     let e = engine(&[]);
     assert!(e.has_shear_history());
     assert!(e.has_angular_state());
-    for t in [Term::Friction, Term::WallFriction, Term::Rotation, Term::Gravity, Term::NormalDamping] {
+    for t in [
+        Term::Friction,
+        Term::WallFriction,
+        Term::Rotation,
+        Term::Gravity,
+        Term::NormalDamping,
+    ] {
         assert!(e.terms().contains(&t), "{t:?}");
     }
 }
 
 #[test]
 fn off_means_absent() {
-    let e = engine(&["effects.friction=false", "effects.wall_friction=false", "effects.rotation=false", "effects.gravity=false"]);
+    let e = engine(&[
+        "effects.friction=false",
+        "effects.wall_friction=false",
+        "effects.rotation=false",
+        "effects.gravity=false",
+    ]);
     assert!(!e.has_shear_history());
     assert!(e.list.shear.is_empty() && e.list.touch.is_empty());
     assert!(!e.has_angular_state());
     assert!(e.omega.is_empty() && e.torque.is_empty());
-    assert_eq!(e.terms(), vec![Term::NormalSpring, Term::NormalDamping, Term::SideWalls, Term::Floor]);
+    assert_eq!(
+        e.terms(),
+        vec![
+            Term::NormalSpring,
+            Term::NormalDamping,
+            Term::SideWalls,
+            Term::Floor
+        ]
+    );
     let mut e = e;
     e.run(2000);
     // no gravity: the lattice (with gaps) does not move

@@ -14,14 +14,23 @@ fn compare(text: &str, steps: u64) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let s = scene(text);
     let mut e = Engine::from_scene(&s).unwrap();
-    let opts = DeckOptions { steps, dump_every: steps, skin: s.integrator.skin, ..Default::default() };
+    let opts = DeckOptions {
+        steps,
+        dump_every: steps,
+        skin: s.integrator.skin,
+        ..Default::default()
+    };
     write_deck(&e, dir.path(), &opts).unwrap();
     run_lmp(dir.path()).unwrap();
     let f = read_last_frame(&dir.path().join(&opts.dump_file)).unwrap();
     assert_eq!(f.step, steps);
     e.run(steps);
     let c = e.contacts();
-    eprintln!("contacts at the end: {} ({} with walls)", c.len(), c.iter().filter(|c| c.j.is_none()).count());
+    eprintln!(
+        "contacts at the end: {} ({} with walls)",
+        c.len(),
+        c.iter().filter(|c| c.j.is_none()).count()
+    );
     let (mut dx, mut dv) = (0.0f64, 0.0f64);
     for i in 0..e.n() {
         let a = f.atoms[i];
@@ -62,7 +71,9 @@ fn collisions_agree_with_lmp_bitwise() {
     eprintln!("pair collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);
     assert_eq!(dv, 0.0);
-    let wall = format!("{base}[container]\nside_walls=false\nbottom=true\n[[particles]]\nx=3.0\ny=0.6\nvy=-1.0\n");
+    let wall = format!(
+        "{base}[container]\nside_walls=false\nbottom=true\n[[particles]]\nx=3.0\ny=0.6\nvy=-1.0\n"
+    );
     let (dx, dv) = compare(&wall, 1200);
     eprintln!("wall collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);

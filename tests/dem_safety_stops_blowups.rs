@@ -10,13 +10,23 @@ const BIN: &str = env!("CARGO_BIN_EXE_janssen");
 fn large_dt_is_refused_with_the_limit() {
     let dir = tempfile::tempdir().unwrap();
     let o = Command::new(BIN)
-        .args(["--quiet", "simulate", "models/scenes/pile.toml", "--set", "integrator.dt=1e-3", "--out"])
+        .args([
+            "--quiet",
+            "simulate",
+            "models/scenes/pile.toml",
+            "--set",
+            "integrator.dt=1e-3",
+            "--out",
+        ])
         .arg(dir.path())
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--set integrator.dt") && err.contains("use dt <="), "{err}");
+    assert!(
+        err.contains("--set integrator.dt") && err.contains("use dt <="),
+        "{err}"
+    );
 }
 
 #[test]
@@ -30,10 +40,19 @@ fn escaped_disks_stop_the_run_and_keep_the_last_good_state() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let o = Command::new(BIN).args(["--quiet", "simulate"]).arg(&scene).arg("--out").arg(&out).output().unwrap();
+    let o = Command::new(BIN)
+        .args(["--quiet", "simulate"])
+        .arg(&scene)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("escaped") || err.contains("runaway") || err.contains("NaN"), "{err}");
+    assert!(
+        err.contains("escaped") || err.contains("runaway") || err.contains("NaN"),
+        "{err}"
+    );
     assert!(err.contains("last good state"), "{err}");
     let csv = std::fs::read_to_string(out.join("final.csv")).unwrap();
     assert!(csv.starts_with("id,x,y,vx,vy,omega,diameter,mass\n"));

@@ -14,14 +14,22 @@ fn sliding_disk_ends_rolling_at_two_thirds() {
     let v = e.vx[0];
     let w = e.omega[0];
     assert!((v - 2.0 / 3.0).abs() < 1e-4, "final speed {v}");
-    assert!((v + 0.5 * w).abs() < 1e-6, "not rolling: v = {v}, R ω = {}", 0.5 * w);
+    assert!(
+        (v + 0.5 * w).abs() < 1e-6,
+        "not rolling: v = {v}, R ω = {}",
+        0.5 * w
+    );
     assert!((v - 5.0 / 7.0).abs() > 0.04, "sphere inertia used");
 }
 
 #[test]
 fn without_rotation_the_disk_slides_to_rest() {
     // rotation off: no angular state, so friction can only stop the disk.
-    let s = janssen::dem::Scene::load("models/scenes/sliding.toml", &["effects.rotation=false".into()]).unwrap();
+    let s = janssen::dem::Scene::load(
+        "models/scenes/sliding.toml",
+        &["effects.rotation=false".into()],
+    )
+    .unwrap();
     let mut e = Engine::from_scene(&s).unwrap();
     assert!(e.omega.is_empty());
     e.run(s.protocol.steps);

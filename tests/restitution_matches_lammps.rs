@@ -34,7 +34,9 @@ fn small_dt_approaches_analytic() {
     let (ad, aw) = (analytic(0.5 * m), analytic(m));
     let e6d = disk_disk_restitution(1e-6);
     let e6w = disk_wall_restitution(1e-6);
-    eprintln!("dt=1e-6: disk-disk {e6d:.8} (analytic {ad:.8}), disk-wall {e6w:.8} (analytic {aw:.8})");
+    eprintln!(
+        "dt=1e-6: disk-disk {e6d:.8} (analytic {ad:.8}), disk-wall {e6w:.8} (analytic {aw:.8})"
+    );
     assert!((e6d - ad).abs() < 2e-4, "{e6d} vs {ad}");
     assert!((e6w - aw).abs() < 2e-4, "{e6w} vs {aw}");
     // and the error shrinks with dt

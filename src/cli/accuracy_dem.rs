@@ -23,7 +23,11 @@ pub struct Args {
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     let fractions = [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001];
     let thresholds = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
-    let pb = if quiet { ProgressBar::hidden() } else { ProgressBar::new((fractions.len() + 2 * thresholds.len()) as u64) };
+    let pb = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new((fractions.len() + 2 * thresholds.len()) as u64)
+    };
     let mut rows = dt_study(&fractions, || pb.inc(1))?;
     rows.extend(threshold_study(&thresholds, || pb.inc(1))?);
     pb.finish_and_clear();
@@ -47,7 +51,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
 }
 
 fn print_table(rows: &[Row]) {
-    println!("{:<6} {:<11} {:>9} {:<22} {:>16} {:>10} {:>9}", "study", "x_name", "x", "quantity", "value", "error", "seconds");
+    println!(
+        "{:<6} {:<11} {:>9} {:<22} {:>16} {:>10} {:>9}",
+        "study", "x_name", "x", "quantity", "value", "error", "seconds"
+    );
     for r in rows {
         println!(
             "{:<6} {:<11} {:>9.1e} {:<22} {:>16.10} {:>10.2e} {:>9.3}",

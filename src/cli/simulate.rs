@@ -42,8 +42,10 @@ fn bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
     }
     let pb = ProgressBar::new(len);
     pb.set_style(
-        ProgressStyle::with_template(&format!("{what} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} (eta {{eta}})"))
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template(&format!(
+            "{what} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} (eta {{eta}})"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     pb
 }
@@ -70,13 +72,25 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     let t0 = Instant::now();
     let mut relax_reports: Vec<RelaxReport> = vec![];
     let mut insertions = 0usize;
-    let result = run_protocol(&scene, &args, &out, &mut eng, &mut guard, &mut relax_reports, &mut insertions, quiet);
+    let result = run_protocol(
+        &scene,
+        &args,
+        &out,
+        &mut eng,
+        &mut guard,
+        &mut relax_reports,
+        &mut insertions,
+        quiet,
+    );
     if let Err(e) = result {
         if matches!(e, Error::Input { .. }) {
             return Err(e);
         }
         if let Some(s) = &guard.last_good {
-            write_atomic(out.join("final.csv"), output::final_csv(s, eng.density).as_bytes())?;
+            write_atomic(
+                out.join("final.csv"),
+                output::final_csv(s, eng.density).as_bytes(),
+            )?;
             return Err(Error::runtime(format!(
                 "{e}\n  the last good state (step {}) is in {}",
                 s.step,
@@ -154,7 +168,11 @@ fn run_protocol(
     match p.kind.as_str() {
         "run" => {
             let every = scene.output.dump_every;
-            let mut dump = if every > 0 { Some(DumpWriter::create(&out.join("trajectory.lammpstrj"))?) } else { None };
+            let mut dump = if every > 0 {
+                Some(DumpWriter::create(&out.join("trajectory.lammpstrj"))?)
+            } else {
+                None
+            };
             let pb = bar(p.steps, quiet, "run");
             runp::run(
                 eng,
@@ -194,7 +212,10 @@ fn run_protocol(
             reports.push(r.after);
             let mut t = String::from("id,x,y,dx,dy\n");
             for (i, (d, x0)) in r.displacement.iter().zip(&r.x0).enumerate() {
-                t.push_str(&format!("{i},{:.12},{:.12},{:.9e},{:.9e}\n", x0.0, x0.1, d.0, d.1));
+                t.push_str(&format!(
+                    "{i},{:.12},{:.12},{:.9e},{:.9e}\n",
+                    x0.0, x0.1, d.0, d.1
+                ));
             }
             write_atomic(out.join("displacement.csv"), t.as_bytes())?;
         }
@@ -222,13 +243,20 @@ fn run_protocol(
                     eprintln!("resuming after insertion {start} (step {})", eng.step);
                 }
             } else if args.resume && !quiet {
-                eprintln!("no checkpoint in {}: starting from the beginning", out.display());
+                eprintln!(
+                    "no checkpoint in {}: starting from the beginning",
+                    out.display()
+                );
             }
             let header = format!(
                 "# janssen deposit: scene={} seed={} (simulated, 2D DEM)\n# geometry=slot diameter_sigma={}\n",
                 scene.name, scene.seed, scene.container.width
             );
-            let mu_wall = if scene.effects.wall_friction { scene.material.mu_wall() } else { 0.0 };
+            let mu_wall = if scene.effects.wall_friction {
+                scene.material.mu_wall()
+            } else {
+                0.0
+            };
             let pb = bar(dp.n_insert as u64, quiet, "deposit");
             pb.set_position(start as u64);
             let csv_path = out.join("deposit.csv");
@@ -257,8 +285,14 @@ fn run_protocol(
                 rows.push(rec.csv_row());
                 wall_rows.extend(rec.wall_rows(mu_wall));
                 write_csvs(&rows, &wall_rows)?;
-                Checkpoint { scene_hash: hash, done: rec.n, state: e.snapshot(), rows: rows.clone(), wall_rows: wall_rows.clone() }
-                    .write(&ck_path)?;
+                Checkpoint {
+                    scene_hash: hash,
+                    done: rec.n,
+                    state: e.snapshot(),
+                    rows: rows.clone(),
+                    wall_rows: wall_rows.clone(),
+                }
+                .write(&ck_path)?;
                 reports.push(rec.relax);
                 *insertions = rec.n;
                 pb.set_position(rec.n as u64);
@@ -269,13 +303,23 @@ fn run_protocol(
             *insertions = dp.n_insert;
         }
         other => {
-            return Err(Error::input("protocol.kind", format!("unknown protocol '{other}'"), "allowed: run, relax, fire, deposit, add-one"))
+            return Err(Error::input(
+                "protocol.kind",
+                format!("unknown protocol '{other}'"),
+                "allowed: run, relax, fire, deposit, add-one",
+            ))
         }
     }
     Ok(())
 }
 
-fn summary_json(scene: &Scene, eng: &Engine, reports: &[RelaxReport], insertions: usize, wall: f64) -> String {
+fn summary_json(
+    scene: &Scene,
+    eng: &Engine,
+    reports: &[RelaxReport],
+    insertions: usize,
+    wall: f64,
+) -> String {
     let wt = &eng.wall_totals;
     let t = eng.timers;
     let steps_total: u64 = eng.step;

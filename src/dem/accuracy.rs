@@ -69,11 +69,17 @@ pub fn frictional_pile(dt: f64) -> Result<(f64, f64, f64)> {
     let mut e = Engine::from_scene(&s)?;
     let mut g = Guard::from_scene(&s);
     let t = Instant::now();
-    let p = RelaxParams { ke_per_disk: 1e-12, max_force: 1e-7, check_every: 1000, max_steps: (100.0 / dt) as u64 };
+    let p = RelaxParams {
+        ke_per_disk: 1e-12,
+        max_force: 1e-7,
+        check_every: 1000,
+        max_steps: (100.0 / dt) as u64,
+    };
     relax::relax(&mut e, &mut g, &p)?;
     let wt = e.wall_totals;
     let base = wt[BOTTOM].force[1];
-    let bal = (base + wt[LEFT].tangential[1] + wt[RIGHT].tangential[1] - e.weight()).abs() / e.weight();
+    let bal =
+        (base + wt[LEFT].tangential[1] + wt[RIGHT].tangential[1] - e.weight()).abs() / e.weight();
     Ok((base, bal, t.elapsed().as_secs_f64()))
 }
 
@@ -81,7 +87,8 @@ pub fn frictional_pile(dt: f64) -> Result<(f64, f64, f64)> {
 pub fn dt_study(fractions: &[f64], mut progress: impl FnMut()) -> Result<Vec<Row>> {
     let s = collision_scene(1e-5)?;
     let meff = 0.5 * s.material.mass(1.0);
-    let tc = std::f64::consts::PI / (s.material.kn / meff - 0.25 * s.material.gamma_n.powi(2)).sqrt();
+    let tc =
+        std::f64::consts::PI / (s.material.kn / meff - 0.25 * s.material.gamma_n.powi(2)).sqrt();
     // Pile disks have mass ≈ 1 (default density): their t_c.
     let sp = pile_scene(true, 1e-5)?;
     let tcp = sp.collision_time(1.0);
@@ -141,7 +148,12 @@ pub fn threshold_study(max_forces: &[f64], mut progress: impl FnMut()) -> Result
         for &mf in max_forces {
             let mut e = Engine::from_scene(&s)?;
             let mut g = Guard::from_scene(&s);
-            let p = RelaxParams { ke_per_disk: mf * mf, max_force: mf, check_every: 100, max_steps: 3_000_000 };
+            let p = RelaxParams {
+                ke_per_disk: mf * mf,
+                max_force: mf,
+                check_every: 100,
+                max_steps: 3_000_000,
+            };
             let t = Instant::now();
             if method == "fire" {
                 fire::fire(&mut e, &mut g, &p, &fire::FireParams::default())?;

@@ -72,8 +72,14 @@ pub fn contact<const FRIC: bool, const ROT: bool, const DAMP: bool>(
     let vt2 = vr2 - vn2;
     let (vtr1, vtr2) = slip::<ROT>(vt1, vt2, delx, dely, wsum, rinv);
     let fn_abs = (ccel * r).abs();
-    let (fs1, fs2) = history_force(tp, meff, delx, dely, rsqinv, fn_abs, vtr1, vtr2, shear, update);
-    let tor3 = if ROT { rinv * (delx * fs2 - dely * fs1) } else { 0.0 };
+    let (fs1, fs2) = history_force(
+        tp, meff, delx, dely, rsqinv, fn_abs, vtr1, vtr2, shear, update,
+    );
+    let tor3 = if ROT {
+        rinv * (delx * fs2 - dely * fs1)
+    } else {
+        0.0
+    };
     ContactForce {
         fx: delx * ccel + fs1,
         fy: dely * ccel + fs2,
@@ -89,20 +95,34 @@ mod tests {
     use super::*;
     #[test]
     fn newton_third_law_and_sign_symmetry() {
-        let np = NormalParams { kn: 2e5, gamma_n: 50.0 };
-        let tp = TangentialParams { kt: 2e5 * 2.0 / 7.0, gamma_t: 25.0, mu: 0.5, dt: 1e-4 };
+        let np = NormalParams {
+            kn: 2e5,
+            gamma_n: 50.0,
+        };
+        let tp = TangentialParams {
+            kt: 2e5 * 2.0 / 7.0,
+            gamma_t: 25.0,
+            mu: 0.5,
+            dt: 1e-4,
+        };
         let (dx, dy) = (0.6, 0.79);
         let rsq = dx * dx + dy * dy;
         let mut s1 = [1e-4, -2e-5];
         let mut s2 = [-1e-4, 2e-5];
-        let a = contact::<true, true, true>(&np, &tp, dx, dy, rsq, 1.0, 0.3, -0.2, 0.7, 0.5, &mut s1, true);
-        let b = contact::<true, true, true>(&np, &tp, -dx, -dy, rsq, 1.0, -0.3, 0.2, 0.7, 0.5, &mut s2, true);
+        let a = contact::<true, true, true>(
+            &np, &tp, dx, dy, rsq, 1.0, 0.3, -0.2, 0.7, 0.5, &mut s1, true,
+        );
+        let b = contact::<true, true, true>(
+            &np, &tp, -dx, -dy, rsq, 1.0, -0.3, 0.2, 0.7, 0.5, &mut s2, true,
+        );
         assert_eq!(a.fx, -b.fx);
         assert_eq!(a.fy, -b.fy);
         assert_eq!(a.tor3, b.tor3);
         assert_eq!(s1[0], -s2[0]);
         // the normal part is repulsive for an overlap at rest
-        let c = contact::<false, false, false>(&np, &tp, dx, dy, rsq, 1.0, 0.0, 0.0, 0.0, 0.5, &mut s1, true);
+        let c = contact::<false, false, false>(
+            &np, &tp, dx, dy, rsq, 1.0, 0.0, 0.0, 0.0, 0.5, &mut s1, true,
+        );
         assert!(c.fx > 0.0 && c.fy > 0.0);
     }
 }

@@ -192,7 +192,12 @@ macro_rules! dispatch {
 impl Engine {
     /// Assembles an engine from a validated scene, with explicit and generated disks.
     pub fn from_scene(scene: &Scene) -> Result<Engine> {
-        Self::from_scene_with_mode(scene, Mode::Verlet { skin: scene.integrator.skin })
+        Self::from_scene_with_mode(
+            scene,
+            Mode::Verlet {
+                skin: scene.integrator.skin,
+            },
+        )
     }
 
     /// As [`Engine::from_scene`] with a chosen neighbour mode (`Mode::Brute` for reference runs).
@@ -221,8 +226,16 @@ impl Engine {
             mass: vec![],
             cfm: vec![],
             cirot: vec![],
-            normal: NormalParams { kn: m.kn, gamma_n: damp(m.gamma_n) },
-            tangential: TangentialParams { kt: m.kt(), gamma_t: damp(m.gamma_t()), mu: m.mu, dt },
+            normal: NormalParams {
+                kn: m.kn,
+                gamma_n: damp(m.gamma_n),
+            },
+            tangential: TangentialParams {
+                kt: m.kt(),
+                gamma_t: damp(m.gamma_t()),
+                mu: m.mu,
+                dt,
+            },
             tangential_wall: TangentialParams {
                 kt: m.kt(),
                 gamma_t: damp(m.gamma_t()),
@@ -362,13 +375,31 @@ impl Engine {
         let t0 = Instant::now();
         if self.flags.rotation {
             integrator::initial_integrate::<true>(
-                self.dt, &mut self.x, &mut self.y, &mut self.vx, &mut self.vy, &self.fx, &self.fy,
-                &self.cfm, &mut self.omega, &self.torque, &self.cirot,
+                self.dt,
+                &mut self.x,
+                &mut self.y,
+                &mut self.vx,
+                &mut self.vy,
+                &self.fx,
+                &self.fy,
+                &self.cfm,
+                &mut self.omega,
+                &self.torque,
+                &self.cirot,
             );
         } else {
             integrator::initial_integrate::<false>(
-                self.dt, &mut self.x, &mut self.y, &mut self.vx, &mut self.vy, &self.fx, &self.fy,
-                &self.cfm, &mut self.omega, &self.torque, &self.cirot,
+                self.dt,
+                &mut self.x,
+                &mut self.y,
+                &mut self.vx,
+                &mut self.vy,
+                &self.fx,
+                &self.fy,
+                &self.cfm,
+                &mut self.omega,
+                &self.torque,
+                &self.cirot,
             );
         }
         let t1 = Instant::now();
@@ -380,13 +411,25 @@ impl Engine {
         let t3 = Instant::now();
         if self.flags.rotation {
             integrator::final_integrate::<true>(
-                &mut self.vx, &mut self.vy, &self.fx, &self.fy, &self.cfm, &mut self.omega,
-                &self.torque, &self.cirot,
+                &mut self.vx,
+                &mut self.vy,
+                &self.fx,
+                &self.fy,
+                &self.cfm,
+                &mut self.omega,
+                &self.torque,
+                &self.cirot,
             );
         } else {
             integrator::final_integrate::<false>(
-                &mut self.vx, &mut self.vy, &self.fx, &self.fy, &self.cfm, &mut self.omega,
-                &self.torque, &self.cirot,
+                &mut self.vx,
+                &mut self.vy,
+                &self.fx,
+                &self.fy,
+                &self.cfm,
+                &mut self.omega,
+                &self.torque,
+                &self.cirot,
             );
         }
         let t4 = Instant::now();
@@ -409,7 +452,10 @@ impl Engine {
         dispatch!(self, forces_impl, update)
     }
 
-    fn forces_impl<const F: bool, const WF: bool, const R: bool, const D: bool>(&mut self, update: bool) {
+    fn forces_impl<const F: bool, const WF: bool, const R: bool, const D: bool>(
+        &mut self,
+        update: bool,
+    ) {
         let n = self.n();
         self.fx.iter_mut().for_each(|v| *v = 0.0);
         self.fy.iter_mut().for_each(|v| *v = 0.0);
@@ -423,7 +469,13 @@ impl Engine {
             self.list.build(&self.x, &self.y, &self.radius, &self.mass);
         }
         let list = &mut self.list;
-        let (x, y, vx, vy, rad) = (&self.x[..n], &self.y[..n], &self.vx[..n], &self.vy[..n], &self.radius[..n]);
+        let (x, y, vx, vy, rad) = (
+            &self.x[..n],
+            &self.y[..n],
+            &self.vx[..n],
+            &self.vy[..n],
+            &self.radius[..n],
+        );
         let (fx, fy) = (&mut self.fx[..n], &mut self.fy[..n]);
         let (om, tq) = (&self.omega[..], &mut self.torque[..]);
         for i in 0..n {
@@ -437,7 +489,13 @@ impl Engine {
             for (kk, (&j, &meff)) in nbr.iter().zip(meffs).enumerate() {
                 let j = j as usize;
                 // SAFETY: the list is built for these n disks (checked above), so j < n.
-                let (xj, yj, radj) = unsafe { (*x.get_unchecked(j), *y.get_unchecked(j), *rad.get_unchecked(j)) };
+                let (xj, yj, radj) = unsafe {
+                    (
+                        *x.get_unchecked(j),
+                        *y.get_unchecked(j),
+                        *rad.get_unchecked(j),
+                    )
+                };
                 let delx = xi - xj;
                 let dely = yi - yj;
                 let rsq = delx * delx + dely * dely;
@@ -459,7 +517,18 @@ impl Engine {
                     &mut dummy
                 };
                 let c = contact::<F, R, D>(
-                    &np, &tp, delx, dely, rsq, radsum, vxi - vxj, vyi - vyj, wsum, meff, shear, update,
+                    &np,
+                    &tp,
+                    delx,
+                    dely,
+                    rsq,
+                    radsum,
+                    vxi - vxj,
+                    vyi - vyj,
+                    wsum,
+                    meff,
+                    shear,
+                    update,
                 );
                 fxi += c.fx;
                 fyi += c.fy;
@@ -531,7 +600,17 @@ impl Engine {
                     continue;
                 }
                 let c = contact::<WF, R, D>(
-                    &np, &tp, dx, dy, rsq, radi, self.vx[i], self.vy[i], radi * omi, self.mass[i], hist,
+                    &np,
+                    &tp,
+                    dx,
+                    dy,
+                    rsq,
+                    radi,
+                    self.vx[i],
+                    self.vy[i],
+                    radi * omi,
+                    self.mass[i],
+                    hist,
                     update,
                 );
                 self.fx[i] += c.fx;
@@ -575,10 +654,26 @@ impl Engine {
                 } else {
                     0.0
                 };
-                let mut s = if fl.friction { eng.list.shear[k] } else { [0.0; 2] };
+                let mut s = if fl.friction {
+                    eng.list.shear[k]
+                } else {
+                    [0.0; 2]
+                };
                 let c = eval(
-                    fl.friction, fl.rotation, fl.damping, &self.normal, &self.tangential, delx, dely, rsq,
-                    radsum, self.vx[i] - self.vx[j], self.vy[i] - self.vy[j], wsum, meff, &mut s,
+                    fl.friction,
+                    fl.rotation,
+                    fl.damping,
+                    &self.normal,
+                    &self.tangential,
+                    delx,
+                    dely,
+                    rsq,
+                    radsum,
+                    self.vx[i] - self.vx[j],
+                    self.vy[i] - self.vy[j],
+                    wsum,
+                    meff,
+                    &mut s,
                 );
                 out.push(ContactRecord {
                     i,
@@ -600,13 +695,21 @@ impl Engine {
                         continue;
                     }
                     let (dx, which) = walls::side_gap(self.x[i], self.walls.width);
-                    let s = if fl.wall_friction { self.side_hist[i] } else { [0.0; 2] };
+                    let s = if fl.wall_friction {
+                        self.side_hist[i]
+                    } else {
+                        [0.0; 2]
+                    };
                     (dx, 0.0, which, s)
                 } else {
                     if !self.walls.bottom {
                         continue;
                     }
-                    let s = if fl.wall_friction { self.floor_hist[i] } else { [0.0; 2] };
+                    let s = if fl.wall_friction {
+                        self.floor_hist[i]
+                    } else {
+                        [0.0; 2]
+                    };
                     (0.0, walls::floor_gap(self.y[i]), BOTTOM, s)
                 };
                 let rsq = dx * dx + dy * dy;
@@ -614,8 +717,20 @@ impl Engine {
                     continue;
                 }
                 let c = eval(
-                    fl.wall_friction, fl.rotation, fl.damping, &self.normal, &self.tangential_wall, dx, dy,
-                    rsq, radi, self.vx[i], self.vy[i], radi * omi, self.mass[i], &mut s,
+                    fl.wall_friction,
+                    fl.rotation,
+                    fl.damping,
+                    &self.normal,
+                    &self.tangential_wall,
+                    dx,
+                    dy,
+                    rsq,
+                    radi,
+                    self.vx[i],
+                    self.vy[i],
+                    radi * omi,
+                    self.mass[i],
+                    &mut s,
                 );
                 out.push(ContactRecord {
                     i,
@@ -672,7 +787,8 @@ impl Engine {
         let w = self.walls;
         for i in 0..self.n() {
             let (x, y, r) = (self.x[i], self.y[i], self.radius[i]);
-            if !(x.is_finite() && y.is_finite() && self.vx[i].is_finite() && self.vy[i].is_finite()) {
+            if !(x.is_finite() && y.is_finite() && self.vx[i].is_finite() && self.vy[i].is_finite())
+            {
                 return Err(Error::runtime(format!(
                     "step {}: disk {i} has a non-finite position or velocity (NaN): the time step is too large or the scene is unstable",
                     self.step
@@ -689,7 +805,7 @@ impl Engine {
         }
         let n = self.n().max(1) as f64;
         let ke = self.kinetic_energy();
-        if !(ke / n <= max_ke_per_disk) {
+        if ke.is_nan() || ke / n > max_ke_per_disk {
             return Err(Error::runtime(format!(
                 "step {}: runaway kinetic energy {ke:.4e} ({:.4e} per disk > safety.max_ke_per_disk = {max_ke_per_disk})",
                 self.step,
@@ -718,10 +834,18 @@ impl Engine {
             y: self.y.clone(),
             vx: self.vx.clone(),
             vy: self.vy.clone(),
-            omega: if self.flags.rotation { self.omega.clone() } else { vec![0.0; n] },
+            omega: if self.flags.rotation {
+                self.omega.clone()
+            } else {
+                vec![0.0; n]
+            },
             fx: self.fx.clone(),
             fy: self.fy.clone(),
-            torque: if self.flags.rotation { self.torque.clone() } else { vec![0.0; n] },
+            torque: if self.flags.rotation {
+                self.torque.clone()
+            } else {
+                vec![0.0; n]
+            },
             diameter: self.radius.iter().map(|r| 2.0 * r).collect(),
             pair_history: self.list.history_entries(),
             wall_history: wh,
@@ -801,7 +925,9 @@ fn eval(
 ) -> ContactForce {
     macro_rules! c {
         ($a:literal, $b:literal, $c:literal) => {
-            contact::<$a, $b, $c>(np, tp, delx, dely, rsq, radsum, vr1, vr2, wsum, meff, s, false)
+            contact::<$a, $b, $c>(
+                np, tp, delx, dely, rsq, radsum, vr1, vr2, wsum, meff, s, false,
+            )
         };
     }
     match (fric, rot, damp) {
@@ -839,11 +965,19 @@ fn generate(eng: &mut Engine, scene: &Scene, g: &super::scene::Generator) -> Res
             let rowh = a * 3f64.sqrt() / 2.0;
             // Odd rows are shifted by a/2 and hold one disk fewer when the shift does not fit.
             let odd_fits = (per_row as f64 - 0.5) * a + dmax + 0.5 * g.gap <= w;
-            let per_odd = if odd_fits || per_row == 1 { per_row } else { per_row - 1 };
+            let per_odd = if odd_fits || per_row == 1 {
+                per_row
+            } else {
+                per_row - 1
+            };
             let (mut row, mut col) = (0usize, 0usize);
             for &d in &ds {
                 let count = if row % 2 == 1 { per_odd } else { per_row };
-                let shift = if row % 2 == 1 && per_row > 1 { 0.5 * a } else { 0.0 };
+                let shift = if row % 2 == 1 && per_row > 1 {
+                    0.5 * a
+                } else {
+                    0.0
+                };
                 let rh = if per_row > 1 { rowh } else { a };
                 let x = 0.5 * dmax + g.gap * 0.5 + col as f64 * a + shift;
                 let y = g.y_min + 0.5 * dmax + g.gap * 0.5 + row as f64 * rh;
@@ -865,7 +999,9 @@ fn generate(eng: &mut Engine, scene: &Scene, g: &super::scene::Generator) -> Res
                 for _ in 0..10_000 {
                     let x = r + (w - d) * rng.gen::<f64>();
                     let y = g.y_min + r + (h - d).max(0.0) * rng.gen::<f64>();
-                    if placed.iter().all(|&(px, py, pr)| (px - x).powi(2) + (py - y).powi(2) >= (pr + r + 0.01).powi(2)) {
+                    if placed.iter().all(|&(px, py, pr)| {
+                        (px - x).powi(2) + (py - y).powi(2) >= (pr + r + 0.01).powi(2)
+                    }) {
                         placed.push((x, y, r));
                         ok = true;
                         break;
@@ -890,17 +1026,33 @@ fn generate(eng: &mut Engine, scene: &Scene, g: &super::scene::Generator) -> Res
 /// Adds the disks of a `final.csv` (columns id,x,y,vx,vy,omega,diameter,mass).
 fn load_csv(eng: &mut Engine, path: &str) -> Result<()> {
     let text = std::fs::read_to_string(path).map_err(|e| {
-        Error::input("particles_csv", format!("cannot read '{path}': {e}"), "give the path of a final.csv written by janssen simulate")
+        Error::input(
+            "particles_csv",
+            format!("cannot read '{path}': {e}"),
+            "give the path of a final.csv written by janssen simulate",
+        )
     })?;
     for (k, line) in text.lines().enumerate().skip(1) {
         if line.trim().is_empty() || line.starts_with('#') {
             continue;
         }
-        let v: Vec<f64> = line.split(',').map(|s| s.trim().parse::<f64>()).collect::<std::result::Result<_, _>>().map_err(|_| {
-            Error::input(format!("{path}:{}", k + 1), "not a row of numbers", "expected id,x,y,vx,vy,omega,diameter,mass")
-        })?;
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|s| s.trim().parse::<f64>())
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| {
+                Error::input(
+                    format!("{path}:{}", k + 1),
+                    "not a row of numbers",
+                    "expected id,x,y,vx,vy,omega,diameter,mass",
+                )
+            })?;
         if v.len() < 7 {
-            return Err(Error::input(format!("{path}:{}", k + 1), "too few columns", "expected id,x,y,vx,vy,omega,diameter,mass"));
+            return Err(Error::input(
+                format!("{path}:{}", k + 1),
+                "too few columns",
+                "expected id,x,y,vx,vy,omega,diameter,mass",
+            ));
         }
         eng.add_disk(v[1], v[2], v[6], v[3], v[4], v[5]);
     }

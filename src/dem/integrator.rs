@@ -83,7 +83,19 @@ mod tests {
         let cfm = vec![dtfm(dt, 2.0)];
         let mut om = vec![0.0];
         for _ in 0..100 {
-            initial_integrate::<false>(dt, &mut x, &mut y, &mut vx, &mut vy, &fx, &fy, &cfm, &mut om, &[], &[]);
+            initial_integrate::<false>(
+                dt,
+                &mut x,
+                &mut y,
+                &mut vx,
+                &mut vy,
+                &fx,
+                &fy,
+                &cfm,
+                &mut om,
+                &[],
+                &[],
+            );
             final_integrate::<false>(&mut vx, &mut vy, &fx, &fy, &cfm, &mut om, &[], &[]);
         }
         assert!((y[0] + 0.5).abs() < 1e-12, "{}", y[0]);

@@ -256,7 +256,10 @@ impl NeighbourList {
             return;
         }
         for &(i, j, s) in entries {
-            let (a, b) = (self.start[i as usize] as usize, self.start[i as usize + 1] as usize);
+            let (a, b) = (
+                self.start[i as usize] as usize,
+                self.start[i as usize + 1] as usize,
+            );
             if let Ok(k) = self.nbr[a..b].binary_search(&j) {
                 self.shear[a + k] = s;
                 self.touch[a + k] = true;

@@ -8,6 +8,7 @@
 /// with d = x_i − x_j, `vnnr` = v·d. Expression order is LAMMPS's, for round-off agreement.
 /// `DAMP = false` drops the dashpot term (no work is done for it).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn hooke_ccel<const DAMP: bool>(
     kn: f64,
     gamma_n: f64,

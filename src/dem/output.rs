@@ -46,7 +46,15 @@ pub fn write_contacts(eng: &Engine, path: &Path) -> Result<()> {
         let _ = writeln!(
             t,
             "{},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
-            c.i, j, c.fn_xy[0], c.fn_xy[1], c.ft_xy[0], c.ft_xy[1], c.shear[0], c.shear[1], c.overlap
+            c.i,
+            j,
+            c.fn_xy[0],
+            c.fn_xy[1],
+            c.ft_xy[0],
+            c.ft_xy[1],
+            c.shear[0],
+            c.shear[1],
+            c.overlap
         );
     }
     write_atomic(path, t.as_bytes())
@@ -62,7 +70,10 @@ pub struct DumpWriter {
 impl DumpWriter {
     /// Opens `path`.
     pub fn create(path: &Path) -> Result<DumpWriter> {
-        Ok(DumpWriter { w: AtomicWriter::create(path)?, path: path.display().to_string() })
+        Ok(DumpWriter {
+            w: AtomicWriter::create(path)?,
+            path: path.display().to_string(),
+        })
     }
 
     /// Appends one frame.
@@ -80,7 +91,11 @@ impl DumpWriter {
             eng.step, eng.walls.width
         );
         for i in 0..n {
-            let om = if eng.flags.rotation { eng.omega[i] } else { 0.0 };
+            let om = if eng.flags.rotation {
+                eng.omega[i]
+            } else {
+                0.0
+            };
             let _ = writeln!(
                 t,
                 "{} 1 {} {} 0 {} {} 0 {} {} {} {}",
@@ -95,7 +110,9 @@ impl DumpWriter {
                 eng.fy[i]
             );
         }
-        self.w.write_all(t.as_bytes()).map_err(|e| Error::io(&self.path, e))
+        self.w
+            .write_all(t.as_bytes())
+            .map_err(|e| Error::io(&self.path, e))
     }
 
     /// Finishes the file.
@@ -142,7 +159,10 @@ impl Buf {
 struct Rd<'a>(&'a [u8], usize);
 impl Rd<'_> {
     fn u64(&mut self) -> Result<u64> {
-        let b = self.0.get(self.1..self.1 + 8).ok_or_else(|| Error::runtime("checkpoint is truncated"))?;
+        let b = self
+            .0
+            .get(self.1..self.1 + 8)
+            .ok_or_else(|| Error::runtime("checkpoint is truncated"))?;
         self.1 += 8;
         Ok(u64::from_le_bytes(b.try_into().unwrap()))
     }
@@ -162,7 +182,10 @@ impl Rd<'_> {
     }
     fn s(&mut self) -> Result<String> {
         let n = self.len()?;
-        let b = self.0.get(self.1..self.1 + n).ok_or_else(|| Error::runtime("checkpoint is truncated"))?;
+        let b = self
+            .0
+            .get(self.1..self.1 + n)
+            .ok_or_else(|| Error::runtime("checkpoint is truncated"))?;
         self.1 += n;
         String::from_utf8(b.to_vec()).map_err(|_| Error::runtime("checkpoint is corrupt"))
     }
@@ -176,7 +199,17 @@ impl Checkpoint {
         b.u64(self.done as u64);
         let s = &self.state;
         b.u64(s.step);
-        for v in [&s.x, &s.y, &s.vx, &s.vy, &s.omega, &s.fx, &s.fy, &s.torque, &s.diameter] {
+        for v in [
+            &s.x,
+            &s.y,
+            &s.vx,
+            &s.vy,
+            &s.omega,
+            &s.fx,
+            &s.fy,
+            &s.torque,
+            &s.diameter,
+        ] {
             b.fs(v);
         }
         b.u64(s.pair_history.len() as u64);
@@ -244,7 +277,13 @@ impl Checkpoint {
             pair_history,
             wall_history,
         };
-        Ok(Checkpoint { scene_hash, done, state, rows, wall_rows })
+        Ok(Checkpoint {
+            scene_hash,
+            done,
+            state,
+            rows,
+            wall_rows,
+        })
     }
 
     /// Writes atomically.

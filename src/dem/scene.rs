@@ -414,23 +414,39 @@ impl Scene {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(Error::input(loc(key), format!("{key} = {v} must be a finite number > 0"), hint))
+                Err(Error::input(
+                    loc(key),
+                    format!("{key} = {v} must be a finite number > 0"),
+                    hint,
+                ))
             }
         };
         let nonneg = |key: &str, v: f64, hint: &str| -> Result<()> {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(Error::input(loc(key), format!("{key} = {v} must be a finite number >= 0"), hint))
+                Err(Error::input(
+                    loc(key),
+                    format!("{key} = {v} must be a finite number >= 0"),
+                    hint,
+                ))
             }
         };
         let c = &self.container;
-        pos("container.width", c.width, "width of the slot in σ, e.g. 10")?;
+        pos(
+            "container.width",
+            c.width,
+            "width of the slot in σ, e.g. 10",
+        )?;
         pos("container.escape_height", c.escape_height, "e.g. 1e4")?;
         let m = &self.material;
         pos("material.kn", m.kn, "default 2e5 Mg/σ")?;
         if self.effects.friction || self.effects.wall_friction {
-            pos("material.kt", m.kt(), "default 2/7 kn; must be > 0 with friction on")?;
+            pos(
+                "material.kt",
+                m.kt(),
+                "default 2/7 kn; must be > 0 with friction on",
+            )?;
         }
         nonneg("material.gamma_n", m.gamma_n, "default 50")?;
         nonneg("material.gamma_t", m.gamma_t(), "default gamma_n/2")?;
@@ -443,16 +459,32 @@ impl Scene {
         if !(it.max_dt_fraction > 0.0 && it.max_dt_fraction <= 0.5) {
             return Err(Error::input(
                 loc("integrator.max_dt_fraction"),
-                format!("max_dt_fraction = {} must be in (0, 0.5]", it.max_dt_fraction),
+                format!(
+                    "max_dt_fraction = {} must be in (0, 0.5]",
+                    it.max_dt_fraction
+                ),
                 "default 0.1 (dt ≤ t_c/10)",
             ));
         }
         for (k, p) in self.particles.iter().enumerate() {
             let key = format!("particles[{k}]");
-            if !(p.x.is_finite() && p.y.is_finite() && p.vx.is_finite() && p.vy.is_finite() && p.omega.is_finite()) {
-                return Err(Error::input(loc(&key), "non-finite coordinate or velocity", "use finite numbers"));
+            if !(p.x.is_finite()
+                && p.y.is_finite()
+                && p.vx.is_finite()
+                && p.vy.is_finite()
+                && p.omega.is_finite())
+            {
+                return Err(Error::input(
+                    loc(&key),
+                    "non-finite coordinate or velocity",
+                    "use finite numbers",
+                ));
             }
-            pos(&format!("{key}.diameter"), p.diameter, "diameter in σ, e.g. 1")?;
+            pos(
+                &format!("{key}.diameter"),
+                p.diameter,
+                "diameter in σ, e.g. 1",
+            )?;
         }
         if let Some(g) = &self.generator {
             if g.kind != "lattice" && g.kind != "random" {
@@ -488,15 +520,35 @@ impl Scene {
             ));
         }
         nonneg("protocol.ke_per_disk", p.ke_per_disk, "e.g. 1e-8")?;
-        nonneg("protocol.max_force", p.max_force, "e.g. 1e-4 (0 = not checked)")?;
+        nonneg(
+            "protocol.max_force",
+            p.max_force,
+            "e.g. 1e-4 (0 = not checked)",
+        )?;
         if p.check_every == 0 {
-            return Err(Error::input(loc("protocol.check_every"), "check_every must be >= 1", "e.g. 1000"))?;
+            return Err(Error::input(
+                loc("protocol.check_every"),
+                "check_every must be >= 1",
+                "e.g. 1000",
+            ))?;
         }
         if self.safety.check_every == 0 {
-            return Err(Error::input(loc("safety.check_every"), "check_every must be >= 1", "e.g. 1000"))?;
+            return Err(Error::input(
+                loc("safety.check_every"),
+                "check_every must be >= 1",
+                "e.g. 1000",
+            ))?;
         }
-        pos("safety.max_ke_per_disk", self.safety.max_ke_per_disk, "e.g. 1e3")?;
-        nonneg("protocol.drop_height", p.drop_height, "gap above the pile top in σ, e.g. 0.5")?;
+        pos(
+            "safety.max_ke_per_disk",
+            self.safety.max_ke_per_disk,
+            "e.g. 1e3",
+        )?;
+        nonneg(
+            "protocol.drop_height",
+            p.drop_height,
+            "gap above the pile top in σ, e.g. 0.5",
+        )?;
         pos("protocol.insert_diameter", p.insert_diameter, "e.g. 1")?;
         pos("protocol.add_diameter", p.add_diameter, "e.g. 1")?;
         if !(0.0..0.9).contains(&p.insert_polydispersity) {
@@ -571,7 +623,11 @@ impl Scene {
     pub fn collision_time(&self, d: f64) -> f64 {
         let m = self.material.mass(d);
         let meff = 0.5 * m;
-        let g = if self.effects.damping { self.material.gamma_n } else { 0.0 };
+        let g = if self.effects.damping {
+            self.material.gamma_n
+        } else {
+            0.0
+        };
         std::f64::consts::PI / (self.material.kn / meff - 0.25 * g * g).sqrt()
     }
 }
@@ -589,14 +645,25 @@ fn apply_set(root: &mut toml::Value, text: &str) -> Result<String> {
     let parsed: toml::Value = {
         let doc = format!("v = {}", raw.trim());
         match doc.parse::<toml::Table>() {
-            Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.trim().into())),
+            Ok(mut t) => t
+                .remove("v")
+                .unwrap_or(toml::Value::String(raw.trim().into())),
             Err(_) => toml::Value::String(raw.trim().to_string()),
         }
     };
     let parts: Vec<&str> = key.split('.').collect();
     let allowed_sections = [
-        "name", "seed", "particles_csv", "container", "material", "effects", "integrator", "generator", "protocol",
-        "output", "safety",
+        "name",
+        "seed",
+        "particles_csv",
+        "container",
+        "material",
+        "effects",
+        "integrator",
+        "generator",
+        "protocol",
+        "output",
+        "safety",
     ];
     if !allowed_sections.contains(&parts[0]) {
         return Err(Error::input(
@@ -608,7 +675,11 @@ fn apply_set(root: &mut toml::Value, text: &str) -> Result<String> {
     let mut cur = root;
     for (k, part) in parts.iter().enumerate() {
         let table = cur.as_table_mut().ok_or_else(|| {
-            Error::input(format!("--set {key}"), format!("'{part}' is not inside a table"), "write section.key=value")
+            Error::input(
+                format!("--set {key}"),
+                format!("'{part}' is not inside a table"),
+                "write section.key=value",
+            )
         })?;
         if k + 1 == parts.len() {
             // Integers given for float keys are fine: toml's deserializer accepts them.

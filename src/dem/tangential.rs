@@ -6,7 +6,14 @@
 /// `wsum` = R_i ω_i + R_j ω_j (walls: R_i ω_i), d = x_i − x_j, v_t the tangential relative
 /// velocity. LAMMPS: wr3 = wsum/r, vtr1 = vt1 − (0 − dy wr3), vtr2 = vt2 − dx wr3.
 #[inline(always)]
-pub fn slip<const ROT: bool>(vt1: f64, vt2: f64, delx: f64, dely: f64, wsum: f64, rinv: f64) -> (f64, f64) {
+pub fn slip<const ROT: bool>(
+    vt1: f64,
+    vt2: f64,
+    delx: f64,
+    dely: f64,
+    wsum: f64,
+    rinv: f64,
+) -> (f64, f64) {
     if ROT {
         let wr3 = wsum * rinv;
         (vt1 + dely * wr3, vt2 - delx * wr3)
@@ -86,7 +93,12 @@ mod tests {
     use super::*;
     #[test]
     fn capped_at_coulomb() {
-        let p = TangentialParams { kt: 1e5, gamma_t: 0.0, mu: 0.5, dt: 1e-4 };
+        let p = TangentialParams {
+            kt: 1e5,
+            gamma_t: 0.0,
+            mu: 0.5,
+            dt: 1e-4,
+        };
         let mut s = [0.0, 0.0];
         // contact along x; slip along y of speed 10 for one step: s = 1e-3, F = 100 > μ·10.
         let (f1, f2) = history_force(&p, 1.0, 1.0, 0.0, 1.0, 10.0, 0.0, 10.0, &mut s, true);

@@ -55,15 +55,36 @@ pub fn write_deck(engine: &Engine, dir: &Path, opts: &DeckOptions) -> Result<std
     let mut data = String::new();
     let _ = writeln!(data, "LAMMPS data file written by janssen (2D DEM scene)\n");
     let _ = writeln!(data, "{n} atoms\n1 atom types\n");
-    let _ = writeln!(data, "{xlo} {xhi} xlo xhi\n{ylo} {yhi} ylo yhi\n-0.5 0.5 zlo zhi\n");
+    let _ = writeln!(
+        data,
+        "{xlo} {xhi} xlo xhi\n{ylo} {yhi} ylo yhi\n-0.5 0.5 zlo zhi\n"
+    );
     let _ = writeln!(data, "Atoms # sphere\n");
     for i in 0..n {
-        let _ = writeln!(data, "{} 1 {} 1.0 {} {} 0.0", i + 1, 2.0 * engine.radius[i], engine.x[i], engine.y[i]);
+        let _ = writeln!(
+            data,
+            "{} 1 {} 1.0 {} {} 0.0",
+            i + 1,
+            2.0 * engine.radius[i],
+            engine.x[i],
+            engine.y[i]
+        );
     }
     let _ = writeln!(data, "\nVelocities\n");
     for i in 0..n {
-        let om = if engine.flags.rotation { engine.omega[i] } else { 0.0 };
-        let _ = writeln!(data, "{} {} {} 0.0 0.0 0.0 {}", i + 1, engine.vx[i], engine.vy[i], om);
+        let om = if engine.flags.rotation {
+            engine.omega[i]
+        } else {
+            0.0
+        };
+        let _ = writeln!(
+            data,
+            "{} {} {} 0.0 0.0 0.0 {}",
+            i + 1,
+            engine.vx[i],
+            engine.vy[i],
+            om
+        );
     }
     crate::io::write_atomic(dir.join(&opts.data_file), data.as_bytes())?;
 
@@ -74,13 +95,23 @@ pub fn write_deck(engine: &Engine, dir: &Path, opts: &DeckOptions) -> Result<std
     let mu = if fl.friction { tp.mu } else { 0.0 };
     let muw = if fl.wall_friction { tw.mu } else { 0.0 };
     let mut d = String::new();
-    let _ = writeln!(d, "# 2D DEM scene written by janssen: same law, fixes and order as the Rust engine");
-    let _ = writeln!(d, "units lj\ndimension 2\nboundary f f p\natom_style sphere\ncomm_modify vel yes");
+    let _ = writeln!(
+        d,
+        "# 2D DEM scene written by janssen: same law, fixes and order as the Rust engine"
+    );
+    let _ = writeln!(
+        d,
+        "units lj\ndimension 2\nboundary f f p\natom_style sphere\ncomm_modify vel yes"
+    );
     let _ = writeln!(d, "read_data {}", opts.data_file);
     for i in 0..n {
         let _ = writeln!(d, "set atom {} mass {}", i + 1, engine.mass[i]);
     }
-    let _ = writeln!(d, "neighbor {} bin\nneigh_modify delay 0 every 1 check yes", opts.skin);
+    let _ = writeln!(
+        d,
+        "neighbor {} bin\nneigh_modify delay 0 every 1 check yes",
+        opts.skin
+    );
     let _ = writeln!(
         d,
         "pair_style gran/hooke/history {} {} {} {} {} 1\npair_coeff * *",
@@ -103,7 +134,11 @@ pub fn write_deck(engine: &Engine, dir: &Path, opts: &DeckOptions) -> Result<std
         );
     };
     if engine.walls.side {
-        wall(&mut d, "sides", &format!("xplane 0.0 {}", engine.walls.width));
+        wall(
+            &mut d,
+            "sides",
+            &format!("xplane 0.0 {}", engine.walls.width),
+        );
     }
     if engine.walls.bottom {
         wall(&mut d, "floor", "yplane 0.0 NULL");
@@ -146,18 +181,24 @@ pub fn read_last_frame(path: &Path) -> Result<DumpFrame> {
         } else if let Some(cols) = line.strip_prefix("ITEM: ATOMS") {
             let names: Vec<&str> = cols.split_whitespace().collect();
             let idx = |k: &str| names.iter().position(|c| *c == k);
-            let id = idx("id").ok_or_else(|| Error::runtime(format!("{}: dump has no id column", path.display())))?;
+            let id = idx("id").ok_or_else(|| {
+                Error::runtime(format!("{}: dump has no id column", path.display()))
+            })?;
             let want = ["x", "y", "vx", "vy", "omegaz"].map(idx);
             for _ in 0..frame.atoms.len() {
                 let l = lines.next().unwrap_or("");
                 let v: Vec<&str> = l.split_whitespace().collect();
                 let k: usize = v.get(id).and_then(|s| s.parse().ok()).unwrap_or(0);
                 if k == 0 || k > frame.atoms.len() {
-                    return Err(Error::runtime(format!("{}: bad atom line '{l}'", path.display())));
+                    return Err(Error::runtime(format!(
+                        "{}: bad atom line '{l}'",
+                        path.display()
+                    )));
                 }
                 for (c, w) in want.iter().enumerate() {
                     if let Some(w) = w {
-                        frame.atoms[k - 1][c] = v.get(*w).and_then(|s| s.parse().ok()).unwrap_or(f64::NAN);
+                        frame.atoms[k - 1][c] =
+                            v.get(*w).and_then(|s| s.parse().ok()).unwrap_or(f64::NAN);
                     }
                 }
             }

@@ -46,15 +46,21 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
         let scale = (px1 - px0) as f64 / (x1 - x0);
         let wall = ShapeStyle::from(&BLACK).stroke_width(3);
         if eng.walls.side {
-            chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (0.0, y1)], wall)).map_err(e2s)?;
-            chart.draw_series(LineSeries::new(vec![(w, 0.0), (w, y1)], wall)).map_err(e2s)?;
+            chart
+                .draw_series(LineSeries::new(vec![(0.0, 0.0), (0.0, y1)], wall))
+                .map_err(e2s)?;
+            chart
+                .draw_series(LineSeries::new(vec![(w, 0.0), (w, y1)], wall))
+                .map_err(e2s)?;
         }
         if eng.walls.bottom {
             chart
                 .draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], wall))
                 .map_err(e2s)?
                 .label("walls")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(3)));
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(3))
+                });
         }
         for k in 0..4 {
             let label = match k {
@@ -65,7 +71,11 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
             let col = color(k);
             chart
                 .draw_series((0..n).filter(|&i| ncont[i].min(3) == k).map(|i| {
-                    Circle::new((eng.x[i], eng.y[i]), (eng.radius[i] * scale).max(1.0) as i32, col.mix(0.55).filled())
+                    Circle::new(
+                        (eng.x[i], eng.y[i]),
+                        (eng.radius[i] * scale).max(1.0) as i32,
+                        col.mix(0.55).filled(),
+                    )
                 }))
                 .map_err(e2s)?
                 .label(label)
@@ -93,7 +103,12 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
         rows.iter()
             .filter(|r| r.study == study && r.quantity == q)
             .filter(|r| !(r.quantity == "base_force_vs_finest" && r.error == 0.0))
-            .map(|r| (if by_time { r.seconds.max(1e-5) } else { r.x }, r.error.max(floor)))
+            .map(|r| {
+                (
+                    if by_time { r.seconds.max(1e-5) } else { r.x },
+                    r.error.max(floor),
+                )
+            })
             .collect()
     };
     let size = (SIZE.0 + 400, SIZE.1);
@@ -116,7 +131,10 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
             .map_err(e2s)?;
         for (k, (q, label)) in [
             ("restitution", "restitution e_n vs analytic"),
-            ("base_force_vs_finest", "pile base force vs finest dt (/ weight)"),
+            (
+                "base_force_vs_finest",
+                "pile base force vs finest dt (/ weight)",
+            ),
             ("base_force_balance", "pile |F_base + F_wall − W| / W"),
         ]
         .iter()
@@ -127,8 +145,11 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
             c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
                 .map_err(e2s)?
                 .label(*label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
-            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled()))).map_err(e2s)?;
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2))
+                });
+            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled())))
+                .map_err(e2s)?;
         }
         c.configure_series_labels()
             .position(SeriesLabelPosition::LowerRight)
@@ -153,14 +174,20 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
             .label_style((FONT, 13))
             .draw()
             .map_err(e2s)?;
-        for (k, (study, label)) in [("relax", "damped dynamics (relax)"), ("fire", "FIRE")].iter().enumerate() {
+        for (k, (study, label)) in [("relax", "damped dynamics (relax)"), ("fire", "FIRE")]
+            .iter()
+            .enumerate()
+        {
             let pts = series(study, "base_force", true);
             let col = color(k + 3);
             c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
                 .map_err(e2s)?
                 .label(format!("{label}, max force 1e-2 … 1e-8"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
-            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled()))).map_err(e2s)?;
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2))
+                });
+            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled())))
+                .map_err(e2s)?;
         }
         c.configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)

@@ -36,7 +36,12 @@ pub struct AddOneResult {
 }
 
 /// Runs the wedge test.
-pub fn add_one(eng: &mut Engine, guard: &mut Guard, p: &RelaxParams, a: &AddOne) -> Result<AddOneResult> {
+pub fn add_one(
+    eng: &mut Engine,
+    guard: &mut Guard,
+    p: &RelaxParams,
+    a: &AddOne,
+) -> Result<AddOneResult> {
     let go = |eng: &mut Engine, guard: &mut Guard| {
         if a.fire {
             fire(eng, guard, p, &FireParams::default())
@@ -47,9 +52,20 @@ pub fn add_one(eng: &mut Engine, guard: &mut Guard, p: &RelaxParams, a: &AddOne)
     let before = go(eng, guard)?;
     let n0 = eng.n();
     let x0: Vec<(f64, f64)> = (0..n0).map(|i| (eng.x[i], eng.y[i])).collect();
-    let y = if a.on_top { eng.top() + a.gap + 0.5 * a.diameter } else { a.y };
+    let y = if a.on_top {
+        eng.top() + a.gap + 0.5 * a.diameter
+    } else {
+        a.y
+    };
     eng.add_disk(a.x, y, a.diameter, 0.0, 0.0, 0.0);
     let after = go(eng, guard)?;
-    let displacement = (0..n0).map(|i| (eng.x[i] - x0[i].0, eng.y[i] - x0[i].1)).collect();
-    Ok(AddOneResult { before, after, x0, displacement })
+    let displacement = (0..n0)
+        .map(|i| (eng.x[i] - x0[i].0, eng.y[i] - x0[i].1))
+        .collect();
+    Ok(AddOneResult {
+        before,
+        after,
+        x0,
+        displacement,
+    })
 }

@@ -12,9 +12,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// Header of the per-insertion CSV (the fit toolkit reads these columns).
-pub const CSV_COLUMNS: &str = "n,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps";
+pub const CSV_COLUMNS: &str =
+    "n,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps";
 /// Header of the per-insertion wall-contact CSV.
-pub const WALL_CSV_COLUMNS: &str = "n,disk,wall,x_sigma,y_sigma,depth_sigma,f_n,f_t,f_t_over_mu_f_n";
+pub const WALL_CSV_COLUMNS: &str =
+    "n,disk,wall,x_sigma,y_sigma,depth_sigma,f_n,f_t,f_t_over_mu_f_n";
 
 /// Insertion parameters (from `[protocol]`).
 #[derive(Debug, Clone, Copy)]
@@ -98,7 +100,13 @@ impl InsertionRecord {
     pub fn csv_row(&self) -> String {
         format!(
             "{},{:.6},{:.6},{:.9},{:.9},{:.6e},{}",
-            self.n, self.height, self.added_mass, self.apparent_mass, self.wall_friction, self.kinetic_energy, self.steps
+            self.n,
+            self.height,
+            self.added_mass,
+            self.apparent_mass,
+            self.wall_friction,
+            self.kinetic_energy,
+            self.steps
         )
     }
 
@@ -107,7 +115,11 @@ impl InsertionRecord {
         self.wall_contacts
             .iter()
             .map(|c| {
-                let mob = if mu_wall > 0.0 && c.f_n > 0.0 { c.f_t / (mu_wall * c.f_n) } else { 0.0 };
+                let mob = if mu_wall > 0.0 && c.f_n > 0.0 {
+                    c.f_t / (mu_wall * c.f_n)
+                } else {
+                    0.0
+                };
                 format!(
                     "{},{},{},{:.6},{:.6},{:.6},{:.9e},{:.9e},{:.6}",
                     self.n, c.disk, NAMES[c.wall], c.x, c.y, c.depth, c.f_n, c.f_t, mob

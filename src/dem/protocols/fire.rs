@@ -20,12 +20,21 @@ pub struct FireParams {
 
 impl Default for FireParams {
     fn default() -> Self {
-        FireParams { dt_max_factor: 4.0, n_min: 5, alpha_start: 0.1 }
+        FireParams {
+            dt_max_factor: 4.0,
+            n_min: 5,
+            alpha_start: 0.1,
+        }
     }
 }
 
 /// Minimises; restores the scene's dt afterwards.
-pub fn fire(eng: &mut Engine, guard: &mut Guard, p: &RelaxParams, fp: &FireParams) -> Result<RelaxReport> {
+pub fn fire(
+    eng: &mut Engine,
+    guard: &mut Guard,
+    p: &RelaxParams,
+    fp: &FireParams,
+) -> Result<RelaxReport> {
     let dt0 = eng.dt;
     let dt_max = fp.dt_max_factor * dt0;
     let mut dt = dt0;
@@ -65,7 +74,7 @@ pub fn fire(eng: &mut Engine, guard: &mut Guard, p: &RelaxParams, fp: &FireParam
                 npos = 0;
                 eng.set_dt(dt);
             }
-            if steps % p.check_every == 0 || steps >= p.max_steps {
+            if steps.is_multiple_of(p.check_every) || steps >= p.max_steps {
                 guard.check(eng)?;
                 let met = p.met(eng);
                 if met || steps >= p.max_steps {

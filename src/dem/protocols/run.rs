@@ -18,7 +18,11 @@ pub fn run(
         eng.setup();
         observe(eng)?;
     }
-    let chunk = if every > 0 { every } else { guard.check_every.max(1) };
+    let chunk = if every > 0 {
+        every
+    } else {
+        guard.check_every.max(1)
+    };
     let mut done = 0;
     while done < steps {
         let k = chunk.min(steps - done);
