@@ -80,15 +80,18 @@ impl DumpWriter {
     pub fn frame(&mut self, eng: &Engine) -> Result<()> {
         let n = eng.n();
         let (mut ylo, mut yhi) = (0.0f64, 1.0f64);
+        let (mut xlo, mut xhi) = (0.0f64, eng.walls.width);
         for i in 0..n {
             ylo = ylo.min(eng.y[i] - eng.radius[i]);
             yhi = yhi.max(eng.y[i] + eng.radius[i]);
+            xlo = xlo.min(eng.x[i] - eng.radius[i]);
+            xhi = xhi.max(eng.x[i] + eng.radius[i]);
         }
         let mut t = String::new();
         let _ = write!(
             t,
-            "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS ff ff pp\n0 {}\n{ylo} {yhi}\n-0.5 0.5\nITEM: ATOMS id type x y z vx vy vz radius omegaz fx fy\n",
-            eng.step, eng.walls.width
+            "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS ff ff pp\n{xlo} {xhi}\n{ylo} {yhi}\n-0.5 0.5\nITEM: ATOMS id type x y z vx vy vz radius omegaz fx fy\n",
+            eng.step
         );
         for i in 0..n {
             let om = if eng.flags.rotation {
