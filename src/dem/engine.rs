@@ -137,6 +137,9 @@ pub struct Engine {
     pub list: NeighbourList,
     side_hist: Vec<[f64; 2]>,
     floor_hist: Vec<[f64; 2]>,
+    /// Disks within R + skin of a wall at the last list build (the only ones that can touch one
+    /// before the next build).
+    wall_cand: Vec<u32>,
     /// Totals of the last force evaluation per wall (left, right, bottom).
     pub wall_totals: [WallTotal; 3],
     /// Steps done.
@@ -254,6 +257,7 @@ impl Engine {
             list: NeighbourList::new(mode, e.friction),
             side_hist: vec![],
             floor_hist: vec![],
+            wall_cand: vec![],
             wall_totals: Default::default(),
             step: 0,
             timers: Timers::default(),
@@ -358,10 +362,33 @@ impl Engine {
         }
     }
 
+    /// Rebuilds the neighbour list and the wall candidates.
+    fn rebuild(&mut self) {
+        self.list.build(&self.x, &self.y, &self.radius, &self.mass);
+        let skin = match self.list.mode {
+            Mode::Verlet { skin } => skin,
+            Mode::Brute => f64::INFINITY,
+        };
+        let w = self.walls;
+        self.wall_cand.clear();
+        for i in 0..self.n() {
+            let r = self.radius[i] + skin;
+            let near = (w.side && (self.x[i] < r || self.x[i] > w.width - r))
+                || (w.bottom && self.y[i] < r);
+            if near || skin.is_infinite() {
+                self.wall_cand.push(i as u32);
+            } else if self.flags.wall_friction {
+                // cannot touch a wall before the next build; its history is already zero
+                self.side_hist[i] = [0.0; 2];
+                self.floor_hist[i] = [0.0; 2];
+            }
+        }
+    }
+
     /// LAMMPS `setup`: forces at the current state without updating any history.
     pub fn setup(&mut self) {
         if self.list.needs_rebuild(&self.x, &self.y) {
-            self.list.build(&self.x, &self.y, &self.radius, &self.mass);
+            self.rebuild();
         }
         self.compute_forces(false);
         self.forces_ready = true;
@@ -404,7 +431,7 @@ impl Engine {
         }
         let t1 = Instant::now();
         if self.list.needs_rebuild(&self.x, &self.y) {
-            self.list.build(&self.x, &self.y, &self.radius, &self.mass);
+            self.rebuild();
         }
         let t2 = Instant::now();
         self.compute_forces(true);
@@ -466,7 +493,7 @@ impl Engine {
         let tp = self.tangential;
         let mut dummy = [0.0; 2];
         if self.list.start.len() != n + 1 {
-            self.list.build(&self.x, &self.y, &self.radius, &self.mass);
+            self.rebuild();
         }
         let list = &mut self.list;
         let (x, y, vx, vy, rad) = (
@@ -567,7 +594,9 @@ impl Engine {
         let tp = self.tangential_wall;
         let mut dummy = [0.0; 2];
         let w = self.walls;
-        for i in 0..n {
+        let _ = n;
+        for &i in &self.wall_cand {
+            let i = i as usize;
             let radi = self.radius[i];
             let omi = if R { self.omega[i] } else { 0.0 };
             for wall in 0..2 {
@@ -886,7 +915,7 @@ impl Engine {
                 e.floor_hist[i] = [h[2], h[3]];
             }
         }
-        e.list.build(&e.x, &e.y, &e.radius, &e.mass);
+        e.rebuild();
         e.list.restore_history(&s.pair_history);
         e.step = s.step;
         e.forces_ready = true;

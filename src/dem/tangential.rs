@@ -70,9 +70,17 @@ pub fn history_force(
     let mg = meff * p.gamma_t;
     let mut fs1 = -(p.kt * s[0] + mg * vtr1);
     let mut fs2 = -(p.kt * s[1] + mg * vtr2);
-    let fs = (fs1 * fs1 + fs2 * fs2).sqrt();
+    let fsq = fs1 * fs1 + fs2 * fs2;
     let fnc = p.mu * fn_abs;
-    if fs > fnc {
+    // LAMMPS tests sqrt(fsq) > fnc. sqrt is correctly rounded and monotone, so away from the
+    // boundary the squared comparison decides it exactly; near it (or for tiny fnc) take the sqrt.
+    let capped = if fnc > 1e-150 && fsq < fnc * fnc * (1.0 - 1e-12) {
+        false
+    } else {
+        fsq.sqrt() > fnc
+    };
+    if capped {
+        let fs = fsq.sqrt();
         if shrmag2 != 0.0 {
             let c1 = mg * vtr1 / p.kt;
             let c2 = mg * vtr2 / p.kt;
