@@ -50,6 +50,31 @@ fn bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
     pb
 }
 
+/// A spinner with elapsed time for protocols of unknown length (cleared on drop).
+struct Spinner(ProgressBar);
+
+impl Spinner {
+    fn new(quiet: bool, what: &str) -> Spinner {
+        if quiet {
+            return Spinner(ProgressBar::hidden());
+        }
+        let pb = ProgressBar::new_spinner();
+        pb.set_style(
+            ProgressStyle::with_template("{spinner} {msg} [{elapsed_precise}]")
+                .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+        );
+        pb.set_message(what.to_string());
+        pb.enable_steady_tick(std::time::Duration::from_millis(200));
+        Spinner(pb)
+    }
+}
+
+impl Drop for Spinner {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
+
 /// Runs `janssen simulate`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     let scene = Scene::load(&args.scene, &args.set)?;
@@ -191,6 +216,7 @@ fn run_protocol(
             }
         }
         "relax" | "fire" => {
+            let _spin = Spinner::new(quiet, "relaxing");
             let r = if p.kind == "fire" || p.fire {
                 fire::fire(eng, guard, &rp, &fire::FireParams::default())?
             } else {
@@ -207,7 +233,9 @@ fn run_protocol(
                 gap: p.drop_height,
                 fire: p.fire,
             };
+            let spin = Spinner::new(quiet, "add-one: relax, add, relax");
             let r = add_one::add_one(eng, guard, &rp, &a)?;
+            drop(spin);
             reports.push(r.before);
             reports.push(r.after);
             let mut t = String::from("id,x,y,dx,dy\n");
