@@ -1,0 +1,444 @@
+//! The least-squares problem: readings, a law and a parameter layout in one struct that
+//! implements argmin's `CostFunction`, `Operator` (weighted residuals) and `Jacobian`
+//! (finite differences that respect the bounds).
+//!
+//! Residuals are r_i = (m_a,i − m_i R(h_i; θ))/s_i with s_i the reading's std (weighted least
+//! squares) or 1. Parameters live in one vector θ: shared ones once, `--per-series` ones once
+//! per series; fixed ones are not in θ.
+
+use super::loss::Loss;
+use super::models::{bounds, Law};
+use super::readings::Series;
+use crate::error::{Error, Result};
+use argmin::core::{CostFunction, Jacobian, Operator};
+use nalgebra::{DMatrix, DVector};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// How one parameter of the law enters the fit.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Role {
+    /// Not fitted; the per-series values are used as they are.
+    Fixed,
+    /// One value for all series, at this index of θ.
+    Shared(usize),
+    /// One value per series, at these indices of θ.
+    PerSeries(Vec<usize>),
+}
+
+/// One parameter of the law.
+#[derive(Debug, Clone)]
+pub struct ParamSpec {
+    /// Parameter name (`xi`, `k`, ...).
+    pub name: &'static str,
+    /// Free (shared or per series) or fixed.
+    pub role: Role,
+    /// Start (free) or fixed value, per series.
+    pub values: Vec<f64>,
+}
+
+/// What the user chose on the command line.
+#[derive(Debug, Clone, Default)]
+pub struct Choices {
+    /// `--free NAME`: also fit these (normally fixed) parameters.
+    pub free: Vec<String>,
+    /// `--fix NAME[=VALUE]`: hold these at their start value or at VALUE.
+    pub fix: Vec<(String, Option<f64>)>,
+    /// `--per-series NAME`: one value per series.
+    pub per_series: Vec<String>,
+}
+
+/// Parameter layout: which law parameters are in θ and where, with bounds and typical scales.
+#[derive(Debug, Clone)]
+pub struct Layout {
+    /// One entry per law parameter, in the law's order.
+    pub params: Vec<ParamSpec>,
+    /// Label of each θ entry (`xi`, `k[D=8.2]`).
+    pub labels: Vec<String>,
+    /// Law parameter index and series (for per-series entries) of each θ entry.
+    pub origin: Vec<(usize, Option<usize>)>,
+    /// Lower bounds of θ.
+    pub lo: Vec<f64>,
+    /// Upper bounds of θ.
+    pub hi: Vec<f64>,
+    /// Start vector.
+    pub start: Vec<f64>,
+    /// Typical magnitude of each θ entry (finite-difference steps, simplex size).
+    pub scale: Vec<f64>,
+    /// Number of series.
+    pub n_series: usize,
+}
+
+/// Typical magnitude of a parameter whose value is `v`: never below a floor that depends on
+/// the parameter's meaning, so that a start at 0 still gets a sensible step.
+fn typical(name: &str, v: f64) -> f64 {
+    let floor = match name {
+        "k" => 0.01,
+        "f_c" | "a" | "b" => 0.1,
+        "phi" => 0.05,
+        _ => 1.0,
+    };
+    v.abs().max(floor)
+}
+
+impl Layout {
+    /// Builds the layout for `law` over `series_names`; `start(name, s)` gives the start (or
+    /// fixed) value of `name` for series `s`. Names in `choices` that the law does not have
+    /// are ignored here (the caller checks that every name exists in some law).
+    pub fn new(
+        law: &dyn Law,
+        series_names: &[String],
+        choices: &Choices,
+        start: &dyn Fn(&str, usize) -> Result<f64>,
+    ) -> Result<Layout> {
+        let ns = series_names.len();
+        let mut lay = Layout {
+            params: Vec::new(),
+            labels: Vec::new(),
+            origin: Vec::new(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+            start: Vec::new(),
+            scale: Vec::new(),
+            n_series: ns,
+        };
+        for (pi, &name) in law.names().iter().enumerate() {
+            let mut values = (0..ns)
+                .map(|s| start(name, s))
+                .collect::<Result<Vec<f64>>>()?;
+            let fixed_at = choices.fix.iter().rev().find(|(n, _)| n == name);
+            let free = law.default_free().contains(&name)
+                || choices.free.iter().any(|n| n == name);
+            let role = if let Some((_, v)) = fixed_at {
+                if let Some(v) = v {
+                    values = vec![*v; ns];
+                }
+                Role::Fixed
+            } else if !free {
+                Role::Fixed
+            } else if choices.per_series.iter().any(|n| n == name) && ns > 1 {
+                let mut idx = Vec::new();
+                for (s, sname) in series_names.iter().enumerate() {
+                    idx.push(lay.labels.len());
+                    lay.labels.push(format!("{name}[{sname}]"));
+                    lay.origin.push((pi, Some(s)));
+                    lay.start.push(values[s]);
+                    lay.scale.push(typical(name, values[s]));
+                    let (lo, hi) = bounds(name);
+                    lay.lo.push(lo);
+                    lay.hi.push(hi);
+                }
+                Role::PerSeries(idx)
+            } else {
+                let v = values.iter().sum::<f64>() / ns.max(1) as f64;
+                let i = lay.labels.len();
+                lay.labels.push(name.to_string());
+                lay.origin.push((pi, None));
+                lay.start.push(v);
+                lay.scale.push(typical(name, v));
+                let (lo, hi) = bounds(name);
+                lay.lo.push(lo);
+                lay.hi.push(hi);
+                Role::Shared(i)
+            };
+            if role == Role::Fixed {
+                let (lo, hi) = bounds(name);
+                if let Some(v) = values.iter().find(|v| !(**v >= lo && **v <= hi)) {
+                    return Err(Error::input(
+                        format!("--fix {name}"),
+                        format!("value {v} is outside the physical range [{lo}, {hi}]"),
+                        "fix the parameter at an allowed value",
+                    ));
+                }
+            }
+            lay.params.push(ParamSpec { name, role, values });
+        }
+        let mut s = lay.start.clone();
+        lay.project(&mut s);
+        lay.start = s;
+        Ok(lay)
+    }
+
+    /// Number of free parameters.
+    pub fn n_free(&self) -> usize {
+        self.labels.len()
+    }
+
+    /// The law's parameter values for series `s` at θ.
+    pub fn values(&self, theta: &[f64], s: usize) -> Vec<f64> {
+        self.params
+            .iter()
+            .map(|p| match &p.role {
+                Role::Fixed => p.values[s],
+                Role::Shared(i) => theta[*i],
+                Role::PerSeries(idx) => theta[idx[s]],
+            })
+            .collect()
+    }
+
+    /// θ index of parameter `name` for series `s`, if it is free.
+    pub fn index(&self, name: &str, s: usize) -> Option<usize> {
+        let p = self.params.iter().find(|p| p.name == name)?;
+        match &p.role {
+            Role::Fixed => None,
+            Role::Shared(i) => Some(*i),
+            Role::PerSeries(idx) => Some(idx[s]),
+        }
+    }
+
+    /// Projects θ onto the feasible set: the box bounds, then h_a ≤ h* per series (moving
+    /// both to their midpoint when both are free). Projection (rather than a transform such as
+    /// exp) keeps the gradient informative right at a bound.
+    pub fn project(&self, theta: &mut [f64]) {
+        for (i, t) in theta.iter_mut().enumerate() {
+            *t = t.clamp(self.lo[i], self.hi[i]);
+        }
+        let (Some(pa), Some(ps)) = (
+            self.params.iter().position(|p| p.name == "h_a"),
+            self.params.iter().position(|p| p.name == "h_star"),
+        ) else {
+            return;
+        };
+        for s in 0..self.n_series {
+            let ia = self.index("h_a", s);
+            let is = self.index("h_star", s);
+            let a = ia.map(|i| theta[i]).unwrap_or(self.params[pa].values[s]);
+            let st = is.map(|i| theta[i]).unwrap_or(self.params[ps].values[s]);
+            if a <= st {
+                continue;
+            }
+            match (ia, is) {
+                (Some(i), Some(j)) => {
+                    let m = 0.5 * (a + st);
+                    theta[i] = m;
+                    theta[j] = m;
+                }
+                (Some(i), None) => theta[i] = st,
+                (None, Some(j)) => theta[j] = a,
+                (None, None) => {}
+            }
+        }
+    }
+
+    /// Squared distance of θ from its projection, in units of the typical scales.
+    pub fn infeasibility(&self, theta: &[f64]) -> f64 {
+        let mut p = theta.to_vec();
+        self.project(&mut p);
+        p.iter()
+            .zip(theta)
+            .zip(&self.scale)
+            .map(|((a, b), s)| ((a - b) / s).powi(2))
+            .sum()
+    }
+}
+
+/// The fit problem: data, law, layout, loss; counts its model evaluations.
+pub struct FitProblem<'a> {
+    /// The law being fitted.
+    pub law: &'a dyn Law,
+    /// The readings, one entry per series.
+    pub series: Vec<Series>,
+    /// Where each parameter sits in θ.
+    pub layout: Layout,
+    /// Robust loss (linear = ordinary least squares).
+    pub loss: Loss,
+    /// Residuals are divided by the readings' std (weighted least squares).
+    pub weighted: bool,
+    /// Relative finite-difference step (√ of the model's relative accuracy).
+    pub fd_step: f64,
+    heights: Vec<Vec<f64>>,
+    evaluations: AtomicU64,
+}
+
+impl<'a> FitProblem<'a> {
+    /// A problem over `series`; weighted when every reading has a std.
+    pub fn new(
+        law: &'a dyn Law,
+        series: Vec<Series>,
+        layout: Layout,
+        loss: Loss,
+        model_rtol: f64,
+    ) -> FitProblem<'a> {
+        let weighted = series
+            .iter()
+            .all(|s| s.points.iter().all(|p| p.std.is_some()));
+        let heights = series
+            .iter()
+            .map(|s| s.points.iter().map(|p| p.height).collect())
+            .collect();
+        FitProblem {
+            law,
+            series,
+            layout,
+            loss,
+            weighted,
+            fd_step: model_rtol.max(f64::EPSILON).sqrt().max(1e-7),
+            heights,
+            evaluations: AtomicU64::new(0),
+        }
+    }
+
+    /// Number of readings.
+    pub fn n_points(&self) -> usize {
+        self.heights.iter().map(|h| h.len()).sum()
+    }
+
+    /// Model evaluations so far (one = the whole residual vector, all series).
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations.load(Ordering::Relaxed)
+    }
+
+    /// Predicted apparent masses m R(h; θ) per series (θ assumed feasible).
+    pub fn predict(&self, theta: &[f64]) -> Result<Vec<Vec<f64>>> {
+        self.evaluations.fetch_add(1, Ordering::Relaxed);
+        self.series
+            .iter()
+            .enumerate()
+            .map(|(s, ser)| {
+                let v = self.layout.values(theta, s);
+                let r = self.law.ratio(&v, &ser.column, &self.heights[s])?;
+                Ok(ser
+                    .points
+                    .iter()
+                    .zip(r)
+                    .map(|(p, ri)| p.added_mass * ri)
+                    .collect())
+            })
+            .collect()
+    }
+
+    /// Weighted residuals (m_a − m R)/s at θ (projected first).
+    pub fn residuals(&self, theta: &[f64]) -> Result<DVector<f64>> {
+        let mut t = theta.to_vec();
+        self.layout.project(&mut t);
+        let pred = self.predict(&t)?;
+        let mut r = Vec::with_capacity(self.n_points());
+        for (ser, pr) in self.series.iter().zip(pred) {
+            for (p, m) in ser.points.iter().zip(pr) {
+                let s = if self.weighted {
+                    p.std.unwrap_or(1.0)
+                } else {
+                    1.0
+                };
+                let v = (p.apparent_mass - m) / s;
+                if !v.is_finite() {
+                    return Err(Error::runtime(format!(
+                        "law {} gave a non-finite prediction for series {} at θ = {:?}",
+                        self.law.name(),
+                        ser.name,
+                        t
+                    )));
+                }
+                r.push(v);
+            }
+        }
+        Ok(DVector::from_vec(r))
+    }
+
+    /// Forward-difference Jacobian of the residuals at feasible θ with residuals `r0`; a step
+    /// that would leave the feasible set is taken backwards instead.
+    pub fn jacobian_at(&self, theta: &[f64], r0: &DVector<f64>) -> Result<DMatrix<f64>> {
+        let n = r0.len();
+        let p = theta.len();
+        let mut j = DMatrix::zeros(n, p);
+        for c in 0..p {
+            let h = self.fd_step * self.layout.scale[c].max(theta[c].abs());
+            let mut t = theta.to_vec();
+            t[c] += h;
+            let mut tp = t.clone();
+            self.layout.project(&mut tp);
+            let mut step = h;
+            if tp != t {
+                t = theta.to_vec();
+                t[c] -= h;
+                step = -h;
+            }
+            let r = self.residuals(&t)?;
+            for i in 0..n {
+                j[(i, c)] = (r[i] - r0[i]) / step;
+            }
+        }
+        Ok(j)
+    }
+
+    /// Robust cost ½ Σ C² ρ(r²/C²) at θ (projected).
+    pub fn cost_at(&self, theta: &[f64]) -> Result<f64> {
+        let r = self.residuals(theta)?;
+        Ok(self.loss.cost(r.as_slice()))
+    }
+
+    /// χ² = Σ r² (weighted residuals, no robust loss).
+    pub fn chi2(&self, theta: &[f64]) -> Result<f64> {
+        Ok(self.residuals(theta)?.norm_squared())
+    }
+}
+
+fn to_argmin(e: Error) -> argmin::core::Error {
+    argmin::core::Error::new(e)
+}
+
+/// Recovers the crate error from an argmin error (input errors keep exit code 2).
+pub fn from_argmin(e: argmin::core::Error) -> Error {
+    match e.downcast::<Error>() {
+        Ok(err) => err,
+        Err(e) => Error::runtime(format!("optimizer failed: {e}")),
+    }
+}
+
+impl Operator for &FitProblem<'_> {
+    type Param = DVector<f64>;
+    type Output = DVector<f64>;
+    fn apply(&self, p: &Self::Param) -> std::result::Result<Self::Output, argmin::core::Error> {
+        self.residuals(p.as_slice()).map_err(to_argmin)
+    }
+}
+
+impl Jacobian for &FitProblem<'_> {
+    type Param = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    fn jacobian(
+        &self,
+        p: &Self::Param,
+    ) -> std::result::Result<Self::Jacobian, argmin::core::Error> {
+        let mut t = p.as_slice().to_vec();
+        self.layout.project(&mut t);
+        let r0 = self.residuals(&t).map_err(to_argmin)?;
+        self.jacobian_at(&t, &r0).map_err(to_argmin)
+    }
+}
+
+impl CostFunction for &FitProblem<'_> {
+    type Param = DVector<f64>;
+    type Output = f64;
+    /// Robust cost at the projection of θ, plus a penalty growing with the distance outside
+    /// the feasible set, so that a simplex that strays out is pulled back rather than stalled on
+    /// a flat plateau.
+    fn cost(&self, p: &Self::Param) -> std::result::Result<f64, argmin::core::Error> {
+        let c = self.cost_at(p.as_slice()).map_err(to_argmin)?;
+        let d = self.layout.infeasibility(p.as_slice());
+        Ok(c + (1.0 + c) * d)
+    }
+}
+
+/// Least-squares hooks the Levenberg–Marquardt solver needs beyond residuals and Jacobian.
+pub trait BoundedLeastSquares {
+    /// Projects a parameter vector onto the feasible set.
+    fn project(&self, _p: &mut DVector<f64>) {}
+    /// Lower and upper bounds (for the active set at a bound).
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>);
+    /// The robust loss.
+    fn loss(&self) -> Loss {
+        Loss::default()
+    }
+}
+
+impl BoundedLeastSquares for &FitProblem<'_> {
+    fn project(&self, p: &mut DVector<f64>) {
+        self.layout.project(p.as_mut_slice());
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (self.layout.lo.clone(), self.layout.hi.clone())
+    }
+    fn loss(&self) -> Loss {
+        self.loss
+    }
+}
