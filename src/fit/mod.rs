@@ -14,6 +14,7 @@ pub mod loss;
 pub mod models;
 pub mod problem;
 pub mod readings;
+pub mod report;
 pub mod reverse;
 pub mod solvers;
 pub mod fitter;

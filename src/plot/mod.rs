@@ -1,5 +1,6 @@
 //! SVG figures with plotters. `style` holds the shared look; one file per family of figures.
 
 pub mod continuum;
+pub mod fit;
 pub mod style;
 pub mod xy;

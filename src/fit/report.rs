@@ -1,0 +1,210 @@
+//! Reports: the readable stdout table and the JSON report (`--out`) with every number the
+//! table shows plus iterations, cost evaluations and seconds.
+
+use super::compare::Row;
+use super::fitter::FitResult;
+use super::readings::{fmt_size, Readings};
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// One series as described in the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeriesInfo {
+    /// Name.
+    pub name: String,
+    /// Geometry.
+    pub geometry: String,
+    /// Size (σ).
+    pub size: f64,
+    /// Readings.
+    pub n: usize,
+    /// Source file.
+    pub source: String,
+    /// Heights derived from masses with φ.
+    pub heights_derived: bool,
+}
+
+/// The comparison part of the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    /// One row per law.
+    pub rows: Vec<Row>,
+    /// The preferred law (smallest AIC).
+    pub preferred: String,
+    /// ΔAIC of the second-best law (how strongly the preferred one wins).
+    pub delta_aic_next: f64,
+}
+
+/// The JSON report.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// Program and version.
+    pub program: String,
+    /// Readings files.
+    pub files: Vec<String>,
+    /// First comment line of each file (synthetic / simulated labels).
+    pub provenance: Vec<String>,
+    /// What the reader derived or ignored.
+    pub notes: Vec<String>,
+    /// The series.
+    pub series: Vec<SeriesInfo>,
+    /// Total readings.
+    pub n_readings: usize,
+    /// Weighted by the readings' std.
+    pub weighted: bool,
+    /// Loss name and f_scale.
+    pub loss: super::loss::Loss,
+    /// Solver settings.
+    pub solver: super::solvers::SolverSettings,
+    /// Continuum solver relative tolerance.
+    pub model_rtol: f64,
+    /// The fits (one, or four with --compare).
+    pub fits: Vec<FitResult>,
+    /// With --compare.
+    pub comparison: Option<Comparison>,
+    /// Wall-clock seconds of the whole command.
+    pub seconds: f64,
+}
+
+impl Report {
+    /// Describes the readings.
+    pub fn series_info(r: &Readings) -> Vec<SeriesInfo> {
+        r.series
+            .iter()
+            .map(|s| SeriesInfo {
+                name: s.name.clone(),
+                geometry: s.column.geometry.to_string(),
+                size: s.column.size,
+                n: s.points.len(),
+                source: s.source.clone(),
+                heights_derived: s.heights_derived,
+            })
+            .collect()
+    }
+}
+
+fn num(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e4 || v.abs() < 1e-3 {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.5}")
+    }
+}
+
+/// The table for one fit.
+pub fn fit_table(f: &FitResult) -> String {
+    let mut s = String::new();
+    let o = &f.outcome;
+    let _ = writeln!(
+        s,
+        "law {}: χ² = {}, reduced χ² = {} (n = {}, p = {}{}), {}",
+        f.law.name(),
+        num(o.chi2),
+        num(f.reduced_chi2),
+        f.n,
+        f.p,
+        if f.weighted { ", weighted" } else { ", errors scaled by reduced χ²" },
+        if o.converged { "converged" } else { "NOT converged (iteration limit)" }
+    );
+    let _ = writeln!(
+        s,
+        "  solver: {} Nelder–Mead + {} Levenberg–Marquardt iterations, {} cost evaluations, {:.3} s",
+        o.nm_iterations, o.lm_iterations, o.cost_evaluations, o.seconds
+    );
+    if !f.params.is_empty() {
+        let w = f.params.iter().map(|p| p.label.len()).max().unwrap_or(5).max(9);
+        let _ = writeln!(s, "  {:w$}  {:>12}  {:>11}  {:>8}  {}", "parameter", "value", "std.error", "rel.err", "flags / bootstrap 68%");
+        for p in &f.params {
+            let mut extra = p.flags.join("; ");
+            if let Some(b) = &p.bootstrap {
+                if !extra.is_empty() {
+                    extra.push_str("; ");
+                }
+                let _ = write!(extra, "boot [{}, {}]", num(b.lo68), num(b.hi68));
+            }
+            let rel = if p.rel_error.is_finite() {
+                format!("{:.1}%", 100.0 * p.rel_error)
+            } else {
+                "—".into()
+            };
+            let _ = writeln!(s, "  {:w$}  {:>12}  {:>11}  {:>8}  {}", p.label, num(p.value), num(p.se), rel, extra);
+        }
+    }
+    if !f.fixed.is_empty() {
+        let fx: Vec<String> = f.fixed.iter().map(|(n, v)| format!("{n} = {}", num(*v))).collect();
+        let _ = writeln!(s, "  fixed: {}", fx.join(", "));
+    }
+    if f.p > 1 {
+        let _ = writeln!(s, "  correlation (condition number of JᵀJ {:.2e}):", f.condition);
+        let w = f.params.iter().map(|p| p.label.len()).max().unwrap_or(5);
+        for (i, row) in f.correlation.iter().enumerate() {
+            let cells: Vec<String> = row.iter().map(|c| format!("{c:+.2}")).collect();
+            let _ = writeln!(s, "    {:w$}  {}", f.params[i].label, cells.join(" "));
+        }
+    }
+    if !f.derived.is_empty() {
+        let _ = writeln!(s, "  derived (propagated std.error):");
+        for d in &f.derived {
+            let se = d.se.map(num).unwrap_or_else(|| "—".into());
+            let _ = writeln!(s, "    {:<18} {:<14} {:>12} ± {}", d.name, d.series, num(d.value), se);
+        }
+    }
+    s
+}
+
+/// The comparison table.
+pub fn comparison_table(c: &Comparison) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "model comparison:");
+    let _ = writeln!(
+        s,
+        "  {:<15} {:>3} {:>12} {:>10} {:>12} {:>12} {:>10}",
+        "law", "p", "χ²", "χ²/dof", "AIC", "BIC", "ΔAIC"
+    );
+    for r in &c.rows {
+        let _ = writeln!(
+            s,
+            "  {:<15} {:>3} {:>12.2} {:>10.3} {:>12.2} {:>12.2} {:>10.2}",
+            r.law, r.p, r.chi2, r.reduced_chi2, r.aic, r.bic, r.delta_aic
+        );
+    }
+    let _ = writeln!(
+        s,
+        "preferred: {} (next best at ΔAIC = {:.2})",
+        c.preferred, c.delta_aic_next
+    );
+    s
+}
+
+/// The data header.
+pub fn data_header(r: &Readings) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "readings: {} series, {} readings{}",
+        r.series.len(),
+        r.len(),
+        if r.weighted() { ", weighted by apparent_mass_std" } else { ", no std column (unweighted)" }
+    );
+    for p in &r.provenance {
+        let _ = writeln!(s, "  {p}");
+    }
+    for ser in &r.series {
+        let _ = writeln!(
+            s,
+            "  {:<14} {} {}σ, {} readings, h = {}…{}σ",
+            ser.name,
+            ser.column.geometry,
+            fmt_size(ser.column.size),
+            ser.points.len(),
+            fmt_size(ser.points.iter().map(|p| p.height).fold(f64::INFINITY, f64::min)),
+            fmt_size(ser.points.iter().map(|p| p.height).fold(0.0, f64::max)),
+        );
+    }
+    for n in &r.notes {
+        let _ = writeln!(s, "  note: {n}");
+    }
+    s
+}

@@ -1,0 +1,62 @@
+//! The fit figure: readings m_a/m vs h with error bars, the fitted curve per series, the
+//! m_a = m line, and a residual panel (weighted residuals vs h).
+
+use super::style::{render_svg, SIZE};
+use super::xy::{Mark, Series, XyPlot};
+use crate::error::Result;
+use std::path::Path;
+
+/// One series of the figure.
+#[derive(Debug, Clone)]
+pub struct FitPanelSeries {
+    /// Legend name.
+    pub name: String,
+    /// Readings (h, m_a/m, std of m_a/m or 0).
+    pub data: Vec<(f64, f64, f64)>,
+    /// Fitted curve (h, m_a/m).
+    pub curve: Vec<(f64, f64)>,
+    /// Residuals (h, weighted residual).
+    pub residuals: Vec<(f64, f64)>,
+}
+
+/// Writes the two-panel figure to `path`; `title` names the law, `residual_label` the
+/// residual's units.
+pub fn fit_figure(
+    path: impl AsRef<Path>,
+    title: &str,
+    series: &[FitPanelSeries],
+    residual_label: &str,
+) -> Result<()> {
+    let mut top = XyPlot::new(title, "filling height h (σ)", "m_a / m");
+    let mut bottom = XyPlot::new("", "filling height h (σ)", residual_label);
+    top.h_lines.push((1.0, "m_a = m".into()));
+    bottom.h_lines.push((0.0, String::new()));
+    bottom.legend_upper = true;
+    for (i, s) in series.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = s.data.iter().map(|d| (d.0, d.1)).collect();
+        let err: Vec<f64> = s.data.iter().map(|d| d.2).collect();
+        let mut data = Series::new(format!("{} readings", s.name), pts, Mark::Points, i);
+        if err.iter().any(|e| *e > 0.0) {
+            data = data.with_errors(err);
+        }
+        top.series.push(data);
+        top.series
+            .push(Series::new(format!("{} fit", s.name), s.curve.clone(), Mark::Line, i));
+        bottom
+            .series
+            .push(Series::new("", s.residuals.clone(), Mark::Points, i));
+    }
+    let x_max = series
+        .iter()
+        .flat_map(|s| s.data.iter().map(|d| d.0))
+        .fold(0.0, f64::max)
+        * 1.03;
+    top.x_range = Some((0.0, x_max.max(1.0)));
+    bottom.x_range = top.x_range;
+    let size = (SIZE.0, SIZE.1 + 260);
+    render_svg(path, size, |root| {
+        let (a, b) = root.split_vertically(SIZE.1 as i32);
+        top.draw_into(&a)?;
+        bottom.draw_into(&b)
+    })
+}
