@@ -262,7 +262,7 @@ pub fn parse(
 
     let (names, hline) = header.ok_or_else(|| {
         Error::input(
-            origin,
+            at(text.lines().count().max(1)),
             "empty file: no header and no readings",
             FORMAT_HINT,
         )
@@ -544,8 +544,13 @@ pub fn parse(
         match by_name.get_mut(&name) {
             Some(s) => {
                 if s.column != column {
+                    let dcol = cols
+                        .get(&Quantity::Diameter)
+                        .or(cols.get(&Quantity::Geometry))
+                        .map(|c| c.2.clone())
+                        .unwrap_or_else(|| suffix("d").into());
                     return Err(Error::input(
-                        at(line),
+                        format!("{}, column '{dcol}'", at(line)),
                         format!(
                             "series '{name}' changes column: {} {} here, {} {} at line {}",
                             column.geometry,

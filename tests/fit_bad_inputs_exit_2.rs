@@ -1,0 +1,76 @@
+//! Every kind of bad readings file in tests/data/bad/ makes `janssen fit` exit with code 2
+//! and a message naming file:line (and the column where there is one); none panics.
+
+use std::path::Path;
+use std::process::Command;
+
+/// (file, line the message must name, text the message must contain)
+const CASES: [(&str, usize, &str); 23] = [
+    ("empty.csv", 1, "empty file"),
+    ("comments_only.csv", 2, "empty file"),
+    ("header_only.csv", 1, "no readings"),
+    ("non_number.csv", 3, "column 'height_sigma'"),
+    ("nan.csv", 3, "column 'apparent_mass_M'"),
+    ("infinite.csv", 3, "column 'apparent_mass_M'"),
+    ("negative_mass.csv", 4, "column 'apparent_mass_M'"),
+    ("zero_added_mass.csv", 2, "column 'added_mass_M'"),
+    ("missing_column.csv", 1, "missing column 'apparent_mass_M'"),
+    ("duplicated_header.csv", 1, "duplicated header 'height_sigma'"),
+    ("mixed_units.csv", 1, "mixed units"),
+    ("unitless_header.csv", 1, "column 'height' has no unit"),
+    ("wrong_field_count.csv", 3, "expected 5 fields"),
+    ("empty_cell.csv", 3, "column 'added_mass_M'"),
+    ("unknown_geometry.csv", 3, "column 'geometry'"),
+    ("zero_height.csv", 2, "column 'height_sigma'"),
+    ("zero_std.csv", 3, "column 'apparent_mass_std_M'"),
+    ("series_changes_diameter.csv", 3, "series 'A' changes column"),
+    ("lab_units_without_grain.csv", 1, "--grain-diameter-mm"),
+    ("no_diameter.csv", 1, "--diameter"),
+    ("bad_comment_diameter.csv", 2, "diameter_sigma='wide'"),
+    ("negative_diameter.csv", 2, "column 'diameter_sigma'"),
+    ("empty_header_name.csv", 1, "empty header name"),
+];
+
+#[test]
+fn every_bad_file_exits_2_naming_the_line() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
+    let files = std::fs::read_dir(&dir).unwrap().count();
+    assert_eq!(files, CASES.len(), "every file in tests/data/bad has a case");
+    assert!(CASES.len() >= 15);
+    for (file, line, text) in CASES {
+        let path = dir.join(file);
+        let out = Command::new(env!("CARGO_BIN_EXE_janssen"))
+            .args(["fit", "--law", "janssen", "--starts", "0"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{file}: {err}");
+        assert!(!err.contains("panicked"), "{file}: {err}");
+        let loc = format!("{}:{line}", path.display());
+        assert!(err.contains(&loc), "{file}: expected '{loc}' in: {err}");
+        assert!(err.contains(text), "{file}: expected '{text}' in: {err}");
+    }
+}
+
+#[test]
+fn bad_flags_exit_2() {
+    let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic-reverse.csv");
+    for args in [
+        vec!["--law", "parabola"],
+        vec!["--loss", "l3"],
+        vec!["--free", "zeta"],
+        vec!["--fix", "xi=-1"],
+        vec!["--per-series", "kk"],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_janssen"))
+            .arg("fit")
+            .arg(&good)
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
