@@ -69,7 +69,7 @@ pub struct Args {
     #[arg(long, default_value_t = 4)]
     pub starts: usize,
     /// Nelder–Mead iterations per start.
-    #[arg(long, default_value_t = 120)]
+    #[arg(long, default_value_t = 40)]
     pub nm_iters: u64,
     /// Levenberg–Marquardt tolerance (relative cost decrease, step, gradient).
     #[arg(long, default_value_t = 1e-10)]

@@ -34,7 +34,7 @@ impl Default for SolverSettings {
         SolverSettings {
             starts: 4,
             seed: 1,
-            nm_iters: 120,
+            nm_iters: 40,
             refine: 2,
             tol: 1e-10,
             lm_iters: 100,
