@@ -267,7 +267,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         let mut out = report::data_header(&readings);
         for f in &fits {
             out.push('\n');
-            out.push_str(&report::fit_table(f));
+            out.push_str(&report::fit_table(f, std::ptr::eq(f, main_fit)));
         }
         if let Some(c) = &comparison {
             out.push('\n');

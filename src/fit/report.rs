@@ -93,8 +93,8 @@ fn num(v: f64) -> String {
     }
 }
 
-/// The table for one fit.
-pub fn fit_table(f: &FitResult) -> String {
+/// The table for one fit; `full` adds the correlation matrix and the derived quantities.
+pub fn fit_table(f: &FitResult, full: bool) -> String {
     let mut s = String::new();
     let o = &f.outcome;
     let _ = writeln!(
@@ -136,7 +136,7 @@ pub fn fit_table(f: &FitResult) -> String {
         let fx: Vec<String> = f.fixed.iter().map(|(n, v)| format!("{n} = {}", num(*v))).collect();
         let _ = writeln!(s, "  fixed: {}", fx.join(", "));
     }
-    if f.p > 1 {
+    if full && f.p > 1 {
         let _ = writeln!(s, "  correlation (condition number of JᵀJ {:.2e}):", f.condition);
         let w = f.params.iter().map(|p| p.label.len()).max().unwrap_or(5);
         for (i, row) in f.correlation.iter().enumerate() {
@@ -144,7 +144,7 @@ pub fn fit_table(f: &FitResult) -> String {
             let _ = writeln!(s, "    {:w$}  {}", f.params[i].label, cells.join(" "));
         }
     }
-    if !f.derived.is_empty() {
+    if full && !f.derived.is_empty() {
         let _ = writeln!(s, "  derived (propagated std.error):");
         for d in &f.derived {
             let se = d.se.map(num).unwrap_or_else(|| "—".into());
