@@ -13,8 +13,11 @@ use janssen::fit::solvers::SolverSettings;
 use janssen::fit::synth::{generate, SynthSpec};
 
 fn data() -> Vec<Series> {
-    let m = ModelFile::load(concat!(env!("CARGO_MANIFEST_DIR"), "/models/paper-simulation.toml"))
-        .unwrap();
+    let m = ModelFile::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/paper-simulation.toml"
+    ))
+    .unwrap();
     let spec = SynthSpec {
         law: LawKind::Reverse,
         geometry: Geometry::Cylinder,

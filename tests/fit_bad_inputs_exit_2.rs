@@ -15,7 +15,11 @@ const CASES: [(&str, usize, &str); 23] = [
     ("negative_mass.csv", 4, "column 'apparent_mass_M'"),
     ("zero_added_mass.csv", 2, "column 'added_mass_M'"),
     ("missing_column.csv", 1, "missing column 'apparent_mass_M'"),
-    ("duplicated_header.csv", 1, "duplicated header 'height_sigma'"),
+    (
+        "duplicated_header.csv",
+        1,
+        "duplicated header 'height_sigma'",
+    ),
     ("mixed_units.csv", 1, "mixed units"),
     ("unitless_header.csv", 1, "column 'height' has no unit"),
     ("wrong_field_count.csv", 3, "expected 5 fields"),
@@ -23,7 +27,11 @@ const CASES: [(&str, usize, &str); 23] = [
     ("unknown_geometry.csv", 3, "column 'geometry'"),
     ("zero_height.csv", 2, "column 'height_sigma'"),
     ("zero_std.csv", 3, "column 'apparent_mass_std_M'"),
-    ("series_changes_diameter.csv", 3, "series 'A' changes column"),
+    (
+        "series_changes_diameter.csv",
+        3,
+        "series 'A' changes column",
+    ),
     ("lab_units_without_grain.csv", 1, "--grain-diameter-mm"),
     ("no_diameter.csv", 1, "--diameter"),
     ("bad_comment_diameter.csv", 2, "diameter_sigma='wide'"),
@@ -35,7 +43,11 @@ const CASES: [(&str, usize, &str); 23] = [
 fn every_bad_file_exits_2_naming_the_line() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
     let files = std::fs::read_dir(&dir).unwrap().count();
-    assert_eq!(files, CASES.len(), "every file in tests/data/bad has a case");
+    assert_eq!(
+        files,
+        CASES.len(),
+        "every file in tests/data/bad has a case"
+    );
     assert!(CASES.len() >= 15);
     for (file, line, text) in CASES {
         let path = dir.join(file);

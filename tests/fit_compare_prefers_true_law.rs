@@ -68,7 +68,9 @@ fn reverse_data_prefer_reverse_by_more_than_10() {
     let next = c["delta_aic_next"].as_f64().unwrap();
     assert!(next > 10.0, "ΔAIC to the next law {next}");
     // The report carries the solver's work.
-    let ev = r["fits"][3]["outcome"]["cost_evaluations"].as_u64().unwrap();
+    let ev = r["fits"][3]["outcome"]["cost_evaluations"]
+        .as_u64()
+        .unwrap();
     assert!(ev > 0);
 }
 

@@ -51,7 +51,14 @@ fn dem_files_are_one_slot_series_each() {
     }
     let json = dir.path().join("r.json");
     let (code, out, err) = run(&[
-        "fit", &files[0], &files[1], "--law", "janssen", "--per-series", "k", "--out",
+        "fit",
+        &files[0],
+        &files[1],
+        "--law",
+        "janssen",
+        "--per-series",
+        "k",
+        "--out",
         json.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
@@ -84,7 +91,12 @@ fn lammps_ingest_and_lab_files_fit() {
         let a = std::f64::consts::PI * d * d / 4.0;
         for i in 1..=40 {
             let h = i as f64;
-            let _ = writeln!(s, "run-D{d},cylinder,{d},{h},{},{}", rho * a * h, rho * a * h * janssen_ratio(h, 4.0 / d, 0.1, i));
+            let _ = writeln!(
+                s,
+                "run-D{d},cylinder,{d},{h},{},{}",
+                rho * a * h,
+                rho * a * h * janssen_ratio(h, 4.0 / d, 0.1, i)
+            );
         }
     }
     let lmp = dir.path().join("lammps.csv");
@@ -96,7 +108,9 @@ fn lammps_ingest_and_lab_files_fit() {
 
     // Lab units, no heights: grain from the model file, heights derived with φ.
     let g = (5.94_f64, 112.6_f64);
-    let mut s = String::from("# lab readings (made up for the test)\nseries,diameter_mm,added_mass_g,apparent_mass_g\n");
+    let mut s = String::from(
+        "# lab readings (made up for the test)\nseries,diameter_mm,added_mass_g,apparent_mass_g\n",
+    );
     let d = 49.1 / g.0;
     let a = std::f64::consts::PI * d * d / 4.0;
     for i in 1..=40 {
@@ -112,8 +126,14 @@ fn lammps_ingest_and_lab_files_fit() {
     assert!(err.contains("--grain-diameter-mm"), "{err}");
     let json = dir.path().join("lab.json");
     let (code, out, err) = run(&[
-        "fit", lab.to_str().unwrap(), "--law", "janssen", "--model", "models/paper-experiment.toml",
-        "--out", json.to_str().unwrap(),
+        "fit",
+        lab.to_str().unwrap(),
+        "--law",
+        "janssen",
+        "--model",
+        "models/paper-experiment.toml",
+        "--out",
+        json.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("heights derived from added masses"), "{out}");

@@ -30,11 +30,16 @@ fn data(seed: u64) -> Vec<Series> {
 }
 
 fn cfg(loss: Loss, bootstrap: usize) -> FitConfig {
-    let mut p = Params::default();
-    p.k = 0.3;
+    let p = Params {
+        k: 0.3,
+        ..Params::default()
+    };
     FitConfig {
         choices: Choices::default(),
-        starts: StartValues { per_series: vec![p], z0: 10.0 },
+        starts: StartValues {
+            per_series: vec![p],
+            z0: 10.0,
+        },
         loss,
         solver: SolverSettings::default(),
         rtol: 1e-10,
@@ -58,9 +63,15 @@ fn robust_losses_resist_outliers() {
     let cauchy = k(LossKind::Cauchy);
     let soft = k(LossKind::SoftL1);
     eprintln!("k: linear {linear:.4}, cauchy {cauchy:.4}, soft_l1 {soft:.4} (truth 0.1)");
-    assert!((linear - 0.1).abs() > 0.005, "outliers should bias plain least squares: {linear}");
+    assert!(
+        (linear - 0.1).abs() > 0.005,
+        "outliers should bias plain least squares: {linear}"
+    );
     assert!((cauchy - 0.1).abs() < 0.003, "cauchy {cauchy}");
-    assert!((soft - 0.1).abs() < 0.5 * (linear - 0.1).abs(), "soft_l1 {soft}");
+    assert!(
+        (soft - 0.1).abs() < 0.5 * (linear - 0.1).abs(),
+        "soft_l1 {soft}"
+    );
 }
 
 #[test]
@@ -69,8 +80,16 @@ fn bootstrap_spread_matches_standard_error() {
     let r = fit(LawKind::Janssen, &s, &cfg(Loss::default(), 200)).unwrap();
     let e = &r.params[0];
     let b = e.bootstrap.unwrap();
-    eprintln!("k = {} ± {} (bootstrap std {}, 68% [{}, {}])", e.value, e.se, b.std, b.lo68, b.hi68);
-    assert!(b.std > e.se / 1.5 && b.std < e.se * 1.5, "{} vs {}", b.std, e.se);
+    eprintln!(
+        "k = {} ± {} (bootstrap std {}, 68% [{}, {}])",
+        e.value, e.se, b.std, b.lo68, b.hi68
+    );
+    assert!(
+        b.std > e.se / 1.5 && b.std < e.se * 1.5,
+        "{} vs {}",
+        b.std,
+        e.se
+    );
     assert!(b.lo68 < e.value && e.value < b.hi68);
     assert!(e.flags.is_empty(), "{:?}", e.flags);
 }

@@ -65,7 +65,10 @@ fn twin(seed: u64) -> Vec<(String, f64, f64, f64)> {
             per_series: vec!["k".into()],
             ..Choices::default()
         },
-        starts: StartValues { per_series, z0: 10.0 },
+        starts: StartValues {
+            per_series,
+            z0: 10.0,
+        },
         loss: Default::default(),
         solver: SolverSettings {
             starts: 2,

@@ -18,9 +18,17 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Arguments of `janssen fit`.
+/// Arguments of `janssen fit` (boxed: the options are many, the command enum stays small).
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// All options.
+    #[command(flatten)]
+    pub options: Box<Options>,
+}
+
+/// The options of `janssen fit`.
+#[derive(Debug, clap::Args)]
+pub struct Options {
     /// Readings files (CSV; see README "Fitting readings"). Several files: one series each
     /// unless their series/diameter columns say otherwise.
     #[arg(required = true)]
@@ -108,6 +116,7 @@ fn split_names(v: &[String]) -> Vec<String> {
 /// Runs `janssen fit`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     let t0 = Instant::now();
+    let args = *args.options;
     let law: LawKind = args.law.parse()?;
     let loss = Loss {
         kind: args.loss.parse::<LossKind>()?,
@@ -116,8 +125,12 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     if !(loss.f_scale.is_finite() && loss.f_scale > 0.0) {
         return Err(Error::input("--f-scale", "must be > 0", "e.g. --f-scale 2"));
     }
-    if !(args.rtol > 0.0 && args.rtol < 1e-2) || !(args.tol > 0.0 && args.tol < 1e-2) {
-        return Err(Error::input("--rtol/--tol", "tolerances must be in (0, 1e-2)", "e.g. --rtol 1e-10"));
+    if !(args.rtol > 0.0 && args.rtol < 1e-2 && args.tol > 0.0 && args.tol < 1e-2) {
+        return Err(Error::input(
+            "--rtol/--tol",
+            "tolerances must be in (0, 1e-2)",
+            "e.g. --rtol 1e-10",
+        ));
     }
     let model = args.model.as_ref().map(ModelFile::load).transpose()?;
     let geometry: Option<Geometry> = args
@@ -125,21 +138,36 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         .as_deref()
         .map(|g| {
             g.parse().map_err(|_| {
-                Error::input("--geometry", format!("unknown geometry '{g}'"), "allowed: cylinder, slot, square")
+                Error::input(
+                    "--geometry",
+                    format!("unknown geometry '{g}'"),
+                    "allowed: cylinder, slot, square",
+                )
             })
         })
         .transpose()?;
     if let Some(d) = args.diameter {
         if !(d.is_finite() && d > 0.0) {
-            return Err(Error::input("--diameter", format!("{d} is not > 0"), "column size in σ, e.g. --diameter 10"));
+            return Err(Error::input(
+                "--diameter",
+                format!("{d} is not > 0"),
+                "column size in σ, e.g. --diameter 10",
+            ));
         }
     }
     let grain = match (args.grain_diameter_mm, args.grain_mass_mg) {
         (Some(d), Some(m)) => {
             if !(d > 0.0 && m > 0.0 && d.is_finite() && m.is_finite()) {
-                return Err(Error::input("--grain-diameter-mm/--grain-mass-mg", "must be > 0", "e.g. --grain-diameter-mm 5.94 --grain-mass-mg 112.6"));
+                return Err(Error::input(
+                    "--grain-diameter-mm/--grain-mass-mg",
+                    "must be > 0",
+                    "e.g. --grain-diameter-mm 5.94 --grain-mass-mg 112.6",
+                ));
             }
-            Some(Grain { diameter_mm: d, mass_mg: m })
+            Some(Grain {
+                diameter_mm: d,
+                mass_mg: m,
+            })
         }
         (None, None) => model.as_ref().and_then(|m| m.grain),
         _ => {
@@ -178,7 +206,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         for (n, v) in &sets {
             if n != "z0" {
                 p.set(n, *v).map_err(|_| {
-                    Error::input("--set", format!("unknown parameter '{n}'"), format!("allowed: {}, z0", Params::NAMES.join(", ")))
+                    Error::input(
+                        "--set",
+                        format!("unknown parameter '{n}'"),
+                        format!("allowed: {}, z0", Params::NAMES.join(", ")),
+                    )
                 })?;
             }
         }
@@ -227,7 +259,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             Some(t) => {
                 let v = parse_list(t, "--predict-diameter", false)?;
                 if v.iter().any(|d| *d <= 0.0) {
-                    return Err(Error::input("--predict-diameter", "sizes must be > 0", "e.g. --predict-diameter 10,20,40"));
+                    return Err(Error::input(
+                        "--predict-diameter",
+                        "sizes must be > 0",
+                        "e.g. --predict-diameter 10,20,40",
+                    ));
                 }
                 v
             }
@@ -259,7 +295,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         }
     });
     let main_fit = match &comparison {
-        Some(c) => fits.iter().find(|f| f.law.name() == c.preferred).expect("preferred law fitted"),
+        Some(c) => fits
+            .iter()
+            .find(|f| f.law.name() == c.preferred)
+            .expect("preferred law fitted"),
         None => &fits[0],
     };
 
@@ -314,7 +353,12 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
 }
 
 /// Fitted m_a/m on a fine height grid for series `s`.
-fn curve(readings: &Readings, fit: &FitResult, cfg: &FitConfig, s: usize) -> Result<Vec<(f64, f64)>> {
+fn curve(
+    readings: &Readings,
+    fit: &FitResult,
+    cfg: &FitConfig,
+    s: usize,
+) -> Result<Vec<(f64, f64)>> {
     let ser = &readings.series[s];
     let hmax = ser.points.iter().map(|p| p.height).fold(0.0, f64::max) * 1.03;
     let n = 300;
@@ -336,7 +380,13 @@ fn write_svg(path: &PathBuf, readings: &Readings, fit: &FitResult, cfg: &FitConf
             data: ser
                 .points
                 .iter()
-                .map(|p| (p.height, p.apparent_mass / p.added_mass, p.std.unwrap_or(0.0) / p.added_mass))
+                .map(|p| {
+                    (
+                        p.height,
+                        p.apparent_mass / p.added_mass,
+                        p.std.unwrap_or(0.0) / p.added_mass,
+                    )
+                })
                 .collect(),
             curve: curve(readings, fit, cfg, s)?,
             residuals: ser
@@ -345,19 +395,43 @@ fn write_svg(path: &PathBuf, readings: &Readings, fit: &FitResult, cfg: &FitConf
                 .zip(&r)
                 .map(|(p, ri)| {
                     let d = p.apparent_mass - p.added_mass * ri;
-                    (p.height, if weighted { d / p.std.unwrap_or(1.0) } else { d })
+                    (
+                        p.height,
+                        if weighted {
+                            d / p.std.unwrap_or(1.0)
+                        } else {
+                            d
+                        },
+                    )
                 })
                 .collect(),
         });
     }
-    let title = format!("janssen fit: {} law, reduced χ² = {:.3}", fit.law.name(), fit.reduced_chi2);
-    let label = if weighted { "(m_a − fit)/std" } else { "m_a − fit (M)" };
+    let title = format!(
+        "janssen fit: {} law, reduced χ² = {:.3}",
+        fit.law.name(),
+        fit.reduced_chi2
+    );
+    let label = if weighted {
+        "(m_a − fit)/std"
+    } else {
+        "m_a − fit (M)"
+    };
     fit_figure(path, &title, &panels, label)
 }
 
-fn write_curves(path: &PathBuf, readings: &Readings, fit: &FitResult, cfg: &FitConfig) -> Result<()> {
+fn write_curves(
+    path: &PathBuf,
+    readings: &Readings,
+    fit: &FitResult,
+    cfg: &FitConfig,
+) -> Result<()> {
     let mut s = String::new();
-    let _ = writeln!(s, "# janssen fit: fitted {} curves (m = ρAh with φ of the fit)", fit.law.name());
+    let _ = writeln!(
+        s,
+        "# janssen fit: fitted {} curves (m = ρAh with φ of the fit)",
+        fit.law.name()
+    );
     s.push_str("series,geometry,diameter_sigma,height_sigma,ratio,added_mass_M,apparent_mass_M\n");
     for (i, ser) in readings.series.iter().enumerate() {
         let phi = cfg.starts.per_series[i].phi;

@@ -52,7 +52,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     let law: LawKind = args.law.parse()?;
     let geometry: Geometry = match &args.geometry {
         Some(g) => g.parse().map_err(|_| {
-            Error::input("--geometry", format!("unknown geometry '{g}'"), "allowed: cylinder, slot, square")
+            Error::input(
+                "--geometry",
+                format!("unknown geometry '{g}'"),
+                "allowed: cylinder, slot, square",
+            )
         })?,
         None => file.geometry(),
     };
@@ -89,7 +93,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             LawKind::Hydrostatic => vec![],
             LawKind::Janssen => vec![p.k],
             LawKind::JanssenOffset => vec![p.k, z0.unwrap_or(p.h_star)],
-            LawKind::Reverse => Params::NAMES.iter().map(|n| p.get(n).unwrap_or(0.0)).collect(),
+            LawKind::Reverse => Params::NAMES
+                .iter()
+                .map(|n| p.get(n).unwrap_or(0.0))
+                .collect(),
         })
     };
     let series = generate(&spec, &values)?;
@@ -110,7 +117,12 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     crate::io::write_atomic(&args.out, to_csv(&series, &comments).as_bytes())?;
     if !quiet {
         let n: usize = series.iter().map(|s| s.points.len()).sum();
-        println!("wrote {} ({} series, {} readings, synthetic)", args.out.display(), series.len(), n);
+        println!(
+            "wrote {} ({} series, {} readings, synthetic)",
+            args.out.display(),
+            series.len(),
+            n
+        );
     }
     Ok(())
 }

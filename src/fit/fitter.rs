@@ -160,14 +160,25 @@ pub fn check_names(choices: &Choices) -> Result<()> {
 pub fn fit(kind: LawKind, series: &[Series], cfg: &FitConfig) -> Result<FitResult> {
     let law = kind.build(cfg.rtol);
     let names: Vec<String> = series.iter().map(|s| s.name.clone()).collect();
-    let layout = Layout::new(law.as_ref(), &names, &cfg.choices, &|n, s| cfg.starts.get(n, s))?;
-    let problem = FitProblem::new(law.as_ref(), series.to_vec(), layout.clone(), cfg.loss, cfg.rtol);
+    let layout = Layout::new(law.as_ref(), &names, &cfg.choices, &|n, s| {
+        cfg.starts.get(n, s)
+    })?;
+    let problem = FitProblem::new(
+        law.as_ref(),
+        series.to_vec(),
+        layout.clone(),
+        cfg.loss,
+        cfg.rtol,
+    );
     let n = problem.n_points();
     let p = layout.n_free();
     if n <= p {
         return Err(Error::input(
             "readings",
-            format!("{n} readings cannot determine {p} free parameters of '{}'", kind.name()),
+            format!(
+                "{n} readings cannot determine {p} free parameters of '{}'",
+                kind.name()
+            ),
             "give more readings, or fix parameters with --fix NAME",
         ));
     }
@@ -204,7 +215,11 @@ pub fn fit(kind: LawKind, series: &[Series], cfg: &FitConfig) -> Result<FitResul
             series: s.map(|s| names[s].clone()),
             value: v,
             se: se[i],
-            rel_error: if v != 0.0 { se[i] / v.abs() } else { f64::INFINITY },
+            rel_error: if v != 0.0 {
+                se[i] / v.abs()
+            } else {
+                f64::INFINITY
+            },
             flags: uncertainty::flags(v, se[i], cov.undetermined[i], layout.lo[i], layout.hi[i]),
             bootstrap: boot.as_ref().and_then(|b| uncertainty::interval(&b[i])),
         });
@@ -260,7 +275,8 @@ fn bootstrap(
             })
             .collect();
         let prob = FitProblem::new(law, resampled, layout.clone(), cfg.loss, cfg.rtol);
-        if let Ok((t, c, _, _)) = solvers::refine(&prob, theta, cfg.solver.tol, cfg.solver.lm_iters) {
+        if let Ok((t, c, _, _)) = solvers::refine(&prob, theta, cfg.solver.tol, cfg.solver.lm_iters)
+        {
             if c.is_finite() {
                 for (i, v) in t.iter().enumerate() {
                     out[i].push(*v);
@@ -306,10 +322,14 @@ fn derived(
                 let summ = |t: &[f64]| {
                     super::reverse::summary(&layout.values(&feasible(t), s), &col, cfg.rtol)
                 };
-                push("max_ratio", ser.name.clone(), &|t| summ(t).map(|x| x.max_ratio));
+                push("max_ratio", ser.name.clone(), &|t| {
+                    summ(t).map(|x| x.max_ratio)
+                });
                 push("excess", ser.name.clone(), &|t| summ(t).map(|x| x.excess));
                 push("h_d", ser.name.clone(), &|t| summ(t).and_then(|x| x.h_d));
-                push("m_inf", ser.name.clone(), &|t| summ(t).and_then(|x| x.m_inf));
+                push("m_inf", ser.name.clone(), &|t| {
+                    summ(t).and_then(|x| x.m_inf)
+                });
             }
             if let Some(first) = series.first() {
                 for &d in &cfg.predict_diameters {

@@ -10,6 +10,8 @@
 //! - [`report`]: the stdout table and the JSON report;
 //! - [`synth`]: synthetic readings from a law.
 
+pub mod compare;
+pub mod fitter;
 pub mod loss;
 pub mod models;
 pub mod problem;
@@ -17,7 +19,5 @@ pub mod readings;
 pub mod report;
 pub mod reverse;
 pub mod solvers;
-pub mod fitter;
-pub mod compare;
 pub mod synth;
 pub mod uncertainty;

@@ -197,7 +197,9 @@ mod tests {
         for (a, b) in o.iter().zip(&r) {
             assert!((a - b).abs() < 1e-14);
         }
-        let o = JanssenOffset.ratio(&[0.1, 10.0], &c, &[5.0, 10.0, 12.0]).unwrap();
+        let o = JanssenOffset
+            .ratio(&[0.1, 10.0], &c, &[5.0, 10.0, 12.0])
+            .unwrap();
         assert_eq!(&o[..2], &[1.0, 1.0]);
         // Finite difference of Σ/ρ just below z0 + du: slope 1 − κ z0.
         let du = 1e-6;

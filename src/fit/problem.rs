@@ -106,8 +106,7 @@ impl Layout {
                 .map(|s| start(name, s))
                 .collect::<Result<Vec<f64>>>()?;
             let fixed_at = choices.fix.iter().rev().find(|(n, _)| n == name);
-            let free = law.default_free().contains(&name)
-                || choices.free.iter().any(|n| n == name);
+            let free = law.default_free().contains(&name) || choices.free.iter().any(|n| n == name);
             let role = if let Some((_, v)) = fixed_at {
                 if let Some(v) = v {
                     values = vec![*v; ns];

@@ -146,7 +146,10 @@ const UNITLESS: [(&str, &str); 6] = [
     ("height", "height_mm or height_sigma"),
     ("added_mass", "added_mass_g or added_mass_M"),
     ("apparent_mass", "apparent_mass_g or apparent_mass_M"),
-    ("apparent_mass_std", "apparent_mass_std_g or apparent_mass_std_M"),
+    (
+        "apparent_mass_std",
+        "apparent_mass_std_g or apparent_mass_std_M",
+    ),
     ("mass", "added_mass_g / apparent_mass_g (or _M)"),
 ];
 
@@ -193,12 +196,13 @@ pub fn read_file(path: &Path, opts: &ReadOptions, name_by_file: bool) -> Result<
             "check the path (run from the repository root, or give an absolute path)",
         )
     })?;
-    let file_stem = if name_by_file {
-        Some(stem(path))
-    } else {
-        None
-    };
-    parse(&text, &path.display().to_string(), opts, file_stem.as_deref())
+    let file_stem = if name_by_file { Some(stem(path)) } else { None };
+    parse(
+        &text,
+        &path.display().to_string(),
+        opts,
+        file_stem.as_deref(),
+    )
 }
 
 /// Parses readings `text` (named `origin` in messages). `file_stem`: series name to use when
@@ -240,13 +244,17 @@ pub fn parse(
                     })?;
                     comment_geometry = Some((g, line));
                 } else if let Some(v) = tok.strip_prefix("diameter_sigma=") {
-                    let d: f64 = v.parse().ok().filter(|d: &f64| d.is_finite() && *d > 0.0).ok_or_else(|| {
-                        Error::input(
-                            at(line),
-                            format!("comment gives diameter_sigma='{v}', not a number > 0"),
-                            "write e.g. # geometry=slot diameter_sigma=10",
-                        )
-                    })?;
+                    let d: f64 = v
+                        .parse()
+                        .ok()
+                        .filter(|d: &f64| d.is_finite() && *d > 0.0)
+                        .ok_or_else(|| {
+                            Error::input(
+                                at(line),
+                                format!("comment gives diameter_sigma='{v}', not a number > 0"),
+                                "write e.g. # geometry=slot diameter_sigma=10",
+                            )
+                        })?;
                     comment_diameter = Some((d, line));
                 }
             }
@@ -283,7 +291,11 @@ pub fn parse(
         if let Some(prev) = seen.insert(n.to_ascii_lowercase(), j) {
             return Err(Error::input(
                 format!("{}, column '{n}'", at(hline)),
-                format!("duplicated header '{n}' (columns {} and {})", prev + 1, j + 1),
+                format!(
+                    "duplicated header '{n}' (columns {} and {})",
+                    prev + 1,
+                    j + 1
+                ),
                 "each column name may appear once",
             ));
         }
@@ -351,14 +363,14 @@ pub fn parse(
     };
     if !cols.contains_key(&Quantity::ApparentMass) {
         return Err(Error::input(
-            format!("{}", at(hline)),
+            at(hline),
             format!("missing column '{}'", suffix("ma")),
             FORMAT_HINT,
         ));
     }
     if !cols.contains_key(&Quantity::Height) && !cols.contains_key(&Quantity::AddedMass) {
         return Err(Error::input(
-            format!("{}", at(hline)),
+            at(hline),
             format!(
                 "missing columns '{}' and '{}': need at least one of them",
                 suffix("h"),
@@ -370,7 +382,7 @@ pub fn parse(
     let grain = if lab {
         Some(opts.grain.ok_or_else(|| {
             Error::input(
-                format!("{}", at(hline)),
+                at(hline),
                 "readings are in lab units (mm, g) but no grain is known to convert them",
                 "give --grain-diameter-mm and --grain-mass-mg, or a --model file with a [grain] section",
             )
@@ -410,7 +422,7 @@ pub fn parse(
     };
     if !cols.contains_key(&Quantity::Diameter) && file_diameter.is_none() {
         return Err(Error::input(
-            format!("{}", at(hline)),
+            at(hline),
             format!(
                 "no '{}' column and no '# geometry=… diameter_sigma=…' comment: the column size is unknown",
                 suffix("d")
@@ -420,7 +432,7 @@ pub fn parse(
     }
     if rows.is_empty() {
         return Err(Error::input(
-            format!("{}", at(hline)),
+            at(hline),
             "the file has a header but no readings",
             FORMAT_HINT,
         ));
@@ -442,33 +454,54 @@ pub fn parse(
                 "every row needs one value per header column, separated by commas",
             ));
         }
-        let num = |q: Quantity, min_excl: Option<f64>, min_incl: Option<f64>| -> Result<Option<f64>> {
-            let Some((j, _, name)) = cols.get(&q) else {
-                return Ok(None);
+        let num =
+            |q: Quantity, min_excl: Option<f64>, min_incl: Option<f64>| -> Result<Option<f64>> {
+                let Some((j, _, name)) = cols.get(&q) else {
+                    return Ok(None);
+                };
+                let cell = &cells[*j];
+                let loc = format!("{}, column '{name}'", at(line));
+                if cell.is_empty() {
+                    return Err(Error::input(
+                        loc,
+                        "empty value",
+                        "every reading needs a number here",
+                    ));
+                }
+                let v: f64 = cell.parse().map_err(|_| {
+                    Error::input(
+                        loc.clone(),
+                        format!("'{cell}' is not a number"),
+                        "write a decimal number, e.g. 12.5",
+                    )
+                })?;
+                if !v.is_finite() {
+                    return Err(Error::input(
+                        loc,
+                        format!("'{cell}' is not a finite number"),
+                        "NaN and infinities are not readings; remove the row or fix the value",
+                    ));
+                }
+                if let Some(m) = min_excl {
+                    if v <= m {
+                        return Err(Error::input(
+                            loc,
+                            format!("value {v} must be > {m}"),
+                            "masses, heights, diameters and std must be positive",
+                        ));
+                    }
+                }
+                if let Some(m) = min_incl {
+                    if v < m {
+                        return Err(Error::input(
+                            loc,
+                            format!("value {v} is negative"),
+                            "masses must be >= 0",
+                        ));
+                    }
+                }
+                Ok(Some(v))
             };
-            let cell = &cells[*j];
-            let loc = format!("{}, column '{name}'", at(line));
-            if cell.is_empty() {
-                return Err(Error::input(loc, "empty value", "every reading needs a number here"));
-            }
-            let v: f64 = cell.parse().map_err(|_| {
-                Error::input(loc.clone(), format!("'{cell}' is not a number"), "write a decimal number, e.g. 12.5")
-            })?;
-            if !v.is_finite() {
-                return Err(Error::input(loc, format!("'{cell}' is not a finite number"), "NaN and infinities are not readings; remove the row or fix the value"));
-            }
-            if let Some(m) = min_excl {
-                if v <= m {
-                    return Err(Error::input(loc, format!("value {v} must be > {m}"), "masses, heights, diameters and std must be positive"));
-                }
-            }
-            if let Some(m) = min_incl {
-                if v < m {
-                    return Err(Error::input(loc, format!("value {v} is negative"), "masses must be >= 0"));
-                }
-            }
-            Ok(Some(v))
-        };
         let geometry = match cols.get(&Quantity::Geometry) {
             Some((j, _, name)) => cells[*j].parse::<Geometry>().map_err(|_| {
                 Error::input(
@@ -644,7 +677,8 @@ mod tests {
 
     #[test]
     fn lab_units_need_a_grain_and_convert() {
-        let t = "series,diameter_mm,height_mm,added_mass_g,apparent_mass_g\nA,49.1,59.4,1.126,1.0\n";
+        let t =
+            "series,diameter_mm,height_mm,added_mass_g,apparent_mass_g\nA,49.1,59.4,1.126,1.0\n";
         let e = parse(t, "lab.csv", &opts(), None).unwrap_err();
         assert!(e.to_string().contains("--grain-diameter-mm"), "{e}");
         let o = ReadOptions {
@@ -661,7 +695,10 @@ mod tests {
     fn bad_rows_name_line_and_column() {
         let base = "diameter_sigma,height_sigma,added_mass_M,apparent_mass_M\n8,1,1,1\n";
         let e = parse(&format!("{base}8,2,x,1\n"), "b.csv", &opts(), None).unwrap_err();
-        assert!(e.to_string().starts_with("b.csv:3, column 'added_mass_M'"), "{e}");
+        assert!(
+            e.to_string().starts_with("b.csv:3, column 'added_mass_M'"),
+            "{e}"
+        );
         let e = parse(&format!("{base}8,2,2,-1\n"), "b.csv", &opts(), None).unwrap_err();
         assert!(e.to_string().contains("apparent_mass_M"), "{e}");
         let e = parse("", "b.csv", &opts(), None).unwrap_err();

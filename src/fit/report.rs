@@ -105,8 +105,16 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         num(f.reduced_chi2),
         f.n,
         f.p,
-        if f.weighted { ", weighted" } else { ", errors scaled by reduced χ²" },
-        if o.converged { "converged" } else { "NOT converged (iteration limit)" }
+        if f.weighted {
+            ", weighted"
+        } else {
+            ", errors scaled by reduced χ²"
+        },
+        if o.converged {
+            "converged"
+        } else {
+            "NOT converged (iteration limit)"
+        }
     );
     let _ = writeln!(
         s,
@@ -114,8 +122,18 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         o.nm_iterations, o.lm_iterations, o.cost_evaluations, o.seconds
     );
     if !f.params.is_empty() {
-        let w = f.params.iter().map(|p| p.label.len()).max().unwrap_or(5).max(9);
-        let _ = writeln!(s, "  {:w$}  {:>12}  {:>11}  {:>8}  {}", "parameter", "value", "std.error", "rel.err", "flags / bootstrap 68%");
+        let w = f
+            .params
+            .iter()
+            .map(|p| p.label.len())
+            .max()
+            .unwrap_or(5)
+            .max(9);
+        let _ = writeln!(
+            s,
+            "  {:w$}  {:>12}  {:>11}  {:>8}  flags / bootstrap 68%",
+            "parameter", "value", "std.error", "rel.err"
+        );
         for p in &f.params {
             let mut extra = p.flags.join("; ");
             if let Some(b) = &p.bootstrap {
@@ -129,15 +147,31 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
             } else {
                 "—".into()
             };
-            let _ = writeln!(s, "  {:w$}  {:>12}  {:>11}  {:>8}  {}", p.label, num(p.value), num(p.se), rel, extra);
+            let _ = writeln!(
+                s,
+                "  {:w$}  {:>12}  {:>11}  {:>8}  {}",
+                p.label,
+                num(p.value),
+                num(p.se),
+                rel,
+                extra
+            );
         }
     }
     if !f.fixed.is_empty() {
-        let fx: Vec<String> = f.fixed.iter().map(|(n, v)| format!("{n} = {}", num(*v))).collect();
+        let fx: Vec<String> = f
+            .fixed
+            .iter()
+            .map(|(n, v)| format!("{n} = {}", num(*v)))
+            .collect();
         let _ = writeln!(s, "  fixed: {}", fx.join(", "));
     }
     if full && f.p > 1 {
-        let _ = writeln!(s, "  correlation (condition number of JᵀJ {:.2e}):", f.condition);
+        let _ = writeln!(
+            s,
+            "  correlation (condition number of JᵀJ {:.2e}):",
+            f.condition
+        );
         let w = f.params.iter().map(|p| p.label.len()).max().unwrap_or(5);
         for (i, row) in f.correlation.iter().enumerate() {
             let cells: Vec<String> = row.iter().map(|c| format!("{c:+.2}")).collect();
@@ -148,7 +182,14 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         let _ = writeln!(s, "  derived (propagated std.error):");
         for d in &f.derived {
             let se = d.se.map(num).unwrap_or_else(|| "—".into());
-            let _ = writeln!(s, "    {:<18} {:<14} {:>12} ± {}", d.name, d.series, num(d.value), se);
+            let _ = writeln!(
+                s,
+                "    {:<18} {:<14} {:>12} ± {}",
+                d.name,
+                d.series,
+                num(d.value),
+                se
+            );
         }
     }
     s
@@ -186,7 +227,11 @@ pub fn data_header(r: &Readings) -> String {
         "readings: {} series, {} readings{}",
         r.series.len(),
         r.len(),
-        if r.weighted() { ", weighted by apparent_mass_std" } else { ", no std column (unweighted)" }
+        if r.weighted() {
+            ", weighted by apparent_mass_std"
+        } else {
+            ", no std column (unweighted)"
+        }
     );
     for p in &r.provenance {
         let _ = writeln!(s, "  {p}");
@@ -199,7 +244,12 @@ pub fn data_header(r: &Readings) -> String {
             ser.column.geometry,
             fmt_size(ser.column.size),
             ser.points.len(),
-            fmt_size(ser.points.iter().map(|p| p.height).fold(f64::INFINITY, f64::min)),
+            fmt_size(
+                ser.points
+                    .iter()
+                    .map(|p| p.height)
+                    .fold(f64::INFINITY, f64::min)
+            ),
             fmt_size(ser.points.iter().map(|p| p.height).fold(0.0, f64::max)),
         );
     }

@@ -42,20 +42,41 @@ pub struct SynthSpec {
 impl SynthSpec {
     /// Checks the spec; errors name the flag.
     pub fn validate(&self) -> Result<()> {
-        if self.diameters.is_empty() || self.diameters.iter().any(|d| !(*d > 0.0)) {
-            return Err(Error::input("--diameters", "need sizes > 0", "e.g. --diameters 8,16,29"));
+        if self.diameters.is_empty() || self.diameters.iter().any(|d| !(d.is_finite() && *d > 0.0))
+        {
+            return Err(Error::input(
+                "--diameters",
+                "need sizes > 0",
+                "e.g. --diameters 8,16,29",
+            ));
         }
-        if self.heights.is_empty() || self.heights.iter().any(|h| !(*h > 0.0)) {
-            return Err(Error::input("--heights", "heights must be > 0", "e.g. --heights 1:60:1"));
+        if self.heights.is_empty() || self.heights.iter().any(|h| !(h.is_finite() && *h > 0.0)) {
+            return Err(Error::input(
+                "--heights",
+                "heights must be > 0",
+                "e.g. --heights 1:60:1",
+            ));
         }
         if !(self.noise >= 0.0 && self.noise < 1.0) {
-            return Err(Error::input("--noise", format!("{} is not in [0, 1)", self.noise), "e.g. --noise 0.02 for 2%"));
+            return Err(Error::input(
+                "--noise",
+                format!("{} is not in [0, 1)", self.noise),
+                "e.g. --noise 0.02 for 2%",
+            ));
         }
         if !(self.height_jitter >= 0.0 && self.height_jitter.is_finite()) {
-            return Err(Error::input("--height-jitter", "must be >= 0", "e.g. --height-jitter 0.1"));
+            return Err(Error::input(
+                "--height-jitter",
+                "must be >= 0",
+                "e.g. --height-jitter 0.1",
+            ));
         }
         if self.realizations == 0 {
-            return Err(Error::input("--realizations", "must be >= 1", "e.g. --realizations 3"));
+            return Err(Error::input(
+                "--realizations",
+                "must be >= 1",
+                "e.g. --realizations 3",
+            ));
         }
         Ok(())
     }
@@ -112,7 +133,9 @@ pub fn to_csv(series: &[Series], comments: &[String]) -> String {
     for c in comments {
         let _ = writeln!(s, "# {c}");
     }
-    let std = series.iter().all(|x| x.points.iter().all(|p| p.std.is_some()));
+    let std = series
+        .iter()
+        .all(|x| x.points.iter().all(|p| p.std.is_some()));
     s.push_str("series,geometry,diameter_sigma,height_sigma,added_mass_M,apparent_mass_M");
     s.push_str(if std { ",apparent_mass_std_M\n" } else { "\n" });
     for ser in series {

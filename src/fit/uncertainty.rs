@@ -32,7 +32,9 @@ pub struct Covariance {
 impl Covariance {
     /// Standard errors √C_ii.
     pub fn se(&self) -> Vec<f64> {
-        (0..self.cov.nrows()).map(|i| self.cov[(i, i)].max(0.0).sqrt()).collect()
+        (0..self.cov.nrows())
+            .map(|i| self.cov[(i, i)].max(0.0).sqrt())
+            .collect()
     }
 }
 
@@ -198,9 +200,19 @@ mod tests {
         let j2 = DMatrix::from_fn(5, 2, |i, _| x[i] + 1.0);
         let c2 = covariance(&j2, 1.0);
         assert!(c2.undetermined.iter().all(|u| *u));
-        assert!(flags(1.0, 2.0, false, 0.0, 10.0).iter().any(|f| f.contains("100%")));
-        assert!(flags(0.0, 0.1, false, 0.0, 10.0).iter().any(|f| f.contains("bound")));
-        let s = propagate(&|t: &[f64]| Some(2.0 * t[1]), &[0.0, 1.0], &[1.0, 1.0], &c.cov).unwrap();
+        assert!(flags(1.0, 2.0, false, 0.0, 10.0)
+            .iter()
+            .any(|f| f.contains("100%")));
+        assert!(flags(0.0, 0.1, false, 0.0, 10.0)
+            .iter()
+            .any(|f| f.contains("bound")));
+        let s = propagate(
+            &|t: &[f64]| Some(2.0 * t[1]),
+            &[0.0, 1.0],
+            &[1.0, 1.0],
+            &c.cov,
+        )
+        .unwrap();
         assert!((s - 2.0 / sxx.sqrt()).abs() < 1e-8);
         let iv = interval(&(0..101).map(|i| i as f64).collect::<Vec<_>>()).unwrap();
         assert!((iv.lo95 - 2.5).abs() < 1e-9);

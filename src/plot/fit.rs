@@ -40,8 +40,12 @@ pub fn fit_figure(
             data = data.with_errors(err);
         }
         top.series.push(data);
-        top.series
-            .push(Series::new(format!("{} fit", s.name), s.curve.clone(), Mark::Line, i));
+        top.series.push(Series::new(
+            format!("{} fit", s.name),
+            s.curve.clone(),
+            Mark::Line,
+            i,
+        ));
         bottom
             .series
             .push(Series::new("", s.residuals.clone(), Mark::Points, i));

@@ -41,7 +41,11 @@ pub fn start_points(problem: &FitProblem, starts: usize, seed: u64) -> Vec<Vec<f
 }
 
 /// One Nelder–Mead run from `start`; returns the best point, its cost and the iterations.
-pub fn nelder_mead(problem: &FitProblem, start: &[f64], max_iters: u64) -> Result<(Vec<f64>, f64, u64)> {
+pub fn nelder_mead(
+    problem: &FitProblem,
+    start: &[f64],
+    max_iters: u64,
+) -> Result<(Vec<f64>, f64, u64)> {
     let lay = &problem.layout;
     let p0 = DVector::from_vec(start.to_vec());
     let mut simplex = vec![p0.clone()];
@@ -49,7 +53,11 @@ pub fn nelder_mead(problem: &FitProblem, start: &[f64], max_iters: u64) -> Resul
         let mut v = p0.clone();
         let step = 0.2 * lay.scale[i];
         // Step into the feasible side of a bound.
-        v[i] = if v[i] + step <= lay.hi[i] { v[i] + step } else { v[i] - step };
+        v[i] = if v[i] + step <= lay.hi[i] {
+            v[i] + step
+        } else {
+            v[i] - step
+        };
         simplex.push(v);
     }
     let solver = NelderMead::new(simplex)

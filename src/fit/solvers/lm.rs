@@ -100,9 +100,19 @@ where
         Ok((state.param(p).residuals(r).cost(cost), None))
     }
 
-    fn next_iter(&mut self, problem: &mut Problem<O>, state: St) -> Result<(St, Option<KV>), Error> {
-        let p = state.get_param().ok_or_else(|| Error::msg("no param"))?.clone();
-        let r = state.get_residuals().ok_or_else(|| Error::msg("no residuals"))?.clone();
+    fn next_iter(
+        &mut self,
+        problem: &mut Problem<O>,
+        state: St,
+    ) -> Result<(St, Option<KV>), Error> {
+        let p = state
+            .get_param()
+            .ok_or_else(|| Error::msg("no param"))?
+            .clone();
+        let r = state
+            .get_residuals()
+            .ok_or_else(|| Error::msg("no residuals"))?
+            .clone();
         let cost = state.get_cost();
         let j = problem.jacobian(&p)?;
         let (lo, hi, rs, js) = problem.problem("scale", |o| {
@@ -196,4 +206,3 @@ where
         }
     }
 }
-

@@ -64,9 +64,17 @@ pub struct Outcome {
 }
 
 /// Levenberg–Marquardt from `start`: (θ, cost, iterations, converged).
-pub fn refine(problem: &FitProblem, start: &[f64], tol: f64, max_iters: u64) -> Result<(Vec<f64>, f64, u64, bool)> {
+pub fn refine(
+    problem: &FitProblem,
+    start: &[f64],
+    tol: f64,
+    max_iters: u64,
+) -> Result<(Vec<f64>, f64, u64, bool)> {
     let res = Executor::new(problem, LevenbergMarquardt::new(tol))
-        .configure(|s| s.param(DVector::from_vec(start.to_vec())).max_iters(max_iters))
+        .configure(|s| {
+            s.param(DVector::from_vec(start.to_vec()))
+                .max_iters(max_iters)
+        })
         .run()
         .map_err(from_argmin)?;
     let st = res.state();
@@ -78,7 +86,12 @@ pub fn refine(problem: &FitProblem, start: &[f64], tol: f64, max_iters: u64) -> 
         st.get_termination_status(),
         TerminationStatus::Terminated(TerminationReason::SolverConverged)
     );
-    Ok((p.as_slice().to_vec(), st.get_best_cost(), st.get_iter(), converged))
+    Ok((
+        p.as_slice().to_vec(),
+        st.get_best_cost(),
+        st.get_iter(),
+        converged,
+    ))
 }
 
 /// Global stage then refinement. A fit that ends with a non-finite cost is an error.
@@ -101,7 +114,10 @@ pub fn solve(problem: &FitProblem, s: &SolverSettings) -> Result<Outcome> {
     let mut candidates: Vec<(Vec<f64>, f64)> = Vec::new();
     let mut nm_iterations = 0;
     if s.starts == 0 {
-        candidates.push((problem.layout.start.clone(), problem.cost_at(&problem.layout.start)?));
+        candidates.push((
+            problem.layout.start.clone(),
+            problem.cost_at(&problem.layout.start)?,
+        ));
     } else {
         for start in global::start_points(problem, s.starts, s.seed) {
             match global::nelder_mead(problem, &start, s.nm_iters) {
