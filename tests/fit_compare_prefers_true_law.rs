@@ -88,4 +88,31 @@ fn janssen_data_do_not_prefer_reverse() {
         .find(|row| row["law"] == "reverse")
         .unwrap();
     assert!(rev["delta_aic"].as_f64().unwrap() > 0.0);
+    // The reverse fit to Janssen data cannot determine its band parameters: flagged.
+    let fit = &r["fits"][3];
+    assert_eq!(fit["law"], "reverse");
+    let flagged: Vec<&str> = fit["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| {
+            p["flags"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|f| f.as_str().unwrap().contains("not determined"))
+        })
+        .map(|p| p["label"].as_str().unwrap())
+        .collect();
+    eprintln!("flagged: {flagged:?}");
+    assert!(
+        flagged.contains(&"f_c") || flagged.contains(&"h_a"),
+        "{flagged:?}"
+    );
+    // ... while the per-series k stay well determined.
+    for p in fit["params"].as_array().unwrap() {
+        if p["name"] == "k" {
+            assert!(p["flags"].as_array().unwrap().is_empty(), "{p}");
+        }
+    }
 }

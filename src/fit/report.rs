@@ -142,7 +142,9 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
                 }
                 let _ = write!(extra, "boot [{}, {}]", num(b.lo68), num(b.hi68));
             }
-            let rel = if p.rel_error.is_finite() {
+            let rel = if p.rel_error > 10.0 {
+                ">1000%".into()
+            } else if p.rel_error.is_finite() {
                 format!("{:.1}%", 100.0 * p.rel_error)
             } else {
                 "—".into()
@@ -174,7 +176,16 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         );
         let w = f.params.iter().map(|p| p.label.len()).max().unwrap_or(5);
         for (i, row) in f.correlation.iter().enumerate() {
-            let cells: Vec<String> = row.iter().map(|c| format!("{c:+.2}")).collect();
+            let cells: Vec<String> = row
+                .iter()
+                .map(|c| {
+                    if c.is_finite() {
+                        format!("{c:+.2}")
+                    } else {
+                        "  —  ".into()
+                    }
+                })
+                .collect();
             let _ = writeln!(s, "    {:w$}  {}", f.params[i].label, cells.join(" "));
         }
     }

@@ -38,7 +38,8 @@ impl Covariance {
     }
 }
 
-/// Covariance from the weighted-residual Jacobian `j` at the optimum; `scale` = s².
+/// Covariance from the weighted-residual Jacobian `j` at the optimum; `scale` = s². A
+/// parameter the residuals do not depend on gets an infinite variance.
 pub fn covariance(j: &DMatrix<f64>, scale: f64) -> Covariance {
     let p = j.ncols();
     if p == 0 {
@@ -50,51 +51,68 @@ pub fn covariance(j: &DMatrix<f64>, scale: f64) -> Covariance {
             undetermined: vec![],
         };
     }
-    let norms: Vec<f64> = (0..p)
-        .map(|c| j.column(c).norm().max(f64::MIN_POSITIVE))
+    // Columns that are exactly zero (the residuals do not move with that parameter at all)
+    // are left out of the inversion: their variance is infinite, their correlations undefined.
+    let norms: Vec<f64> = (0..p).map(|c| j.column(c).norm()).collect();
+    let live: Vec<usize> = (0..p)
+        .filter(|&c| norms[c] > 0.0 && norms[c].is_finite())
         .collect();
-    let mut js = j.clone();
-    for (c, n) in norms.iter().enumerate() {
-        js.column_mut(c).scale_mut(1.0 / n);
+    let mut undetermined: Vec<bool> = (0..p).map(|c| !live.contains(&c)).collect();
+    let q = live.len();
+    let mut js = DMatrix::zeros(j.nrows(), q);
+    for (k, &c) in live.iter().enumerate() {
+        js.set_column(k, &(j.column(c) / norms[c]));
     }
-    let svd = js.svd(false, true);
-    let v_t = svd.v_t.expect("v_t requested");
-    let s = &svd.singular_values;
-    let smax = s.iter().cloned().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-    let smin = s.iter().cloned().fold(f64::INFINITY, f64::min);
-    let floor = 1e-10 * smax;
-    let mut undetermined = vec![false; p];
-    let mut inv = DMatrix::zeros(p, p);
-    for k in 0..s.len() {
-        let sk = s[k].max(floor);
-        let vk: DVector<f64> = v_t.row(k).transpose();
-        inv += &vk * vk.transpose() / (sk * sk);
-        if s[k] < SINGULAR_RATIO * smax {
-            for i in 0..p {
-                if vk[i].abs() > 0.1 {
-                    undetermined[i] = true;
+    let mut cov = DMatrix::from_element(p, p, f64::NAN);
+    for c in 0..p {
+        if undetermined[c] {
+            cov[(c, c)] = f64::INFINITY;
+        }
+    }
+    let mut condition = f64::INFINITY;
+    if q > 0 {
+        let svd = js.svd(false, true);
+        let v_t = svd.v_t.expect("v_t requested");
+        let s = &svd.singular_values;
+        let smax = s.iter().cloned().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        let smin = s.iter().cloned().fold(f64::INFINITY, f64::min);
+        let floor = 1e-10 * smax;
+        let mut inv = DMatrix::zeros(q, q);
+        for k in 0..s.len() {
+            let sk = s[k].max(floor);
+            let vk: DVector<f64> = v_t.row(k).transpose();
+            inv += &vk * vk.transpose() / (sk * sk);
+            if s[k] < SINGULAR_RATIO * smax {
+                for i in 0..q {
+                    if vk[i].abs() > 0.1 {
+                        undetermined[live[i]] = true;
+                    }
                 }
             }
         }
-    }
-    let mut cov = DMatrix::zeros(p, p);
-    for a in 0..p {
-        for b in 0..p {
-            cov[(a, b)] = scale * inv[(a, b)] / (norms[a] * norms[b]);
+        for (a, &ca) in live.iter().enumerate() {
+            for (b, &cb) in live.iter().enumerate() {
+                cov[(ca, cb)] = scale * inv[(a, b)] / (norms[ca] * norms[cb]);
+            }
+        }
+        if q == p {
+            condition = (smax / smin.max(f64::MIN_POSITIVE)).powi(2);
         }
     }
-    let mut corr = DMatrix::zeros(p, p);
+    let mut corr = DMatrix::from_element(p, p, f64::NAN);
     for a in 0..p {
         for b in 0..p {
             let d = (cov[(a, a)] * cov[(b, b)]).sqrt();
-            corr[(a, b)] = if d > 0.0 { cov[(a, b)] / d } else { 0.0 };
+            if d > 0.0 && d.is_finite() {
+                corr[(a, b)] = cov[(a, b)] / d;
+            }
         }
     }
     Covariance {
         cov,
         corr,
         scale,
-        condition: (smax / smin.max(f64::MIN_POSITIVE)).powi(2),
+        condition,
         undetermined,
     }
 }
@@ -140,8 +158,16 @@ pub fn propagate(
             (None, None) => return None,
         };
     }
-    let v = (g.transpose() * cov * &g)[(0, 0)];
-    Some(v.max(0.0).sqrt())
+    // Parameters q does not depend on do not contribute, even when their variance is infinite.
+    let mut v = 0.0;
+    for a in 0..p {
+        for b in 0..p {
+            if g[a] != 0.0 && g[b] != 0.0 {
+                v += g[a] * cov[(a, b)] * g[b];
+            }
+        }
+    }
+    v.is_finite().then(|| v.max(0.0).sqrt())
 }
 
 /// A bootstrap interval.
