@@ -86,3 +86,29 @@ fn bad_flags_exit_2() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn bad_synth_flags_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_csv = dir.path().join("s.csv");
+    let out_csv = out_csv.to_str().unwrap();
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/models/paper-experiment.toml");
+    for args in [
+        vec!["--noise", "-0.1", "--diameters", "8"],
+        vec!["--diameters", "8,x"],
+        vec!["--diameters", "8", "--heights", "5:1:1"],
+        vec!["--diameters", "8", "--realizations", "0"],
+        vec!["--diameters", "8", "--law", "linear"],
+        vec!["--diameters", "8", "--set", "xi=-2"],
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_janssen"))
+            .args(["synth", "--model", model, "--out", out_csv])
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!Path::new(out_csv).exists(), "{args:?} wrote a file");
+    }
+}

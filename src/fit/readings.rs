@@ -221,6 +221,7 @@ pub fn parse(
     let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
     let mut first_comment = true;
 
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let t = raw.trim();
