@@ -441,3 +441,80 @@ impl BoundedLeastSquares for &FitProblem<'_> {
         self.loss
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::continuum::{Column, Geometry};
+    use crate::fit::models::{Janssen, LawKind};
+    use crate::fit::readings::Point;
+
+    fn series(d: f64) -> Series {
+        let points = (1..=20)
+            .map(|i| Point {
+                height: i as f64,
+                added_mass: 10.0 * i as f64,
+                apparent_mass: 9.0 * i as f64,
+                std: Some(0.5),
+                line: i,
+            })
+            .collect();
+        Series {
+            name: format!("D={d}"),
+            column: Column::new(Geometry::Cylinder, d).unwrap(),
+            points,
+            source: "test".into(),
+            heights_derived: false,
+            masses_derived: false,
+        }
+    }
+
+    #[test]
+    fn finite_difference_jacobian_matches_the_janssen_derivative() {
+        let s = vec![series(8.0)];
+        let lay = Layout::new(&Janssen, &["a".into()], &Choices::default(), &|_, _| {
+            Ok(0.1)
+        })
+        .unwrap();
+        let prob = FitProblem::new(&Janssen, s.clone(), lay, Loss::default(), 1e-14);
+        let k = 0.1;
+        let r = prob.residuals(&[k]).unwrap();
+        let j = prob.jacobian_at(&[k], &r).unwrap();
+        for (i, p) in s[0].points.iter().enumerate() {
+            // r = (m_a − m R)/s, R = (1 − e^{−x})/x, x = (4/D) k h.
+            let c = 4.0 / 8.0 * p.height;
+            let x = c * k;
+            let dr_dx = (x * (-x).exp() - (1.0 - (-x).exp())) / (x * x);
+            let analytic = -p.added_mass * dr_dx * c / 0.5;
+            assert!((j[(i, 0)] - analytic).abs() < 1e-6 * analytic.abs(), "{i}");
+        }
+        // At the bound k = 0 the step goes inwards and the derivative is still informative.
+        let r0 = prob.residuals(&[0.0]).unwrap();
+        let j0 = prob.jacobian_at(&[0.0], &r0).unwrap();
+        assert!(j0.column(0).iter().all(|v| v.is_finite() && *v > 0.0));
+    }
+
+    #[test]
+    fn projection_keeps_h_a_below_h_star_per_series() {
+        let law = LawKind::Reverse.build(1e-8);
+        let names = vec!["a".to_string(), "b".to_string()];
+        let choices = Choices {
+            per_series: vec!["h_star".into()],
+            ..Choices::default()
+        };
+        let p = crate::continuum::Params::default();
+        let lay = Layout::new(law.as_ref(), &names, &choices, &|n, _| {
+            Ok(p.get(n).unwrap())
+        })
+        .unwrap();
+        assert_eq!(
+            lay.labels,
+            ["xi", "h_a", "h_star[a]", "h_star[b]", "f_c", "k"]
+        );
+        let mut t = vec![5.0, 12.0, 10.0, 20.0, 0.3, -0.1];
+        lay.project(&mut t);
+        // h_a = 12 > h*[a] = 10: both move to 11; then h*[b] = 20 is fine. f_c ≤ 0, k ≥ 0.
+        assert_eq!(t, vec![5.0, 11.0, 11.0, 20.0, 0.0, 0.0]);
+        assert!(lay.infeasibility(&[5.0, 1.0, 10.0, 20.0, -1.0, 0.1]) == 0.0);
+    }
+}
