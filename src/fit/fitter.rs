@@ -287,7 +287,8 @@ fn bootstrap(
     Ok(out)
 }
 
-/// Derived quantities: for `reverse`, per series max(m_a/m), max − 1, h_d and m∞, and
+/// Derived quantities: for `reverse`, per series h* (where the maximum sits), max(m_a/m),
+/// max − 1, h_d and m∞, and
 /// max − 1 at each `--predict-diameter`; for the Janssen laws, m∞ = ρA²/(P k) per series.
 fn derived(
     kind: LawKind,
@@ -322,6 +323,10 @@ fn derived(
                 let summ = |t: &[f64]| {
                     super::reverse::summary(&layout.values(&feasible(t), s), &col, cfg.rtol)
                 };
+                let hs = layout.params.iter().position(|q| q.name == "h_star");
+                push("h_star", ser.name.clone(), &|t| {
+                    hs.map(|i| layout.values(&feasible(t), s)[i])
+                });
                 push("max_ratio", ser.name.clone(), &|t| {
                     summ(t).map(|x| x.max_ratio)
                 });
