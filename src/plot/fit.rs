@@ -56,6 +56,13 @@ pub fn fit_figure(
         .fold(0.0, f64::max)
         * 1.03;
     top.x_range = Some((0.0, x_max.max(1.0)));
+    // Head room above the data for the legend (upper right).
+    let (lo, hi) = series
+        .iter()
+        .flat_map(|s| s.data.iter().map(|d| (d.1 - d.2, d.1 + d.2)))
+        .fold((1.0_f64, 1.0_f64), |(a, b), (l, h)| (a.min(l), b.max(h)));
+    let span = (hi - lo).max(0.05);
+    top.y_range = Some((lo - 0.05 * span, hi + 0.45 * span));
     bottom.x_range = top.x_range;
     let size = (SIZE.0, SIZE.1 + 260);
     render_svg(path, size, |root| {
