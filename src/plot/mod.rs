@@ -2,5 +2,6 @@
 
 pub mod continuum;
 pub mod dem;
+pub mod fit;
 pub mod style;
 pub mod xy;
