@@ -18,7 +18,10 @@ pub enum Error {
     /// A computation failed (solver did not converge, simulation blew up). Exit code 1.
     Runtime(String),
     /// Reading or writing a file failed.
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
 }
 
 /// The crate's result type.

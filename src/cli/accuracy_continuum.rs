@@ -8,5 +8,7 @@ pub struct Args {}
 
 /// Runs `janssen accuracy continuum`.
 pub fn run(_args: Args, _quiet: bool) -> Result<()> {
-    Err(Error::runtime("janssen accuracy continuum is not implemented yet"))
+    Err(Error::runtime(
+        "janssen accuracy continuum is not implemented yet",
+    ))
 }

@@ -1,12 +1,210 @@
-//! `janssen lammps` (placeholder until its issue lands).
+//! `janssen lammps`: write LAMMPS input decks (`deck`) and read LAMMPS logs and dumps back
+//! (`ingest`) into the fit toolkit's readings format and wall-force profiles.
 
+use crate::cli::util::parse_list;
 use crate::error::{Error, Result};
+use crate::io::write_atomic;
+use crate::lammps::deck3d::Deck3d;
+use crate::lammps::ingest;
+use std::path::PathBuf;
 
 /// Arguments of `janssen lammps`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Sub,
+}
+
+/// `janssen lammps` subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum Sub {
+    /// Write a LAMMPS input deck: 3D sequential deposition in a cylinder (or, later, a 2D DEM scene).
+    Deck(DeckArgs),
+    /// Read a LAMMPS log (and wall-force dumps) back into readings and wall-force profiles.
+    Ingest(IngestArgs),
+}
+
+/// Arguments of `janssen lammps deck`.
+#[derive(Debug, clap::Args)]
+pub struct DeckArgs {
+    /// Cylinder diameter D in grain diameters (3D deck).
+    #[arg(long)]
+    pub diameter: Option<f64>,
+    /// Target fill height H in grain diameters (3D deck).
+    #[arg(long)]
+    pub height: Option<f64>,
+    /// Friction coefficient, grain–grain and grain–wall.
+    #[arg(long, default_value_t = 0.2)]
+    pub mu: f64,
+    /// Seed of the insertion positions (LAMMPS random()).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u32,
+    /// Gap between the pile top and an inserted grain's bottom, in grain diameters.
+    #[arg(long, default_value_t = 0.0)]
+    pub drop_height: f64,
+    /// Grains inserted per cycle.
+    #[arg(long, default_value_t = 1)]
+    pub chunk: usize,
+    /// Fill heights at which to dump per-grain wall forces: `5,10,20` or `START:STOP:N`.
+    #[arg(long)]
+    pub dump_heights: Option<String>,
+    /// Equilibrium threshold on kinetic energy per grain (protocol: 1e-8).
+    #[arg(long, default_value_t = 1e-8)]
+    pub ke_threshold: f64,
+    /// Steps between equilibrium checks.
+    #[arg(long, default_value_t = 1000)]
+    pub check_every: u64,
+    /// Cap on steps per insertion (protocol: 100000).
+    #[arg(long, default_value_t = 100_000)]
+    pub max_steps: u64,
+    /// 2D deck from a DEM scene file (needs the DEM scene support; not available yet).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Output deck.
+    #[arg(long, default_value = "in.deposit")]
+    pub out: PathBuf,
+}
+
+/// Arguments of `janssen lammps ingest`.
+#[derive(Debug, clap::Args)]
+pub struct IngestArgs {
+    /// LAMMPS log (or captured screen output) with JANSSEN_RECORD lines.
+    pub log: PathBuf,
+    /// Folder holding the wall-force dumps named in the log's JANSSEN_DUMP lines.
+    #[arg(long)]
+    pub dumps: Option<PathBuf>,
+    /// Readings CSV to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Wall-force profile CSV (⟨F_w⟩ and f_t/(μ f_n) vs depth); needs --dumps.
+    #[arg(long)]
+    pub profile_out: Option<PathBuf>,
+    /// Series name in the readings (default lammps3d_D<D>_seed<S>).
+    #[arg(long)]
+    pub series: Option<String>,
+}
 
 /// Runs `janssen lammps`.
-pub fn run(_args: Args, _quiet: bool) -> Result<()> {
-    Err(Error::runtime("janssen lammps is not implemented yet"))
+pub fn run(args: Args, quiet: bool) -> Result<()> {
+    match args.command {
+        Sub::Deck(a) => run_deck(a, quiet),
+        Sub::Ingest(a) => run_ingest(a, quiet),
+    }
+}
+
+fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
+    // ---- 2D decks from a DEM scene: the DEM engineer's `crate::lammps::deck2d` plugs in here. ----
+    if let Some(scene) = &a.scene {
+        return Err(Error::input(
+            "--scene",
+            format!(
+                "2D decks from a DEM scene ({}) need the DEM scene support, which is not available yet",
+                scene.display()
+            ),
+            "write a 3D cylinder deck with --diameter D --height H instead",
+        ));
+    }
+    // ---- 3D cylinder deposition ----
+    let diameter = a.diameter.ok_or_else(|| {
+        Error::input(
+            "--diameter",
+            "missing cylinder diameter",
+            "give --diameter D (grain diameters), e.g. --diameter 4",
+        )
+    })?;
+    let height = a.height.ok_or_else(|| {
+        Error::input(
+            "--height",
+            "missing target fill height",
+            "give --height H (grain diameters), e.g. --height 20",
+        )
+    })?;
+    let dump_heights = match &a.dump_heights {
+        Some(t) => parse_list(t, "--dump-heights", false)?,
+        None => Vec::new(),
+    };
+    let command = std::iter::once("janssen".to_string())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let deck = Deck3d {
+        diameter,
+        height,
+        mu: a.mu,
+        seed: a.seed,
+        drop_height: a.drop_height,
+        chunk: a.chunk,
+        dump_heights,
+        ke_threshold: a.ke_threshold,
+        check_every: a.check_every,
+        max_steps: a.max_steps,
+        command,
+    };
+    let text = deck.render()?;
+    write_atomic(&a.out, text.as_bytes())?;
+    if !quiet {
+        println!(
+            "wrote {} (D = {} σ, H = {} σ, μ = {}, seed {}, at most {} insertions); run: lmp -in {}",
+            a.out.display(),
+            deck.diameter,
+            deck.height,
+            deck.mu,
+            deck.seed,
+            deck.max_cycles(),
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
+fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
+    let log = ingest::parse_log_file(&a.log)?;
+    let series = a
+        .series
+        .clone()
+        .unwrap_or_else(|| ingest::default_series(&log));
+    let csv = ingest::readings_csv(&log, &a.log.display().to_string(), &series)?;
+    write_atomic(&a.out, csv.as_bytes())?;
+    if !quiet {
+        let s = ingest::summary(&log);
+        println!(
+            "{}: {} records ({} settled), max |base + wall − n|/n = {:.3e}, max m_a/m = {:.4} at h = {:.3} σ (n = {}) -> {}",
+            a.log.display(),
+            s.records,
+            s.settled,
+            s.max_balance_error,
+            s.max_ratio,
+            s.max_ratio_height,
+            s.max_ratio_n,
+            a.out.display()
+        );
+    }
+    match (&a.dumps, &a.profile_out) {
+        (Some(dir), Some(out)) => {
+            let dumps = ingest::read_dumps(&log, dir)?;
+            let csv = ingest::profile_csv(&log, &dumps, &a.log.display().to_string())?;
+            write_atomic(out, csv.as_bytes())?;
+            if !quiet {
+                println!(
+                    "{} dumps from {} -> {}",
+                    dumps.len(),
+                    dir.display(),
+                    out.display()
+                );
+            }
+            Ok(())
+        }
+        (None, Some(_)) => Err(Error::input(
+            "--profile-out",
+            "a wall-force profile needs the dumps",
+            "add --dumps DIR (the folder where LAMMPS ran)",
+        )),
+        (Some(_), None) => Err(Error::input(
+            "--dumps",
+            "dumps given but nowhere to write the profile",
+            "add --profile-out fw.csv",
+        )),
+        (None, None) => Ok(()),
+    }
 }

@@ -53,8 +53,14 @@ pub fn parse_list(text: &str, flag: &str, log: bool) -> Result<Vec<f64>> {
         if parts.len() != 3 {
             return Err(bad("expected START:STOP:N"));
         }
-        let a: f64 = parts[0].trim().parse().map_err(|_| bad("START is not a number"))?;
-        let b: f64 = parts[1].trim().parse().map_err(|_| bad("STOP is not a number"))?;
+        let a: f64 = parts[0]
+            .trim()
+            .parse()
+            .map_err(|_| bad("START is not a number"))?;
+        let b: f64 = parts[1]
+            .trim()
+            .parse()
+            .map_err(|_| bad("STOP is not a number"))?;
         let n: usize = parts[2]
             .trim()
             .parse()
@@ -122,8 +128,14 @@ mod tests {
         assert!(parse_step_range("0:1", "--heights").is_err());
         let l = parse_list("10:1000:3", "--diameters", true).unwrap();
         assert!((l[1] - 100.0).abs() < 1e-9);
-        assert_eq!(parse_list("4,8", "--diameters", false).unwrap(), vec![4.0, 8.0]);
+        assert_eq!(
+            parse_list("4,8", "--diameters", false).unwrap(),
+            vec![4.0, 8.0]
+        );
         assert!(parse_list("4,x", "--diameters", false).is_err());
-        assert_eq!(parse_assignment("xi=2", "--set").unwrap(), ("xi".into(), 2.0));
+        assert_eq!(
+            parse_assignment("xi=2", "--set").unwrap(),
+            ("xi".into(), 2.0)
+        );
     }
 }

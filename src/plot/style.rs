@@ -35,7 +35,8 @@ where
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, size).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| crate::error::Error::runtime(e.to_string()))?;
+        root.fill(&WHITE)
+            .map_err(|e| crate::error::Error::runtime(e.to_string()))?;
         draw(&root).map_err(|e| crate::error::Error::runtime(format!("drawing failed: {e}")))?;
         root.present()
             .map_err(|e| crate::error::Error::runtime(e.to_string()))?;
