@@ -23,6 +23,22 @@ pub enum Sub {
     Deck(DeckArgs),
     /// Read a LAMMPS log (and wall-force dumps) back into readings and wall-force profiles.
     Ingest(IngestArgs),
+    /// Figures of ingested runs: m_a/m vs h, and ⟨F_w⟩ vs depth from the dumps next to each log.
+    Plot(PlotArgs),
+}
+
+/// Arguments of `janssen lammps plot`.
+#[derive(Debug, clap::Args)]
+pub struct PlotArgs {
+    /// LAMMPS logs of janssen decks (their dumps are read from the log's folder).
+    #[arg(required = true)]
+    pub logs: Vec<PathBuf>,
+    /// m_a/m vs h figure (SVG).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// ⟨F_w⟩ vs depth figure (SVG), from every dump named in the logs.
+    #[arg(long)]
+    pub fw_out: Option<PathBuf>,
 }
 
 /// Arguments of `janssen lammps deck`.
@@ -90,6 +106,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     match args.command {
         Sub::Deck(a) => run_deck(a, quiet),
         Sub::Ingest(a) => run_ingest(a, quiet),
+        Sub::Plot(a) => run_plot(a, quiet),
     }
 }
 
@@ -169,11 +186,13 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
     if !quiet {
         let s = ingest::summary(&log);
         println!(
-            "{}: {} records ({} settled), max |base + wall − n|/n = {:.3e}, max m_a/m = {:.4} at h = {:.3} σ (n = {}) -> {}",
+            "{}: {} records ({} settled), settled |base + wall − n|/n: median {:.2e}, max {:.2e}; {:.0} steps per grain; max m_a/m (settled) = {:.4} at h = {:.3} σ (n = {}) -> {}",
             a.log.display(),
             s.records,
             s.settled,
+            s.median_balance_error,
             s.max_balance_error,
+            s.steps_per_grain,
             s.max_ratio,
             s.max_ratio_height,
             s.max_ratio_n,
@@ -207,4 +226,57 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
         )),
         (None, None) => Ok(()),
     }
+}
+
+fn run_plot(a: PlotArgs, quiet: bool) -> Result<()> {
+    use crate::plot::lammps::{ratio_vs_height, wall_force_vs_depth, ProfileSeries, RatioSeries};
+    let mut ratios = Vec::new();
+    let mut profiles = Vec::new();
+    for path in &a.logs {
+        let log = ingest::parse_log_file(path)?;
+        let d = &log.deck;
+        ratios.push(RatioSeries {
+            label: format!("D = {}σ, μ = {}, seed {}", d.diameter, d.mu, d.seed),
+            points: log
+                .records
+                .iter()
+                .map(|r| (r.top, r.base_fz / r.n as f64, r.settled))
+                .collect(),
+        });
+        if a.fw_out.is_some() && !log.dumps.is_empty() {
+            let dir = path.parent().unwrap_or(std::path::Path::new("."));
+            let dir = if dir.as_os_str().is_empty() {
+                std::path::Path::new(".")
+            } else {
+                dir
+            };
+            for dump in ingest::read_dumps(&log, dir)? {
+                profiles.push(ProfileSeries {
+                    label: format!("D = {}σ, h = {:.1}σ", d.diameter, dump.top),
+                    points: ingest::profile(&dump, d.mu)
+                        .iter()
+                        .map(|b| (0.5 * (b.depth_lo + b.depth_hi), b.mean_fw, b.sem_fw))
+                        .collect(),
+                });
+            }
+        }
+    }
+    ratio_vs_height(&a.out, &ratios)?;
+    if !quiet {
+        println!("wrote {}", a.out.display());
+    }
+    if let Some(out) = &a.fw_out {
+        if profiles.is_empty() {
+            return Err(Error::input(
+                "--fw-out",
+                "none of the logs names a wall-force dump",
+                "make the decks with --dump-heights and keep the dumps next to the logs",
+            ));
+        }
+        wall_force_vs_depth(out, &profiles)?;
+        if !quiet {
+            println!("wrote {}", out.display());
+        }
+    }
+    Ok(())
 }

@@ -151,7 +151,10 @@ impl Deck3d {
                 "e.g. 1e-8 (the paper's protocol)",
             );
         }
-        if self.check_every == 0 || self.max_steps == 0 || self.max_steps % self.check_every != 0 {
+        if self.check_every == 0
+            || self.max_steps == 0
+            || !self.max_steps.is_multiple_of(self.check_every)
+        {
             return bad(
                 "--max-steps",
                 format!(

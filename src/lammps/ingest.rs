@@ -255,9 +255,11 @@ pub struct Summary {
     pub max_balance_error: f64,
     /// Max relative force-balance error over all records.
     pub max_balance_error_all: f64,
+    /// Median relative force-balance error over settled records (NaN if none).
+    pub median_balance_error: f64,
     /// Mean steps per inserted grain.
     pub steps_per_grain: f64,
-    /// Max of m_a/m over records.
+    /// Max of m_a/m over settled records (over all records if none settled).
     pub max_ratio: f64,
     /// Height (σ) of that record.
     pub max_ratio_height: f64,
@@ -272,8 +274,23 @@ pub fn summary(log: &Log) -> Summary {
     let maxe = |it: &mut dyn Iterator<Item = &Record>| {
         it.map(|x| x.balance_error()).fold(0.0_f64, f64::max)
     };
-    let best = r
+    // The maximum of m_a/m is taken over settled records (unsettled ones have grains in flight),
+    // unless none settled.
+    let pool: Vec<&Record> = if settled.is_empty() {
+        r.iter().collect()
+    } else {
+        settled.clone()
+    };
+    let mut errs: Vec<f64> = settled.iter().map(|x| x.balance_error()).collect();
+    errs.sort_by(|a, b| a.total_cmp(b));
+    let median = if errs.is_empty() {
+        f64::NAN
+    } else {
+        errs[errs.len() / 2]
+    };
+    let best = pool
         .iter()
+        .copied()
         .max_by(|a, b| {
             (a.base_fz / a.n as f64)
                 .partial_cmp(&(b.base_fz / b.n as f64))
@@ -287,6 +304,7 @@ pub fn summary(log: &Log) -> Summary {
         settled: settled.len(),
         max_balance_error: maxe(&mut settled.iter().copied()),
         max_balance_error_all: maxe(&mut r.iter()),
+        median_balance_error: median,
         steps_per_grain: steps as f64 / grains as f64,
         max_ratio: best.base_fz / best.n as f64,
         max_ratio_height: best.top,

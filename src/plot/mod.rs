@@ -1,4 +1,5 @@
 //! SVG figures with plotters. `style` holds the shared look; one file per family of figures.
 
 pub mod continuum;
+pub mod lammps;
 pub mod style;

@@ -1,0 +1,150 @@
+//! Figures of 3D LAMMPS deposition runs: m_a/m vs fill height, and wall friction vs depth.
+
+use crate::error::Result;
+use crate::plot::style::{color, e2s, render_svg, FONT, SIZE};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// One run's apparent-mass curve: (label, points (h σ, m_a/m, settled)).
+#[derive(Debug, Clone)]
+pub struct RatioSeries {
+    /// Legend label, e.g. `D = 4σ, seed 1`.
+    pub label: String,
+    /// (height σ, m_a/m, whether the record met the equilibrium threshold).
+    pub points: Vec<(f64, f64, bool)>,
+}
+
+/// One wall-force profile: (label, points (depth σ, ⟨F_w⟩ Mg, standard error Mg)).
+#[derive(Debug, Clone)]
+pub struct ProfileSeries {
+    /// Legend label, e.g. `D = 6σ, h = 20σ`.
+    pub label: String,
+    /// (depth mid-bin σ, mean vertical wall friction per wall grain Mg (+ = up), s.e.m. Mg).
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    if lo.is_finite() && hi > lo {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+/// m_a/m vs h for several runs, with the hydrostatic line m_a/m = 1. Filled markers: settled
+/// records; hollow: records whose run hit the step cap.
+pub fn ratio_vs_height(path: impl AsRef<Path>, series: &[RatioSeries]) -> Result<()> {
+    let (x0, x1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let (y0, y1) = bounds(
+        series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .chain([1.0]),
+    );
+    render_svg(path, SIZE, |root| {
+        let mut ch = ChartBuilder::on(root)
+            .caption(
+                "3D sequential deposition (LAMMPS): apparent / added mass",
+                (FONT, 22),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0.max(0.0)..x1, y0..y1)
+            .map_err(e2s)?;
+        ch.configure_mesh()
+            .x_desc("fill height h / σ")
+            .y_desc("m_a / m")
+            .label_style((FONT, 16))
+            .draw()
+            .map_err(e2s)?;
+        ch.draw_series(LineSeries::new([(x0.max(0.0), 1.0), (x1, 1.0)], BLACK))
+            .map_err(e2s)?
+            .label("hydrostatic m_a = m")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK));
+        for (k, s) in series.iter().enumerate() {
+            let c = color(k);
+            ch.draw_series(LineSeries::new(
+                s.points.iter().map(|p| (p.0, p.1)),
+                c.mix(0.5).stroke_width(1),
+            ))
+            .map_err(e2s)?
+            .label(s.label.clone())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+            ch.draw_series(s.points.iter().map(|p| {
+                let style = if p.2 { c.filled() } else { c.stroke_width(1) };
+                Circle::new((p.0, p.1), 3, style)
+            }))
+            .map_err(e2s)?;
+        }
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font((FONT, 15))
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(e2s)?;
+        Ok(())
+    })
+}
+
+/// ⟨F_w⟩ vs depth for several dumps, with ±1 standard error bars and the zero line.
+pub fn wall_force_vs_depth(path: impl AsRef<Path>, series: &[ProfileSeries]) -> Result<()> {
+    let (x0, x1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let (y0, y1) = bounds(
+        series
+            .iter()
+            .flat_map(|s| s.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2]))
+            .chain([0.0]),
+    );
+    render_svg(path, SIZE, |root| {
+        let mut ch = ChartBuilder::on(root)
+            .caption(
+                "3D LAMMPS: vertical wall friction per wall grain (+ = up)",
+                (FONT, 22),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0.max(0.0)..x1, y0..y1)
+            .map_err(e2s)?;
+        ch.configure_mesh()
+            .x_desc("depth below the pile top z / σ")
+            .y_desc("⟨F_w⟩ / Mg")
+            .label_style((FONT, 16))
+            .draw()
+            .map_err(e2s)?;
+        ch.draw_series(LineSeries::new([(x0.max(0.0), 0.0), (x1, 0.0)], BLACK))
+            .map_err(e2s)?;
+        for (k, s) in series.iter().enumerate() {
+            let c = color(k);
+            ch.draw_series(LineSeries::new(
+                s.points.iter().map(|p| (p.0, p.1)),
+                c.stroke_width(2),
+            ))
+            .map_err(e2s)?
+            .label(s.label.clone())
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
+            ch.draw_series(
+                s.points
+                    .iter()
+                    .map(|p| PathElement::new([(p.0, p.1 - p.2), (p.0, p.1 + p.2)], c)),
+            )
+            .map_err(e2s)?;
+        }
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font((FONT, 15))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(e2s)?;
+        Ok(())
+    })
+}
