@@ -17,8 +17,9 @@
 //!     top=<max z + 1/2> steps=<steps> settled=<0|1> kepg=<KE per grain> x=<x> y=<y>
 //! ```
 //!
-//! (on one line) and, the first time the top reaches each dump height, a per-grain dump of the
-//! side-wall forces. The loop ends when the top reaches the target height.
+//! (on one line) and, at the first settled record whose top reaches each dump height, a
+//! per-grain dump of the side-wall forces. The loop ends at the first settled record whose top
+//! reaches the target height (an unsettled record's top may include a grain in flight).
 //!
 //! Wall forces come from the `contacts` keyword of `fix wall/gran` (present in Debian's LAMMPS
 //! 29 Sep 2021): a per-atom array whose column 1 is non-zero for a grain touching the wall and
@@ -48,7 +49,8 @@ pub const DT: f64 = 1.0e-4;
 pub struct Deck3d {
     /// Cylinder diameter D (σ); the side wall has radius D/2. Must exceed 1.
     pub diameter: f64,
-    /// Target fill height H (σ): the loop stops once the pile top (max z + 1/2) reaches it.
+    /// Target fill height H (σ): the loop stops at the first settled record whose pile top
+    /// (max z + 1/2) reaches it.
     pub height: f64,
     /// Friction coefficient μ, grain–grain and grain–wall.
     pub mu: f64,
@@ -58,7 +60,8 @@ pub struct Deck3d {
     pub drop_height: f64,
     /// Grains inserted per cycle (stacked 1σ apart).
     pub chunk: usize,
-    /// Fill heights (σ) at which the per-grain wall forces are dumped (first record with top ≥ h).
+    /// Fill heights (σ) at which the per-grain wall forces are dumped (first settled record with
+    /// top ≥ h).
     pub dump_heights: Vec<f64>,
     /// Equilibrium threshold on kinetic energy per grain (Mgσ), translational + rotational.
     pub ke_threshold: f64,
@@ -333,13 +336,13 @@ impl Deck3d {
         for (k, &h) in self.dump_heights.iter().enumerate() {
             let name = Self::dump_name(h);
             w(&format!(
-                "  if \"${{top}} >= {} && ${{dumped{k}}} == 0\" then \"write_dump all custom {name} id x y z radius f_side[1] f_side[2] f_side[3] f_side[4] v_fn v_fphi modify sort id format float %.12g\" \"variable dumped{k} equal 1\" \"print 'JANSSEN_DUMP file={name} h={} i=${{i}} n=$(count(all)) top=${{top}}'\"",
+                "  if \"${{top}} >= {} && ${{settled}} == 1 && ${{dumped{k}}} == 0\" then \"write_dump all custom {name} id x y z radius f_side[1] f_side[2] f_side[3] f_side[4] v_fn v_fphi modify sort id format float %.12g\" \"variable dumped{k} equal 1\" \"print 'JANSSEN_DUMP file={name} h={} i=${{i}} n=$(count(all)) top=${{top}}'\"",
                 fmt_num(h),
                 fmt_num(h)
             ));
         }
         w(&format!(
-            "  if \"${{top}} >= {}\" then \"jump SELF done\"",
+            "  if \"${{top}} >= {} && ${{settled}} == 1\" then \"jump SELF done\"",
             fmt_num(self.height)
         ));
         w("next i");
