@@ -616,8 +616,10 @@ JANSSEN_DUMP file=wall_h1.dump h=1 i=2 n=2 top=1.7\n";
         assert_eq!(log.records[1].line, 5);
         assert!(!log.done);
         let s = summary(&log);
-        assert!((s.max_ratio - 1.05).abs() < 1e-12);
-        assert_eq!(s.max_ratio_n, 2);
+        // The unsettled record (m_a/m = 1.05) does not count for the maximum.
+        assert!((s.max_ratio - 0.999999999).abs() < 1e-15);
+        assert_eq!(s.max_ratio_n, 1);
+        assert_eq!(s.settled, 1);
         assert!(s.max_balance_error < 1e-8);
     }
 
