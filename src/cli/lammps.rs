@@ -99,6 +99,9 @@ pub struct IngestArgs {
     /// Series name in the readings (default lammps3d_D<D>_seed<S>).
     #[arg(long)]
     pub series: Option<String>,
+    /// Keep only records that met the equilibrium threshold (drop those that hit the step cap).
+    #[arg(long)]
+    pub settled_only: bool,
 }
 
 /// Runs `janssen lammps`.
@@ -176,17 +179,32 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
 }
 
 fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
-    let log = ingest::parse_log_file(&a.log)?;
+    let mut log = ingest::parse_log_file(&a.log)?;
+    let s = ingest::summary(&log);
+    if a.settled_only {
+        log.records.retain(|r| r.settled);
+        if log.records.is_empty() {
+            return Err(Error::input(
+                a.log.display().to_string(),
+                "no record met the equilibrium threshold",
+                "drop --settled-only, or rerun with a larger --max-steps",
+            ));
+        }
+    }
     let series = a
         .series
         .clone()
         .unwrap_or_else(|| ingest::default_series(&log));
-    let csv = ingest::readings_csv(&log, &a.log.display().to_string(), &series)?;
+    let source = if a.settled_only {
+        format!("{} (settled records only)", a.log.display())
+    } else {
+        a.log.display().to_string()
+    };
+    let csv = ingest::readings_csv(&log, &source, &series)?;
     write_atomic(&a.out, csv.as_bytes())?;
     if !quiet {
-        let s = ingest::summary(&log);
         println!(
-            "{}: {} records ({} settled), settled |base + wall − n|/n: median {:.2e}, max {:.2e}; {:.0} steps per grain; max m_a/m (settled) = {:.4} at h = {:.3} σ (n = {}) -> {}",
+            "{}: {} records ({} settled), settled |base + wall − n|/n: median {:.2e}, max {:.2e}; {:.0} steps per grain; max m_a/m (settled) = {:.4} at h = {:.3} σ (n = {}) -> {}{}",
             a.log.display(),
             s.records,
             s.settled,
@@ -196,7 +214,12 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
             s.max_ratio,
             s.max_ratio_height,
             s.max_ratio_n,
-            a.out.display()
+            a.out.display(),
+            if a.settled_only {
+                format!(" ({} settled records)", log.records.len())
+            } else {
+                String::new()
+            }
         );
     }
     match (&a.dumps, &a.profile_out) {
