@@ -3,5 +3,6 @@
 pub mod continuum;
 pub mod dem;
 pub mod fit;
+pub mod lammps;
 pub mod style;
 pub mod xy;
