@@ -52,9 +52,20 @@ pub fn characteristic_heights(model: &Path, diameters: &[f64], out: &Path) -> Re
         "height / σ",
     );
     p.x_log = true;
-    p.series.push(Series::new("h_a (m_a/m leaves 1)", ha, Mark::LinePoints, 0));
-    p.series.push(Series::new("h* (maximum of m_a/m)", hs, Mark::LinePoints, 1));
-    p.series.push(Series::new("h_d (m_a/m back to 1)", hd, Mark::LinePoints, 2));
+    p.series
+        .push(Series::new("h_a (m_a/m leaves 1)", ha, Mark::LinePoints, 0));
+    p.series.push(Series::new(
+        "h* (maximum of m_a/m)",
+        hs,
+        Mark::LinePoints,
+        1,
+    ));
+    p.series.push(Series::new(
+        "h_d (m_a/m back to 1)",
+        hd,
+        Mark::LinePoints,
+        2,
+    ));
     p.legend_upper = false;
     p.save(out)
 }
