@@ -116,3 +116,58 @@ fn one_sigma_intervals_cover_the_truth_in_55_to_80_percent_over_40_seeds() {
     eprintln!("coverage: {hit}/{all} = {frac:.3}");
     assert!((0.55..=0.80).contains(&frac), "coverage {frac}");
 }
+
+/// The 2D DEM's geometry: a slot (P/A = 2/W), the paper's simulation set, all five shared.
+#[test]
+fn slot_twin_recovers_the_simulation_set() {
+    let truth = Params::default();
+    let spec = SynthSpec {
+        law: LawKind::Reverse,
+        geometry: Geometry::Slot,
+        diameters: vec![6.0, 10.0, 20.0],
+        heights: (1..=80).map(|i| 0.5 * i as f64).collect(),
+        noise: 0.02,
+        height_jitter: 0.0,
+        realizations: 3,
+        seed: 31,
+        phi: 0.6,
+        rtol: 1e-8,
+    };
+    let series = generate(&spec, &|_| Ok(values(&truth))).unwrap();
+    let start = Params {
+        xi: 4.0,
+        h_a: 7.0,
+        h_star: 9.0,
+        f_c: -0.5,
+        k: 0.1,
+        ..truth
+    };
+    let cfg = FitConfig {
+        choices: Choices::default(),
+        starts: StartValues {
+            per_series: vec![start; 3],
+            z0: 10.0,
+        },
+        loss: Default::default(),
+        solver: SolverSettings {
+            starts: 2,
+            ..SolverSettings::default()
+        },
+        rtol: 1e-8,
+        bootstrap: 0,
+        bootstrap_seed: 0,
+        predict_diameters: vec![],
+    };
+    let r = fit(LawKind::Reverse, &series, &cfg).unwrap();
+    for e in &r.params {
+        let t = truth.get(&e.name).unwrap();
+        eprintln!("{}: {:.4} ± {:.4} (truth {t})", e.label, e.value, e.se);
+        assert!(
+            (e.value - t).abs() < 3.0 * e.se,
+            "{}: {} ± {}, truth {t}",
+            e.label,
+            e.value,
+            e.se
+        );
+    }
+}
