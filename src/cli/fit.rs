@@ -49,10 +49,10 @@ pub struct Options {
     /// Column size in σ for files with no diameter column or comment.
     #[arg(long)]
     pub diameter: Option<f64>,
-    /// Grain diameter in mm (lab units; overrides the model file's [grain]).
+    /// Grain diameter in mm (lab units; overrides the model file's `[grain]`).
     #[arg(long)]
     pub grain_diameter_mm: Option<f64>,
-    /// Grain mass in mg (lab units; overrides the model file's [grain]).
+    /// Grain mass in mg (lab units; overrides the model file's `[grain]`).
     #[arg(long)]
     pub grain_mass_mg: Option<f64>,
     /// Also fit these parameters (e.g. phi, a, b). Repeatable or comma-separated.
