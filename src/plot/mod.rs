@@ -4,5 +4,6 @@ pub mod continuum;
 pub mod dem;
 pub mod fit;
 pub mod lammps;
+pub mod studies;
 pub mod style;
 pub mod xy;
