@@ -14,6 +14,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
+/// One step in this many is timed per stage.
+const TIMER_EVERY: u64 = 16;
+
 /// The closed set of terms an engine may contain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum Term {
@@ -399,7 +402,17 @@ impl Engine {
         if !self.forces_ready {
             self.setup();
         }
-        let t0 = Instant::now();
+        // Stage timers sample one step in TIMER_EVERY (clock reads cost ~100 ns per step,
+        // a lot for small piles); the sampled times are scaled up.
+        if self.step % TIMER_EVERY == 0 {
+            self.step_impl::<true>();
+        } else {
+            self.step_impl::<false>();
+        }
+    }
+
+    fn step_impl<const TIMED: bool>(&mut self) {
+        let t0 = TIMED.then(Instant::now);
         if self.flags.rotation {
             integrator::initial_integrate::<true>(
                 self.dt,
@@ -429,13 +442,13 @@ impl Engine {
                 &self.cirot,
             );
         }
-        let t1 = Instant::now();
+        let t1 = TIMED.then(Instant::now);
         if self.list.needs_rebuild(&self.x, &self.y) {
             self.rebuild();
         }
-        let t2 = Instant::now();
+        let t2 = TIMED.then(Instant::now);
         self.compute_forces(true);
-        let t3 = Instant::now();
+        let t3 = TIMED.then(Instant::now);
         if self.flags.rotation {
             integrator::final_integrate::<true>(
                 &mut self.vx,
@@ -459,11 +472,14 @@ impl Engine {
                 &self.cirot,
             );
         }
-        let t4 = Instant::now();
+        let t4 = TIMED.then(Instant::now);
         self.step += 1;
-        self.timers.integrate += (t1 - t0).as_secs_f64() + (t4 - t3).as_secs_f64();
-        self.timers.neighbours += (t2 - t1).as_secs_f64();
-        self.timers.forces += (t3 - t2).as_secs_f64();
+        if let (Some(t0), Some(t1), Some(t2), Some(t3), Some(t4)) = (t0, t1, t2, t3, t4) {
+            let k = TIMER_EVERY as f64;
+            self.timers.integrate += k * ((t1 - t0).as_secs_f64() + (t4 - t3).as_secs_f64());
+            self.timers.neighbours += k * (t2 - t1).as_secs_f64();
+            self.timers.forces += k * (t3 - t2).as_secs_f64();
+        }
     }
 
     /// Runs `n` steps without checks.
@@ -505,6 +521,7 @@ impl Engine {
         );
         let (fx, fy) = (&mut self.fx[..n], &mut self.fy[..n]);
         let (om, tq) = (&self.omega[..], &mut self.torque[..]);
+        assert!(!R || (om.len() == n && tq.len() == n));
         for i in 0..n {
             let (xi, yi, vxi, vyi, radi) = (x[i], y[i], vx[i], vy[i], rad[i]);
             let omi = if R { om[i] } else { 0.0 };
@@ -536,7 +553,12 @@ impl Engine {
                     continue;
                 }
                 let (vxj, vyj) = unsafe { (*vx.get_unchecked(j), *vy.get_unchecked(j)) };
-                let wsum = if R { radi * omi + radj * om[j] } else { 0.0 };
+                // SAFETY: with R, ω has one entry per disk.
+                let wsum = if R {
+                    radi * omi + radj * unsafe { *om.get_unchecked(j) }
+                } else {
+                    0.0
+                };
                 let shear = if F {
                     list.touch[k] = true;
                     &mut list.shear[k]
@@ -565,7 +587,8 @@ impl Engine {
                 }
                 if R {
                     tqi -= radi * c.tor3;
-                    tq[j] -= radj * c.tor3;
+                    // SAFETY: with R, the torque array has one entry per disk.
+                    unsafe { *tq.get_unchecked_mut(j) -= radj * c.tor3 };
                 }
             }
             fx[i] = fxi;
