@@ -404,7 +404,7 @@ impl Engine {
         }
         // Stage timers sample one step in TIMER_EVERY (clock reads cost ~100 ns per step,
         // a lot for small piles); the sampled times are scaled up.
-        if self.step % TIMER_EVERY == 0 {
+        if self.step.is_multiple_of(TIMER_EVERY) {
             self.step_impl::<true>();
         } else {
             self.step_impl::<false>();
