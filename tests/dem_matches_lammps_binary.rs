@@ -10,7 +10,7 @@ use common::scene;
 use janssen::dem::Engine;
 use janssen::lammps::deck2d::{lmp_available, read_last_frame, run_lmp, write_deck, DeckOptions};
 
-fn compare(text: &str, steps: u64) -> (f64, f64) {
+fn compare(text: &str, steps: u64) -> (f64, f64, Vec<[f64; 5]>) {
     let dir = tempfile::tempdir().unwrap();
     let s = scene(text);
     let mut e = Engine::from_scene(&s).unwrap();
@@ -40,7 +40,7 @@ fn compare(text: &str, steps: u64) -> (f64, f64) {
             dv = dv.max((a[4] - e.omega[i]).abs());
         }
     }
-    (dx, dv)
+    (dx, dv, f.atoms)
 }
 
 #[test]
@@ -52,7 +52,7 @@ fn settling_slot_agrees_with_lmp() {
     let text = "name = \"lmp-compare\"\nseed = 3\n[container]\nwidth = 5.0\n\
         [generator]\nkind = \"lattice\"\nn = 40\npolydispersity = 0.1\n\
         [[particles]]\nx = 2.5\ny = 14.0\nvx = 0.3\nvy = -2.0\nomega = 1.5\n";
-    let (dx, dv) = compare(text, 20000);
+    let (dx, dv, _) = compare(text, 20000);
     eprintln!("lmp vs engine after 20000 steps (40+1 disks, friction, rotation, walls): max |Δx| = {dx:.3e}, max |Δv| = {dv:.3e}");
     assert!(dx < 1e-10, "positions differ by {dx}");
 }
@@ -63,18 +63,25 @@ fn collisions_agree_with_lmp_bitwise() {
         eprintln!("SKIPPED: lmp is not on PATH");
         return;
     }
-    // Two-body collision and a wall collision: a single force per disk, so the sums cannot
-    // be reordered and agreement must be exact.
-    let base = "[material]\ndensity=1.0\ngamma_t=0.0\nmu=0.0\n[effects]\ngravity=false\nfriction=false\nwall_friction=false\n";
+    // The PHYSICS.md restitution protocols run in lmp itself (e_n from the dump must be the
+    // table's numbers) and in the engine: a single force per disk, so the sums cannot be
+    // reordered and agreement must be exact.
+    let base = "[integrator]\ndt=1e-4\n[material]\ndensity=1.0\ngamma_t=0.0\nmu=0.0\n[effects]\ngravity=false\nfriction=false\nwall_friction=false\n";
     let pair = format!("{base}[container]\nside_walls=false\nbottom=false\n[[particles]]\nx=3.0\ny=5.0\nvx=0.5\n[[particles]]\nx=4.0\ny=5.0\nvx=-0.5\n");
-    let (dx, dv) = compare(&pair, 200);
+    let (dx, dv, lmp) = compare(&pair, 200);
+    let e_lmp = -(lmp[0][2] - lmp[1][2]);
+    eprintln!("lmp disk-disk e_n = {e_lmp:.8} (PHYSICS.md: 0.90008751)");
+    assert!((e_lmp - 0.90008751).abs() < 5e-9);
     eprintln!("pair collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);
     assert_eq!(dv, 0.0);
     let wall = format!(
         "{base}[container]\nside_walls=false\nbottom=true\n[[particles]]\nx=3.0\ny=0.6\nvy=-1.0\n"
     );
-    let (dx, dv) = compare(&wall, 1200);
+    let (dx, dv, lmp) = compare(&wall, 1200);
+    let e_lmp = lmp[0][3];
+    eprintln!("lmp disk-wall e_n = {e_lmp:.8} (PHYSICS.md: 0.85681827)");
+    assert!((e_lmp - 0.85681827).abs() < 5e-9);
     eprintln!("wall collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);
     assert_eq!(dv, 0.0);
