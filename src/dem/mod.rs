@@ -5,6 +5,7 @@
 //! - [`normal`], [`tangential`], [`contact`]: the contact law, split by role;
 //! - [`walls`], [`neighbours`], [`integrator`]: geometry, Verlet/brute lists, time stepping;
 //! - [`engine`]: the engine assembled from a scene (only the terms asked for);
+//! - [`observe`]: contacts, energies, forces, safety checks;
 //! - [`protocols`]: run, relax, FIRE, deposit, add-one;
 //! - [`output`]: final.csv, summary.json, contacts, LAMMPS dumps, checkpoints;
 //! - [`accuracy`]: what accuracy costs in time.
@@ -15,6 +16,7 @@ pub mod engine;
 pub mod integrator;
 pub mod neighbours;
 pub mod normal;
+pub mod observe;
 pub mod output;
 pub mod protocols;
 pub mod scene;

@@ -264,6 +264,9 @@ pub struct Protocol {
     pub insert_polydispersity: f64,
     /// deposit: initial downward speed of an inserted disk [√(gσ)].
     pub insert_speed: f64,
+    /// deposit: where a disk is inserted: "uniform" (x uniform in [R, W − R]) or "center"
+    /// (x = W/2).
+    pub insert_rule: String,
     /// add-one: the disk to add (x, y, diameter) — y is ignored when `add_on_top`.
     pub add_x: f64,
     /// add-one: y of the added disk [σ].
@@ -289,6 +292,7 @@ impl Default for Protocol {
             insert_diameter: 1.0,
             insert_polydispersity: 0.0,
             insert_speed: 0.0,
+            insert_rule: "uniform".into(),
             add_x: 0.0,
             add_y: 0.0,
             add_diameter: 1.0,
@@ -551,6 +555,13 @@ impl Scene {
         )?;
         pos("protocol.insert_diameter", p.insert_diameter, "e.g. 1")?;
         pos("protocol.add_diameter", p.add_diameter, "e.g. 1")?;
+        if p.insert_rule != "uniform" && p.insert_rule != "center" {
+            return Err(Error::input(
+                loc("protocol.insert_rule"),
+                format!("unknown insertion rule '{}'", p.insert_rule),
+                "allowed: \"uniform\", \"center\"",
+            ));
+        }
         if !(0.0..0.9).contains(&p.insert_polydispersity) {
             return Err(Error::input(
                 loc("protocol.insert_polydispersity"),

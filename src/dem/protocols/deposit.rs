@@ -31,6 +31,8 @@ pub struct DepositParams {
     pub polydispersity: f64,
     /// Initial downward speed.
     pub speed: f64,
+    /// Insert at the slot centre instead of a uniform random x.
+    pub center: bool,
     /// Scene seed.
     pub seed: u64,
     /// Equilibrium thresholds.
@@ -47,6 +49,7 @@ impl DepositParams {
             diameter: p.insert_diameter,
             polydispersity: p.insert_polydispersity,
             speed: p.insert_speed,
+            center: p.insert_rule == "center",
             seed: scene.seed,
             relax: RelaxParams::from_scene(scene),
         }
@@ -144,7 +147,7 @@ pub fn insert(eng: &mut Engine, p: &DepositParams, n: usize) {
     let d = p.diameter * (1.0 + p.polydispersity * (2.0 * u - 1.0));
     let r = 0.5 * d;
     let w = eng.walls.width;
-    let x = r + (w - d) * v;
+    let x = if p.center { 0.5 * w } else { r + (w - d) * v };
     let y = eng.top() + p.drop_height + r;
     eng.add_disk(x, y, d, 0.0, -p.speed, 0.0);
 }
