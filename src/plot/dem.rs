@@ -1,4 +1,5 @@
-//! DEM figures: a snapshot of the disks in the slot (coloured by contact count) and the
+//! DEM figures: a snapshot of the disks in the slot (coloured by contact count, with the
+//! force network) and the
 //! accuracy-vs-cost figure of `janssen accuracy dem`.
 
 use crate::dem::Engine;
@@ -13,13 +14,23 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
     let w = eng.walls.width;
     let top = eng.top().max(1.0);
     let (x0, x1) = (-0.5, w + 0.5);
-    let (y0, y1) = (-0.5, top + 0.5);
-    // Keep σ square: pick the figure height from the aspect ratio.
+    let (y0, y1) = (-0.5, top + 0.5 + 0.35 * (w + 1.0)); // headroom for the legend
+                                                         // Keep σ square: pick the figure height from the aspect ratio.
     let plot_w = 560.0;
     let plot_h = (plot_w * (y1 - y0) / (x1 - x0)).clamp(200.0, 1400.0);
     let size = (plot_w as u32 + 140, plot_h as u32 + 110);
     let mut ncont = vec![0usize; n];
-    for c in eng.contacts() {
+    let contacts = eng.contacts();
+    // Force network: pair contacts as segments between centres, width ∝ |F_n|; the strongest
+    // 5 % (paper Fig. 2c/d) in a second colour.
+    let mut chains: Vec<(usize, usize, f64)> = contacts
+        .iter()
+        .filter_map(|c| c.j.map(|j| (c.i, j, c.fn_xy[0].hypot(c.fn_xy[1]))))
+        .collect();
+    chains.sort_by(|a, b| b.2.partial_cmp(&a.2).unwrap_or(std::cmp::Ordering::Equal));
+    let fmax = chains.first().map(|c| c.2).unwrap_or(1.0).max(1e-300);
+    let n_top = (chains.len() as f64 * 0.05).ceil() as usize;
+    for c in &contacts {
         ncont[c.i] += 1;
         if let Some(j) = c.j {
             ncont[j] += 1;
@@ -80,6 +91,52 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
                 .map_err(e2s)?
                 .label(label)
                 .legend(move |(x, y)| Circle::new((x + 9, y), 6, col.mix(0.55).filled()));
+        }
+        let seg = |k: usize, i: usize, j: usize, f: f64| {
+            let col = if k < n_top {
+                RGBColor(200, 0, 0)
+            } else {
+                RGBColor(40, 40, 40)
+            };
+            let w = (1.0 + 5.0 * f / fmax).round() as u32;
+            PathElement::new(
+                vec![(eng.x[i], eng.y[i]), (eng.x[j], eng.y[j])],
+                col.stroke_width(w),
+            )
+        };
+        if !chains.is_empty() {
+            chart
+                .draw_series(
+                    chains
+                        .iter()
+                        .enumerate()
+                        .skip(n_top)
+                        .map(|(k, c)| seg(k, c.0, c.1, c.2)),
+                )
+                .map_err(e2s)?
+                .label("contact force (width ∝ |F_n|)")
+                .legend(|(x, y)| {
+                    PathElement::new(
+                        vec![(x, y), (x + 18, y)],
+                        RGBColor(40, 40, 40).stroke_width(2),
+                    )
+                });
+            chart
+                .draw_series(
+                    chains
+                        .iter()
+                        .enumerate()
+                        .take(n_top)
+                        .map(|(k, c)| seg(k, c.0, c.1, c.2)),
+                )
+                .map_err(e2s)?
+                .label("strongest 5 %")
+                .legend(|(x, y)| {
+                    PathElement::new(
+                        vec![(x, y), (x + 18, y)],
+                        RGBColor(200, 0, 0).stroke_width(4),
+                    )
+                });
         }
         chart
             .configure_series_labels()
