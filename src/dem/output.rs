@@ -310,3 +310,41 @@ pub fn fnv1a(text: &str) -> u64 {
     }
     h
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checkpoint_round_trips_bit_for_bit() {
+        let s = crate::dem::Scene::parse(
+            "[container]\nwidth = 4.0\n[generator]\nkind = \"lattice\"\nn = 12\npolydispersity = 0.1\n",
+            "t.toml",
+            &[],
+        )
+        .unwrap();
+        let mut e = Engine::from_scene(&s).unwrap();
+        e.run(20_000);
+        let ck = Checkpoint {
+            scene_hash: 42,
+            done: 3,
+            state: e.snapshot(),
+            rows: vec!["1,2".into(), "é,ü".into()],
+            wall_rows: vec![],
+        };
+        assert!(
+            !ck.state.pair_history.is_empty(),
+            "test needs touching pairs"
+        );
+        let back = Checkpoint::from_bytes(&ck.to_bytes()).unwrap();
+        assert_eq!(back, ck);
+        // an engine restored from it continues exactly like the original
+        let mut f = e.clone();
+        f.restore(&back.state);
+        e.run(500);
+        f.run(500);
+        assert_eq!(e.x, f.x);
+        assert_eq!(e.omega, f.omega);
+        assert!(Checkpoint::from_bytes(&ck.to_bytes()[..40]).is_err());
+    }
+}

@@ -101,7 +101,7 @@ pub fn write_deck(engine: &Engine, dir: &Path, opts: &DeckOptions) -> Result<std
     );
     let _ = writeln!(
         d,
-        "units lj\ndimension 2\nboundary f f p\natom_style sphere\ncomm_modify vel yes"
+        "units lj\ndimension 2\nboundary m m p\natom_style sphere\ncomm_modify vel yes"
     );
     let _ = writeln!(d, "read_data {}", opts.data_file);
     for i in 0..n {
