@@ -78,6 +78,13 @@ impl Drop for Spinner {
 /// Runs `janssen simulate`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     let scene = Scene::load(&args.scene, &args.set)?;
+    if args.resume && scene.protocol.kind != "deposit" {
+        return Err(Error::input(
+            "--resume",
+            format!("protocol '{}' does not checkpoint", scene.protocol.kind),
+            "only kind = \"deposit\" runs can be resumed; drop --resume",
+        ));
+    }
     let out = args.out.clone();
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     let mut eng = Engine::from_scene(&scene)?;
