@@ -2,7 +2,10 @@
 //! bit-identical initial states must agree to round-off: gran/hooke/history with friction and
 //! rotation, side walls and floor with wall friction, gravity, `nve/sphere disc`. Forces are
 //! summed in a different order in the two codes, so agreement is to round-off, not bits; the
-//! collisions amplify round-off slowly, so the run is kept short (0.2 time units).
+//! collisions amplify round-off exponentially (measured on a 30-disk settling slot: 0 at 2.5
+//! time units, 2e-12 at 3, 3e-9 at 3.5, 2e-6 at 4 without rotation; faster with rotation, where
+//! a Coulomb-cap branch flip turns round-off into an O(dt) difference), so the runs stop at
+//! 2–2.5 time units, before the amplification.
 //! Skipped, with a printed reason, when `lmp` is not on PATH.
 
 mod common;
@@ -85,4 +88,24 @@ fn collisions_agree_with_lmp_bitwise() {
     eprintln!("wall collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);
     assert_eq!(dv, 0.0);
+}
+
+#[test]
+fn reduced_scenes_agree_with_lmp() {
+    if !lmp_available() {
+        eprintln!("SKIPPED: lmp is not on PATH");
+        return;
+    }
+    // The deck's other branches: no rotation (`fix nve`), no friction (μ = 0 in LAMMPS, no
+    // tangential term here), no damping (γ = 0), no gravity with moving disks.
+    let base = "seed = 8\n[container]\nwidth = 5.0\n[generator]\nkind = \"lattice\"\nn = 30\npolydispersity = 0.1\n";
+    for extra in [
+        "[effects]\nrotation = false\n",
+        "[effects]\nfriction = false\nwall_friction = false\n",
+        "[effects]\ndamping = false\nfriction = false\nwall_friction = false\nrotation = false\n",
+    ] {
+        let (dx, _, _) = compare(&format!("{base}{extra}"), 25000);
+        eprintln!("{}: max |Δx| = {dx:.3e}", extra.replace('\n', " "));
+        assert!(dx < 1e-10, "{extra}: {dx}");
+    }
 }
