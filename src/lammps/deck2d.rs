@@ -37,6 +37,19 @@ impl Default for DeckOptions {
     }
 }
 
+/// Writes the deck of a scene's initial state (explicit, CSV and generated disks), running
+/// `protocol.steps` steps with the scene's skin; returns the deck path.
+pub fn write_scene_deck(scene: &crate::dem::Scene, dir: &Path) -> Result<std::path::PathBuf> {
+    let eng = Engine::from_scene(scene)?;
+    let opts = DeckOptions {
+        steps: scene.protocol.steps,
+        dump_every: scene.protocol.steps.max(1),
+        skin: scene.integrator.skin,
+        ..Default::default()
+    };
+    write_deck(&eng, dir, &opts)
+}
+
 /// Writes `in.deck` and the data file into `dir`; returns the deck path.
 pub fn write_deck(engine: &Engine, dir: &Path, opts: &DeckOptions) -> Result<std::path::PathBuf> {
     let n = engine.n();
