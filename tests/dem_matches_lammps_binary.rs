@@ -2,7 +2,10 @@
 //! bit-identical initial states must agree to round-off: gran/hooke/history with friction and
 //! rotation, side walls and floor with wall friction, gravity, `nve/sphere disc`. Forces are
 //! summed in a different order in the two codes, so agreement is to round-off, not bits; the
-//! collisions amplify round-off slowly, so the run is kept short (0.2 time units).
+//! collisions amplify round-off exponentially (measured on a 30-disk settling slot: 0 at 2.5
+//! time units, 2e-12 at 3, 3e-9 at 3.5, 2e-6 at 4 without rotation; faster with rotation, where
+//! a Coulomb-cap branch flip turns round-off into an O(dt) difference), so the runs stop at
+//! 2–2.5 time units, before the amplification.
 //! Skipped, with a printed reason, when `lmp` is not on PATH.
 
 mod common;
@@ -10,7 +13,7 @@ use common::scene;
 use janssen::dem::Engine;
 use janssen::lammps::deck2d::{lmp_available, read_last_frame, run_lmp, write_deck, DeckOptions};
 
-fn compare(text: &str, steps: u64) -> (f64, f64) {
+fn compare(text: &str, steps: u64) -> (f64, f64, Vec<[f64; 5]>) {
     let dir = tempfile::tempdir().unwrap();
     let s = scene(text);
     let mut e = Engine::from_scene(&s).unwrap();
@@ -40,7 +43,7 @@ fn compare(text: &str, steps: u64) -> (f64, f64) {
             dv = dv.max((a[4] - e.omega[i]).abs());
         }
     }
-    (dx, dv)
+    (dx, dv, f.atoms)
 }
 
 #[test]
@@ -52,7 +55,7 @@ fn settling_slot_agrees_with_lmp() {
     let text = "name = \"lmp-compare\"\nseed = 3\n[container]\nwidth = 5.0\n\
         [generator]\nkind = \"lattice\"\nn = 40\npolydispersity = 0.1\n\
         [[particles]]\nx = 2.5\ny = 14.0\nvx = 0.3\nvy = -2.0\nomega = 1.5\n";
-    let (dx, dv) = compare(text, 20000);
+    let (dx, dv, _) = compare(text, 20000);
     eprintln!("lmp vs engine after 20000 steps (40+1 disks, friction, rotation, walls): max |Δx| = {dx:.3e}, max |Δv| = {dv:.3e}");
     assert!(dx < 1e-10, "positions differ by {dx}");
 }
@@ -63,19 +66,46 @@ fn collisions_agree_with_lmp_bitwise() {
         eprintln!("SKIPPED: lmp is not on PATH");
         return;
     }
-    // Two-body collision and a wall collision: a single force per disk, so the sums cannot
-    // be reordered and agreement must be exact.
-    let base = "[material]\ndensity=1.0\ngamma_t=0.0\nmu=0.0\n[effects]\ngravity=false\nfriction=false\nwall_friction=false\n";
+    // The PHYSICS.md restitution protocols run in lmp itself (e_n from the dump must be the
+    // table's numbers) and in the engine: a single force per disk, so the sums cannot be
+    // reordered and agreement must be exact.
+    let base = "[integrator]\ndt=1e-4\n[material]\ndensity=1.0\ngamma_t=0.0\nmu=0.0\n[effects]\ngravity=false\nfriction=false\nwall_friction=false\n";
     let pair = format!("{base}[container]\nside_walls=false\nbottom=false\n[[particles]]\nx=3.0\ny=5.0\nvx=0.5\n[[particles]]\nx=4.0\ny=5.0\nvx=-0.5\n");
-    let (dx, dv) = compare(&pair, 200);
+    let (dx, dv, lmp) = compare(&pair, 200);
+    let e_lmp = -(lmp[0][2] - lmp[1][2]);
+    eprintln!("lmp disk-disk e_n = {e_lmp:.8} (PHYSICS.md: 0.90008751)");
+    assert!((e_lmp - 0.90008751).abs() < 5e-9);
     eprintln!("pair collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);
     assert_eq!(dv, 0.0);
     let wall = format!(
         "{base}[container]\nside_walls=false\nbottom=true\n[[particles]]\nx=3.0\ny=0.6\nvy=-1.0\n"
     );
-    let (dx, dv) = compare(&wall, 1200);
+    let (dx, dv, lmp) = compare(&wall, 1200);
+    let e_lmp = lmp[0][3];
+    eprintln!("lmp disk-wall e_n = {e_lmp:.8} (PHYSICS.md: 0.85681827)");
+    assert!((e_lmp - 0.85681827).abs() < 5e-9);
     eprintln!("wall collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);
     assert_eq!(dv, 0.0);
+}
+
+#[test]
+fn reduced_scenes_agree_with_lmp() {
+    if !lmp_available() {
+        eprintln!("SKIPPED: lmp is not on PATH");
+        return;
+    }
+    // The deck's other branches: no rotation (`fix nve`), no friction (μ = 0 in LAMMPS, no
+    // tangential term here), no damping (γ = 0), no gravity with moving disks.
+    let base = "seed = 8\n[container]\nwidth = 5.0\n[generator]\nkind = \"lattice\"\nn = 30\npolydispersity = 0.1\n";
+    for extra in [
+        "[effects]\nrotation = false\n",
+        "[effects]\nfriction = false\nwall_friction = false\n",
+        "[effects]\ndamping = false\nfriction = false\nwall_friction = false\nrotation = false\n",
+    ] {
+        let (dx, _, _) = compare(&format!("{base}{extra}"), 25000);
+        eprintln!("{}: max |Δx| = {dx:.3e}", extra.replace('\n', " "));
+        assert!(dx < 1e-10, "{extra}: {dx}");
+    }
 }
