@@ -37,16 +37,21 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
-/// m_a/m vs h for several runs, with the hydrostatic line m_a/m = 1. Filled markers: settled
-/// records; hollow: records whose run hit the step cap.
+/// m_a/m vs h for several runs, with the hydrostatic line m_a/m = 1. Filled markers and the
+/// line: settled records; hollow markers: records whose run hit the step cap (only those inside
+/// the settled records' range are drawn).
 pub fn ratio_vs_height(path: impl AsRef<Path>, series: &[RatioSeries]) -> Result<()> {
     let (x0, x1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    // The y range follows the settled records: an unsettled one can have a grain hitting the
+    // floor (m_a/m of 10 or more) and would flatten the curve; such points are left out.
+    let any_settled = series.iter().any(|s| s.points.iter().any(|p| p.2));
     let (y0, y1) = bounds(
         series
             .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .flat_map(|s| s.points.iter().filter(|p| p.2 || !any_settled).map(|p| p.1))
             .chain([1.0]),
     );
+    let inside = move |p: &&(f64, f64, bool)| p.1 >= y0 && p.1 <= y1;
     render_svg(path, SIZE, |root| {
         let mut ch = ChartBuilder::on(root)
             .caption(
@@ -71,13 +76,16 @@ pub fn ratio_vs_height(path: impl AsRef<Path>, series: &[RatioSeries]) -> Result
         for (k, s) in series.iter().enumerate() {
             let c = color(k);
             ch.draw_series(LineSeries::new(
-                s.points.iter().map(|p| (p.0, p.1)),
+                s.points
+                    .iter()
+                    .filter(|p| p.2 || !any_settled)
+                    .map(|p| (p.0, p.1)),
                 c.mix(0.5).stroke_width(1),
             ))
             .map_err(e2s)?
             .label(s.label.clone())
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
-            ch.draw_series(s.points.iter().map(|p| {
+            ch.draw_series(s.points.iter().filter(inside).map(|p| {
                 let style = if p.2 { c.filled() } else { c.stroke_width(1) };
                 Circle::new((p.0, p.1), 3, style)
             }))
