@@ -19,7 +19,10 @@
 //!
 //! (on one line) and, at the first settled record whose top reaches each dump height, a
 //! per-grain dump of the side-wall forces. The loop ends at the first settled record whose top
-//! reaches the target height (an unsettled record's top may include a grain in flight).
+//! reaches the target height (an unsettled record's top may include a grain in flight). Known
+//! limitation: if many records in a row hit the step cap, the pile can grow past H before one
+//! settles (seen once in a 2-rank check at H = 4σ, D = 4σ: top 5.6σ after 62 records); the loop
+//! is bounded by [`Deck3d::max_cycles`].
 //!
 //! Wall forces come from the `contacts` keyword of `fix wall/gran` (present in Debian's LAMMPS
 //! 29 Sep 2021): a per-atom array whose column 1 is non-zero for a grain touching the wall and
