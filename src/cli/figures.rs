@@ -74,6 +74,8 @@ fn jobs() -> Vec<Job> {
             "accuracy dem --svg {out}/accuracy-dem.svg --out {out}/accuracy-dem.csv", false, None),
         job(&["lammps3d-ratio.svg", "lammps3d-wall-force.svg"], "Fig. 2a / 3a (3D)", "shipped 3D LAMMPS runs: m_a/m vs h and ⟨F_w⟩ vs depth",
             "lammps plot data/lammps3d/D4/log.lammps data/lammps3d/D6/log.lammps --out {out}/lammps3d-ratio.svg --fw-out {out}/lammps3d-wall-force.svg", false, Some("data/lammps3d/D4/log.lammps")),
+        job(&["fit-lammps3d.svg"], "Fig. 2a (3D, fitted)", "the reverse law fitted to the shipped 3D runs (D = 4σ, 6σ; settled records; k per D)",
+            "fit data/lammps3d/D4/readings_settled.csv data/lammps3d/D6/readings_settled.csv --compare --per-series k --starts 8 --nm-iters 200 --predict-diameter 8,29 --svg {out}/fit-lammps3d.svg", false, Some("data/lammps3d/D4/readings_settled.csv")),
         job(&["dem-pile/snapshot.svg"], "—", "DEM: a relaxed frictional pile (a short simulation, under a second)",
             "simulate models/scenes/pile.toml --out {out}/dem-pile", false, Some("models/scenes/pile.toml")),
     ]
@@ -135,7 +137,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     };
     for j in &all {
         let words: Vec<String> = j.args.iter().map(|w| w.replace("{out}", &out)).collect();
-        let cmd = shown(&j.args);
+        let cmd = shown(&words);
         bar.set_message(j.files[0].clone());
         let status = if j.fresh && args.quick {
             "skipped (--quick: needs a fresh simulation)".to_string()

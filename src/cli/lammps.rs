@@ -19,7 +19,7 @@ pub struct Args {
 /// `janssen lammps` subcommands.
 #[derive(Debug, clap::Subcommand)]
 pub enum Sub {
-    /// Write a LAMMPS input deck: 3D sequential deposition in a cylinder (or, later, a 2D DEM scene).
+    /// Write a LAMMPS input deck: 3D sequential deposition in a cylinder, or a 2D DEM scene (--scene).
     Deck(DeckArgs),
     /// Read a LAMMPS log (and wall-force dumps) back into readings and wall-force profiles.
     Ingest(IngestArgs),
@@ -74,10 +74,15 @@ pub struct DeckArgs {
     /// Cap on steps per insertion (protocol: 100000).
     #[arg(long, default_value_t = 100_000)]
     pub max_steps: u64,
-    /// 2D deck from a DEM scene file (needs the DEM scene support; not available yet).
+    /// 2D deck from a DEM scene file: the scene's initial state run for `protocol.steps` steps
+    /// with the same law, walls, gravity, dt and fix order as `janssen simulate`. `--out` is then
+    /// a folder (in.deck + scene.data).
     #[arg(long)]
     pub scene: Option<PathBuf>,
-    /// Output deck.
+    /// Scene overrides for --scene: section.key=value (TOML syntax), repeatable.
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Output deck (3D) or folder (2D, --scene).
     #[arg(long, default_value = "in.deposit")]
     pub out: PathBuf,
 }
@@ -114,16 +119,32 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
 }
 
 fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
-    // ---- 2D decks from a DEM scene: the DEM engineer's `crate::lammps::deck2d` plugs in here. ----
-    if let Some(scene) = &a.scene {
-        return Err(Error::input(
-            "--scene",
-            format!(
-                "2D decks from a DEM scene ({}) need the DEM scene support, which is not available yet",
-                scene.display()
-            ),
-            "write a 3D cylinder deck with --diameter D --height H instead",
-        ));
+    // ---- 2D decks from a DEM scene ----
+    if let Some(scene_path) = &a.scene {
+        if a.diameter.is_some() || a.height.is_some() {
+            return Err(Error::input(
+                "--scene",
+                "--scene writes a 2D deck from the scene; --diameter/--height are for 3D decks",
+                "give either --scene SCENE or --diameter D --height H",
+            ));
+        }
+        let scene = crate::dem::Scene::load(scene_path, &a.set)?;
+        let dir = if a.out.as_os_str() == "in.deposit" {
+            PathBuf::from("lammps-2d")
+        } else {
+            a.out.clone()
+        };
+        let deck = crate::lammps::deck2d::write_scene_deck(&scene, &dir)?;
+        if !quiet {
+            println!(
+                "wrote {} ({} steps of scene '{}' from its initial state; run: cd {} && lmp -in in.deck)",
+                deck.display(),
+                scene.protocol.steps,
+                scene.name,
+                dir.display()
+            );
+        }
+        return Ok(());
     }
     // ---- 3D cylinder deposition ----
     let diameter = a.diameter.ok_or_else(|| {
