@@ -1,5 +1,6 @@
 //! `janssen lammps deck` through the binary: the same command gives the same bytes, another seed
-//! changes them, and bad input (a 2D scene, a missing diameter, a bad dump list) exits with 2.
+//! changes them, and bad input (a missing scene file, a missing diameter, a bad dump list) exits
+//! with 2.
 
 use std::process::{Command, Output};
 
@@ -55,8 +56,8 @@ fn bad_deck_input_exits_2() {
     let d = dir.path();
     for (args, needle) in [
         (
-            vec!["lammps", "deck", "--scene", "s.toml"],
-            "need the DEM scene support",
+            vec!["lammps", "deck", "--scene", "missing-scene.toml"],
+            "missing-scene.toml: cannot read scene",
         ),
         (vec!["lammps", "deck", "--height", "20"], "--diameter"),
         (
