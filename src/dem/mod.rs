@@ -20,6 +20,7 @@ pub mod observe;
 pub mod output;
 pub mod protocols;
 pub mod scene;
+pub mod studies;
 pub mod tangential;
 pub mod walls;
 

@@ -1,0 +1,145 @@
+//! Per-run numbers of a deposition (what a sweep summarises) and averages across seeds.
+
+use super::profiles::{self, Insertion};
+use crate::error::Result;
+use std::path::Path;
+
+/// Numbers of one deposition run.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RunMetrics {
+    /// Slot width [σ].
+    pub width: f64,
+    /// Insertions.
+    pub n_insert: usize,
+    /// Final pile height [σ].
+    pub final_height: f64,
+    /// m_a/m at the end.
+    pub final_ratio: f64,
+    /// Max of the 1σ-binned m_a/m over heights ≥ 2σ.
+    pub max_ratio: f64,
+    /// Height of that maximum [σ].
+    pub h_at_max: f64,
+    /// Wall contacts per unit height at the end [1/σ].
+    pub n_c: f64,
+    /// Mean steps per insertion.
+    pub steps_per_insertion: f64,
+    /// Fraction of insertions stopped at max_steps.
+    pub capped_fraction: f64,
+    /// Wall time of the run [s] (from summary.json).
+    pub wall_seconds: f64,
+    /// 1σ-binned m_a/m curve (bin centre, ratio).
+    pub curve: Vec<(f64, f64)>,
+}
+
+impl RunMetrics {
+    /// Names of the scalar metrics, in [`RunMetrics::scalars`] order.
+    pub fn scalar_names() -> Vec<&'static str> {
+        vec![
+            "final_height",
+            "final_ratio",
+            "max_ratio",
+            "h_at_max",
+            "n_c",
+            "steps_per_insertion",
+            "capped_fraction",
+            "wall_seconds",
+        ]
+    }
+
+    /// The scalar metrics.
+    pub fn scalars(&self) -> Vec<f64> {
+        vec![
+            self.final_height,
+            self.final_ratio,
+            self.max_ratio,
+            self.h_at_max,
+            self.n_c,
+            self.steps_per_insertion,
+            self.capped_fraction,
+            self.wall_seconds,
+        ]
+    }
+
+    /// JSON text.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+}
+
+/// Computes the metrics of a finished deposition run folder.
+pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
+    let (width, ins) = profiles::read_deposit(&dir.join("deposit.csv"))?;
+    let wall = profiles::read_wall_contacts(&dir.join("deposit_wall_contacts.csv"))?;
+    let max_steps = ins.iter().map(|r| r.steps).max().unwrap_or(0);
+    let last: Option<&Insertion> = ins.last();
+    let final_height = last.map(|r| r.height).unwrap_or(f64::NAN);
+    let curve = profiles::ratio_curve(&ins);
+    let (h_at_max, max_ratio) = curve
+        .iter()
+        .filter(|c| c.0 >= 2.0)
+        .fold((f64::NAN, f64::NEG_INFINITY), |b, c| {
+            if c.1 > b.1 {
+                *c
+            } else {
+                b
+            }
+        });
+    let wall_seconds = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["timings_seconds"]["total"].as_f64())
+        .unwrap_or(f64::NAN);
+    let n = ins.len().max(1) as f64;
+    Ok(RunMetrics {
+        width,
+        n_insert: ins.len(),
+        final_height,
+        final_ratio: last
+            .map(|r| r.apparent_mass / r.added_mass)
+            .unwrap_or(f64::NAN),
+        max_ratio,
+        h_at_max,
+        n_c: profiles::n_c(&profiles::last_state(&wall), final_height),
+        steps_per_insertion: ins.iter().map(|r| r.steps as f64).sum::<f64>() / n,
+        // A run whose every insertion converged early has max < cap; count those at the cap.
+        capped_fraction: ins
+            .iter()
+            .filter(|r| r.steps >= max_steps && max_steps >= 100_000)
+            .count() as f64
+            / n,
+        wall_seconds,
+        curve,
+    })
+}
+
+/// Mean and sample standard deviation (0 for one value).
+pub fn mean_std(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    if x.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let m = x.iter().sum::<f64>() / n;
+    let v = if x.len() > 1 {
+        x.iter().map(|a| (a - m) * (a - m)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (m, v.sqrt())
+}
+
+/// Seed average of the runs' binned curves: (height, mean, std, runs with that bin).
+pub fn average_curves(ms: &[RunMetrics]) -> Vec<(f64, f64, f64, usize)> {
+    let mut hs: Vec<f64> = ms.iter().flat_map(|m| m.curve.iter().map(|c| c.0)).collect();
+    hs.sort_by(|a, b| a.total_cmp(b));
+    hs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    hs.iter()
+        .map(|&h| {
+            let v: Vec<f64> = ms
+                .iter()
+                .filter_map(|m| m.curve.iter().find(|c| (c.0 - h).abs() < 1e-9).map(|c| c.1))
+                .collect();
+            let (a, s) = mean_std(&v);
+            (h, a, s, v.len())
+        })
+        .collect()
+}
