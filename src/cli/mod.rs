@@ -9,6 +9,7 @@ pub mod lammps;
 pub mod predict;
 pub mod scaling;
 pub mod simulate;
+pub mod study;
 pub mod sweep;
 pub mod synth;
 pub mod util;
@@ -43,6 +44,8 @@ pub enum Command {
     Synth(synth::Args),
     /// Run a 2D disk DEM scene.
     Simulate(simulate::Args),
+    /// The 2D studies: wedge, rotation, deposition profiles (issue 5).
+    Study(study::Args),
     /// Run a DEM scene over a parameter sweep and several seeds.
     Sweep(sweep::Args),
     /// Write LAMMPS input decks and read LAMMPS output back.
@@ -61,6 +64,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Fit(a) => fit::run(a, quiet),
         Command::Synth(a) => synth::run(a, quiet),
         Command::Simulate(a) => simulate::run(a, quiet),
+        Command::Study(a) => study::run(a, quiet),
         Command::Sweep(a) => sweep::run(a, quiet),
         Command::Lammps(a) => lammps::run(a, quiet),
         Command::Figures(a) => figures::run(a, quiet),

@@ -1,0 +1,270 @@
+//! `janssen study SCENE --out DIR`: the 2D studies of issue 5, one command per scene. What it
+//! does follows from the scene:
+//!
+//! - `add-one` without friction: the wedge test (FIRE), `wedge.csv`, `summary.json` with the
+//!   automatic finding, `wedge.svg` (displacements ×10⁵);
+//! - `add-one` with friction: the rotation study (dynamics with shear history),
+//!   `protocol.n_insert` successive additions (the first at `add_x`, the others at random x),
+//!   `rotation.csv`, `summary.json`, `rotation.svg`;
+//! - `deposit`: `janssen simulate` into DIR, then the depth profiles (`profiles.json`).
+
+use super::simulate;
+use crate::dem::engine::Engine;
+use crate::dem::protocols::add_one::AddOne;
+use crate::dem::protocols::deposit::insertion_rng;
+use crate::dem::protocols::{not_converged, Guard, RelaxParams};
+use crate::dem::scene::Scene;
+use crate::dem::studies::{profiles, rotation, wedge};
+use crate::error::{Error, Result};
+use crate::io::write_atomic;
+use rand::Rng;
+use std::path::PathBuf;
+
+/// Arguments of `janssen study`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scene file: models/scenes/wedge.toml, rotation.toml or deposit.toml.
+    pub scene: PathBuf,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Override a scene value (as in `simulate --set`), repeatable.
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Smallest upward displacement that counts as a rise in the wedge finding [σ]; the FIRE
+/// residual makes the displacement error ~1e-12σ (see wedge.toml).
+pub const RISE_THRESHOLD: f64 = 1e-8;
+
+/// Runs `janssen study`.
+pub fn run(args: Args, quiet: bool) -> Result<()> {
+    let scene = Scene::load(&args.scene, &args.set)?;
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    match scene.protocol.kind.as_str() {
+        "add-one" if !scene.effects.friction && !scene.effects.wall_friction => {
+            run_wedge(&scene, &args, quiet)
+        }
+        "add-one" => run_rotation(&scene, &args, quiet),
+        "deposit" => run_deposit(&args, quiet),
+        k => Err(Error::input(
+            "protocol.kind",
+            format!("janssen study has no study for protocol '{k}'"),
+            "use a scene with protocol.kind = \"add-one\" (wedge, rotation) or \"deposit\"",
+        )),
+    }
+}
+
+fn run_wedge(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+    let mut eng = Engine::from_scene(scene)?;
+    let mut guard = Guard::from_scene(scene);
+    let p = RelaxParams::from_scene(scene);
+    let pr = &scene.protocol;
+    let a = AddOne {
+        x: pr.add_x,
+        y: pr.add_y,
+        diameter: pr.add_diameter,
+        on_top: pr.add_on_top,
+        gap: pr.drop_height,
+        fire: pr.fire,
+    };
+    let (res, f) = wedge::wedge_test(&mut eng, &mut guard, &p, &a, RISE_THRESHOLD)?;
+    for r in [&res.before, &res.after] {
+        if !r.converged {
+            return Err(not_converged(r, "FIRE"));
+        }
+    }
+    let k = eng.n() - 1;
+    let added = (eng.x[k], eng.y[k], eng.radius[k]);
+    write_atomic(
+        args.out.join("wedge.csv"),
+        wedge::csv(&f, added).as_bytes(),
+    )?;
+    let summary = serde_json::json!({
+        "study": "wedge",
+        "simulated": "2D DEM, frictionless, FIRE",
+        "scene": scene.name,
+        "seed": scene.seed,
+        "width_sigma": eng.walls.width,
+        "disks": f.disks.len(),
+        "added_disk": f.added,
+        "added_at": [added.0, added.1],
+        "wall_disks": f.wall_disks,
+        "rise_threshold_sigma": f.threshold,
+        "max_displacement_sigma": f.max_displacement,
+        "fire_residual_before_Mg": f.residual_before,
+        "fire_residual_after_Mg": f.residual_after,
+        "displacement_error_sigma": f.residual_after.max(f.residual_before) / scene.material.kn,
+        "risen": f.risen,
+        "finding": finding_text(&f),
+    });
+    write_atomic(
+        args.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    crate::plot::studies::wedge_figure(&args.out.join("wedge.csv"), &args.out.join("wedge.svg"))?;
+    if !quiet {
+        println!("{}", finding_text(&f));
+        println!(
+            "  FIRE residual {:.1e} Mg → displacement error ≈ {:.0e} σ; wrote {}",
+            f.residual_after.max(f.residual_before),
+            f.residual_after.max(f.residual_before) / scene.material.kn,
+            args.out.display()
+        );
+    }
+    Ok(())
+}
+
+fn finding_text(f: &wedge::WedgeFinding) -> String {
+    if f.risen.is_empty() {
+        return format!(
+            "wedge: none of the {} wall-touching disks rose after disk {} was added",
+            f.wall_disks, f.added
+        );
+    }
+    let parts: Vec<String> = f
+        .risen
+        .iter()
+        .map(|r| {
+            let w = match r.wedge {
+                Some(c) => format!(
+                    "wedge disk {c} (moved {:.2e} σ outward, pushes it up with {:.3} Mg)",
+                    r.wedge_outward, r.wedge_push_up
+                ),
+                None => "no wedge found".into(),
+            };
+            format!(
+                "disk {} ({} wall, {:.1} σ below the top) rose {:.2e} σ — {w}",
+                r.disk, r.wall, r.depth, r.dy
+            )
+        })
+        .collect();
+    format!(
+        "wedge: added disk {}; {} of {} wall-touching disks rose:\n  {}",
+        f.added,
+        f.risen.len(),
+        f.wall_disks,
+        parts.join("\n  ")
+    )
+}
+
+fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+    let mut eng = Engine::from_scene(scene)?;
+    let mut guard = Guard::from_scene(scene);
+    let p = RelaxParams::from_scene(scene);
+    let settle = rotation::settle(&mut eng, &mut guard, &p)?;
+    let pr = &scene.protocol;
+    let mut rows = vec![];
+    let mut reports = vec![settle];
+    let w = eng.walls.width;
+    for k in 0..pr.n_insert.max(1) {
+        let d = pr.add_diameter;
+        let x = if k == 0 {
+            pr.add_x
+        } else {
+            let mut rng = insertion_rng(scene.seed, k);
+            0.5 * d + (w - d) * rng.gen::<f64>()
+        };
+        let (rep, r) = rotation::add_and_decompose(
+            &mut eng,
+            &mut guard,
+            &p,
+            x,
+            d,
+            pr.drop_height,
+            k + 1,
+        )?;
+        reports.push(rep);
+        rows.extend(r);
+    }
+    let f = rotation::summarise(&rows);
+    write_atomic(args.out.join("rotation.csv"), rotation::csv(&rows).as_bytes())?;
+    let unconverged = reports.iter().filter(|r| !r.converged).count();
+    let summary = serde_json::json!({
+        "study": "rotation",
+        "simulated": "2D DEM, frictional (shear history), damped dynamics",
+        "scene": scene.name,
+        "seed": scene.seed,
+        "width_sigma": w,
+        "mu": scene.material.mu,
+        "mu_wall": scene.material.mu_wall(),
+        "additions": pr.n_insert.max(1),
+        "relaxations_not_converged": unconverged,
+        "finding": f,
+    });
+    write_atomic(
+        args.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    crate::plot::studies::rotation_figure(
+        &args.out.join("rotation.csv"),
+        &args.out.join("rotation.svg"),
+    )?;
+    if !quiet {
+        println!(
+            "rotation: {} persisting wall contacts over {} additions; rotation dominates in {} ({:.0} %)",
+            f.contacts,
+            pr.n_insert.max(1),
+            f.rotation_dominated,
+            100.0 * f.rotation_fraction
+        );
+        println!(
+            "  friction turned compressive (down on the disk) in {}, turned supportive in {}; {} more compressive than before; {} compressive after",
+            f.turned_compressive, f.turned_supportive, f.more_compressive, f.compressive_after
+        );
+        println!(
+            "  within 5σ of the top: {} contacts, {} rotation-dominated, {} turned compressive; wrote {}",
+            f.near_top_contacts,
+            f.near_top_rotation_dominated,
+            f.near_top_turned_compressive,
+            args.out.display()
+        );
+    }
+    Ok(())
+}
+
+fn run_deposit(args: &Args, quiet: bool) -> Result<()> {
+    simulate::run(
+        simulate::Args {
+            scene: args.scene.clone(),
+            out: args.out.clone(),
+            set: args.set.clone(),
+            resume: args.out.join("checkpoint.bin").exists(),
+            lammps_deck: None,
+        },
+        quiet,
+    )?;
+    let m = crate::dem::studies::metrics::run_metrics(&args.out)?;
+    write_atomic(args.out.join("metrics.json"), m.to_json().as_bytes())?;
+    let wall = profiles::read_wall_contacts(&args.out.join("deposit_wall_contacts.csv"))?;
+    let last = profiles::last_state(&wall);
+    let fw = profiles::bin_profile(
+        &last.iter().map(|r| (r.depth, r.f_t)).collect::<Vec<_>>(),
+        2.0,
+    );
+    if !quiet {
+        println!(
+            "deposit: W = {} σ, {} disks to {:.1} σ, {:.0} steps per insertion ({:.0} % capped), max of binned m_a/m {:.4} at h = {:.1} σ, final m_a/m {:.4}, n_c = {:.3}/σ",
+            m.width,
+            m.n_insert,
+            m.final_height,
+            m.steps_per_insertion,
+            100.0 * m.capped_fraction,
+            m.max_ratio,
+            m.h_at_max,
+            m.final_ratio,
+            m.n_c
+        );
+        let s: Vec<String> = fw
+            .iter()
+            .take(8)
+            .map(|b| format!("{:.0}σ:{:+.3}", b.center, b.mean))
+            .collect();
+        println!("  <F_w> [Mg] vs depth (2σ bins, final pile): {}", s.join(" "));
+    }
+    Ok(())
+}
