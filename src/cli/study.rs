@@ -78,7 +78,7 @@ fn run_wedge(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
     let added = (eng.x[k], eng.y[k], eng.radius[k]);
     write_atomic(
         args.out.join("wedge.csv"),
-        wedge::csv(&f, added).as_bytes(),
+        wedge::csv(&f, added, eng.walls.width).as_bytes(),
     )?;
     let summary = serde_json::json!({
         "study": "wedge",

@@ -186,6 +186,7 @@ fn run_one(scene: &Path, set: &[String], spec: &RunSpec, out: &Path) -> Result<(
 }
 
 /// Runs the sweep's share of jobs and rewrites the summaries.
+#[allow(clippy::too_many_arguments)]
 pub fn sweep(
     scene: &Path,
     params: &[(String, Vec<f64>)],

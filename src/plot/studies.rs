@@ -66,11 +66,12 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
             )
         })
         .collect();
-    let w = disks
-        .iter()
-        .map(|d| d.0 + d.2)
-        .fold(0.0, f64::max)
-        .ceil();
+    let text = std::fs::read_to_string(csv).map_err(|e| Error::io(csv, e))?;
+    let w = text
+        .lines()
+        .find_map(|l| l.strip_prefix("# width_sigma="))
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .unwrap_or_else(|| disks.iter().map(|d| d.0 + d.2).fold(0.0, f64::max));
     let top = disks.iter().map(|d| d.1 + d.2).fold(0.0, f64::max);
     let (x0, x1, y0, y1) = (-0.5, w + 0.5, -0.5, top + 2.5);
     let pw = 520.0;

@@ -37,6 +37,8 @@ pub struct WallSlip {
     pub f_t_after: f64,
     /// Normal force after [Mg].
     pub f_n_after: f64,
+    /// The contact never opened during the relaxation (its shear history was never reset).
+    pub continuous: bool,
 }
 
 impl WallSlip {
@@ -66,7 +68,8 @@ pub fn relax_tracking(
     eng: &mut Engine,
     guard: &mut Guard,
     p: &RelaxParams,
-) -> Result<(RelaxReport, Vec<f64>)> {
+    watch: &[(usize, usize)],
+) -> Result<(RelaxReport, Vec<f64>, Vec<bool>)> {
     if !eng.has_angular_state() {
         return Err(Error::runtime(
             "the rotation study needs effects.rotation = true",
@@ -74,6 +77,8 @@ pub fn relax_tracking(
     }
     let n = eng.n();
     let mut theta = vec![0.0; n];
+    let mut continuous = vec![true; watch.len()];
+    let w = eng.walls.width;
     let mut steps = 0u64;
     loop {
         let k = p.check_every.min(p.max_steps - steps).max(1);
@@ -84,6 +89,16 @@ pub fn relax_tracking(
                 let inertia = 0.5 * eng.mass[i] * eng.radius[i] * eng.radius[i];
                 let w_half = eng.omega[i] - 0.5 * dt * eng.torque[i] / inertia;
                 *th += dt * w_half;
+            }
+            for (k, &(i, wall)) in watch.iter().enumerate() {
+                let gap = if wall == LEFT {
+                    eng.x[i] - eng.radius[i]
+                } else {
+                    w - eng.x[i] - eng.radius[i]
+                };
+                if gap >= 0.0 {
+                    continuous[k] = false;
+                }
             }
         }
         steps += k;
@@ -98,6 +113,7 @@ pub fn relax_tracking(
                     max_force: eng.max_net_force(),
                 },
                 theta,
+                continuous,
             ));
         }
     }
@@ -120,10 +136,11 @@ pub fn add_and_decompose(
     let y0: Vec<f64> = eng.y[..n0].to_vec();
     let s0: Vec<f64> = (0..n0).map(|i| eng.wall_history(i)[1]).collect();
     eng.add_disk(x, top + gap + 0.5 * d, d, 0.0, 0.0, 0.0);
-    let (rep, theta) = relax_tracking(eng, guard, p)?;
+    let watch: Vec<(usize, usize)> = before.iter().map(|b| (b.0, b.1)).collect();
+    let (rep, theta, continuous) = relax_tracking(eng, guard, p, &watch)?;
     let after = wall_contacts(eng);
     let mut out = vec![];
-    for &(i, wall, _, ft0) in &before {
+    for (k, &(i, wall, _, ft0)) in before.iter().enumerate() {
         if let Some(&(_, _, fn1, ft1)) = after.iter().find(|a| a.0 == i && a.1 == wall) {
             let sign = if wall == LEFT { -1.0 } else { 1.0 };
             out.push(WallSlip {
@@ -137,6 +154,7 @@ pub fn add_and_decompose(
                 f_t_before: ft0,
                 f_t_after: ft1,
                 f_n_after: fn1,
+                continuous: continuous[k],
             });
         }
     }
@@ -162,6 +180,10 @@ pub struct RotationFinding {
     pub more_compressive: usize,
     /// Contacts where the disk's centre moved up.
     pub centre_rose: usize,
+    /// Contacts that never opened during their relaxation.
+    pub continuous: usize,
+    /// Rotation-dominated among them.
+    pub continuous_rotation_dominated: usize,
     /// Same fractions restricted to contacts within 5σ of the top.
     pub near_top_contacts: usize,
     /// Rotation-dominated among them.
@@ -189,6 +211,11 @@ pub fn summarise(rows: &[WallSlip]) -> RotationFinding {
         compressive_after: rows.iter().filter(|r| r.f_t_after < 0.0).count(),
         more_compressive: rows.iter().filter(|r| r.f_t_after < r.f_t_before).count(),
         centre_rose: rows.iter().filter(|r| r.translational > 0.0).count(),
+        continuous: rows.iter().filter(|r| r.continuous).count(),
+        continuous_rotation_dominated: rows
+            .iter()
+            .filter(|r| r.continuous && r.rotation_dominates())
+            .count(),
         near_top_contacts: near.len(),
         near_top_rotation_dominated: near.iter().filter(|r| r.rotation_dominates()).count(),
         near_top_turned_compressive: near
@@ -200,10 +227,10 @@ pub fn summarise(rows: &[WallSlip]) -> RotationFinding {
 
 /// CSV of the decomposition.
 pub fn csv(rows: &[WallSlip]) -> String {
-    let mut s = String::from("# rotation study: wall-contact slip split per addition (simulated, 2D DEM, frictional)\naddition,disk,wall,depth_sigma,translational_sigma,rotational_sigma,total_sigma,history_growth_sigma,f_t_before,f_t_after,f_n_after,rotation_dominates\n");
+    let mut s = String::from("# rotation study: wall-contact slip split per addition (simulated, 2D DEM, frictional)\naddition,disk,wall,depth_sigma,translational_sigma,rotational_sigma,total_sigma,history_growth_sigma,f_t_before,f_t_after,f_n_after,rotation_dominates,continuous\n");
     for r in rows {
         s.push_str(&format!(
-            "{},{},{},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{}\n",
+            "{},{},{},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{}\n",
             r.addition,
             r.disk,
             r.wall,
@@ -215,7 +242,8 @@ pub fn csv(rows: &[WallSlip]) -> String {
             r.f_t_before,
             r.f_t_after,
             r.f_n_after,
-            r.rotation_dominates()
+            r.rotation_dominates(),
+            r.continuous
         ));
     }
     s

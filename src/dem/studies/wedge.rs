@@ -162,8 +162,10 @@ pub fn analyse(
 }
 
 /// CSV of the displacements: `id,x,y,r,dx,dy,wall,role` (role: risen / wedge / added / "").
-pub fn csv(f: &WedgeFinding, added_xy: (f64, f64, f64)) -> String {
-    let mut s = String::from("# wedge test (simulated, 2D DEM, frictionless, FIRE)\nid,x,y,r,dx,dy,wall,role\n");
+pub fn csv(f: &WedgeFinding, added_xy: (f64, f64, f64), width: f64) -> String {
+    let mut s = format!(
+        "# wedge test (simulated, 2D DEM, frictionless, FIRE)\n# width_sigma={width}\nid,x,y,r,dx,dy,wall,role\n"
+    );
     for d in &f.disks {
         let role = if f.risen.iter().any(|r| r.disk == d.id) {
             "risen"
