@@ -6,7 +6,10 @@
 //! - `add-one` with friction: the rotation study (dynamics with shear history),
 //!   `protocol.n_insert` successive additions (the first at `add_x`, the others at random x),
 //!   `rotation.csv`, `summary.json`, `rotation.svg`;
-//! - `deposit`: `janssen simulate` into DIR, then the depth profiles (`profiles.json`).
+//! - `deposit`: `janssen simulate` into DIR, then the run's metrics (`metrics.json`);
+//! - a width-sweep folder instead of a scene: closing the loop — per width the seed-averaged
+//!   readings, φ and n_c; σ n_c = 2a/(1 + bσ/W) fitted; the continuum model (slot) fitted per
+//!   width with `janssen fit` (φ, a, b fixed at the measured values); `fits.csv` + reports.
 
 use super::simulate;
 use crate::dem::engine::Engine;
@@ -28,6 +31,9 @@ pub struct Args {
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
+    /// With the data folder (data/dem2d) as SCENE: rebuild every study figure into --out.
+    #[arg(long)]
+    pub figures: bool,
     /// Override a scene value (as in `simulate --set`), repeatable.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
@@ -39,6 +45,18 @@ pub const RISE_THRESHOLD: f64 = 1e-8;
 
 /// Runs `janssen study`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
+    if args.figures {
+        let made = crate::plot::studies::study_figures(&args.scene, &args.out)?;
+        if !quiet {
+            for p in made {
+                println!("wrote {}", p.display());
+            }
+        }
+        return Ok(());
+    }
+    if args.scene.is_dir() {
+        return run_closing(&args, quiet);
+    }
     let scene = Scene::load(&args.scene, &args.set)?;
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     match scene.protocol.kind.as_str() {
@@ -213,6 +231,10 @@ fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
             100.0 * f.rotation_fraction
         );
         println!(
+            "  contacts that never opened during their relaxation: {}, rotation-dominated in {}",
+            f.continuous, f.continuous_rotation_dominated
+        );
+        println!(
             "  friction turned compressive (down on the disk) in {}, turned supportive in {}; {} more compressive than before; {} compressive after",
             f.turned_compressive, f.turned_supportive, f.more_compressive, f.compressive_after
         );
@@ -265,6 +287,123 @@ fn run_deposit(args: &Args, quiet: bool) -> Result<()> {
             .map(|b| format!("{:.0}σ:{:+.3}", b.center, b.mean))
             .collect();
         println!("  <F_w> [Mg] vs depth (2σ bins, final pile): {}", s.join(" "));
+    }
+    Ok(())
+}
+
+fn run_closing(args: &Args, quiet: bool) -> Result<()> {
+    use crate::dem::studies::{closing, metrics};
+    let sweep = &args.scene;
+    let out = &args.out;
+    let ws = closing::widths(sweep)?;
+    let mut nc_pts = vec![];
+    let mut per_w = vec![];
+    for &w in &ws {
+        let runs = closing::runs_of_width(sweep, w)?;
+        let ms: Vec<metrics::RunMetrics> = runs
+            .iter()
+            .map(|r| metrics::run_metrics(r))
+            .collect::<Result<_>>()?;
+        let (nc, nc_sd) = metrics::mean_std(&ms.iter().map(|m| m.n_c).collect::<Vec<_>>());
+        let (rows, phi) = closing::averaged_readings(&runs)?;
+        let file = out.join(format!("readings-W={w}.csv"));
+        write_atomic(&file, closing::readings_csv(w, &rows, runs.len()).as_bytes())?;
+        nc_pts.push((w, nc));
+        per_w.push((w, runs.len(), phi, nc, nc_sd, file));
+    }
+    let (a, b, sa, sb) = closing::fit_nc(&nc_pts);
+    let nc_json = serde_json::json!({
+        "simulated": "2D DEM width sweep",
+        "law": "sigma n_c = 2a/(1 + b sigma/W)",
+        "a": a, "a_se": sa, "b": b, "b_se": sb,
+        "points": per_w.iter().map(|p| serde_json::json!({"width": p.0, "seeds": p.1, "n_c": p.3, "n_c_std": p.4, "phi": p.2})).collect::<Vec<_>>(),
+    });
+    write_atomic(
+        out.join("nc_fit.json"),
+        serde_json::to_string_pretty(&nc_json).unwrap_or_default().as_bytes(),
+    )?;
+    if !quiet {
+        println!("n_c(W): a = {a:.4} ± {sa:.4}, b = {b:.4} ± {sb:.4} (σ n_c = 2a/(1 + bσ/W))");
+    }
+    let names = ["xi", "h_a", "h_star", "f_c", "k"];
+    let mut csv = String::from("# continuum model (slot) fitted to the seed-averaged 2D DEM depositions (simulated); phi, a, b fixed at the measured values; weighted by the standard error across seeds per 1σ bin (absolute errors)\nwidth_sigma,seeds,phi,n_c,xi,xi_se,h_a,h_a_se,h_star,h_star_se,f_c,f_c_se,k,k_se,h_d,h_d_se,excess,excess_se,reduced_chi2\n");
+    for (w, seeds, phi, nc, _, file) in &per_w {
+        let report = out.join(format!("fit-W={w}.json"));
+        let curve = out.join(format!("fit-curve-W={w}.csv"));
+        let argv: Vec<String> = vec![
+            "janssen".into(),
+            "--quiet".into(),
+            "fit".into(),
+            file.display().to_string(),
+            "--geometry".into(),
+            "slot".into(),
+            "--fix".into(),
+            format!("phi={phi:.6}"),
+            "--fix".into(),
+            format!("a={a:.6}"),
+            "--fix".into(),
+            format!("b={b:.6}"),
+            "--out".into(),
+            report.display().to_string(),
+            "--curve".into(),
+            curve.display().to_string(),
+        ];
+        let cli = <super::Cli as clap::Parser>::try_parse_from(&argv)
+            .map_err(|e| Error::runtime(e.to_string()))?;
+        if let Err(e) = super::run(cli) {
+            if !quiet {
+                eprintln!("note: fit at W = {w} failed: {e}");
+            }
+            continue;
+        }
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(&report).map_err(|e| Error::io(&report, e))?,
+        )
+        .map_err(|e| Error::runtime(e.to_string()))?;
+        let fit = &v["fits"][0];
+        let get = |n: &str| -> (f64, f64) {
+            fit["params"]
+                .as_array()
+                .and_then(|ps| ps.iter().find(|p| p["name"] == n))
+                .map(|p| {
+                    (
+                        p["value"].as_f64().unwrap_or(f64::NAN),
+                        p["se"].as_f64().unwrap_or(f64::NAN),
+                    )
+                })
+                .unwrap_or((f64::NAN, f64::NAN))
+        };
+        let der = |n: &str| -> (f64, f64) {
+            fit["derived"]
+                .as_array()
+                .and_then(|ps| ps.iter().find(|p| p["name"] == n))
+                .map(|p| {
+                    (
+                        p["value"].as_f64().unwrap_or(f64::NAN),
+                        p["se"].as_f64().unwrap_or(f64::NAN),
+                    )
+                })
+                .unwrap_or((f64::NAN, f64::NAN))
+        };
+        let mut row = format!("{w},{seeds},{phi:.5},{nc:.5}");
+        for n in names {
+            let (x, e) = get(n);
+            row.push_str(&format!(",{x:.6e},{e:.6e}"));
+        }
+        for n in ["h_d", "excess"] {
+            let (x, e) = der(n);
+            row.push_str(&format!(",{x:.6e},{e:.6e}"));
+        }
+        row.push_str(&format!(",{:.4}", fit["reduced_chi2"].as_f64().unwrap_or(f64::NAN)));
+        if !quiet {
+            println!("W = {w}: {row}");
+        }
+        csv.push_str(&row);
+        csv.push('\n');
+    }
+    write_atomic(out.join("fits.csv"), csv.as_bytes())?;
+    if !quiet {
+        println!("wrote {}", out.join("fits.csv").display());
     }
     Ok(())
 }

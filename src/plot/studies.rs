@@ -219,21 +219,495 @@ pub fn rotation_figure(csv: &Path, svg: &Path) -> Result<()> {
     p.save(svg)
 }
 
+/// `curves.csv` of a sweep grouped by parameter value: (value, [(h, mean, std, seeds)]).
+type Curve = Vec<(f64, f64, f64, usize)>;
+
+fn read_curves(path: &Path) -> Result<Vec<(f64, Curve)>> {
+    let (h, rows) = csv_rows(path)?;
+    let (ch, cm, cs, cn) = (
+        col(&h, "height_sigma", path)?,
+        col(&h, "ratio_mean", path)?,
+        col(&h, "ratio_std", path)?,
+        col(&h, "n_seeds", path)?,
+    );
+    let mut out: Vec<(f64, Curve)> = vec![];
+    for r in &rows {
+        let v = f(&r[0]);
+        let p = (f(&r[ch]), f(&r[cm]), f(&r[cs]), f(&r[cn]) as usize);
+        match out.iter_mut().find(|g| g.0 == v) {
+            Some(g) => g.1.push(p),
+            None => out.push((v, vec![p])),
+        }
+    }
+    Ok(out)
+}
+
+/// `summary.csv` rows as (parameter value, column lookup).
+fn read_summary(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
+    let (h, rows) = csv_rows(path)?;
+    Ok((h, rows.iter().map(|r| r.iter().map(|x| f(x)).collect()).collect()))
+}
+
+fn sval(h: &[String], row: &[f64], name: &str) -> f64 {
+    h.iter()
+        .position(|x| x == name)
+        .and_then(|i| row.get(i).copied())
+        .unwrap_or(f64::NAN)
+}
+
+/// Points of a curve with full seed count, above 1σ, with standard errors.
+fn curve_series(label: String, c: &Curve, mark: Mark, color: usize) -> Series {
+    let full = c.iter().map(|p| p.3).max().unwrap_or(0);
+    let pts: Vec<&(f64, f64, f64, usize)> =
+        c.iter().filter(|p| p.3 == full && p.0 > 1.0).collect();
+    Series::new(
+        label,
+        pts.iter().map(|p| (p.0, p.1)).collect(),
+        mark,
+        color,
+    )
+    .with_errors(
+        pts.iter()
+            .map(|p| p.2 / (p.3 as f64).sqrt())
+            .collect(),
+    )
+}
+
+fn ratio_plot(title: &str) -> XyPlot {
+    let mut p = XyPlot::new(title, "filling height h [σ]", "m_a / m");
+    p.h_lines.push((1.0, "hydrostatic m_a = m".into()));
+    p
+}
+
+/// Fitted model curve of one width from `fit/fit-curve-W=…csv`.
+fn fit_curve(dir: &Path, w: f64) -> Option<Vec<(f64, f64)>> {
+    let p = dir.join(format!("fit/fit-curve-W={w}.csv"));
+    let (h, rows) = csv_rows(&p).ok()?;
+    let (ch, cr) = (col(&h, "height_sigma", &p).ok()?, col(&h, "ratio", &p).ok()?);
+    Some(rows.iter().map(|r| (f(&r[ch]), f(&r[cr]))).collect())
+}
+
+/// A force network: disks, disk–disk links with width ∝ |F|, the strongest 5 % in red.
+pub fn network_figure(run: &Path, title: &str, svg: &Path) -> Result<()> {
+    use crate::dem::studies::network;
+    let (disks, links) = network::read(run)?;
+    let thr = network::threshold(&links, 0.05);
+    let fmax = links.iter().map(|l| l.f).fold(1e-300, f64::max);
+    let (_, ins) = crate::dem::studies::profiles::read_deposit(&run.join("deposit.csv"))?;
+    let w = {
+        let t = std::fs::read_to_string(run.join("deposit.csv")).map_err(|e| Error::io(run, e))?;
+        t.lines()
+            .find_map(|l| l.split("diameter_sigma=").nth(1))
+            .and_then(|v| v.trim().parse::<f64>().ok())
+            .unwrap_or(10.0)
+    };
+    let top = ins.last().map(|r| r.height).unwrap_or(10.0);
+    let (x0, x1, y0, y1) = (-0.5, w + 0.5, -0.5, top + 0.5 + 3.0);
+    let pw = 360.0;
+    let ph = (pw * (y1 - y0) / (x1 - x0)).min(1500.0);
+    let pw = ph * (x1 - x0) / (y1 - y0);
+    let size = (pw as u32 + 110, ph as u32 + 100);
+    render_svg(svg, size, |root| {
+        let mut c = ChartBuilder::on(root)
+            .caption(title, (FONT, 14))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(40)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(e2s)?;
+        c.configure_mesh()
+            .disable_mesh()
+            .x_desc("x [σ]")
+            .y_desc("y [σ]")
+            .label_style((FONT, 11))
+            .draw()
+            .map_err(e2s)?;
+        let xr = c.plotting_area().get_pixel_range().0;
+        let px = (xr.end - xr.start) as f64 / (x1 - x0);
+        for xw in [0.0, w] {
+            c.draw_series(LineSeries::new(vec![(xw, 0.0), (xw, y1)], BLACK.stroke_width(2)))
+                .map_err(e2s)?;
+        }
+        c.draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], BLACK.stroke_width(2)))
+            .map_err(e2s)?;
+        c.draw_series(disks.iter().map(|d| {
+            Circle::new((d.x, d.y), (d.r * px) as i32, RGBColor(215, 215, 215).filled())
+        }))
+        .map_err(e2s)?
+        .label("disk")
+        .legend(|(x, y)| Circle::new((x + 8, y), 5, RGBColor(215, 215, 215).filled()));
+        let seg = |l: &network::Link, red: bool| {
+            let (a, b) = (disks[l.i], disks[l.j]);
+            let col = if red { RGBColor(200, 0, 0) } else { RGBColor(60, 60, 60) };
+            PathElement::new(
+                vec![(a.x, a.y), (b.x, b.y)],
+                col.stroke_width((0.5 + 4.0 * l.f / fmax).round().max(1.0) as u32),
+            )
+        };
+        let ok = |l: &&network::Link| l.i < disks.len() && l.j < disks.len();
+        c.draw_series(links.iter().filter(ok).filter(|l| l.f < thr).map(|l| seg(l, false)))
+            .map_err(e2s)?
+            .label("contact force (width ∝ |F|)")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(60, 60, 60).stroke_width(2))
+            });
+        c.draw_series(links.iter().filter(ok).filter(|l| l.f >= thr).map(|l| seg(l, true)))
+            .map_err(e2s)?
+            .label("strongest 5 %")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(200, 0, 0).stroke_width(3))
+            });
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font((FONT, 11))
+            .draw()
+            .map_err(e2s)?;
+        Ok(())
+    })
+}
+
+/// Insertions pooled per run for the depth profiles (the last ones: tall piles).
+pub const POOLED_INSERTIONS: usize = 30;
+
+/// Wall contacts of the last [`POOLED_INSERTIONS`] piles of the given runs, pooled (depths are
+/// measured from each pile's own top).
+fn final_wall_rows(runs: &[PathBuf]) -> Result<Vec<crate::dem::studies::profiles::WallRow>> {
+    use crate::dem::studies::profiles;
+    let mut v = vec![];
+    for r in runs {
+        let p = r.join("deposit_wall_contacts.csv");
+        if p.exists() {
+            let rows = profiles::read_wall_contacts(&p)?;
+            let last = rows.iter().map(|r| r.n).max().unwrap_or(0);
+            v.extend(rows.into_iter().filter(|r| r.n + POOLED_INSERTIONS > last));
+        }
+    }
+    Ok(v)
+}
+
 /// Rebuilds every study figure from `data_dir` (= data/dem2d) into `out_dir`.
 pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
+    use crate::dem::studies::{closing, profiles};
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     let mut out = vec![];
+    let save = |p: &XyPlot, name: &str, out: &mut Vec<PathBuf>| -> Result<()> {
+        let path = out_dir.join(name);
+        p.save(&path)?;
+        out.push(path);
+        Ok(())
+    };
     let wedge = data_dir.join("wedge/wedge.csv");
     if wedge.exists() {
-        let p = out_dir.join("dem2d-wedge-fig4b.svg");
+        let p = out_dir.join("dem2d-fig3b-wedge.svg");
         wedge_figure(&wedge, &p)?;
         out.push(p);
     }
     let rot = data_dir.join("rotation/rotation.csv");
     if rot.exists() {
-        let p = out_dir.join("dem2d-rotation.svg");
+        let p = out_dir.join("dem2d-sm-rotation.svg");
         rotation_figure(&rot, &p)?;
         out.push(p);
+    }
+    let sw = data_dir.join("sweep-width");
+    if sw.join("curves.csv").exists() {
+        let curves = read_curves(&sw.join("curves.csv"))?;
+        // Fig. 2a: m_a/m vs h per W with the fitted model.
+        let mut p = ratio_plot("m_a/m vs h per slot width (simulated 2D DEM, μ = 0.2; mean ± s.e. over seeds; lines: fitted model)");
+        let show = [2.0, 4.0, 8.0, 16.0];
+        for (k, (w, c)) in curves.iter().filter(|c| show.contains(&c.0)).enumerate() {
+            p.series.push(curve_series(format!("W = {w} σ"), c, Mark::Points, k));
+            if let Some(fc) = fit_curve(data_dir, *w) {
+                p.series.push(Series::new(format!("model, W = {w} σ"), fc, Mark::Line, k));
+            }
+        }
+        p.y_range = Some((0.75, 1.25));
+        save(&p, "dem2d-fig2a-ratio-vs-height.svg", &mut out)?;
+        // SM: W < 2σ (single file) against wider slots.
+        let mut p = ratio_plot("narrow slots: m_a/m vs h (simulated 2D DEM; W < 2σ is single file)");
+        for (k, (w, c)) in curves.iter().filter(|c| c.0 <= 3.0).enumerate() {
+            p.series.push(curve_series(format!("W = {w} σ"), c, Mark::LinePoints, k));
+        }
+        p.y_range = Some((0.75, 1.25));
+        save(&p, "dem2d-sm-narrow-slots.svg", &mut out)?;
+        // Fig. 4: excess vs W with the 1/W law.
+        let (h, rows) = read_summary(&sw.join("summary.csv"))?;
+        let pts: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .map(|r| {
+                (
+                    r[0],
+                    sval(&h, r, "curve_max_ratio") - 1.0,
+                    sval(&h, r, "curve_max_ratio_sem"),
+                )
+            })
+            .filter(|p| p.1.is_finite())
+            .collect();
+        let per_run: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .map(|r| {
+                (
+                    r[0],
+                    sval(&h, r, "max_ratio_mean") - 1.0,
+                    sval(&h, r, "max_ratio_std"),
+                )
+            })
+            .filter(|p| p.1.is_finite())
+            .collect();
+        // c/W through the W ≥ 2σ points, weighted by 1/se².
+        let (mut num, mut den) = (0.0, 0.0);
+        for &(w, e, s) in pts.iter().filter(|p| p.0 >= 2.0) {
+            let wt = 1.0 / (s * s).max(1e-8);
+            num += wt * e / w;
+            den += wt / (w * w);
+        }
+        let c = if den > 0.0 { num / den } else { 0.0 };
+        let mut p = XyPlot::new(
+            "strength of the anomaly vs slot width (simulated 2D DEM, μ = 0.2)",
+            "slot width W [σ]",
+            "max(m_a/m) − 1",
+        );
+        p.series.push(
+            Series::new(
+                "max of the seed-averaged curve (± s.e.)",
+                pts.iter().map(|p| (p.0, p.1)).collect(),
+                Mark::Points,
+                0,
+            )
+            .with_errors(pts.iter().map(|p| p.2).collect()),
+        );
+        p.series.push(
+            Series::new(
+                "mean over seeds of each run's max (± std)",
+                per_run.iter().map(|p| (p.0 * 1.03, p.1)).collect(),
+                Mark::Points,
+                1,
+            )
+            .with_errors(per_run.iter().map(|p| p.2).collect()),
+        );
+        let wmax = pts.iter().map(|p| p.0).fold(2.0, f64::max);
+        p.series.push(Series::new(
+            format!("1/W law c/W, c = {c:.3} σ (fit to W ≥ 2σ)"),
+            (0..60)
+                .map(|i| 2.0 + (wmax - 2.0) * i as f64 / 59.0)
+                .map(|w| (w, c / w))
+                .collect(),
+            Mark::Dashed,
+            6,
+        ));
+        let fits = data_dir.join("fit/fits.csv");
+        if fits.exists() {
+            let (fh, frows) = read_summary(&fits)?;
+            let m: Vec<(f64, f64, f64)> = frows
+                .iter()
+                .map(|r| (r[0], sval(&fh, r, "excess"), sval(&fh, r, "excess_se")))
+                .filter(|p| p.1.is_finite() && p.2.is_finite() && p.2 < 1.0)
+                .collect();
+            p.series.push(
+                Series::new(
+                    "fitted continuum model (± s.e.; fits with s.e. ≥ 1 left out)",
+                    m.iter().map(|p| (p.0 * 0.97, p.1)).collect(),
+                    Mark::Points,
+                    2,
+                )
+                .with_errors(m.iter().map(|p| if p.2.is_finite() { p.2 } else { 0.0 }).collect()),
+            );
+        }
+        p.h_lines.push((0.0, "no anomaly".into()));
+        p.y_range = Some((-0.3, 0.6));
+        save(&p, "dem2d-fig4-excess-vs-width.svg", &mut out)?;
+        // SM: n_c(W) with its fit.
+        let ncf = data_dir.join("fit/nc_fit.json");
+        if ncf.exists() {
+            let v: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(&ncf).map_err(|e| Error::io(&ncf, e))?,
+            )
+            .map_err(|e| Error::runtime(e.to_string()))?;
+            let pts: Vec<(f64, f64, f64)> = v["points"]
+                .as_array()
+                .map(|a| {
+                    a.iter()
+                        .map(|p| {
+                            (
+                                p["width"].as_f64().unwrap_or(f64::NAN),
+                                p["n_c"].as_f64().unwrap_or(f64::NAN),
+                                p["n_c_std"].as_f64().unwrap_or(0.0),
+                            )
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            let (a, b) = (
+                v["a"].as_f64().unwrap_or(f64::NAN),
+                v["b"].as_f64().unwrap_or(f64::NAN),
+            );
+            let mut p = XyPlot::new(
+                "wall contacts per unit height vs slot width (simulated 2D DEM)",
+                "slot width W [σ]",
+                "σ n_c (both walls)",
+            );
+            p.series.push(
+                Series::new("measured (± std over seeds)", pts.iter().map(|p| (p.0, p.1)).collect(), Mark::Points, 0)
+                    .with_errors(pts.iter().map(|p| p.2).collect()),
+            );
+            let wmax = pts.iter().map(|p| p.0).fold(2.0, f64::max);
+            p.series.push(Series::new(
+                format!("fit 2a/(1 + bσ/W): a = {a:.3}, b = {b:.3}"),
+                (0..80)
+                    .map(|i| 1.2 + (wmax - 1.2) * i as f64 / 79.0)
+                    .map(|w| (w, 2.0 * a / (1.0 + b / w)))
+                    .collect(),
+                Mark::Line,
+                1,
+            ));
+            save(&p, "dem2d-sm-nc-vs-width.svg", &mut out)?;
+        }
+        // Fig. 2b: characteristic heights vs W from the fits.
+        if fits.exists() {
+            let (fh, frows) = read_summary(&fits)?;
+            let mut p = XyPlot::new(
+                "fitted characteristic heights vs slot width (simulated 2D DEM; determined values only)",
+                "slot width W [σ]",
+                "height [σ]",
+            );
+            for (k, (n, label)) in [("h_a", "h_a"), ("h_star", "h*"), ("h_d", "h_d")].iter().enumerate() {
+                let pts: Vec<(f64, f64, f64)> = frows
+                    .iter()
+                    .map(|r| (r[0], sval(&fh, r, n), sval(&fh, r, &format!("{n}_se"))))
+                    .filter(|p| p.1.is_finite() && p.2.is_finite() && p.2 < p.1.abs())
+                    .collect();
+                p.series.push(
+                    Series::new(*label, pts.iter().map(|p| (p.0, p.1)).collect(), Mark::LinePoints, k)
+                        .with_errors(pts.iter().map(|p| p.2).collect()),
+                );
+            }
+            save(&p, "dem2d-fig2b-heights-vs-width.svg", &mut out)?;
+        }
+        // Figs. 2c/d: force networks, narrow and wide.
+        let ws = closing::widths(&sw)?;
+        for (tag, w) in [("2c", 8.0), ("2d", ws.last().copied().unwrap_or(8.0))] {
+            if let Some(run) = closing::runs_of_width(&sw, w)?.first() {
+                if run.join("contacts.csv").exists() && run.join("final.csv").exists() {
+                    let path = out_dir.join(format!("dem2d-fig{tag}-network-W={w}.svg"));
+                    network_figure(
+                        run,
+                        &format!("force network, W = {w} σ (simulated 2D DEM, seed 1)"),
+                        &path,
+                    )?;
+                    out.push(path);
+                }
+            }
+        }
+        // Figs. 3a, 3c, 3d at W = 8σ.
+        let runs = closing::runs_of_width(&sw, 8.0)?;
+        let rows = final_wall_rows(&runs)?;
+        if !rows.is_empty() {
+            let fw = profiles::bin_profile(&rows.iter().map(|r| (r.depth, r.f_t)).collect::<Vec<_>>(), 2.0);
+            let mut p = XyPlot::new(
+                &format!("mean wall friction per wall contact vs depth, W = 8σ (simulated 2D DEM, last {POOLED_INSERTIONS} piles of {} seeds)", runs.len()),
+                "depth below the free surface z [σ]",
+                "⟨F_w⟩ [Mg] (+ = up, supportive)",
+            );
+            p.series.push(
+                Series::new("⟨F_w⟩ in 2σ bins (± s.e.)", fw.iter().map(|b| (b.center, b.mean)).collect(), Mark::LinePoints, 0)
+                    .with_errors(fw.iter().map(|b| b.sem).collect()),
+            );
+            p.h_lines.push((0.0, "F_w = 0".into()));
+            save(&p, "dem2d-fig3a-wall-force-vs-depth.svg", &mut out)?;
+            let mob = profiles::bin_profile(&rows.iter().map(|r| (r.depth, r.mobilisation)).collect::<Vec<_>>(), 2.0);
+            let mut p = XyPlot::new(
+                "friction mobilisation at the wall vs depth, W = 8σ, μ = 0.2 (simulated 2D DEM)",
+                "depth below the free surface z [σ]",
+                "f_t / (μ f_n)",
+            );
+            p.series.push(
+                Series::new("2σ bins (± s.e.)", mob.iter().map(|b| (b.center, b.mean)).collect(), Mark::LinePoints, 0)
+                    .with_errors(mob.iter().map(|b| b.sem).collect()),
+            );
+            p.series.push(Series::new(
+                "every wall contact",
+                rows.iter().map(|r| (r.depth, r.mobilisation)).collect(),
+                Mark::Points,
+                5,
+            ));
+            p.h_lines.push((0.0, "".into()));
+            p.y_range = Some((-1.1, 1.1));
+            save(&p, "dem2d-fig3d-mobilisation-vs-depth.svg", &mut out)?;
+        }
+        if let Some(run) = runs.first() {
+            let all = profiles::read_wall_contacts(&run.join("deposit_wall_contacts.csv"))?;
+            // The disk that first touched a wall within 2σ of the top and stayed in contact for
+            // the most insertions.
+            let mut best: Option<(usize, usize)> = None;
+            let mut seen = std::collections::BTreeMap::<usize, (f64, f64, usize)>::new();
+            for r in &all {
+                let e = seen.entry(r.disk).or_insert((r.depth, r.y, 0));
+                e.2 += 1;
+            }
+            // Away from the floor (first wall contact above 5σ) so the floor does not carry it.
+            for (d, (d0, y0, n)) in &seen {
+                if *d0 < 2.0 && *y0 > 5.0 && best.map(|b| *n > b.1).unwrap_or(true) {
+                    best = Some((*d, *n));
+                }
+            }
+            if let Some((disk, _)) = best {
+                let h: Vec<(f64, f64)> = all.iter().filter(|r| r.disk == disk).map(|r| (r.depth, r.f_t)).collect();
+                let mut p = XyPlot::new(
+                    &format!("wall friction on one disk (#{disk}) as it gets buried, W = 8σ (simulated 2D DEM, seed 1)"),
+                    "its depth below the free surface [σ]",
+                    "F_w on the disk [Mg] (+ = up, supportive)",
+                );
+                p.series.push(Series::new(format!("disk {disk}, one point per insertion"), h, Mark::LinePoints, 1));
+                p.h_lines.push((0.0, "F_w = 0".into()));
+                save(&p, "dem2d-fig3c-buried-disk.svg", &mut out)?;
+            }
+        }
+    }
+    // SM: μ sweep and drop height.
+    for (dir, key, name, title) in [
+        ("sweep-mu", "μ", "dem2d-sm-mu", "friction coefficient μ (W = 4σ)"),
+        ("sweep-drop", "drop height", "dem2d-sm-drop-height", "drop height above the pile (W = 4σ, μ = 0.2)"),
+    ] {
+        let d = data_dir.join(dir);
+        if !d.join("curves.csv").exists() {
+            continue;
+        }
+        let curves = read_curves(&d.join("curves.csv"))?;
+        let mut p = ratio_plot(&format!("m_a/m vs h for several values of the {title} (simulated 2D DEM)"));
+        for (k, (v, c)) in curves.iter().enumerate() {
+            let unit = if key == "μ" { "" } else { " σ" };
+            p.series.push(curve_series(format!("{key} = {v}{unit}"), c, Mark::LinePoints, k));
+        }
+        p.y_range = Some((0.7, 1.3));
+        save(&p, &format!("{name}-curves.svg"), &mut out)?;
+        let (h, rows) = read_summary(&d.join("summary.csv"))?;
+        let mut p = XyPlot::new(
+            &format!("strength of the anomaly vs {title} (simulated 2D DEM)"),
+            &if key == "μ" { "μ (disk–disk = disk–wall)".to_string() } else { "drop height [σ]".to_string() },
+            "max(m_a/m) − 1",
+        );
+        p.x_log = key == "μ";
+        let pts: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .map(|r| (r[0], sval(&h, r, "curve_max_ratio") - 1.0, sval(&h, r, "curve_max_ratio_sem")))
+            .filter(|p| p.1.is_finite())
+            .collect();
+        p.series.push(
+            Series::new("max of the seed-averaged curve (± s.e.)", pts.iter().map(|p| (p.0, p.1)).collect(), Mark::LinePoints, 0)
+                .with_errors(pts.iter().map(|p| p.2).collect()),
+        );
+        let pr: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .map(|r| (r[0], sval(&h, r, "max_ratio_mean") - 1.0, sval(&h, r, "max_ratio_std")))
+            .filter(|p| p.1.is_finite())
+            .collect();
+        p.series.push(
+            Series::new("mean over seeds of each run's max (± std)", pr.iter().map(|p| (p.0, p.1)).collect(), Mark::Points, 1)
+                .with_errors(pr.iter().map(|p| p.2).collect()),
+        );
+        p.h_lines.push((0.0, "no anomaly".into()));
+        save(&p, &format!("{name}-max.svg"), &mut out)?;
     }
     Ok(out)
 }

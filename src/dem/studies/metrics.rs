@@ -69,7 +69,16 @@ impl RunMetrics {
 /// Computes the metrics of a finished deposition run folder.
 pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
     let (width, ins) = profiles::read_deposit(&dir.join("deposit.csv"))?;
-    let wall = profiles::read_wall_contacts(&dir.join("deposit_wall_contacts.csv"))?;
+    // Shipped sweep runs may keep only deposit.csv + metrics.json (the wall-contact file is
+    // large): n_c then comes from the metrics written when the run finished.
+    let wall_path = dir.join("deposit_wall_contacts.csv");
+    let stored_nc = || -> f64 {
+        std::fs::read_to_string(dir.join("metrics.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v["n_c"].as_f64())
+            .unwrap_or(f64::NAN)
+    };
     let max_steps = ins.iter().map(|r| r.steps).max().unwrap_or(0);
     let last: Option<&Insertion> = ins.last();
     let final_height = last.map(|r| r.height).unwrap_or(f64::NAN);
@@ -99,7 +108,14 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
             .unwrap_or(f64::NAN),
         max_ratio,
         h_at_max,
-        n_c: profiles::n_c(&profiles::last_state(&wall), final_height),
+        n_c: if wall_path.exists() {
+            profiles::n_c(
+                &profiles::last_state(&profiles::read_wall_contacts(&wall_path)?),
+                final_height,
+            )
+        } else {
+            stored_nc()
+        },
         steps_per_insertion: ins.iter().map(|r| r.steps as f64).sum::<f64>() / n,
         // A run whose every insertion converged early has max < cap; count those at the cap.
         capped_fraction: ins
