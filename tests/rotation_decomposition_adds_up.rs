@@ -31,7 +31,11 @@ fn translational_plus_rotational_equals_history_growth() {
         rows.extend(r);
     }
     let cont: Vec<_> = rows.iter().filter(|r| r.continuous).collect();
-    assert!(cont.len() >= 4, "too few continuous wall contacts: {}", cont.len());
+    assert!(
+        cont.len() >= 4,
+        "too few continuous wall contacts: {}",
+        cont.len()
+    );
     let mut rot_seen = false;
     for r in cont {
         let scale = r.translational.abs() + r.rotational.abs();
@@ -42,7 +46,10 @@ fn translational_plus_rotational_equals_history_growth() {
         assert_eq!(r.total(), r.translational + r.rotational);
         rot_seen |= r.rotational.abs() > 1e-9;
     }
-    assert!(rot_seen, "no rotation at all: the test would not see a sign error");
+    assert!(
+        rot_seen,
+        "no rotation at all: the test would not see a sign error"
+    );
     let f = rotation::summarise(&rows);
     assert_eq!(f.contacts, rows.len());
     assert!(f.rotation_fraction >= 0.0 && f.rotation_fraction <= 1.0);

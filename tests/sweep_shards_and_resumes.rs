@@ -15,7 +15,10 @@ fn shards_resume_and_summarise() {
     let out = dir.path().join("sw");
     let scene = Path::new("models/scenes/deposit-small.toml");
     let params = parse_params(&["container.width=3,4".into()]).unwrap();
-    let set = vec!["protocol.n_insert=3".into(), "protocol.max_steps=20000".into()];
+    let set = vec![
+        "protocol.n_insert=3".into(),
+        "protocol.max_steps=20000".into(),
+    ];
     assert_eq!(plan(&params, 2).len(), 4);
     assert_eq!(parse_shard("2/2").unwrap(), (2, 2));
     assert!(parse_shard("3/2").is_err());
@@ -37,8 +40,13 @@ fn shards_resume_and_summarise() {
     let rows: Vec<&str> = summary.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows.len(), 3, "{summary}");
     assert!(rows[0].starts_with("container.width,n_seeds,"));
-    assert!(rows[1].starts_with("3,2,") && rows[2].starts_with("4,2,"), "{summary}");
-    assert!(!std::fs::read_dir(&out)
+    assert!(
+        rows[1].starts_with("3,2,") && rows[2].starts_with("4,2,"),
+        "{summary}"
+    );
+    assert!(!std::fs::read_dir(&out).unwrap().any(|e| e
         .unwrap()
-        .any(|e| e.unwrap().file_name().to_string_lossy().starts_with(".tmp")));
+        .file_name()
+        .to_string_lossy()
+        .starts_with(".tmp")));
 }

@@ -40,5 +40,8 @@ fn a_wall_disk_rises_and_a_wedge_pushes_it() {
     assert!(cd.y < f.disks[top.disk].y);
     // Frictionless: the floor carries the whole weight, including the added disk's.
     let base = e.wall_totals[BOTTOM].force[1];
-    assert!((base - w0 - e.mass[e.n() - 1]).abs() < 1e-6, "{base} vs {w0}");
+    assert!(
+        (base - w0 - e.mass[e.n() - 1]).abs() < 1e-6,
+        "{base} vs {w0}"
+    );
 }

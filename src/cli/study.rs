@@ -185,20 +185,16 @@ fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
             let mut rng = insertion_rng(scene.seed, k);
             0.5 * d + (w - d) * rng.gen::<f64>()
         };
-        let (rep, r) = rotation::add_and_decompose(
-            &mut eng,
-            &mut guard,
-            &p,
-            x,
-            d,
-            pr.drop_height,
-            k + 1,
-        )?;
+        let (rep, r) =
+            rotation::add_and_decompose(&mut eng, &mut guard, &p, x, d, pr.drop_height, k + 1)?;
         reports.push(rep);
         rows.extend(r);
     }
     let f = rotation::summarise(&rows);
-    write_atomic(args.out.join("rotation.csv"), rotation::csv(&rows).as_bytes())?;
+    write_atomic(
+        args.out.join("rotation.csv"),
+        rotation::csv(&rows).as_bytes(),
+    )?;
     let unconverged = reports.iter().filter(|r| !r.converged).count();
     let summary = serde_json::json!({
         "study": "rotation",
@@ -286,7 +282,10 @@ fn run_deposit(args: &Args, quiet: bool) -> Result<()> {
             .take(8)
             .map(|b| format!("{:.0}σ:{:+.3}", b.center, b.mean))
             .collect();
-        println!("  <F_w> [Mg] vs depth (2σ bins, final pile): {}", s.join(" "));
+        println!(
+            "  <F_w> [Mg] vs depth (2σ bins, final pile): {}",
+            s.join(" ")
+        );
     }
     Ok(())
 }
@@ -307,7 +306,10 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
         let (nc, nc_sd) = metrics::mean_std(&ms.iter().map(|m| m.n_c).collect::<Vec<_>>());
         let (rows, phi) = closing::averaged_readings(&runs)?;
         let file = out.join(format!("readings-W={w}.csv"));
-        write_atomic(&file, closing::readings_csv(w, &rows, runs.len()).as_bytes())?;
+        write_atomic(
+            &file,
+            closing::readings_csv(w, &rows, runs.len()).as_bytes(),
+        )?;
         nc_pts.push((w, nc));
         per_w.push((w, runs.len(), phi, nc, nc_sd, file));
     }
@@ -320,7 +322,9 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
     });
     write_atomic(
         out.join("nc_fit.json"),
-        serde_json::to_string_pretty(&nc_json).unwrap_or_default().as_bytes(),
+        serde_json::to_string_pretty(&nc_json)
+            .unwrap_or_default()
+            .as_bytes(),
     )?;
     if !quiet {
         println!("n_c(W): a = {a:.4} ± {sa:.4}, b = {b:.4} ± {sb:.4} (σ n_c = 2a/(1 + bσ/W))");
@@ -394,7 +398,10 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
             let (x, e) = der(n);
             row.push_str(&format!(",{x:.6e},{e:.6e}"));
         }
-        row.push_str(&format!(",{:.4}", fit["reduced_chi2"].as_f64().unwrap_or(f64::NAN)));
+        row.push_str(&format!(
+            ",{:.4}",
+            fit["reduced_chi2"].as_f64().unwrap_or(f64::NAN)
+        ));
         if !quiet {
             println!("W = {w}: {row}");
         }

@@ -307,7 +307,8 @@ pub fn write_summaries(out: &Path) -> Result<()> {
         .first()
         .map(|r| r.values.iter().map(|v| v.0.clone()).collect())
         .unwrap_or_default();
-    let mut groups: Vec<(Vec<(String, f64)>, Vec<RunMetrics>)> = vec![];
+    type Group = (Vec<(String, f64)>, Vec<RunMetrics>);
+    let mut groups: Vec<Group> = vec![];
     for r in &found {
         let m = metrics::run_metrics(&out.join(r.name()))?;
         match groups.iter_mut().find(|g| g.0 == r.values) {
@@ -316,7 +317,9 @@ pub fn write_summaries(out: &Path) -> Result<()> {
         }
     }
     let names = RunMetrics::scalar_names();
-    let mut csv = String::from("# janssen sweep summary (simulated, 2D DEM): mean and sample std across seeds\n");
+    let mut csv = String::from(
+        "# janssen sweep summary (simulated, 2D DEM): mean and sample std across seeds\n",
+    );
     let mut head: Vec<String> = keys.clone();
     head.push("n_seeds".into());
     for n in &names {
@@ -328,9 +331,7 @@ pub fn write_summaries(out: &Path) -> Result<()> {
     head.push("curve_h_at_max".into());
     csv.push_str(&head.join(","));
     csv.push('\n');
-    let mut curves = String::from(
-        "# seed-averaged m_a/m in 1σ height bins (simulated, 2D DEM)\n",
-    );
+    let mut curves = String::from("# seed-averaged m_a/m in 1σ height bins (simulated, 2D DEM)\n");
     let mut ch = keys.clone();
     ch.extend(
         ["height_sigma", "ratio_mean", "ratio_std", "n_seeds"]
@@ -349,13 +350,13 @@ pub fn write_summaries(out: &Path) -> Result<()> {
             row.push(format!("{sd:.6}"));
         }
         let curve = metrics::average_curves(ms);
-        let best = curve
-            .iter()
-            .filter(|c| c.0 >= 2.0 && c.3 == ms.len())
-            .fold(None::<(f64, f64, f64, usize)>, |b, c| match b {
+        let best = curve.iter().filter(|c| c.0 >= 2.0 && c.3 == ms.len()).fold(
+            None::<(f64, f64, f64, usize)>,
+            |b, c| match b {
                 Some(b) if b.1 >= c.1 => Some(b),
                 _ => Some(*c),
-            });
+            },
+        );
         match best {
             Some(b) => {
                 row.push(format!("{:.6}", b.1));
@@ -389,7 +390,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         None => (1, 1),
     };
     if args.seeds == 0 {
-        return Err(Error::input("--seeds", "needs at least one seed", "write --seeds 3"));
+        return Err(Error::input(
+            "--seeds",
+            "needs at least one seed",
+            "write --seeds 3",
+        ));
     }
     let o = sweep(
         &args.scene,

@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 
 fn csv_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
     let t = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let mut lines = t.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+    let mut lines = t
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
     let head: Vec<String> = lines
         .next()
         .unwrap_or("")
@@ -118,15 +120,22 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
             ("wedge", "wedge c (moved outward)"),
         ] {
             let st = style(role);
-            c.draw_series(disks.iter().filter(|d| d.5 == role).map(|d| {
-                Circle::new((d.0, d.1), (d.2 * px) as i32, st)
-            }))
+            c.draw_series(
+                disks
+                    .iter()
+                    .filter(|d| d.5 == role)
+                    .map(|d| Circle::new((d.0, d.1), (d.2 * px) as i32, st)),
+            )
             .map_err(e2s)?
             .label(label)
             .legend(move |(x, y)| Circle::new((x + 8, y), 6, st));
         }
         c.draw_series(disks.iter().map(|d| {
-            Circle::new((d.0, d.1), (d.2 * px) as i32, BLACK.mix(0.4).stroke_width(1))
+            Circle::new(
+                (d.0, d.1),
+                (d.2 * px) as i32,
+                BLACK.mix(0.4).stroke_width(1),
+            )
         }))
         .map_err(e2s)?;
         // Arrows: shaft and a two-stroke head.
@@ -148,7 +157,10 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
                             ex - hl * (ux * 0.866 - s * uy * 0.5),
                             ey - hl * (uy * 0.866 + s * ux * 0.5),
                         );
-                        v.push(PathElement::new(vec![(ex, ey), (hx, hy)], BLACK.stroke_width(2)));
+                        v.push(PathElement::new(
+                            vec![(ex, ey), (hx, hy)],
+                            BLACK.stroke_width(2),
+                        ));
                     }
                 }
                 v
@@ -186,7 +198,11 @@ pub fn rotation_figure(csv: &Path, svg: &Path) -> Result<()> {
             .map(|r| (f(&r[ct]).abs().max(floor), f(&r[cr]).abs().max(floor)))
             .collect()
     };
-    let all: Vec<f64> = pts(true).iter().chain(pts(false).iter()).flat_map(|p| [p.0, p.1]).collect();
+    let all: Vec<f64> = pts(true)
+        .iter()
+        .chain(pts(false).iter())
+        .flat_map(|p| [p.0, p.1])
+        .collect();
     let lo = all.iter().cloned().fold(f64::INFINITY, f64::min).max(floor) / 2.0;
     let hi = all.iter().cloned().fold(0.0, f64::max) * 2.0;
     let mut p = XyPlot::new(
@@ -245,7 +261,12 @@ fn read_curves(path: &Path) -> Result<Vec<(f64, Curve)>> {
 /// `summary.csv` rows as (parameter value, column lookup).
 fn read_summary(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
     let (h, rows) = csv_rows(path)?;
-    Ok((h, rows.iter().map(|r| r.iter().map(|x| f(x)).collect()).collect()))
+    Ok((
+        h,
+        rows.iter()
+            .map(|r| r.iter().map(|x| f(x)).collect())
+            .collect(),
+    ))
 }
 
 fn sval(h: &[String], row: &[f64], name: &str) -> f64 {
@@ -258,19 +279,9 @@ fn sval(h: &[String], row: &[f64], name: &str) -> f64 {
 /// Points of a curve with full seed count, above 1σ, with standard errors.
 fn curve_series(label: String, c: &Curve, mark: Mark, color: usize) -> Series {
     let full = c.iter().map(|p| p.3).max().unwrap_or(0);
-    let pts: Vec<&(f64, f64, f64, usize)> =
-        c.iter().filter(|p| p.3 == full && p.0 > 1.0).collect();
-    Series::new(
-        label,
-        pts.iter().map(|p| (p.0, p.1)).collect(),
-        mark,
-        color,
-    )
-    .with_errors(
-        pts.iter()
-            .map(|p| p.2 / (p.3 as f64).sqrt())
-            .collect(),
-    )
+    let pts: Vec<&(f64, f64, f64, usize)> = c.iter().filter(|p| p.3 == full && p.0 > 1.0).collect();
+    Series::new(label, pts.iter().map(|p| (p.0, p.1)).collect(), mark, color)
+        .with_errors(pts.iter().map(|p| p.2 / (p.3 as f64).sqrt()).collect())
 }
 
 fn ratio_plot(title: &str) -> XyPlot {
@@ -283,7 +294,10 @@ fn ratio_plot(title: &str) -> XyPlot {
 fn fit_curve(dir: &Path, w: f64) -> Option<Vec<(f64, f64)>> {
     let p = dir.join(format!("fit/fit-curve-W={w}.csv"));
     let (h, rows) = csv_rows(&p).ok()?;
-    let (ch, cr) = (col(&h, "height_sigma", &p).ok()?, col(&h, "ratio", &p).ok()?);
+    let (ch, cr) = (
+        col(&h, "height_sigma", &p).ok()?,
+        col(&h, "ratio", &p).ok()?,
+    );
     Some(rows.iter().map(|r| (f(&r[ch]), f(&r[cr]))).collect())
 }
 
@@ -325,38 +339,70 @@ pub fn network_figure(run: &Path, title: &str, svg: &Path) -> Result<()> {
         let xr = c.plotting_area().get_pixel_range().0;
         let px = (xr.end - xr.start) as f64 / (x1 - x0);
         for xw in [0.0, w] {
-            c.draw_series(LineSeries::new(vec![(xw, 0.0), (xw, y1)], BLACK.stroke_width(2)))
-                .map_err(e2s)?;
-        }
-        c.draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], BLACK.stroke_width(2)))
+            c.draw_series(LineSeries::new(
+                vec![(xw, 0.0), (xw, y1)],
+                BLACK.stroke_width(2),
+            ))
             .map_err(e2s)?;
+        }
+        c.draw_series(LineSeries::new(
+            vec![(x0, 0.0), (x1, 0.0)],
+            BLACK.stroke_width(2),
+        ))
+        .map_err(e2s)?;
         c.draw_series(disks.iter().map(|d| {
-            Circle::new((d.x, d.y), (d.r * px) as i32, RGBColor(215, 215, 215).filled())
+            Circle::new(
+                (d.x, d.y),
+                (d.r * px) as i32,
+                RGBColor(215, 215, 215).filled(),
+            )
         }))
         .map_err(e2s)?
         .label("disk")
         .legend(|(x, y)| Circle::new((x + 8, y), 5, RGBColor(215, 215, 215).filled()));
         let seg = |l: &network::Link, red: bool| {
             let (a, b) = (disks[l.i], disks[l.j]);
-            let col = if red { RGBColor(200, 0, 0) } else { RGBColor(60, 60, 60) };
+            let col = if red {
+                RGBColor(200, 0, 0)
+            } else {
+                RGBColor(60, 60, 60)
+            };
             PathElement::new(
                 vec![(a.x, a.y), (b.x, b.y)],
                 col.stroke_width((0.5 + 4.0 * l.f / fmax).round().max(1.0) as u32),
             )
         };
         let ok = |l: &&network::Link| l.i < disks.len() && l.j < disks.len();
-        c.draw_series(links.iter().filter(ok).filter(|l| l.f < thr).map(|l| seg(l, false)))
-            .map_err(e2s)?
-            .label("contact force (width ∝ |F|)")
-            .legend(|(x, y)| {
-                PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(60, 60, 60).stroke_width(2))
-            });
-        c.draw_series(links.iter().filter(ok).filter(|l| l.f >= thr).map(|l| seg(l, true)))
-            .map_err(e2s)?
-            .label("strongest 5 %")
-            .legend(|(x, y)| {
-                PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(200, 0, 0).stroke_width(3))
-            });
+        c.draw_series(
+            links
+                .iter()
+                .filter(ok)
+                .filter(|l| l.f < thr)
+                .map(|l| seg(l, false)),
+        )
+        .map_err(e2s)?
+        .label("contact force (width ∝ |F|)")
+        .legend(|(x, y)| {
+            PathElement::new(
+                vec![(x, y), (x + 16, y)],
+                RGBColor(60, 60, 60).stroke_width(2),
+            )
+        });
+        c.draw_series(
+            links
+                .iter()
+                .filter(ok)
+                .filter(|l| l.f >= thr)
+                .map(|l| seg(l, true)),
+        )
+        .map_err(e2s)?
+        .label("strongest 5 %")
+        .legend(|(x, y)| {
+            PathElement::new(
+                vec![(x, y), (x + 16, y)],
+                RGBColor(200, 0, 0).stroke_width(3),
+            )
+        });
         c.configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
             .background_style(WHITE.mix(0.9))
@@ -417,17 +463,21 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         let mut p = ratio_plot("m_a/m vs h per slot width (simulated 2D DEM, μ = 0.2; mean ± s.e. over seeds; lines: fitted model)");
         let show = [2.0, 4.0, 8.0, 16.0];
         for (k, (w, c)) in curves.iter().filter(|c| show.contains(&c.0)).enumerate() {
-            p.series.push(curve_series(format!("W = {w} σ"), c, Mark::Points, k));
+            p.series
+                .push(curve_series(format!("W = {w} σ"), c, Mark::Points, k));
             if let Some(fc) = fit_curve(data_dir, *w) {
-                p.series.push(Series::new(format!("model, W = {w} σ"), fc, Mark::Line, k));
+                p.series
+                    .push(Series::new(format!("model, W = {w} σ"), fc, Mark::Line, k));
             }
         }
         p.y_range = Some((0.75, 1.25));
         save(&p, "dem2d-fig2a-ratio-vs-height.svg", &mut out)?;
         // SM: W < 2σ (single file) against wider slots.
-        let mut p = ratio_plot("narrow slots: m_a/m vs h (simulated 2D DEM; W < 2σ is single file)");
+        let mut p =
+            ratio_plot("narrow slots: m_a/m vs h (simulated 2D DEM; W < 2σ is single file)");
         for (k, (w, c)) in curves.iter().filter(|c| c.0 <= 3.0).enumerate() {
-            p.series.push(curve_series(format!("W = {w} σ"), c, Mark::LinePoints, k));
+            p.series
+                .push(curve_series(format!("W = {w} σ"), c, Mark::LinePoints, k));
         }
         p.y_range = Some((0.75, 1.25));
         save(&p, "dem2d-sm-narrow-slots.svg", &mut out)?;
@@ -511,7 +561,11 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
                     Mark::Points,
                     2,
                 )
-                .with_errors(m.iter().map(|p| if p.2.is_finite() { p.2 } else { 0.0 }).collect()),
+                .with_errors(
+                    m.iter()
+                        .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
+                        .collect(),
+                ),
             );
         }
         p.h_lines.push((0.0, "no anomaly".into()));
@@ -548,8 +602,13 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
                 "σ n_c (both walls)",
             );
             p.series.push(
-                Series::new("measured (± std over seeds)", pts.iter().map(|p| (p.0, p.1)).collect(), Mark::Points, 0)
-                    .with_errors(pts.iter().map(|p| p.2).collect()),
+                Series::new(
+                    "measured (± std over seeds)",
+                    pts.iter().map(|p| (p.0, p.1)).collect(),
+                    Mark::Points,
+                    0,
+                )
+                .with_errors(pts.iter().map(|p| p.2).collect()),
             );
             let wmax = pts.iter().map(|p| p.0).fold(2.0, f64::max);
             p.series.push(Series::new(
@@ -571,15 +630,23 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
                 "slot width W [σ]",
                 "height [σ]",
             );
-            for (k, (n, label)) in [("h_a", "h_a"), ("h_star", "h*"), ("h_d", "h_d")].iter().enumerate() {
+            for (k, (n, label)) in [("h_a", "h_a"), ("h_star", "h*"), ("h_d", "h_d")]
+                .iter()
+                .enumerate()
+            {
                 let pts: Vec<(f64, f64, f64)> = frows
                     .iter()
                     .map(|r| (r[0], sval(&fh, r, n), sval(&fh, r, &format!("{n}_se"))))
                     .filter(|p| p.1.is_finite() && p.2.is_finite() && p.2 < p.1.abs())
                     .collect();
                 p.series.push(
-                    Series::new(*label, pts.iter().map(|p| (p.0, p.1)).collect(), Mark::LinePoints, k)
-                        .with_errors(pts.iter().map(|p| p.2).collect()),
+                    Series::new(
+                        *label,
+                        pts.iter().map(|p| (p.0, p.1)).collect(),
+                        Mark::LinePoints,
+                        k,
+                    )
+                    .with_errors(pts.iter().map(|p| p.2).collect()),
                 );
             }
             save(&p, "dem2d-fig2b-heights-vs-width.svg", &mut out)?;
@@ -603,27 +670,46 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         let runs = closing::runs_of_width(&sw, 8.0)?;
         let rows = final_wall_rows(&runs)?;
         if !rows.is_empty() {
-            let fw = profiles::bin_profile(&rows.iter().map(|r| (r.depth, r.f_t)).collect::<Vec<_>>(), 2.0);
+            let fw = profiles::bin_profile(
+                &rows.iter().map(|r| (r.depth, r.f_t)).collect::<Vec<_>>(),
+                2.0,
+            );
             let mut p = XyPlot::new(
                 &format!("mean wall friction per wall contact vs depth, W = 8σ (simulated 2D DEM, last {POOLED_INSERTIONS} piles of {} seeds)", runs.len()),
                 "depth below the free surface z [σ]",
                 "⟨F_w⟩ [Mg] (+ = up, supportive)",
             );
             p.series.push(
-                Series::new("⟨F_w⟩ in 2σ bins (± s.e.)", fw.iter().map(|b| (b.center, b.mean)).collect(), Mark::LinePoints, 0)
-                    .with_errors(fw.iter().map(|b| b.sem).collect()),
+                Series::new(
+                    "⟨F_w⟩ in 2σ bins (± s.e.)",
+                    fw.iter().map(|b| (b.center, b.mean)).collect(),
+                    Mark::LinePoints,
+                    0,
+                )
+                .with_errors(fw.iter().map(|b| b.sem).collect()),
             );
             p.h_lines.push((0.0, "F_w = 0".into()));
             save(&p, "dem2d-fig3a-wall-force-vs-depth.svg", &mut out)?;
-            let mob = profiles::bin_profile(&rows.iter().map(|r| (r.depth, r.mobilisation)).collect::<Vec<_>>(), 2.0);
+            let mob = profiles::bin_profile(
+                &rows
+                    .iter()
+                    .map(|r| (r.depth, r.mobilisation))
+                    .collect::<Vec<_>>(),
+                2.0,
+            );
             let mut p = XyPlot::new(
                 "friction mobilisation at the wall vs depth, W = 8σ, μ = 0.2 (simulated 2D DEM)",
                 "depth below the free surface z [σ]",
                 "f_t / (μ f_n)",
             );
             p.series.push(
-                Series::new("2σ bins (± s.e.)", mob.iter().map(|b| (b.center, b.mean)).collect(), Mark::LinePoints, 0)
-                    .with_errors(mob.iter().map(|b| b.sem).collect()),
+                Series::new(
+                    "2σ bins (± s.e.)",
+                    mob.iter().map(|b| (b.center, b.mean)).collect(),
+                    Mark::LinePoints,
+                    0,
+                )
+                .with_errors(mob.iter().map(|b| b.sem).collect()),
             );
             p.series.push(Series::new(
                 "every wall contact",
@@ -652,13 +738,22 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
                 }
             }
             if let Some((disk, _)) = best {
-                let h: Vec<(f64, f64)> = all.iter().filter(|r| r.disk == disk).map(|r| (r.depth, r.f_t)).collect();
+                let h: Vec<(f64, f64)> = all
+                    .iter()
+                    .filter(|r| r.disk == disk)
+                    .map(|r| (r.depth, r.f_t))
+                    .collect();
                 let mut p = XyPlot::new(
                     &format!("wall friction on one disk (#{disk}) as it gets buried, W = 8σ (simulated 2D DEM, seed 1)"),
                     "its depth below the free surface [σ]",
                     "F_w on the disk [Mg] (+ = up, supportive)",
                 );
-                p.series.push(Series::new(format!("disk {disk}, one point per insertion"), h, Mark::LinePoints, 1));
+                p.series.push(Series::new(
+                    format!("disk {disk}, one point per insertion"),
+                    h,
+                    Mark::LinePoints,
+                    1,
+                ));
                 p.h_lines.push((0.0, "F_w = 0".into()));
                 save(&p, "dem2d-fig3c-buried-disk.svg", &mut out)?;
             }
@@ -666,45 +761,88 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
     }
     // SM: μ sweep and drop height.
     for (dir, key, name, title) in [
-        ("sweep-mu", "μ", "dem2d-sm-mu", "friction coefficient μ (W = 4σ)"),
-        ("sweep-drop", "drop height", "dem2d-sm-drop-height", "drop height above the pile (W = 4σ, μ = 0.2)"),
+        (
+            "sweep-mu",
+            "μ",
+            "dem2d-sm-mu",
+            "friction coefficient μ (W = 4σ)",
+        ),
+        (
+            "sweep-drop",
+            "drop height",
+            "dem2d-sm-drop-height",
+            "drop height above the pile (W = 4σ, μ = 0.2)",
+        ),
     ] {
         let d = data_dir.join(dir);
         if !d.join("curves.csv").exists() {
             continue;
         }
         let curves = read_curves(&d.join("curves.csv"))?;
-        let mut p = ratio_plot(&format!("m_a/m vs h for several values of the {title} (simulated 2D DEM)"));
+        let mut p = ratio_plot(&format!(
+            "m_a/m vs h for several values of the {title} (simulated 2D DEM)"
+        ));
         for (k, (v, c)) in curves.iter().enumerate() {
             let unit = if key == "μ" { "" } else { " σ" };
-            p.series.push(curve_series(format!("{key} = {v}{unit}"), c, Mark::LinePoints, k));
+            p.series.push(curve_series(
+                format!("{key} = {v}{unit}"),
+                c,
+                Mark::LinePoints,
+                k,
+            ));
         }
         p.y_range = Some((0.7, 1.3));
         save(&p, &format!("{name}-curves.svg"), &mut out)?;
         let (h, rows) = read_summary(&d.join("summary.csv"))?;
         let mut p = XyPlot::new(
             &format!("strength of the anomaly vs {title} (simulated 2D DEM)"),
-            &if key == "μ" { "μ (disk–disk = disk–wall)".to_string() } else { "drop height [σ]".to_string() },
+            &if key == "μ" {
+                "μ (disk–disk = disk–wall)".to_string()
+            } else {
+                "drop height [σ]".to_string()
+            },
             "max(m_a/m) − 1",
         );
         p.x_log = key == "μ";
         let pts: Vec<(f64, f64, f64)> = rows
             .iter()
-            .map(|r| (r[0], sval(&h, r, "curve_max_ratio") - 1.0, sval(&h, r, "curve_max_ratio_sem")))
+            .map(|r| {
+                (
+                    r[0],
+                    sval(&h, r, "curve_max_ratio") - 1.0,
+                    sval(&h, r, "curve_max_ratio_sem"),
+                )
+            })
             .filter(|p| p.1.is_finite())
             .collect();
         p.series.push(
-            Series::new("max of the seed-averaged curve (± s.e.)", pts.iter().map(|p| (p.0, p.1)).collect(), Mark::LinePoints, 0)
-                .with_errors(pts.iter().map(|p| p.2).collect()),
+            Series::new(
+                "max of the seed-averaged curve (± s.e.)",
+                pts.iter().map(|p| (p.0, p.1)).collect(),
+                Mark::LinePoints,
+                0,
+            )
+            .with_errors(pts.iter().map(|p| p.2).collect()),
         );
         let pr: Vec<(f64, f64, f64)> = rows
             .iter()
-            .map(|r| (r[0], sval(&h, r, "max_ratio_mean") - 1.0, sval(&h, r, "max_ratio_std")))
+            .map(|r| {
+                (
+                    r[0],
+                    sval(&h, r, "max_ratio_mean") - 1.0,
+                    sval(&h, r, "max_ratio_std"),
+                )
+            })
             .filter(|p| p.1.is_finite())
             .collect();
         p.series.push(
-            Series::new("mean over seeds of each run's max (± std)", pr.iter().map(|p| (p.0, p.1)).collect(), Mark::Points, 1)
-                .with_errors(pr.iter().map(|p| p.2).collect()),
+            Series::new(
+                "mean over seeds of each run's max (± std)",
+                pr.iter().map(|p| (p.0, p.1)).collect(),
+                Mark::Points,
+                1,
+            )
+            .with_errors(pr.iter().map(|p| p.2).collect()),
         );
         p.h_lines.push((0.0, "no anomaly".into()));
         save(&p, &format!("{name}-max.svg"), &mut out)?;

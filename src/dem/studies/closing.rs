@@ -43,9 +43,12 @@ pub fn widths(sweep: &Path) -> Result<Vec<f64>> {
     Ok(w)
 }
 
+/// One seed-averaged reading: (height, added mass, apparent mass, standard error of m_a).
+pub type Reading = (f64, f64, f64, f64);
+
 /// Seed-averaged readings of one width: (height, added mass, apparent mass, its standard error
 /// across seeds) per 1σ bin present in every run (above 1σ), and the mean packing fraction.
-pub fn averaged_readings(runs: &[std::path::PathBuf]) -> Result<(Vec<(f64, f64, f64, f64)>, f64)> {
+pub fn averaged_readings(runs: &[std::path::PathBuf]) -> Result<(Vec<Reading>, f64)> {
     let mut per_run = vec![];
     let mut phis = vec![];
     for r in runs {
@@ -53,7 +56,11 @@ pub fn averaged_readings(runs: &[std::path::PathBuf]) -> Result<(Vec<(f64, f64, 
         let m: Vec<(f64, f64)> = ins.iter().map(|i| (i.height, i.added_mass)).collect();
         let ma: Vec<(f64, f64)> = ins.iter().map(|i| (i.height, i.apparent_mass)).collect();
         let h: Vec<(f64, f64)> = ins.iter().map(|i| (i.height, i.height)).collect();
-        per_run.push((bin_profile(&h, 1.0), bin_profile(&m, 1.0), bin_profile(&ma, 1.0)));
+        per_run.push((
+            bin_profile(&h, 1.0),
+            bin_profile(&m, 1.0),
+            bin_profile(&ma, 1.0),
+        ));
         if let Some(l) = ins.last() {
             phis.push(std::f64::consts::PI * l.added_mass / (4.0 * w * l.height));
         }
@@ -86,7 +93,7 @@ pub fn averaged_readings(runs: &[std::path::PathBuf]) -> Result<(Vec<(f64, f64, 
 }
 
 /// Readings CSV (the fit toolkit's reduced-unit format) for one width.
-pub fn readings_csv(width: f64, rows: &[(f64, f64, f64, f64)], seeds: usize) -> String {
+pub fn readings_csv(width: f64, rows: &[Reading], seeds: usize) -> String {
     let mut s = format!(
         "# simulated (2D DEM, janssen sweep): seed-averaged ({seeds} seeds) deposition in a slot of width {width} σ, 1σ height bins; apparent_mass_std_M = standard error across seeds\ngeometry,diameter_sigma,height_sigma,added_mass_M,apparent_mass_M,apparent_mass_std_M\n"
     );

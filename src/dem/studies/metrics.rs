@@ -83,16 +83,17 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
     let last: Option<&Insertion> = ins.last();
     let final_height = last.map(|r| r.height).unwrap_or(f64::NAN);
     let curve = profiles::ratio_curve(&ins);
-    let (h_at_max, max_ratio) = curve
-        .iter()
-        .filter(|c| c.0 >= 2.0)
-        .fold((f64::NAN, f64::NEG_INFINITY), |b, c| {
-            if c.1 > b.1 {
-                *c
-            } else {
-                b
-            }
-        });
+    let (h_at_max, max_ratio) =
+        curve
+            .iter()
+            .filter(|c| c.0 >= 2.0)
+            .fold((f64::NAN, f64::NEG_INFINITY), |b, c| {
+                if c.1 > b.1 {
+                    *c
+                } else {
+                    b
+                }
+            });
     let wall_seconds = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
@@ -145,7 +146,10 @@ pub fn mean_std(x: &[f64]) -> (f64, f64) {
 
 /// Seed average of the runs' binned curves: (height, mean, std, runs with that bin).
 pub fn average_curves(ms: &[RunMetrics]) -> Vec<(f64, f64, f64, usize)> {
-    let mut hs: Vec<f64> = ms.iter().flat_map(|m| m.curve.iter().map(|c| c.0)).collect();
+    let mut hs: Vec<f64> = ms
+        .iter()
+        .flat_map(|m| m.curve.iter().map(|c| c.0))
+        .collect();
     hs.sort_by(|a, b| a.total_cmp(b));
     hs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
     hs.iter()

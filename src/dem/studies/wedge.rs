@@ -116,7 +116,10 @@ pub fn analyse(
     let contacts = eng.contacts();
     let top = eng.top();
     let mut risen = vec![];
-    for b in disks.iter().filter(|d| !d.wall.is_empty() && d.dy > threshold) {
+    for b in disks
+        .iter()
+        .filter(|d| !d.wall.is_empty() && d.dy > threshold)
+    {
         let outward = |c: &WedgeDisk| if b.wall == "left" { -c.dx } else { c.dx };
         let mut best: Option<(usize, f64, f64)> = None;
         for ct in &contacts {
@@ -131,10 +134,12 @@ pub fn analyse(
             let c = &disks[other];
             // fn_xy is the force on i; the push of c on b, vertical component:
             let push_up = sign * ct.fn_xy[1];
-            if c.y < b.y && outward(c) > 0.0 && push_up > 0.0 {
-                if best.map(|bb| outward(c) > bb.1).unwrap_or(true) {
-                    best = Some((other, outward(c), push_up));
-                }
+            if c.y < b.y
+                && outward(c) > 0.0
+                && push_up > 0.0
+                && best.map(|bb| outward(c) > bb.1).unwrap_or(true)
+            {
+                best = Some((other, outward(c), push_up));
             }
         }
         risen.push(Rise {
