@@ -310,7 +310,10 @@ pub fn write_summaries(out: &Path) -> Result<()> {
     type Group = (Vec<(String, f64)>, Vec<RunMetrics>);
     let mut groups: Vec<Group> = vec![];
     for r in &found {
-        let m = metrics::run_metrics(&out.join(r.name()))?;
+        let dir = out.join(r.name());
+        let m = metrics::run_metrics(&dir)?;
+        // Keep each run's metrics.json in step with the current definitions.
+        write_atomic(dir.join("metrics.json"), m.to_json().as_bytes())?;
         match groups.iter_mut().find(|g| g.0 == r.values) {
             Some(g) => g.1.push(m),
             None => groups.push((r.values.clone(), vec![m])),
@@ -350,13 +353,13 @@ pub fn write_summaries(out: &Path) -> Result<()> {
             row.push(format!("{sd:.6}"));
         }
         let curve = metrics::average_curves(ms);
-        let best = curve.iter().filter(|c| c.0 >= 2.0 && c.3 == ms.len()).fold(
-            None::<(f64, f64, f64, usize)>,
-            |b, c| match b {
+        let best = curve
+            .iter()
+            .filter(|c| c.0 >= metrics::MIN_HEIGHT_FOR_MAX && c.3 == ms.len())
+            .fold(None::<(f64, f64, f64, usize)>, |b, c| match b {
                 Some(b) if b.1 >= c.1 => Some(b),
                 _ => Some(*c),
-            },
-        );
+            });
         match best {
             Some(b) => {
                 row.push(format!("{:.6}", b.1));

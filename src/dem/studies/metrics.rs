@@ -4,6 +4,11 @@ use super::profiles::{self, Insertion};
 use crate::error::Result;
 use std::path::Path;
 
+/// Heights below this are left out of the maximum of m_a/m [σ]: in the first layers the base
+/// force of a few disks is dominated by single-disk transients (insertions capped at
+/// max_steps), not by the pile's wall friction.
+pub const MIN_HEIGHT_FOR_MAX: f64 = 5.0;
+
 /// Numbers of one deposition run.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct RunMetrics {
@@ -15,7 +20,7 @@ pub struct RunMetrics {
     pub final_height: f64,
     /// m_a/m at the end.
     pub final_ratio: f64,
-    /// Max of the 1σ-binned m_a/m over heights ≥ 2σ.
+    /// Max of the 1σ-binned m_a/m over heights ≥ [`MIN_HEIGHT_FOR_MAX`].
     pub max_ratio: f64,
     /// Height of that maximum [σ].
     pub h_at_max: f64,
@@ -83,17 +88,16 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
     let last: Option<&Insertion> = ins.last();
     let final_height = last.map(|r| r.height).unwrap_or(f64::NAN);
     let curve = profiles::ratio_curve(&ins);
-    let (h_at_max, max_ratio) =
-        curve
-            .iter()
-            .filter(|c| c.0 >= 2.0)
-            .fold((f64::NAN, f64::NEG_INFINITY), |b, c| {
-                if c.1 > b.1 {
-                    *c
-                } else {
-                    b
-                }
-            });
+    let (h_at_max, max_ratio) = curve.iter().filter(|c| c.0 >= MIN_HEIGHT_FOR_MAX).fold(
+        (f64::NAN, f64::NEG_INFINITY),
+        |b, c| {
+            if c.1 > b.1 {
+                *c
+            } else {
+                b
+            }
+        },
+    );
     let wall_seconds = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
