@@ -702,21 +702,21 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
                 "depth below the free surface z [σ]",
                 "f_t / (μ f_n)",
             );
-            p.series.push(
-                Series::new(
-                    "2σ bins (± s.e.)",
-                    mob.iter().map(|b| (b.center, b.mean)).collect(),
-                    Mark::LinePoints,
-                    0,
-                )
-                .with_errors(mob.iter().map(|b| b.sem).collect()),
-            );
             p.series.push(Series::new(
                 "every wall contact",
                 rows.iter().map(|r| (r.depth, r.mobilisation)).collect(),
                 Mark::Points,
                 5,
             ));
+            p.series.push(
+                Series::new(
+                    "2σ bins (± s.e.)",
+                    mob.iter().map(|b| (b.center, b.mean)).collect(),
+                    Mark::LinePoints,
+                    1,
+                )
+                .with_errors(mob.iter().map(|b| b.sem).collect()),
+            );
             p.h_lines.push((0.0, "".into()));
             p.y_range = Some((-1.1, 1.1));
             save(&p, "dem2d-fig3d-mobilisation-vs-depth.svg", &mut out)?;
