@@ -310,13 +310,20 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
             &file,
             closing::readings_csv(w, &rows, runs.len()).as_bytes(),
         )?;
-        nc_pts.push((w, nc));
+        // n_c = wall contacts / pile height includes the sparser top layers, so only the
+        // equally tall columns (≥ 25σ) enter the n_c(W) fit.
+        let (hmean, _) = metrics::mean_std(&ms.iter().map(|m| m.final_height).collect::<Vec<_>>());
+        if hmean >= 25.0 {
+            nc_pts.push((w, nc));
+        }
         per_w.push((w, runs.len(), phi, nc, nc_sd, file));
     }
     let (a, b, sa, sb) = closing::fit_nc(&nc_pts);
     let nc_json = serde_json::json!({
         "simulated": "2D DEM width sweep",
         "law": "sigma n_c = 2a/(1 + b sigma/W)",
+        "fitted_widths": nc_pts.iter().map(|p| p.0).collect::<Vec<_>>(),
+        "note": "n_c = side-wall contacts of the final pile / its height; only columns >= 25 sigma tall are fitted (shorter ones have a larger share of sparse top layers)",
         "a": a, "a_se": sa, "b": b, "b_se": sb,
         "points": per_w.iter().map(|p| serde_json::json!({"width": p.0, "seeds": p.1, "n_c": p.3, "n_c_std": p.4, "phi": p.2})).collect::<Vec<_>>(),
     });
