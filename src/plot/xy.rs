@@ -343,7 +343,8 @@ pub fn tick(v: f64, log: bool) -> String {
             format!("1e{e}")
         };
     }
-    if v == 0.0 {
+    // Ticks a rounding error away from zero (e.g. −2.8e-17 on a range symmetric about 0).
+    if v.abs() < 1e-14 {
         return "0".into();
     }
     let a = v.abs();
