@@ -134,15 +134,38 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
         } else {
             a.out.clone()
         };
-        let deck = crate::lammps::deck2d::write_scene_deck(&scene, &dir)?;
-        if !quiet {
-            println!(
-                "wrote {} ({} steps of scene '{}' from its initial state; run: cd {} && lmp -in in.deck)",
-                deck.display(),
-                scene.protocol.steps,
-                scene.name,
-                dir.display()
+        let deck = if scene.protocol.kind == "deposit" {
+            let cmd = format!(
+                "janssen lammps deck --scene {} --out {}{}",
+                scene_path.display(),
+                dir.display(),
+                a.set
+                    .iter()
+                    .map(|s| format!(" --set {s}"))
+                    .collect::<String>()
             );
+            crate::lammps::deposit2d::write(&scene, &dir, &cmd)?
+        } else {
+            crate::lammps::deck2d::write_scene_deck(&scene, &dir)?
+        };
+        if !quiet {
+            if scene.protocol.kind == "deposit" {
+                println!(
+                    "wrote {} (2D deposition of {} disks, scene '{}'); run: cd {} && lmp -in in.deposit; read back with janssen lammps ingest log.lammps",
+                    deck.display(),
+                    scene.protocol.n_insert,
+                    scene.name,
+                    dir.display()
+                );
+            } else {
+                println!(
+                    "wrote {} ({} steps of scene '{}' from its initial state; run: cd {} && lmp -in in.deck)",
+                    deck.display(),
+                    scene.protocol.steps,
+                    scene.name,
+                    dir.display()
+                );
+            }
         }
         return Ok(());
     }
@@ -284,7 +307,7 @@ fn run_plot(a: PlotArgs, quiet: bool) -> Result<()> {
             points: log
                 .records
                 .iter()
-                .map(|r| (r.top, r.base_fz / r.n as f64, r.settled))
+                .map(|r| (r.top, r.base_fz / r.added_mass(), r.settled))
                 .collect(),
         });
         if a.fw_out.is_some() && !log.dumps.is_empty() {

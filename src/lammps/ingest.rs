@@ -23,7 +23,9 @@ use std::path::Path;
 /// The deck parameters read from the log's `JANSSEN_DECK` line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeckInfo {
-    /// Cylinder diameter D (σ).
+    /// `cylinder` (3D decks) or `slot` (2D deposition decks from a DEM scene).
+    pub geometry: String,
+    /// Cylinder diameter D, or slot width W (σ).
     pub diameter: f64,
     /// Target fill height (σ).
     pub height: f64,
@@ -66,12 +68,20 @@ pub struct Record {
     pub x: f64,
     /// Insertion position y (σ).
     pub y: f64,
+    /// Total grain mass (M) when the deck prints it (2D decks: polydisperse disks); else None
+    /// and the mass is the grain count.
+    pub mass: Option<f64>,
 }
 
 impl Record {
+    /// Added mass (M): the printed total mass, else the grain count (grains of mass 1).
+    pub fn added_mass(&self) -> f64 {
+        self.mass.unwrap_or(self.n as f64)
+    }
+
     /// Relative force-balance error |base + wall − n M g| / (n M g).
     pub fn balance_error(&self) -> f64 {
-        let w = self.n as f64;
+        let w = self.added_mass();
         (self.base_fz + self.wall_fz - w).abs() / w
     }
 }
@@ -165,6 +175,10 @@ pub fn parse_log(text: &str, name: &str) -> Result<Log> {
         } else if let Some(rest) = line.strip_prefix("JANSSEN_DECK ") {
             let m = fields(rest, &loc)?;
             deck = Some(DeckInfo {
+                geometry: m
+                    .get("geometry")
+                    .map(|g| g.to_string())
+                    .unwrap_or_else(|| "cylinder".into()),
                 diameter: finite(get(&m, "diameter", &loc)?, "diameter", &loc)?,
                 height: finite(get(&m, "height", &loc)?, "height", &loc)?,
                 mu: finite(get(&m, "mu", &loc)?, "mu", &loc)?,
@@ -189,6 +203,10 @@ pub fn parse_log(text: &str, name: &str) -> Result<Log> {
                 kepg: get(&m, "kepg", &loc)?,
                 x: get(&m, "x", &loc)?,
                 y: get(&m, "y", &loc)?,
+                mass: match m.get("mass") {
+                    Some(_) => Some(finite(get(&m, "mass", &loc)?, "mass", &loc)?),
+                    None => None,
+                },
             });
             if records.last().map(|r: &Record| r.n) == Some(0) {
                 return Err(Error::input(
@@ -241,7 +259,11 @@ pub fn parse_log_file(path: &Path) -> Result<Log> {
 
 /// Default series name: `lammps3d_D<D>_seed<S>`.
 pub fn default_series(log: &Log) -> String {
-    format!("lammps3d_D{}_seed{}", log.deck.diameter, log.deck.seed)
+    if log.deck.geometry == "slot" {
+        format!("lammps2d_W{}_seed{}", log.deck.diameter, log.deck.seed)
+    } else {
+        format!("lammps3d_D{}_seed{}", log.deck.diameter, log.deck.seed)
+    }
 }
 
 /// Summary numbers of a log.
@@ -292,8 +314,8 @@ pub fn summary(log: &Log) -> Summary {
         .iter()
         .copied()
         .max_by(|a, b| {
-            (a.base_fz / a.n as f64)
-                .partial_cmp(&(b.base_fz / b.n as f64))
+            (a.base_fz / a.added_mass())
+                .partial_cmp(&(b.base_fz / b.added_mass()))
                 .unwrap_or(std::cmp::Ordering::Equal)
         })
         .expect("records are non-empty");
@@ -306,7 +328,7 @@ pub fn summary(log: &Log) -> Summary {
         max_balance_error_all: maxe(&mut r.iter()),
         median_balance_error: median,
         steps_per_grain: steps as f64 / grains as f64,
-        max_ratio: best.base_fz / best.n as f64,
+        max_ratio: best.base_fz / best.added_mass(),
         max_ratio_height: best.top,
         max_ratio_n: best.n,
     }
@@ -324,9 +346,14 @@ pub fn readings_csv(log: &Log, source: &str, series: &str) -> Result<String> {
     let d = &log.deck;
     let s = summary(log);
     let mut o = String::new();
+    let what = if d.geometry == "slot" {
+        "LAMMPS 2D sequential deposition in a slot (deck from a DEM scene)"
+    } else {
+        "LAMMPS 3D sequential deposition in a cylinder"
+    };
     let _ = writeln!(
         o,
-        "# simulated: LAMMPS 3D sequential deposition in a cylinder, log={source}, seed={}, D={} sigma, mu={}, drop_height={}, chunk={}",
+        "# simulated: {what}, log={source}, seed={}, D={} sigma, mu={}, drop_height={}, chunk={}",
         d.seed, d.diameter, d.mu, d.drop_height, d.chunk
     );
     let _ = writeln!(
@@ -341,14 +368,18 @@ pub fn readings_csv(log: &Log, source: &str, series: &str) -> Result<String> {
     );
     let _ = writeln!(
         o,
-        "# height_sigma = pile top = max grain-centre z + 0.5; added_mass_M = grains; apparent_mass_M = floor force / g at the end of each insertion's run"
+        "# height_sigma = pile top = max grain-centre height + 0.5; added_mass_M = grain mass (grains of mass 1 in 3D); apparent_mass_M = floor force / g at the end of each insertion's run"
     );
     o.push_str("series,geometry,diameter_sigma,height_sigma,added_mass_M,apparent_mass_M\n");
     for r in &log.records {
         let _ = writeln!(
             o,
-            "{series},cylinder,{},{},{},{}",
-            d.diameter, r.top, r.n, r.base_fz
+            "{series},{},{},{},{},{}",
+            d.geometry,
+            d.diameter,
+            r.top,
+            r.added_mass(),
+            r.base_fz
         );
     }
     Ok(o)

@@ -2,4 +2,5 @@
 
 pub mod deck2d;
 pub mod deck3d;
+pub mod deposit2d;
 pub mod ingest;
