@@ -17,12 +17,29 @@ pub struct Args {
     /// Column size in grain diameters σ: D (cylinder), W (slot) or L (square).
     #[arg(long)]
     pub diameter: f64,
-    /// Column geometry: cylinder, slot or square (default: the model file's).
-    #[arg(long)]
-    pub geometry: Option<String>,
     /// Column heights START:STOP:STEP in σ.
     #[arg(long, default_value = "0.1:40:0.1")]
     pub heights: String,
+    /// Geometry, parameter overrides and solver.
+    #[command(flatten)]
+    pub model_args: ModelArgs,
+    /// Write the curve as CSV: h_over_sigma,m_over_M,ma_over_M,ma_over_m.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write an SVG of m_a/m vs h.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Print a JSON summary instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The flags `predict` and `scaling` share: geometry, `--set` overrides and the solver.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelArgs {
+    /// Column geometry: cylinder, slot or square (default: the model file's).
+    #[arg(long)]
+    pub geometry: Option<String>,
     /// Override a model parameter: NAME=VALUE (xi, h_a, h_star, f_c, k, phi, a, b,
     /// anomaly_min_diameter). Repeatable.
     #[arg(long = "set", value_name = "NAME=VALUE")]
@@ -39,15 +56,13 @@ pub struct Args {
     /// Number of steps (rk4).
     #[arg(long, default_value_t = 4000)]
     pub steps: usize,
-    /// Write the curve as CSV: h_over_sigma,m_over_M,ma_over_M,ma_over_m.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Write an SVG of m_a/m vs h.
-    #[arg(long)]
-    pub svg: Option<PathBuf>,
-    /// Print a JSON summary instead of text.
-    #[arg(long)]
-    pub json: bool,
+}
+
+impl ModelArgs {
+    /// The solver these flags choose.
+    pub fn solver(&self) -> Result<Solver> {
+        parse_solver(&self.solver, self.rtol, self.atol, self.steps)
+    }
 }
 
 /// A model built from a model file, a size, a geometry and `--set` overrides, with notes on how.
@@ -151,13 +166,9 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
 
 /// Runs `janssen predict`.
 pub fn run(args: Args, _quiet: bool) -> Result<()> {
-    let built = build_model(
-        &args.model,
-        args.diameter,
-        args.geometry.as_deref(),
-        &args.set,
-    )?;
-    let solver = parse_solver(&args.solver, args.rtol, args.atol, args.steps)?;
+    let ma = &args.model_args;
+    let built = build_model(&args.model, args.diameter, ma.geometry.as_deref(), &ma.set)?;
+    let solver = ma.solver()?;
     let heights = parse_step_range(&args.heights, "--heights")?;
     if heights[0] <= 0.0 {
         return Err(Error::input(

@@ -1,7 +1,7 @@
 //! `janssen scaling`: max(m_a/m) and its excess over 1 against column size, with the log–log
 //! slope of the excess (paper Eq. maxan predicts −1 for D ≫ bσ: excess ∝ n_c(D)/D²).
 
-use crate::cli::predict::{build_model, parse_solver};
+use crate::cli::predict::build_model;
 use crate::cli::util::parse_list;
 use crate::error::{Error, Result};
 use crate::plot::xy::{Mark, Series, XyPlot};
@@ -20,24 +20,9 @@ pub struct Args {
     /// Geometric spacing for START:STOP:N.
     #[arg(long)]
     pub log: bool,
-    /// Column geometry: cylinder, slot or square (default: the model file's).
-    #[arg(long)]
-    pub geometry: Option<String>,
-    /// Override a model parameter: NAME=VALUE. Repeatable.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub set: Vec<String>,
-    /// Solver: exact, dopri5, dop853, rk4.
-    #[arg(long, default_value = "exact")]
-    pub solver: String,
-    /// Relative tolerance (exact, dopri5, dop853).
-    #[arg(long, default_value_t = 1e-12)]
-    pub rtol: f64,
-    /// Absolute tolerance on Δ (dopri5, dop853).
-    #[arg(long, default_value_t = 1e-14)]
-    pub atol: f64,
-    /// Steps (rk4).
-    #[arg(long, default_value_t = 4000)]
-    pub steps: usize,
+    /// Geometry, parameter overrides and solver.
+    #[command(flatten)]
+    pub model_args: crate::cli::predict::ModelArgs,
     /// CSV: diameter_over_sigma,max_ratio,excess,excess_analytic,h_star,h_d.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -93,11 +78,16 @@ pub fn table(args: &Args) -> Result<(Vec<Row>, String)> {
             "give sizes in σ, e.g. --diameters 50:100000:30 --log",
         ));
     }
-    let solver = parse_solver(&args.solver, args.rtol, args.atol, args.steps)?;
+    let solver = args.model_args.solver()?;
     let mut rows = Vec::with_capacity(ds.len());
     let mut name = String::new();
     for &d in &ds {
-        let b = build_model(&args.model, d, args.geometry.as_deref(), &args.set)?;
+        let b = build_model(
+            &args.model,
+            d,
+            args.model_args.geometry.as_deref(),
+            &args.model_args.set,
+        )?;
         name = b.file.name.clone();
         let s = b.model.summary(&solver)?;
         rows.push(Row {
