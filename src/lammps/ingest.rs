@@ -368,7 +368,12 @@ pub fn readings_csv(log: &Log, source: &str, series: &str) -> Result<String> {
     );
     let _ = writeln!(
         o,
-        "# height_sigma = pile top = max grain-centre height + 0.5; added_mass_M = grain mass (grains of mass 1 in 3D); apparent_mass_M = floor force / g at the end of each insertion's run"
+        "{}",
+        if d.geometry == "slot" {
+            "# height_sigma = pile top = max disk-centre y + 0.5; added_mass_M = total disk mass; apparent_mass_M = floor force / g at the end of each insertion's run"
+        } else {
+            "# height_sigma = pile top = max grain-centre z + 0.5; added_mass_M = grains; apparent_mass_M = floor force / g at the end of each insertion's run"
+        }
     );
     o.push_str("series,geometry,diameter_sigma,height_sigma,added_mass_M,apparent_mass_M\n");
     for r in &log.records {
