@@ -1,7 +1,9 @@
 //! `janssen figures`: rebuilds every figure of the project. Each figure is made by a `janssen`
 //! command line (so `figures/README.md` can print the exact command), or, for the 2D study
-//! panels, by the study code from the shipped data in `data/dem2d/`. `--quick` skips the panels
-//! that need fresh simulations (DEM scene runs); everything from shipped models and data is kept.
+//! panels, by the study code from the data in `data/dem2d/`. Without `--quick` the wedge and
+//! rotation experiments are simulated afresh first (seconds); with it every panel comes from
+//! shipped models and data. The deposition sweeps (tens of CPU-minutes) are always read from
+//! `data/dem2d/`; their commands are in `data/dem2d/README.md`.
 
 use crate::cli::{self, Cli};
 use crate::error::{Error, Result};
@@ -107,6 +109,21 @@ fn run_words(words: &[String], quiet: bool) -> Result<()> {
     }
 }
 
+/// Copies a folder tree.
+fn copy_dir(from: &Path, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to).map_err(|e| Error::io(to, e))?;
+    for e in std::fs::read_dir(from).map_err(|e| Error::io(from, e))? {
+        let e = e.map_err(|e| Error::io(from, e))?;
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        if src.is_dir() {
+            copy_dir(&src, &dst)?;
+        } else {
+            std::fs::copy(&src, &dst).map_err(|e| Error::io(&src, e))?;
+        }
+    }
+    Ok(())
+}
+
 /// Shows an internal pseudo-command as the library call it is.
 fn shown(words: &[String]) -> String {
     match words.first().map(|s| s.as_str()) {
@@ -169,9 +186,44 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     }
     // The 2D study panels, from the shipped data in data/dem2d.
     bar.set_message("2D study panels");
-    let data = Path::new("data/dem2d");
+    let shipped = Path::new("data/dem2d");
+    // Without --quick the wedge and rotation experiments are simulated afresh (into a copy of
+    // the shipped data, so the sweeps' panels still come from data/dem2d).
+    let fresh = args.out.join(".fresh-dem2d");
+    let data: PathBuf = if !args.quick && shipped.exists() {
+        bar.set_message("fresh wedge and rotation simulations");
+        let _ = std::fs::remove_dir_all(&fresh);
+        copy_dir(shipped, &fresh)?;
+        for scene in ["wedge", "rotation"] {
+            let words: Vec<String> = format!(
+                "study models/scenes/{scene}.toml --out {}",
+                fresh.join(scene).display()
+            )
+            .split_whitespace()
+            .map(|w| w.to_string())
+            .collect();
+            let t = Instant::now();
+            let status = match run_words(&words, true) {
+                Ok(()) => format!("simulated in {:.1} s", t.elapsed().as_secs_f64()),
+                Err(e) => {
+                    failures.push(format!("{scene} study: {e}"));
+                    format!("FAILED: {e}")
+                }
+            };
+            rows.push((
+                format!("(data for `dem2d-*{scene}*.svg`)"),
+                "Fig. 3b/4b, SM".into(),
+                format!("fresh {scene} simulation for the study panels"),
+                format!("`janssen {}`", words.join(" ")),
+                status,
+            ));
+        }
+        fresh.clone()
+    } else {
+        shipped.to_path_buf()
+    };
     let study = if data.exists() {
-        match crate::plot::studies::study_figures(data, &args.out) {
+        match crate::plot::studies::study_figures(&data, &args.out) {
             Ok(files) => files
                 .iter()
                 .map(|f| f.strip_prefix(&args.out).unwrap_or(f).display().to_string())
@@ -185,6 +237,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Vec::new()
     };
     bar.finish_and_clear();
+    let _ = std::fs::remove_dir_all(&fresh);
     if !study.is_empty() {
         rows.push((
             study.iter().map(|f| format!("`{f}`")).collect::<Vec<_>>().join(", "),
