@@ -15,15 +15,7 @@ fn a_wall_disk_rises_and_a_wedge_pushes_it() {
     let mut e = Engine::from_scene(&s).unwrap();
     let mut g = Guard::from_scene(&s);
     let p = RelaxParams::from_scene(&s);
-    let pr = &s.protocol;
-    let a = AddOne {
-        x: pr.add_x,
-        y: pr.add_y,
-        diameter: pr.add_diameter,
-        on_top: pr.add_on_top,
-        gap: pr.drop_height,
-        fire: pr.fire,
-    };
+    let a = AddOne::from_scene(&s);
     let w0 = e.weight();
     let (res, f) = wedge::wedge_test(&mut e, &mut g, &p, &a, 1e-8).unwrap();
     assert!(res.before.converged && res.after.converged);

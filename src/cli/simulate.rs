@@ -232,14 +232,7 @@ fn run_protocol(
             reports.push(r);
         }
         "add-one" => {
-            let a = add_one::AddOne {
-                x: p.add_x,
-                y: p.add_y,
-                diameter: p.add_diameter,
-                on_top: p.add_on_top,
-                gap: p.drop_height,
-                fire: p.fire,
-            };
+            let a = add_one::AddOne::from_scene(scene);
             let spin = Spinner::new(quiet, "add-one: relax, add, relax");
             let r = add_one::add_one(eng, guard, &rp, &a)?;
             drop(spin);

@@ -77,15 +77,7 @@ fn run_wedge(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
     let mut eng = Engine::from_scene(scene)?;
     let mut guard = Guard::from_scene(scene);
     let p = RelaxParams::from_scene(scene);
-    let pr = &scene.protocol;
-    let a = AddOne {
-        x: pr.add_x,
-        y: pr.add_y,
-        diameter: pr.add_diameter,
-        on_top: pr.add_on_top,
-        gap: pr.drop_height,
-        fire: pr.fire,
-    };
+    let a = AddOne::from_scene(scene);
     let (res, f) = wedge::wedge_test(&mut eng, &mut guard, &p, &a, RISE_THRESHOLD)?;
     for r in [&res.before, &res.after] {
         if !r.converged {

@@ -269,6 +269,14 @@ fn read_summary(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
     ))
 }
 
+/// (parameter value, column `value` − 1, column `err`) for every summary row with a finite value.
+fn excess_rows(h: &[String], rows: &[Vec<f64>], value: &str, err: &str) -> Vec<(f64, f64, f64)> {
+    rows.iter()
+        .map(|r| (r[0], sval(h, r, value) - 1.0, sval(h, r, err)))
+        .filter(|p| p.1.is_finite())
+        .collect()
+}
+
 fn sval(h: &[String], row: &[f64], name: &str) -> f64 {
     h.iter()
         .position(|x| x == name)
@@ -483,28 +491,10 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         save(&p, "dem2d-sm-narrow-slots.svg", &mut out)?;
         // Fig. 4: excess vs W with the 1/W law.
         let (h, rows) = read_summary(&sw.join("summary.csv"))?;
-        let pts: Vec<(f64, f64, f64)> = rows
-            .iter()
-            .map(|r| {
-                (
-                    r[0],
-                    sval(&h, r, "curve_max_ratio") - 1.0,
-                    sval(&h, r, "curve_max_ratio_sem"),
-                )
-            })
-            .filter(|p| p.1.is_finite())
-            .collect();
-        let per_run: Vec<(f64, f64, f64)> = rows
-            .iter()
-            .map(|r| {
-                (
-                    r[0],
-                    sval(&h, r, "max_ratio_mean") - 1.0,
-                    sval(&h, r, "max_ratio_std"),
-                )
-            })
-            .filter(|p| p.1.is_finite())
-            .collect();
+        let pts: Vec<(f64, f64, f64)> =
+            excess_rows(&h, &rows, "curve_max_ratio", "curve_max_ratio_sem");
+        let per_run: Vec<(f64, f64, f64)> =
+            excess_rows(&h, &rows, "max_ratio_mean", "max_ratio_std");
         // c/W through the W ≥ 2σ points, weighted by 1/se².
         let (mut num, mut den) = (0.0, 0.0);
         for &(w, e, s) in pts.iter().filter(|p| p.0 >= 2.0) {
@@ -804,17 +794,8 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
             "max(m_a/m) − 1",
         );
         p.x_log = key == "μ";
-        let pts: Vec<(f64, f64, f64)> = rows
-            .iter()
-            .map(|r| {
-                (
-                    r[0],
-                    sval(&h, r, "curve_max_ratio") - 1.0,
-                    sval(&h, r, "curve_max_ratio_sem"),
-                )
-            })
-            .filter(|p| p.1.is_finite())
-            .collect();
+        let pts: Vec<(f64, f64, f64)> =
+            excess_rows(&h, &rows, "curve_max_ratio", "curve_max_ratio_sem");
         p.series.push(
             Series::new(
                 "max of the seed-averaged curve (± s.e.)",
@@ -824,17 +805,7 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
             )
             .with_errors(pts.iter().map(|p| p.2).collect()),
         );
-        let pr: Vec<(f64, f64, f64)> = rows
-            .iter()
-            .map(|r| {
-                (
-                    r[0],
-                    sval(&h, r, "max_ratio_mean") - 1.0,
-                    sval(&h, r, "max_ratio_std"),
-                )
-            })
-            .filter(|p| p.1.is_finite())
-            .collect();
+        let pr: Vec<(f64, f64, f64)> = excess_rows(&h, &rows, "max_ratio_mean", "max_ratio_std");
         p.series.push(
             Series::new(
                 "mean over seeds of each run's max (± std)",

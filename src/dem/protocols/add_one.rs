@@ -22,6 +22,22 @@ pub struct AddOne {
     pub fire: bool,
 }
 
+impl AddOne {
+    /// The disk a scene's `[protocol]` asks to add (`add_x`, `add_y`, `add_diameter`,
+    /// `add_on_top`, gap `drop_height`, `fire`).
+    pub fn from_scene(scene: &crate::dem::Scene) -> AddOne {
+        let p = &scene.protocol;
+        AddOne {
+            x: p.add_x,
+            y: p.add_y,
+            diameter: p.add_diameter,
+            on_top: p.add_on_top,
+            gap: p.drop_height,
+            fire: p.fire,
+        }
+    }
+}
+
 /// Result: relax reports and per-disk displacements (dx, dy) of the original disks.
 #[derive(Debug, Clone)]
 pub struct AddOneResult {
