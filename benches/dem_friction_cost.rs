@@ -23,9 +23,13 @@ fn settled() -> Vec<Particle> {
             x: e.x[i],
             y: e.y[i],
             diameter: 2.0 * e.radius[i],
+            z: 0.0,
             vx: 0.0,
             vy: 0.0,
-            omega: 0.0,
+            vz: 0.0,
+            omega_x: 0.0,
+            omega_y: 0.0,
+            omega_z: 0.0,
         })
         .collect()
 }

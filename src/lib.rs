@@ -17,6 +17,7 @@ pub mod fit;
 pub mod io;
 pub mod lammps;
 pub mod plot;
+pub mod ranges;
 pub mod units;
 
 pub use error::{Error, Result};

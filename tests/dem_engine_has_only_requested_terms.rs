@@ -65,8 +65,8 @@ fn frictionless_run_has_no_tangential_forces() {
     let mut f = engine(&[]);
     e.run(40000);
     f.run(40000);
-    assert!(e.contacts().iter().all(|c| c.ft_xy == [0.0, 0.0]));
+    assert!(e.contacts().iter().all(|c| c.ft_v == [0.0, 0.0]));
     assert!(e.omega.iter().all(|w| *w == 0.0));
-    assert!(f.contacts().iter().any(|c| c.ft_xy != [0.0, 0.0]));
+    assert!(f.contacts().iter().any(|c| c.ft_v != [0.0, 0.0]));
     assert!(f.omega.iter().any(|w| *w != 0.0));
 }

@@ -67,7 +67,7 @@ fn adding_a_disk_is_carried_by_the_floor_elastically() {
     let dmax = r
         .displacement
         .iter()
-        .map(|d| d.0.hypot(d.1))
+        .map(|d| d[0].hypot(d[1]))
         .fold(0.0, f64::max);
     assert!(dmax > 1e-7 && dmax < 5e-2, "max displacement {dmax}");
     let base = e.wall_totals[BOTTOM].force[1];

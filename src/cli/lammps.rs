@@ -134,7 +134,7 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
         } else {
             a.out.clone()
         };
-        let deck = if scene.protocol.kind == "deposit" {
+        let deck = if scene.protocol.kind == crate::dem::scene::ProtocolKind::Deposit {
             let cmd = format!(
                 "janssen lammps deck --scene {} --out {}{}",
                 scene_path.display(),
@@ -149,7 +149,7 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
             crate::lammps::deck2d::write_scene_deck(&scene, &dir)?
         };
         if !quiet {
-            if scene.protocol.kind == "deposit" {
+            if scene.protocol.kind == crate::dem::scene::ProtocolKind::Deposit {
                 println!(
                     "wrote {} (2D deposition of {} disks, scene '{}'); run: cd {} && lmp -in in.deposit; read back with janssen lammps ingest log.lammps",
                     deck.display(),

@@ -11,7 +11,6 @@
 //!   readings, φ and n_c; σ n_c = 2a/(1 + bσ/W) fitted; the continuum model (slot) fitted per
 //!   width with `janssen fit` (φ, a, b fixed at the measured values); `fits.csv` + reports.
 
-use super::simulate;
 use crate::dem::engine::Engine;
 use crate::dem::protocols::add_one::AddOne;
 use crate::dem::protocols::deposit::insertion_rng;
@@ -59,12 +58,13 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     }
     let scene = Scene::load(&args.scene, &args.set)?;
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
-    match scene.protocol.kind.as_str() {
-        "add-one" if !scene.effects.friction && !scene.effects.wall_friction => {
+    use crate::dem::scene::ProtocolKind;
+    match scene.protocol.kind {
+        ProtocolKind::AddOne if !scene.effects.friction && !scene.effects.wall_friction => {
             run_wedge(&scene, &args, quiet)
         }
-        "add-one" => run_rotation(&scene, &args, quiet),
-        "deposit" => run_deposit(&args, quiet),
+        ProtocolKind::AddOne => run_rotation(&scene, &args, quiet),
+        ProtocolKind::Deposit => run_deposit(&scene, &args, quiet),
         k => Err(Error::input(
             "protocol.kind",
             format!("janssen study has no study for protocol '{k}'"),
@@ -237,17 +237,19 @@ fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
     Ok(())
 }
 
-fn run_deposit(args: &Args, quiet: bool) -> Result<()> {
-    simulate::run(
-        simulate::Args {
-            scene: args.scene.clone(),
+fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+    let rep = crate::dem::simulate::simulate(
+        scene,
+        &crate::dem::simulate::SimOptions {
             out: args.out.clone(),
-            set: args.set.clone(),
             resume: args.out.join("checkpoint.bin").exists(),
-            lammps_deck: None,
+            threads: 1,
+            quiet,
         },
-        quiet,
     )?;
+    for l in &rep.lines {
+        println!("{l}");
+    }
     let m = crate::dem::studies::metrics::run_metrics(&args.out)?;
     write_atomic(args.out.join("metrics.json"), m.to_json().as_bytes())?;
     let wall = profiles::read_wall_contacts(&args.out.join("deposit_wall_contacts.csv"))?;

@@ -1,20 +1,11 @@
-//! `janssen sweep SCENE --param section.key=LIST --seeds N [--shard K/N] [--jobs J] --out DIR`:
-//! runs a DEM scene over the product of parameter lists × seeds 1..=N. Every run is an
-//! independent job written to `DIR/.tmp-NAME` and renamed to `DIR/NAME` when it finished
-//! (atomic on one file system); a finished run is skipped on rerun, a killed deposition resumes
-//! from its checkpoint. `DIR/summary.csv` holds mean and std across seeds per parameter value
-//! (of every finished run, whichever shard made it) and `DIR/curves.csv` the seed-averaged
-//! m_a/m vs height of deposition runs.
+//! `janssen sweep SCENE --param section.key=LIST --seeds N [--shard K/N] [--jobs J]
+//! [--threads T] [--layout TEMPLATE] --out DIR`: runs a DEM scene over the product of
+//! parameter lists × seeds through [`crate::dem::sweep::run_sweep`].
 
-use super::simulate;
-use super::util::parse_list;
-use crate::dem::studies::metrics::{self, RunMetrics};
+pub use crate::dem::sweep::{parse_params, parse_shard, plan, sweep, Outcome, RunSpec};
+use crate::dem::sweep::{run_sweep, SweepConfig};
 use crate::error::{Error, Result};
-use crate::io::write_atomic;
-use indicatif::{ProgressBar, ProgressStyle};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::path::PathBuf;
 
 /// Arguments of `janssen sweep`.
 #[derive(Debug, clap::Args)]
@@ -27,362 +18,30 @@ pub struct Args {
     /// Seeds 1..=N per parameter value (the scene's `seed`).
     #[arg(long, default_value_t = 3)]
     pub seeds: u64,
+    /// First seed (runs seeds FIRST..=N; earlier seeds are left alone).
+    #[arg(long, default_value_t = 1)]
+    pub first_seed: u64,
     /// Run only shard K of N (1-based, runs i with i mod N = K − 1), for job arrays.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// Runs at the same time (threads).
+    /// Runs at the same time.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
+    /// Engine threads per run (default: cores / jobs, at least 1).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Run-folder template, e.g. 'D{container.diameter}/seed{seed}' (default key=value,...,seed=S).
+    #[arg(long)]
+    pub layout: Option<String>,
+    /// Run all parameter values at seed 1 first, then seed 2, … (useful partial results).
+    #[arg(long)]
+    pub seeds_first: bool,
     /// Fixed override for every run (as in `simulate --set`), repeatable.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
-}
-
-/// One run of a sweep.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunSpec {
-    /// (key, value) per swept parameter.
-    pub values: Vec<(String, f64)>,
-    /// Seed.
-    pub seed: u64,
-}
-
-impl RunSpec {
-    /// Folder name: `key=value,...,seed=S`.
-    pub fn name(&self) -> String {
-        let mut s: Vec<String> = self
-            .values
-            .iter()
-            .map(|(k, v)| format!("{k}={}", fmt_value(*v)))
-            .collect();
-        s.push(format!("seed={}", self.seed));
-        s.join(",")
-    }
-
-    /// The `--set` overrides of this run.
-    pub fn overrides(&self) -> Vec<String> {
-        let mut s: Vec<String> = self
-            .values
-            .iter()
-            .map(|(k, v)| format!("{k}={}", toml_float(*v)))
-            .collect();
-        s.push(format!("seed={}", self.seed));
-        s
-    }
-}
-
-fn fmt_value(v: f64) -> String {
-    format!("{v}")
-}
-
-fn toml_float(v: f64) -> String {
-    let s = format!("{v}");
-    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
-        s
-    } else {
-        format!("{s}.0")
-    }
-}
-
-/// Parses `section.key=LIST` flags into (key, values).
-pub fn parse_params(params: &[String]) -> Result<Vec<(String, Vec<f64>)>> {
-    params
-        .iter()
-        .map(|p| {
-            let (k, l) = p.split_once('=').ok_or_else(|| {
-                Error::input(
-                    "--param",
-                    format!("'{p}' is not section.key=LIST"),
-                    "write e.g. --param container.width=2,4,8",
-                )
-            })?;
-            Ok((k.trim().to_string(), parse_list(l, "--param", false)?))
-        })
-        .collect()
-}
-
-/// Parses `K/N` (1 ≤ K ≤ N).
-pub fn parse_shard(text: &str) -> Result<(usize, usize)> {
-    let bad = || {
-        Error::input(
-            "--shard",
-            format!("'{text}' is not K/N with 1 <= K <= N"),
-            "write e.g. --shard 2/4",
-        )
-    };
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let k: usize = k.trim().parse().map_err(|_| bad())?;
-    let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if k == 0 || n == 0 || k > n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
-
-/// Every run of the sweep in a fixed order (parameter product, then seeds).
-pub fn plan(params: &[(String, Vec<f64>)], seeds: u64) -> Vec<RunSpec> {
-    let mut combos: Vec<Vec<(String, f64)>> = vec![vec![]];
-    for (k, vals) in params {
-        let mut next = vec![];
-        for c in &combos {
-            for v in vals {
-                let mut c2 = c.clone();
-                c2.push((k.clone(), *v));
-                next.push(c2);
-            }
-        }
-        combos = next;
-    }
-    let mut runs = vec![];
-    for c in combos {
-        for s in 1..=seeds {
-            runs.push(RunSpec {
-                values: c.clone(),
-                seed: s,
-            });
-        }
-    }
-    runs
-}
-
-/// What a sweep did.
-#[derive(Debug, Clone, Default)]
-pub struct Outcome {
-    /// Runs made now.
-    pub ran: usize,
-    /// Runs found finished and skipped.
-    pub skipped: usize,
-    /// Runs of other shards.
-    pub other_shards: usize,
-}
-
-/// Runs one job: simulate into `.tmp-NAME` (resuming a killed deposition), then rename.
-fn run_one(scene: &Path, set: &[String], spec: &RunSpec, out: &Path) -> Result<()> {
-    let name = spec.name();
-    let tmp = out.join(format!(".tmp-{name}"));
-    let fin = out.join(&name);
-    let mut sets = set.to_vec();
-    sets.extend(spec.overrides());
-    let resume = tmp.join("checkpoint.bin").exists();
-    simulate::run(
-        simulate::Args {
-            scene: scene.to_path_buf(),
-            out: tmp.clone(),
-            set: sets,
-            resume,
-            lammps_deck: None,
-        },
-        true,
-    )?;
-    // The checkpoint only serves resumption; the per-run metrics go next to the outputs.
-    let _ = std::fs::remove_file(tmp.join("checkpoint.bin"));
-    let m = metrics::run_metrics(&tmp)?;
-    write_atomic(tmp.join("metrics.json"), m.to_json().as_bytes())?;
-    std::fs::rename(&tmp, &fin).map_err(|e| Error::io(&fin, e))?;
-    Ok(())
-}
-
-/// Runs the sweep's share of jobs and rewrites the summaries.
-#[allow(clippy::too_many_arguments)]
-pub fn sweep(
-    scene: &Path,
-    params: &[(String, Vec<f64>)],
-    seeds: u64,
-    shard: (usize, usize),
-    jobs: usize,
-    set: &[String],
-    out: &Path,
-    quiet: bool,
-) -> Result<Outcome> {
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    // Fail early on a bad scene or key, before any job starts.
-    let mut probe = set.to_vec();
-    if let Some(first) = plan(params, 1).first() {
-        probe.extend(first.overrides());
-    }
-    crate::dem::Scene::load(scene, &probe)?;
-    let runs = plan(params, seeds);
-    let mut outcome = Outcome::default();
-    let mut todo = vec![];
-    for (i, r) in runs.iter().enumerate() {
-        if i % shard.1 != shard.0 - 1 {
-            outcome.other_shards += 1;
-        } else if out.join(r.name()).join("metrics.json").exists() {
-            outcome.skipped += 1;
-        } else {
-            todo.push(r.clone());
-        }
-    }
-    let pb = if quiet {
-        ProgressBar::hidden()
-    } else {
-        let pb = ProgressBar::new(todo.len() as u64);
-        pb.set_style(
-            ProgressStyle::with_template(
-                "sweep [{elapsed_precise}] {bar:40} {pos}/{len} runs (eta {eta}) {msg}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        pb
-    };
-    let next = AtomicUsize::new(0);
-    let errors: Mutex<Vec<String>> = Mutex::new(vec![]);
-    std::thread::scope(|s| {
-        for _ in 0..jobs.max(1).min(todo.len().max(1)) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::SeqCst);
-                if i >= todo.len() {
-                    break;
-                }
-                let spec = &todo[i];
-                pb.set_message(spec.name());
-                if let Err(e) = run_one(scene, set, spec, out) {
-                    errors
-                        .lock()
-                        .map(|mut v| v.push(format!("{}: {e}", spec.name())))
-                        .ok();
-                }
-                pb.inc(1);
-            });
-        }
-    });
-    pb.finish_and_clear();
-    outcome.ran = todo.len();
-    write_summaries(out)?;
-    let errors = errors.into_inner().unwrap_or_default();
-    if !errors.is_empty() {
-        return Err(Error::runtime(format!(
-            "{} of {} runs failed (rerun to retry them):\n  {}",
-            errors.len(),
-            todo.len(),
-            errors.join("\n  ")
-        )));
-    }
-    Ok(outcome)
-}
-
-/// Parses a run folder name `key=value,...,seed=S` back into its spec.
-pub fn parse_name(name: &str) -> Option<RunSpec> {
-    let mut values = vec![];
-    let mut seed = None;
-    for part in name.split(',') {
-        let (k, v) = part.split_once('=')?;
-        if k == "seed" {
-            seed = v.parse().ok();
-        } else {
-            values.push((k.to_string(), v.parse().ok()?));
-        }
-    }
-    Some(RunSpec {
-        values,
-        seed: seed?,
-    })
-}
-
-/// Writes `summary.csv` (mean, std across seeds per parameter value) and `curves.csv` over
-/// every finished run in `out` (whichever invocation or shard made it), sorted by value.
-pub fn write_summaries(out: &Path) -> Result<()> {
-    let mut found: Vec<RunSpec> = vec![];
-    for e in std::fs::read_dir(out).map_err(|e| Error::io(out, e))? {
-        let e = e.map_err(|e| Error::io(out, e))?;
-        let name = e.file_name().to_string_lossy().to_string();
-        if name.starts_with('.') || !e.path().join("metrics.json").exists() {
-            continue;
-        }
-        if let Some(r) = parse_name(&name) {
-            found.push(r);
-        }
-    }
-    found.sort_by(|a, b| {
-        let va: Vec<f64> = a.values.iter().map(|v| v.1).collect();
-        let vb: Vec<f64> = b.values.iter().map(|v| v.1).collect();
-        va.partial_cmp(&vb)
-            .unwrap_or(std::cmp::Ordering::Equal)
-            .then(a.seed.cmp(&b.seed))
-    });
-    let keys: Vec<String> = found
-        .first()
-        .map(|r| r.values.iter().map(|v| v.0.clone()).collect())
-        .unwrap_or_default();
-    type Group = (Vec<(String, f64)>, Vec<RunMetrics>);
-    let mut groups: Vec<Group> = vec![];
-    for r in &found {
-        let dir = out.join(r.name());
-        let m = metrics::run_metrics(&dir)?;
-        // Keep each run's metrics.json in step with the current definitions.
-        write_atomic(dir.join("metrics.json"), m.to_json().as_bytes())?;
-        match groups.iter_mut().find(|g| g.0 == r.values) {
-            Some(g) => g.1.push(m),
-            None => groups.push((r.values.clone(), vec![m])),
-        }
-    }
-    let names = RunMetrics::scalar_names();
-    let mut csv = String::from(
-        "# janssen sweep summary (simulated, 2D DEM): mean and sample std across seeds\n",
-    );
-    let mut head: Vec<String> = keys.clone();
-    head.push("n_seeds".into());
-    for n in &names {
-        head.push(format!("{n}_mean"));
-        head.push(format!("{n}_std"));
-    }
-    head.push("curve_max_ratio".into());
-    head.push("curve_max_ratio_sem".into());
-    head.push("curve_h_at_max".into());
-    csv.push_str(&head.join(","));
-    csv.push('\n');
-    let mut curves = String::from("# seed-averaged m_a/m in 1σ height bins (simulated, 2D DEM)\n");
-    let mut ch = keys.clone();
-    ch.extend(
-        ["height_sigma", "ratio_mean", "ratio_std", "n_seeds"]
-            .iter()
-            .map(|s| s.to_string()),
-    );
-    curves.push_str(&ch.join(","));
-    curves.push('\n');
-    for (vals, ms) in &groups {
-        let mut row: Vec<String> = vals.iter().map(|v| format!("{}", v.1)).collect();
-        row.push(ms.len().to_string());
-        for (k, _) in names.iter().enumerate() {
-            let xs: Vec<f64> = ms.iter().map(|m| m.scalars()[k]).collect();
-            let (mu, sd) = metrics::mean_std(&xs);
-            row.push(format!("{mu:.6}"));
-            row.push(format!("{sd:.6}"));
-        }
-        let curve = metrics::average_curves(ms);
-        let best = curve
-            .iter()
-            .filter(|c| c.0 >= metrics::MIN_HEIGHT_FOR_MAX && c.3 == ms.len())
-            .fold(None::<(f64, f64, f64, usize)>, |b, c| match b {
-                Some(b) if b.1 >= c.1 => Some(b),
-                _ => Some(*c),
-            });
-        match best {
-            Some(b) => {
-                row.push(format!("{:.6}", b.1));
-                row.push(format!("{:.6}", b.2 / (b.3 as f64).sqrt()));
-                row.push(format!("{:.2}", b.0));
-            }
-            None => row.extend(["nan".into(), "nan".into(), "nan".into()]),
-        }
-        csv.push_str(&row.join(","));
-        csv.push('\n');
-        for c in curve {
-            let mut r: Vec<String> = vals.iter().map(|v| format!("{}", v.1)).collect();
-            r.push(format!("{:.2}", c.0));
-            r.push(format!("{:.6}", c.1));
-            r.push(format!("{:.6}", c.2));
-            r.push(c.3.to_string());
-            curves.push_str(&r.join(","));
-            curves.push('\n');
-        }
-    }
-    write_atomic(out.join("summary.csv"), csv.as_bytes())?;
-    write_atomic(out.join("curves.csv"), curves.as_bytes())?;
-    Ok(())
 }
 
 /// Runs `janssen sweep`.
@@ -392,31 +51,38 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Some(s) => parse_shard(s)?,
         None => (1, 1),
     };
-    if args.seeds == 0 {
+    if args.seeds == 0 || args.first_seed == 0 || args.first_seed > args.seeds {
         return Err(Error::input(
             "--seeds",
-            "needs at least one seed",
-            "write --seeds 3",
+            format!("seeds {}..={} is empty", args.first_seed, args.seeds),
+            "write e.g. --seeds 3 (seeds 1..=3) or --first-seed 4 --seeds 6",
         ));
     }
-    let o = sweep(
-        &args.scene,
-        &params,
-        args.seeds,
+    let cores = super::simulate::default_threads();
+    let jobs = args.jobs.max(1);
+    let threads = args.threads.unwrap_or((cores / jobs).max(1));
+    let cfg = SweepConfig {
+        scene: args.scene.clone(),
+        params,
+        seeds: args.seeds,
+        first_seed: args.first_seed,
         shard,
-        args.jobs,
-        &args.set,
-        &args.out,
+        jobs,
+        threads,
+        set: args.set.clone(),
+        out: args.out.clone(),
+        layout: args.layout.clone(),
+        seeds_first: args.seeds_first,
         quiet,
-    )?;
-    if !quiet {
-        println!(
-            "sweep: {} runs made, {} already finished, {} left to other shards; wrote {}",
-            o.ran,
-            o.skipped,
-            o.other_shards,
-            args.out.join("summary.csv").display()
-        );
-    }
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+    };
+    let o = run_sweep(&cfg)?;
+    println!(
+        "sweep: {} runs made, {} already finished, {} left to other shards; wrote {}",
+        o.ran,
+        o.skipped,
+        o.other_shards,
+        args.out.display()
+    );
     Ok(())
 }

@@ -1,29 +1,24 @@
-//! One disk–disk or disk–wall contact: the normal and tangential kernels composed in LAMMPS's
+//! One grain–grain or grain–wall contact, disks or spheres ([`Dim`]): the normal and tangential kernels composed in LAMMPS's
 //! order (`PairGranHookeHistory::compute`, `FixWallGran::hooke_history`). A pure function: the
 //! brute-force loop, the Verlet-list loop and the wall loop all call it.
 
+use super::dim::{dot, Dim};
 use super::normal::hooke_ccel;
-use super::tangential::{history_force, slip, TangentialParams};
+use super::tangential::{history_force, TangentialParams};
 
-/// What a contact produces. The force on i is (fx, fy) = ccel·d + (fs1, fs2); the torque on i
-/// is −R_i·tor3 and on j −R_j·tor3.
+/// Forces of one contact on grain i (the other body gets the opposite force).
 #[derive(Debug, Clone, Copy, Default)]
-pub struct ContactForce {
-    /// Total force on i, x.
-    pub fx: f64,
-    /// Total force on i, y.
-    pub fy: f64,
-    /// Tangential force on i, x.
-    pub fs1: f64,
-    /// Tangential force on i, y.
-    pub fs2: f64,
-    /// Normal force / r (so F_n = ccel·d).
+pub struct ContactForce<D: Dim> {
+    /// Total force on i (normal + tangential).
+    pub f: D::V,
+    /// Tangential part.
+    pub fs: D::V,
+    /// Normal force over distance (F_n = ccel · d).
     pub ccel: f64,
-    /// Torque factor: (d × F_t)_z / r.
-    pub tor3: f64,
+    /// `rinv (d × F_t)`: i gets torque −R_i · tor, j gets −R_j · tor.
+    pub tor: D::W,
 }
 
-/// Normal-law parameters.
 #[derive(Debug, Clone, Copy)]
 pub struct NormalParams {
     /// k_n [Mg/σ].
@@ -32,67 +27,61 @@ pub struct NormalParams {
     pub gamma_n: f64,
 }
 
-/// The contact of i with j (or a wall) at separation d = (delx, dely), |d|² = rsq < radsum²,
-/// relative velocity (vr1, vr2) = v_i − v_j, `wsum` = R_i ω_i + R_j ω_j. `shear` is the history
+/// The contact of i with j (or a wall) at separation d = x_i − x_j, |d|² = rsq < radsum²,
+/// relative velocity vr = v_i − v_j, `wsum` = R_i ω_i + R_j ω_j. `shear` is the history
 /// (ignored when `FRIC` is false), updated when `update` (LAMMPS does not update it in setup).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn contact<const FRIC: bool, const ROT: bool, const DAMP: bool>(
+pub fn contact<D: Dim, const FRIC: bool, const ROT: bool, const DAMP: bool>(
     np: &NormalParams,
     tp: &TangentialParams,
-    delx: f64,
-    dely: f64,
+    del: &D::V,
     rsq: f64,
     radsum: f64,
-    vr1: f64,
-    vr2: f64,
-    wsum: f64,
+    vr: &D::V,
+    wsum: D::W,
     meff: f64,
-    shear: &mut [f64; 2],
+    shear: &mut D::V,
     update: bool,
-) -> ContactForce {
+) -> ContactForce<D> {
     let r = rsq.sqrt();
     let rinv = 1.0 / r;
     let rsqinv = 1.0 / rsq;
-    let vnnr = vr1 * delx + vr2 * dely;
+    let vnnr = dot::<D>(vr, del);
     let ccel = hooke_ccel::<DAMP>(np.kn, np.gamma_n, meff, radsum, r, rinv, rsqinv, vnnr);
     if !FRIC {
         return ContactForce {
-            fx: delx * ccel,
-            fy: dely * ccel,
-            fs1: 0.0,
-            fs2: 0.0,
+            f: D::vec(|k| del[k] * ccel),
+            fs: D::V::default(),
             ccel,
-            tor3: 0.0,
+            tor: D::W::default(),
         };
     }
-    let vn1 = delx * vnnr * rsqinv;
-    let vn2 = dely * vnnr * rsqinv;
-    let vt1 = vr1 - vn1;
-    let vt2 = vr2 - vn2;
-    let (vtr1, vtr2) = slip::<ROT>(vt1, vt2, delx, dely, wsum, rinv);
-    let fn_abs = (ccel * r).abs();
-    let (fs1, fs2) = history_force(
-        tp, meff, delx, dely, rsqinv, fn_abs, vtr1, vtr2, shear, update,
-    );
-    let tor3 = if ROT {
-        rinv * (delx * fs2 - dely * fs1)
+    let vt = D::vec(|k| vr[k] - del[k] * vnnr * rsqinv);
+    let vtr = if ROT {
+        D::slip(vt, *del, wsum, rinv)
     } else {
-        0.0
+        vt
+    };
+    let fn_abs = (ccel * r).abs();
+    let fs = history_force::<D>(tp, meff, del, rsqinv, fn_abs, &vtr, shear, update);
+    let tor = if ROT {
+        D::torque(*del, fs, rinv)
+    } else {
+        D::W::default()
     };
     ContactForce {
-        fx: delx * ccel + fs1,
-        fy: dely * ccel + fs2,
-        fs1,
-        fs2,
+        f: D::vec(|k| del[k] * ccel + fs[k]),
+        fs,
         ccel,
-        tor3,
+        tor,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dem::dim::Two;
     #[test]
     fn newton_third_law_and_sign_symmetry() {
         let np = NormalParams {
@@ -109,20 +98,47 @@ mod tests {
         let rsq = dx * dx + dy * dy;
         let mut s1 = [1e-4, -2e-5];
         let mut s2 = [-1e-4, 2e-5];
-        let a = contact::<true, true, true>(
-            &np, &tp, dx, dy, rsq, 1.0, 0.3, -0.2, 0.7, 0.5, &mut s1, true,
+        let a = contact::<Two, true, true, true>(
+            &np,
+            &tp,
+            &[dx, dy],
+            rsq,
+            1.0,
+            &[0.3, -0.2],
+            0.7,
+            0.5,
+            &mut s1,
+            true,
         );
-        let b = contact::<true, true, true>(
-            &np, &tp, -dx, -dy, rsq, 1.0, -0.3, 0.2, 0.7, 0.5, &mut s2, true,
+        let b = contact::<Two, true, true, true>(
+            &np,
+            &tp,
+            &[-dx, -dy],
+            rsq,
+            1.0,
+            &[-0.3, 0.2],
+            0.7,
+            0.5,
+            &mut s2,
+            true,
         );
-        assert_eq!(a.fx, -b.fx);
-        assert_eq!(a.fy, -b.fy);
-        assert_eq!(a.tor3, b.tor3);
+        assert_eq!(a.f[0], -b.f[0]);
+        assert_eq!(a.f[1], -b.f[1]);
+        assert_eq!(a.tor, b.tor);
         assert_eq!(s1[0], -s2[0]);
         // the normal part is repulsive for an overlap at rest
-        let c = contact::<false, false, false>(
-            &np, &tp, dx, dy, rsq, 1.0, 0.0, 0.0, 0.0, 0.5, &mut s1, true,
+        let c = contact::<Two, false, false, false>(
+            &np,
+            &tp,
+            &[dx, dy],
+            rsq,
+            1.0,
+            &[0.0, 0.0],
+            0.0,
+            0.5,
+            &mut s1,
+            true,
         );
-        assert!(c.fx > 0.0 && c.fy > 0.0);
+        assert!(c.f[0] > 0.0 && c.f[1] > 0.0);
     }
 }

@@ -12,6 +12,7 @@
 
 pub mod accuracy;
 pub mod contact;
+pub mod dim;
 pub mod engine;
 pub mod integrator;
 pub mod neighbours;
@@ -20,9 +21,13 @@ pub mod observe;
 pub mod output;
 pub mod protocols;
 pub mod scene;
+pub mod simulate;
+pub mod snapshots;
 pub mod studies;
+pub mod sweep;
 pub mod tangential;
 pub mod walls;
 
-pub use engine::{Engine, Term};
+pub use engine::{Engine, Engine3, EngineN, Term};
+pub use scene::Dimension;
 pub use scene::Scene;

@@ -1,8 +1,10 @@
 //! Neighbour lists: a half Verlet list (pairs i < j within R_i + R_j + skin, built with a cell
-//! grid, rebuilt when a disk moved more than skin/2) and a brute-force list of all pairs. Both
-//! are stored as CSR with each row sorted by j, so force sums run in the same order. Contact
+//! grid, rebuilt when a grain moved more than skin/2) and a brute-force list of all pairs, in
+//! 2D or 3D. Both are stored as CSR with each row sorted by j, so force sums run in the same order. Contact
 //! history lives per list entry and is carried over a rebuild for touching pairs only, as LAMMPS
 //! `fix NEIGH_HISTORY` does (history is deleted when a pair separates).
+
+use super::dim::{dot, Dim};
 
 /// How the list is built.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,27 +15,31 @@ pub enum Mode {
     Brute,
 }
 
-/// A half neighbour list with optional per-pair shear history.
+/// A half neighbour list in CSR form with per-entry contact history.
 #[derive(Debug, Clone)]
-pub struct NeighbourList {
-    /// Build mode.
+pub struct NeighbourList<D: Dim> {
+    /// Brute force or Verlet.
     pub mode: Mode,
-    /// Row starts: neighbours of i are `nbr[start[i]..start[i+1]]`.
+    /// Row starts (n + 1 entries).
     pub start: Vec<u32>,
-    /// Neighbour indices j > i.
+    /// Neighbour j of each entry (j > i, sorted within a row).
     pub nbr: Vec<u32>,
-    /// Effective mass m_i m_j/(m_i + m_j) per entry (computed once per build, same bits as
-    /// computing it per contact).
+    /// m_i m_j / (m_i + m_j) per entry.
     pub meff: Vec<f64>,
-    /// Shear history per entry (empty when friction is off).
-    pub shear: Vec<[f64; 2]>,
-    /// Whether the entry touched at the last force evaluation (empty when friction is off).
+    /// Shear history per entry (empty without friction).
+    pub shear: Vec<D::V>,
+    /// Whether the pair touched at the last force evaluation (empty without friction).
     pub touch: Vec<bool>,
-    /// Whether this list stores history at all.
+    /// Whether the list carries history (friction on).
     pub history: bool,
-    /// Positions at the last build.
-    x0: Vec<f64>,
-    y0: Vec<f64>,
+    /// Transposed rows: for grain p, the entries (i, p) with i < p, in increasing i (built only
+    /// for the multi-threaded force sum).
+    pub tstart: Vec<u32>,
+    /// Entry indices of the transposed rows.
+    pub tentry: Vec<u32>,
+    /// Whether to build the transposed rows.
+    pub transpose: bool,
+    x0: Vec<D::V>,
     /// Number of builds so far.
     pub builds: u64,
     // scratch
@@ -42,8 +48,8 @@ pub struct NeighbourList {
     row: Vec<u32>,
 }
 
-impl NeighbourList {
-    /// An empty list; `history` creates the shear store.
+impl<D: Dim> NeighbourList<D> {
+    /// An empty list.
     pub fn new(mode: Mode, history: bool) -> Self {
         NeighbourList {
             mode,
@@ -53,8 +59,10 @@ impl NeighbourList {
             shear: vec![],
             touch: vec![],
             history,
+            tstart: vec![],
+            tentry: vec![],
+            transpose: false,
             x0: vec![],
-            y0: vec![],
             builds: 0,
             cell_head: vec![],
             cell_next: vec![],
@@ -62,30 +70,45 @@ impl NeighbourList {
         }
     }
 
-    /// Whether the list must be rebuilt before the next force evaluation.
-    pub fn needs_rebuild(&self, x: &[f64], y: &[f64]) -> bool {
-        if self.x0.len() != x.len() {
+    /// Whether a rebuild is due (grain count changed, or some grain moved more than skin/2).
+    pub fn needs_rebuild(&self, n: usize, pos: impl Fn(usize) -> D::V) -> bool {
+        if self.x0.len() != n {
             return true;
         }
         match self.mode {
             Mode::Brute => false,
             Mode::Verlet { skin } => {
                 let lim = 0.25 * skin * skin;
-                x.iter()
-                    .zip(y)
-                    .zip(self.x0.iter().zip(&self.y0))
-                    .any(|((a, b), (c, d))| {
-                        let dx = a - c;
-                        let dy = b - d;
-                        dx * dx + dy * dy > lim
-                    })
+                self.x0.iter().enumerate().any(|(i, p0)| {
+                    let p = pos(i);
+                    let d = D::vec(|k| p[k] - p0[k]);
+                    dot::<D>(&d, &d) > lim
+                })
             }
         }
     }
 
-    /// Rebuilds the list for positions x, y and radii, carrying the history of touching pairs.
-    pub fn build(&mut self, x: &[f64], y: &[f64], radius: &[f64], mass: &[f64]) {
-        let n = x.len();
+    /// Whether grains `range` moved more than skin/2 (the per-thread part of the check).
+    pub fn moved_beyond_skin(
+        &self,
+        range: std::ops::Range<usize>,
+        pos: impl Fn(usize) -> D::V,
+    ) -> bool {
+        match self.mode {
+            Mode::Brute => false,
+            Mode::Verlet { skin } => {
+                let lim = 0.25 * skin * skin;
+                range.into_iter().any(|i| {
+                    let (p, p0) = (pos(i), self.x0[i]);
+                    let d = D::vec(|k| p[k] - p0[k]);
+                    dot::<D>(&d, &d) > lim
+                })
+            }
+        }
+    }
+
+    /// Rebuilds the list, carrying the history of touching pairs over.
+    pub fn build(&mut self, n: usize, pos: impl Fn(usize) -> D::V, radius: &[f64], mass: &[f64]) {
         let old_start = std::mem::take(&mut self.start);
         let old_nbr = std::mem::take(&mut self.nbr);
         let old_shear = std::mem::take(&mut self.shear);
@@ -93,6 +116,7 @@ impl NeighbourList {
         let mut start = Vec::with_capacity(n + 1);
         let mut nbr: Vec<u32> = Vec::with_capacity(old_nbr.len().max(4 * n));
         start.push(0u32);
+        let p: Vec<D::V> = (0..n).map(&pos).collect();
         match self.mode {
             Mode::Brute => {
                 for i in 0..n {
@@ -102,10 +126,10 @@ impl NeighbourList {
                     start.push(nbr.len() as u32);
                 }
             }
-            Mode::Verlet { skin } => self.build_cells(x, y, radius, skin, &mut start, &mut nbr),
+            Mode::Verlet { skin } => self.build_cells(&p, radius, skin, &mut start, &mut nbr),
         }
         if self.history {
-            let mut shear = vec![[0.0; 2]; nbr.len()];
+            let mut shear = vec![D::V::default(); nbr.len()];
             let mut touch = vec![false; nbr.len()];
             let old_rows = old_start.len().saturating_sub(1);
             for i in 0..n.min(old_rows) {
@@ -137,78 +161,103 @@ impl NeighbourList {
                 meff.push(mi * mj / (mi + mj));
             }
         }
+        if self.transpose {
+            // counting sort by j; rows are visited in increasing i, so each bucket is sorted by i
+            let mut count = vec![0u32; n + 1];
+            for &j in &nbr {
+                count[j as usize + 1] += 1;
+            }
+            for p in 0..n {
+                count[p + 1] += count[p];
+            }
+            let mut fill = count.clone();
+            let mut tentry = vec![0u32; nbr.len()];
+            for (k, &j) in nbr.iter().enumerate() {
+                let f = &mut fill[j as usize];
+                tentry[*f as usize] = k as u32;
+                *f += 1;
+            }
+            self.tstart = count;
+            self.tentry = tentry;
+        } else {
+            self.tstart.clear();
+            self.tentry.clear();
+        }
         self.meff = meff;
         self.start = start;
         self.nbr = nbr;
-        self.x0 = x.to_vec();
-        self.y0 = y.to_vec();
+        self.x0 = p;
         self.builds += 1;
     }
 
     fn build_cells(
         &mut self,
-        x: &[f64],
-        y: &[f64],
+        p: &[D::V],
         radius: &[f64],
         skin: f64,
         start: &mut Vec<u32>,
         nbr: &mut Vec<u32>,
     ) {
-        let n = x.len();
+        let n = p.len();
         if n == 0 {
             return;
         }
         let rmax = radius.iter().cloned().fold(0.0, f64::max);
         let cell = 2.0 * rmax + skin;
-        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for i in 0..n {
-            xmin = xmin.min(x[i]);
-            xmax = xmax.max(x[i]);
-            ymin = ymin.min(y[i]);
-            ymax = ymax.max(y[i]);
+        let mut lo = [0.0f64; 3];
+        let mut nc = [1usize; 3];
+        for k in 0..D::N {
+            let (mut a, mut b) = (f64::MAX, f64::MIN);
+            for q in p {
+                a = a.min(q[k]);
+                b = b.max(q[k]);
+            }
+            lo[k] = a;
+            let cap = if k == D::UP { 1 << 16 } else { 1 << 14 };
+            nc[k] = (((b - a) / cell).floor() as usize + 1).clamp(1, cap);
         }
-        let nx = (((xmax - xmin) / cell).floor() as usize + 1).clamp(1, 1 << 14);
-        let ny = (((ymax - ymin) / cell).floor() as usize + 1).clamp(1, 1 << 16);
+        let cell_of = |q: &D::V| {
+            let mut c = [0usize; 3];
+            for k in 0..D::N {
+                c[k] = (((q[k] - lo[k]) / cell) as usize).min(nc[k] - 1);
+            }
+            c
+        };
+        let flat = |c: [usize; 3]| (c[2] * nc[1] + c[1]) * nc[0] + c[0];
         self.cell_head.clear();
-        self.cell_head.resize(nx * ny, -1);
+        self.cell_head.resize(nc[0] * nc[1] * nc[2], -1);
         self.cell_next.clear();
         self.cell_next.resize(n, -1);
-        let cell_of = |xi: f64, yi: f64| {
-            let cx = (((xi - xmin) / cell) as usize).min(nx - 1);
-            let cy = (((yi - ymin) / cell) as usize).min(ny - 1);
-            (cx, cy)
-        };
         for i in (0..n).rev() {
-            let (cx, cy) = cell_of(x[i], y[i]);
-            let c = cy * nx + cx;
+            let c = flat(cell_of(&p[i]));
             self.cell_next[i] = self.cell_head[c];
             self.cell_head[c] = i as i32;
         }
+        let span = |c: usize, k: usize| {
+            if k < D::N {
+                c.saturating_sub(1)..(c + 2).min(nc[k])
+            } else {
+                0..1
+            }
+        };
         for i in 0..n {
-            let (cx, cy) = cell_of(x[i], y[i]);
+            let ci = cell_of(&p[i]);
             self.row.clear();
-            for ddy in -1i64..=1 {
-                let yy = cy as i64 + ddy;
-                if yy < 0 || yy >= ny as i64 {
-                    continue;
-                }
-                for ddx in -1i64..=1 {
-                    let xx = cx as i64 + ddx;
-                    if xx < 0 || xx >= nx as i64 {
-                        continue;
-                    }
-                    let mut j = self.cell_head[yy as usize * nx + xx as usize];
-                    while j >= 0 {
-                        let ju = j as usize;
-                        if ju > i {
-                            let dx = x[i] - x[ju];
-                            let dy = y[i] - y[ju];
-                            let cut = radius[i] + radius[ju] + skin;
-                            if dx * dx + dy * dy < cut * cut {
-                                self.row.push(ju as u32);
+            for cz in span(ci[2], 2) {
+                for cy in span(ci[1], 1) {
+                    for cx in span(ci[0], 0) {
+                        let mut j = self.cell_head[flat([cx, cy, cz])];
+                        while j >= 0 {
+                            let ju = j as usize;
+                            if ju > i {
+                                let d = D::vec(|k| p[i][k] - p[ju][k]);
+                                let cut = radius[i] + radius[ju] + skin;
+                                if dot::<D>(&d, &d) < cut * cut {
+                                    self.row.push(ju as u32);
+                                }
                             }
+                            j = self.cell_next[ju];
                         }
-                        j = self.cell_next[ju];
                     }
                 }
             }
@@ -228,14 +277,13 @@ impl NeighbourList {
         self.nbr.is_empty()
     }
 
-    /// Marks the list stale (e.g. after a disk was added).
+    /// Forces a rebuild at the next check.
     pub fn invalidate(&mut self) {
         self.x0.clear();
-        self.y0.clear();
     }
 
-    /// Touching pairs with their shear history: (i, j, shear).
-    pub fn history_entries(&self) -> Vec<(u32, u32, [f64; 2])> {
+    /// The history of touching pairs as (i, j, s).
+    pub fn history_entries(&self) -> Vec<(u32, u32, D::V)> {
         let mut out = vec![];
         if !self.history {
             return out;
@@ -250,20 +298,29 @@ impl NeighbourList {
         out
     }
 
-    /// Restores history entries (after [`NeighbourList::build`] on the same positions).
-    pub fn restore_history(&mut self, entries: &[(u32, u32, [f64; 2])]) {
+    /// Restores history entries (after a build for the same positions). Entries whose pair
+    /// is not in the list are an error (a checkpoint that does not belong to this state).
+    pub fn restore_history(&mut self, entries: &[(u32, u32, D::V)]) -> Result<(), String> {
         if !self.history {
-            return;
+            return Ok(());
         }
+        let rows = self.start.len().saturating_sub(1);
         for &(i, j, s) in entries {
+            if i as usize >= rows {
+                return Err(format!("history entry for grain {i} of {rows}"));
+            }
             let (a, b) = (
                 self.start[i as usize] as usize,
                 self.start[i as usize + 1] as usize,
             );
-            if let Ok(k) = self.nbr[a..b].binary_search(&j) {
-                self.shear[a + k] = s;
-                self.touch[a + k] = true;
+            match self.nbr[a..b].binary_search(&j) {
+                Ok(k) => {
+                    self.shear[a + k] = s;
+                    self.touch[a + k] = true;
+                }
+                Err(_) => return Err(format!("history entry for pair ({i}, {j}) not in range")),
             }
         }
+        Ok(())
     }
 }

@@ -2,8 +2,9 @@
 //! LAMMPS-dump trajectories (OVITO reads `radius`), and binary checkpoints that restore the
 //! state bit for bit (floats stored as their IEEE bits).
 
-use super::engine::{Engine, Snapshot};
-use super::walls::NAMES;
+use super::dim::Dim;
+use super::engine::{EngineN, Snapshot};
+use super::walls::WallGeometry;
 use crate::error::{Error, Result};
 use crate::io::{write_atomic, AtomicWriter};
 use std::fmt::Write as _;
@@ -12,55 +13,79 @@ use std::path::Path;
 
 /// Header of final.csv.
 pub const FINAL_COLUMNS: &str = "id,x,y,vx,vy,omega,diameter,mass";
+/// Header of a 3D `final.csv`.
+pub const FINAL_COLUMNS_3D: &str = "id,x,y,z,vx,vy,vz,omega_x,omega_y,omega_z,diameter,mass";
 
-/// final.csv text of a snapshot (ω = 0 without rotation).
-pub fn final_csv(s: &Snapshot, density: f64) -> String {
-    let mut t = String::with_capacity(64 * s.x.len() + 64);
-    t.push_str(FINAL_COLUMNS);
+/// A float with 17 significant digits (round-trips exactly).
+fn g17(t: &mut String, v: f64) {
+    let _ = write!(t, "{v:.16e}");
+}
+
+/// `final.csv`: one row per grain, every float with 17 significant digits (exact round trip).
+/// 2D columns [`FINAL_COLUMNS`], 3D [`FINAL_COLUMNS_3D`]; the mass follows from the density.
+pub fn final_csv<D: WallGeometry>(s: &Snapshot<D>, density: f64) -> String {
+    let mut t = String::with_capacity(32 * (2 * D::N + 3) * s.x.len() + 64);
+    t.push_str(if D::N == 2 {
+        FINAL_COLUMNS
+    } else {
+        FINAL_COLUMNS_3D
+    });
     t.push('\n');
     for i in 0..s.x.len() {
-        let r = 0.5 * s.diameter[i];
-        let m = std::f64::consts::PI * r * r * density;
-        let _ = writeln!(
-            t,
-            "{},{:.12},{:.12},{:.9e},{:.9e},{:.9e},{:.9},{:.9}",
-            i, s.x[i], s.y[i], s.vx[i], s.vy[i], s.omega[i], s.diameter[i], m
-        );
+        let _ = write!(t, "{i}");
+        let w = D::w3(s.omega[i]);
+        let mut vals = vec![s.x[i], s.y[i]];
+        if D::N == 3 {
+            vals.push(s.z[i]);
+        }
+        vals.extend([s.vx[i], s.vy[i]]);
+        if D::N == 3 {
+            vals.extend([s.vz[i], w[0], w[1], w[2]]);
+        } else {
+            vals.push(w[2]);
+        }
+        vals.extend([s.diameter[i], D::mass(s.diameter[i], density)]);
+        for v in vals {
+            t.push(',');
+            g17(&mut t, v);
+        }
+        t.push('\n');
     }
     t
 }
 
-/// Writes final.csv of the engine's current state.
-pub fn write_final(eng: &Engine, path: &Path) -> Result<()> {
+/// Writes `final.csv` of the current state.
+pub fn write_final<D: WallGeometry>(eng: &EngineN<D>, path: &Path) -> Result<()> {
     write_atomic(path, final_csv(&eng.snapshot(), eng.density).as_bytes())
 }
 
-/// Writes contacts.csv: `i,j,fn_x,fn_y,ft_x,ft_y,shear_x,shear_y,overlap` (j = wall name).
-pub fn write_contacts(eng: &Engine, path: &Path) -> Result<()> {
-    let mut t = String::from("i,j,fn_x,fn_y,ft_x,ft_y,shear_x,shear_y,overlap\n");
+/// Writes `contacts.csv`: every contact with its normal and tangential force on i, shear
+/// history and overlap (j = wall name for wall contacts).
+pub fn write_contacts<D: WallGeometry>(eng: &EngineN<D>, path: &Path) -> Result<()> {
+    let axes = ["x", "y", "z"];
+    let mut t = String::from("i,j");
+    for q in ["fn", "ft", "shear"] {
+        for a in &axes[..D::N] {
+            let _ = write!(t, ",{q}_{a}");
+        }
+    }
+    t.push_str(",overlap\n");
     for c in eng.contacts() {
         let j = match c.j {
             Some(j) => j.to_string(),
-            None => NAMES[c.wall].to_string(),
+            None => D::WALL_NAMES[c.wall].to_string(),
         };
-        let _ = writeln!(
-            t,
-            "{},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
-            c.i,
-            j,
-            c.fn_xy[0],
-            c.fn_xy[1],
-            c.ft_xy[0],
-            c.ft_xy[1],
-            c.shear[0],
-            c.shear[1],
-            c.overlap
-        );
+        let _ = write!(t, "{},{}", c.i, j);
+        for v in [&c.fn_v, &c.ft_v, &c.shear] {
+            for q in 0..D::N {
+                let _ = write!(t, ",{:.9e}", v[q]);
+            }
+        }
+        let _ = writeln!(t, ",{:.9e}", c.overlap);
     }
     write_atomic(path, t.as_bytes())
 }
 
-/// A LAMMPS text dump (`ITEM: ATOMS id type x y z vx vy vz radius omegaz fx fy`), committed
 /// atomically when finished.
 pub struct DumpWriter {
     w: AtomicWriter,
@@ -77,40 +102,54 @@ impl DumpWriter {
     }
 
     /// Appends one frame.
-    pub fn frame(&mut self, eng: &Engine) -> Result<()> {
+    pub fn frame<D: WallGeometry>(&mut self, eng: &EngineN<D>) -> Result<()> {
         let n = eng.n();
-        let (mut ylo, mut yhi) = (0.0f64, 1.0f64);
-        let (mut xlo, mut xhi) = (0.0f64, eng.walls.width);
+        let mut lo = [0.0f64, 0.0, -0.5];
+        let mut hi = [eng.walls.width, 1.0, 0.5];
+        if D::N == 3 {
+            lo = [-0.5 * eng.walls.width, -0.5 * eng.walls.width, 0.0];
+            hi = [0.5 * eng.walls.width, 0.5 * eng.walls.width, 1.0];
+        }
         for i in 0..n {
-            ylo = ylo.min(eng.y[i] - eng.radius[i]);
-            yhi = yhi.max(eng.y[i] + eng.radius[i]);
-            xlo = xlo.min(eng.x[i] - eng.radius[i]);
-            xhi = xhi.max(eng.x[i] + eng.radius[i]);
+            let p = eng.pos(i);
+            for k in 0..D::N {
+                lo[k] = lo[k].min(p[k] - eng.radius[i]);
+                hi[k] = hi[k].max(p[k] + eng.radius[i]);
+            }
         }
         let mut t = String::new();
         let _ = write!(
             t,
-            "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS ff ff pp\n{xlo} {xhi}\n{ylo} {yhi}\n-0.5 0.5\nITEM: ATOMS id type x y z vx vy vz radius omegaz fx fy\n",
-            eng.step
+            "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS ff ff {}\n{} {}\n{} {}\n{} {}\nITEM: ATOMS id type x y z vx vy vz radius omegax omegay omegaz fx fy fz\n",
+            eng.step,
+            if D::N == 2 { "pp" } else { "ff" },
+            lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]
         );
         for i in 0..n {
-            let om = if eng.flags.rotation {
-                eng.omega[i]
+            let w = if eng.flags.rotation {
+                D::w3(eng.omega[i])
             } else {
-                0.0
+                [0.0; 3]
             };
+            let (p, v, f) = (eng.pos(i), eng.vel(i), eng.force(i));
+            let c = |a: &D::V, k: usize| if k < D::N { a[k] } else { 0.0 };
             let _ = writeln!(
                 t,
-                "{} 1 {} {} 0 {} {} 0 {} {} {} {}",
+                "{} 1 {} {} {} {} {} {} {} {} {} {} {} {} {}",
                 i + 1,
-                eng.x[i],
-                eng.y[i],
-                eng.vx[i],
-                eng.vy[i],
+                c(&p, 0),
+                c(&p, 1),
+                c(&p, 2),
+                c(&v, 0),
+                c(&v, 1),
+                c(&v, 2),
                 eng.radius[i],
-                om,
-                eng.fx[i],
-                eng.fy[i]
+                w[0],
+                w[1],
+                w[2],
+                c(&f, 0),
+                c(&f, 1),
+                c(&f, 2)
             );
         }
         self.w
@@ -126,20 +165,22 @@ impl DumpWriter {
 
 /// A deposit checkpoint: the engine state, insertions done, and the CSV rows so far.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Checkpoint {
-    /// Hash of the scene (a checkpoint only resumes the same scene).
+pub struct Checkpoint<D: WallGeometry> {
+    /// Hash of the resolved scene (a checkpoint only resumes the same scene).
     pub scene_hash: u64,
     /// Insertions done.
     pub done: usize,
     /// Engine state.
-    pub state: Snapshot,
+    pub state: Snapshot<D>,
     /// Per-insertion CSV rows.
     pub rows: Vec<String>,
     /// Wall-contact CSV rows.
     pub wall_rows: Vec<String>,
+    /// `readings.csv` rows (settled records).
+    pub readings: Vec<String>,
 }
 
-const MAGIC: &[u8; 8] = b"JNSDEM01";
+const MAGIC: &[u8; 7] = b"JNSDEM2";
 
 struct Buf(Vec<u8>);
 impl Buf {
@@ -159,25 +200,35 @@ impl Buf {
     }
 }
 
+fn corrupt(what: &str) -> Error {
+    Error::input(
+        "checkpoint.bin",
+        format!("the checkpoint is {what}"),
+        "it was damaged (e.g. by a full disk): delete checkpoint.bin and run without --resume",
+    )
+}
+
 struct Rd<'a>(&'a [u8], usize);
 impl Rd<'_> {
     fn u64(&mut self) -> Result<u64> {
         let b = self
             .0
             .get(self.1..self.1 + 8)
-            .ok_or_else(|| Error::runtime("checkpoint is truncated"))?;
+            .ok_or_else(|| corrupt("truncated"))?;
         self.1 += 8;
-        Ok(u64::from_le_bytes(b.try_into().unwrap()))
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        Ok(u64::from_le_bytes(a))
     }
     fn f64(&mut self) -> Result<f64> {
         Ok(f64::from_bits(self.u64()?))
     }
     fn len(&mut self) -> Result<usize> {
-        let n = self.u64()? as usize;
-        if n > self.0.len() {
-            return Err(Error::runtime("checkpoint is corrupt"));
+        let n = self.u64()?;
+        if n > (self.0.len() - self.1.min(self.0.len())) as u64 {
+            return Err(corrupt("corrupt (a length exceeds the file)"));
         }
-        Ok(n)
+        Ok(n as usize)
     }
     fn fs(&mut self) -> Result<Vec<f64>> {
         let n = self.len()?;
@@ -188,16 +239,24 @@ impl Rd<'_> {
         let b = self
             .0
             .get(self.1..self.1 + n)
-            .ok_or_else(|| Error::runtime("checkpoint is truncated"))?;
+            .ok_or_else(|| corrupt("truncated"))?;
         self.1 += n;
-        String::from_utf8(b.to_vec()).map_err(|_| Error::runtime("checkpoint is corrupt"))
+        String::from_utf8(b.to_vec()).map_err(|_| corrupt("corrupt (text is not UTF-8)"))
+    }
+    fn v<D: Dim>(&mut self) -> Result<D::V> {
+        let mut a = [0.0; 3];
+        for x in a.iter_mut().take(D::N) {
+            *x = self.f64()?;
+        }
+        Ok(D::vec(|k| a[k]))
     }
 }
 
-impl Checkpoint {
+impl<D: WallGeometry> Checkpoint<D> {
     /// Serialises to bytes (exact floats).
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut b = Buf(MAGIC.to_vec());
+        b.0.push(D::N as u8);
         b.u64(self.scene_hash);
         b.u64(self.done as u64);
         let s = &self.state;
@@ -205,87 +264,136 @@ impl Checkpoint {
         for v in [
             &s.x,
             &s.y,
+            &s.z,
             &s.vx,
             &s.vy,
-            &s.omega,
+            &s.vz,
             &s.fx,
             &s.fy,
-            &s.torque,
+            &s.fz,
             &s.diameter,
         ] {
             b.fs(v);
+        }
+        for w in [&s.omega, &s.torque] {
+            let flat: Vec<f64> = w.iter().flat_map(|w| D::w3(*w)).collect();
+            b.fs(&flat);
         }
         b.u64(s.pair_history.len() as u64);
         for (i, j, h) in &s.pair_history {
             b.u64(*i as u64);
             b.u64(*j as u64);
-            b.f64(h[0]);
-            b.f64(h[1]);
+            h.as_ref().iter().for_each(|x| b.f64(*x));
         }
-        b.u64(s.wall_history.len() as u64);
-        for h in &s.wall_history {
-            h.iter().for_each(|x| b.f64(*x));
+        for hs in [&s.side_history, &s.floor_history] {
+            b.u64(hs.len() as u64);
+            for h in hs.iter() {
+                h.as_ref().iter().for_each(|x| b.f64(*x));
+            }
         }
-        for rows in [&self.rows, &self.wall_rows] {
+        for rows in [&self.rows, &self.wall_rows, &self.readings] {
             b.u64(rows.len() as u64);
             rows.iter().for_each(|r| b.s(r));
         }
         b.0
     }
 
-    /// Parses bytes written by [`Checkpoint::to_bytes`].
-    pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint> {
-        if bytes.len() < 8 || &bytes[..8] != MAGIC {
-            return Err(Error::runtime("not a janssen DEM checkpoint"));
+    /// Parses bytes written by [`Checkpoint::to_bytes`]; a truncated or inconsistent file is
+    /// an input error.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Checkpoint<D>> {
+        if bytes.len() < 8 || &bytes[..7] != MAGIC {
+            return Err(corrupt(
+                "not a janssen DEM checkpoint (or from an older version)",
+            ));
+        }
+        if bytes[7] as usize != D::N {
+            return Err(corrupt(&format!(
+                "for a {}D scene, not this {}D one",
+                bytes[7],
+                D::N
+            )));
         }
         let mut r = Rd(bytes, 8);
         let scene_hash = r.u64()?;
         let done = r.u64()? as usize;
         let step = r.u64()?;
         let mut v: Vec<Vec<f64>> = vec![];
-        for _ in 0..9 {
+        for _ in 0..10 {
             v.push(r.fs()?);
+        }
+        let mut ws = vec![];
+        for _ in 0..2 {
+            let flat = r.fs()?;
+            if flat.len() % 3 != 0 {
+                return Err(corrupt("corrupt (angular arrays)"));
+            }
+            ws.push(
+                flat.chunks(3)
+                    .map(|c| D::from_w3([c[0], c[1], c[2]]))
+                    .collect::<Vec<_>>(),
+            );
         }
         let np = r.len()?;
         let mut pair_history = Vec::with_capacity(np);
         for _ in 0..np {
-            pair_history.push((r.u64()? as u32, r.u64()? as u32, [r.f64()?, r.f64()?]));
+            let (i, j) = (r.u64()? as u32, r.u64()? as u32);
+            pair_history.push((i, j, r.v::<D>()?));
         }
-        let nw = r.len()?;
-        let mut wall_history = Vec::with_capacity(nw);
-        for _ in 0..nw {
-            wall_history.push([r.f64()?, r.f64()?, r.f64()?, r.f64()?]);
+        let mut hist = vec![];
+        for _ in 0..2 {
+            let n = r.len()?;
+            let mut h = Vec::with_capacity(n);
+            for _ in 0..n {
+                h.push(r.v::<D>()?);
+            }
+            hist.push(h);
         }
-        let mut rows = [vec![], vec![]];
+        let mut rows = [vec![], vec![], vec![]];
         for rr in rows.iter_mut() {
             let n = r.len()?;
             for _ in 0..n {
                 rr.push(r.s()?);
             }
         }
-        let [rows, wall_rows] = rows;
+        if r.1 != bytes.len() {
+            return Err(corrupt("corrupt (trailing bytes)"));
+        }
+        let [rows, wall_rows, readings] = rows;
         let mut it = v.into_iter();
-        let mut nx = || it.next().unwrap();
+        let mut nx = || it.next().unwrap_or_default();
+        let (x, y, z, vx, vy, vz, fx, fy, fz, diameter) =
+            (nx(), nx(), nx(), nx(), nx(), nx(), nx(), nx(), nx(), nx());
+        let mut wi = ws.into_iter();
+        let (omega, torque) = (wi.next().unwrap_or_default(), wi.next().unwrap_or_default());
+        let mut hi = hist.into_iter();
+        let (side_history, floor_history) =
+            (hi.next().unwrap_or_default(), hi.next().unwrap_or_default());
         let state = Snapshot {
             step,
-            x: nx(),
-            y: nx(),
-            vx: nx(),
-            vy: nx(),
-            omega: nx(),
-            fx: nx(),
-            fy: nx(),
-            torque: nx(),
-            diameter: nx(),
+            x,
+            y,
+            z,
+            vx,
+            vy,
+            vz,
+            omega,
+            fx,
+            fy,
+            fz,
+            torque,
+            diameter,
             pair_history,
-            wall_history,
+            side_history,
+            floor_history,
         };
+        state.validate()?;
         Ok(Checkpoint {
             scene_hash,
             done,
             state,
             rows,
             wall_rows,
+            readings,
         })
     }
 
@@ -295,7 +403,7 @@ impl Checkpoint {
     }
 
     /// Reads.
-    pub fn read(path: &Path) -> Result<Checkpoint> {
+    pub fn read(path: &Path) -> Result<Checkpoint<D>> {
         let b = std::fs::read(path).map_err(|e| Error::io(path, e))?;
         Checkpoint::from_bytes(&b)
     }
@@ -311,9 +419,18 @@ pub fn fnv1a(text: &str) -> u64 {
     h
 }
 
+/// The identity of a resolved scene for checkpoints: the hash of its canonical TOML. Fails
+/// (never hashes an empty text) when the scene cannot be serialised.
+pub fn scene_hash(scene: &crate::dem::Scene) -> Result<u64> {
+    let text = toml::to_string(scene)
+        .map_err(|e| Error::runtime(format!("cannot serialise the scene for its hash: {e}")))?;
+    Ok(fnv1a(&text))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dem::Engine;
 
     #[test]
     fn checkpoint_round_trips_bit_for_bit() {
@@ -331,20 +448,33 @@ mod tests {
             state: e.snapshot(),
             rows: vec!["1,2".into(), "é,ü".into()],
             wall_rows: vec![],
+            readings: vec!["a,b".into()],
         };
         assert!(
             !ck.state.pair_history.is_empty(),
             "test needs touching pairs"
         );
-        let back = Checkpoint::from_bytes(&ck.to_bytes()).unwrap();
+        let bytes = ck.to_bytes();
+        let back = Checkpoint::from_bytes(&bytes).unwrap();
         assert_eq!(back, ck);
         // an engine restored from it continues exactly like the original
         let mut f = e.clone();
-        f.restore(&back.state);
+        f.restore(&back.state).unwrap();
         e.run(500);
         f.run(500);
         assert_eq!(e.x, f.x);
         assert_eq!(e.omega, f.omega);
-        assert!(Checkpoint::from_bytes(&ck.to_bytes()[..40]).is_err());
+        // every truncation is an input error, never a panic
+        for cut in [0, 7, 8, 40, bytes.len() / 2, bytes.len() - 1] {
+            let err = Checkpoint::<crate::dem::dim::Two>::from_bytes(&bytes[..cut]).unwrap_err();
+            assert_eq!(err.exit_code(), 2, "{err}");
+        }
+        // arrays that disagree in length are refused
+        let mut bad = ck.clone();
+        bad.state.vx.pop();
+        let err = Checkpoint::<crate::dem::dim::Two>::from_bytes(&bad.to_bytes()).unwrap_err();
+        assert!(err.to_string().contains("vx"), "{err}");
+        // a 2D checkpoint is not a 3D one
+        assert!(Checkpoint::<crate::dem::dim::Three>::from_bytes(&bytes).is_err());
     }
 }

@@ -9,6 +9,9 @@ use std::path::Path;
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// 2 (disks in a slot, the default) or 3 (spheres in a cylinder).
+    #[serde(default)]
+    pub dimension: Dimension,
     /// Name written into outputs.
     #[serde(default = "default_name")]
     pub name: String,
@@ -52,27 +55,101 @@ fn default_name() -> String {
     "scene".into()
 }
 
-/// The container: side walls at x = 0 and x = width, floor at y = 0.
+/// The dimension of a scene: `dimension = 2` or `3` in the file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(try_from = "u8", into = "u8")]
+pub enum Dimension {
+    /// Disks in a 2D slot.
+    #[default]
+    Two,
+    /// Spheres in a 3D cylinder.
+    Three,
+}
+
+impl TryFrom<u8> for Dimension {
+    type Error = String;
+    fn try_from(v: u8) -> std::result::Result<Self, String> {
+        match v {
+            2 => Ok(Dimension::Two),
+            3 => Ok(Dimension::Three),
+            _ => Err(format!("dimension = {v}: allowed values are 2 and 3")),
+        }
+    }
+}
+
+impl From<Dimension> for u8 {
+    fn from(d: Dimension) -> u8 {
+        match d {
+            Dimension::Two => 2,
+            Dimension::Three => 3,
+        }
+    }
+}
+
+impl Dimension {
+    /// 2 or 3.
+    pub fn n(self) -> usize {
+        u8::from(self) as usize
+    }
+}
+
+/// The shape of the container.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContainerKind {
+    /// 2D slot: side walls at x = 0 and x = width, floor at y = 0.
+    #[default]
+    Slot,
+    /// 3D cylinder of `diameter` around the z axis (x = y = 0), floor at z = 0.
+    Cylinder,
+}
+
+/// The container: a 2D slot (side walls at x = 0 and x = width, floor at y = 0) or a 3D
+/// cylinder (LAMMPS `zcylinder diameter/2` and `zplane 0 NULL`).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Container {
-    /// Distance between the side walls [σ].
+    /// `slot` (2D, default) or `cylinder` (3D).
+    pub kind: ContainerKind,
+    /// Slot: distance between the side walls [σ].
     pub width: f64,
-    /// Whether the floor y = 0 exists.
+    /// Cylinder: inner diameter [σ].
+    pub diameter: f64,
+    /// Whether the floor (up = 0) exists.
     pub bottom: bool,
-    /// Whether the side walls x = 0 and x = width exist.
+    /// Whether the side walls (slot) or the cylinder wall exist.
     pub side_walls: bool,
-    /// Disks above this height [σ] count as escaped (a blow-up).
+    /// Grains above this height [σ] count as escaped (a blow-up).
     pub escape_height: f64,
 }
 
 impl Default for Container {
     fn default() -> Self {
         Container {
+            kind: ContainerKind::Slot,
             width: 10.0,
+            diameter: 6.0,
             bottom: true,
             side_walls: true,
             escape_height: 1.0e4,
+        }
+    }
+}
+
+impl Container {
+    /// The lateral size: slot width or cylinder diameter [σ].
+    pub fn size(&self) -> f64 {
+        match self.kind {
+            ContainerKind::Slot => self.width,
+            ContainerKind::Cylinder => self.diameter,
+        }
+    }
+
+    /// Name of the size key (`container.width` or `container.diameter`).
+    pub fn size_key(&self) -> &'static str {
+        match self.kind {
+            ContainerKind::Slot => "container.width",
+            ContainerKind::Cylinder => "container.diameter",
         }
     }
 }
@@ -93,7 +170,8 @@ pub struct Material {
     pub mu: f64,
     /// Disk–wall friction coefficient; default μ.
     pub mu_wall: Option<f64>,
-    /// Areal density [M/σ²]; default 4/π (a diameter-1 disk has mass 1).
+    /// Density [M/σ²] in 2D (areal), [M/σ³] in 3D; default 4/π in 2D and 6/π in 3D (a grain
+    /// of diameter 1 has mass 1).
     pub density: f64,
 }
 
@@ -128,6 +206,15 @@ impl Material {
     pub fn mass(&self, d: f64) -> f64 {
         let r = 0.5 * d;
         std::f64::consts::PI * r * r * self.density
+    }
+
+    /// Mass of a grain of diameter `d` in `dim` dimensions (as the engine computes it).
+    pub fn grain_mass(&self, d: f64, dim: Dimension) -> f64 {
+        use crate::dem::dim::{Dim, Three, Two};
+        match dim {
+            Dimension::Two => Two::mass(d, self.density),
+            Dimension::Three => Three::mass(d, self.density),
+        }
     }
 }
 
@@ -181,7 +268,7 @@ impl Default for Integrator {
     }
 }
 
-/// One explicit disk.
+/// One explicit grain (2D: x, y, vx, vy, omega; 3D: all components).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Particle {
@@ -189,6 +276,9 @@ pub struct Particle {
     pub x: f64,
     /// Centre y [σ].
     pub y: f64,
+    /// Centre z [σ] (3D).
+    #[serde(default)]
+    pub z: f64,
     /// Diameter [σ].
     #[serde(default = "one")]
     pub diameter: f64,
@@ -198,21 +288,89 @@ pub struct Particle {
     /// Velocity y [√(gσ)].
     #[serde(default)]
     pub vy: f64,
-    /// Angular velocity about z [√(g/σ)].
+    /// Velocity z [√(gσ)] (3D).
     #[serde(default)]
-    pub omega: f64,
+    pub vz: f64,
+    /// Angular velocity about x [√(g/σ)] (3D).
+    #[serde(default)]
+    pub omega_x: f64,
+    /// Angular velocity about y [√(g/σ)] (3D).
+    #[serde(default)]
+    pub omega_y: f64,
+    /// Angular velocity about z [√(g/σ)] (`omega` in 2D scenes).
+    #[serde(default, alias = "omega")]
+    pub omega_z: f64,
 }
 
 fn one() -> f64 {
     1.0
 }
 
+/// How a packing is generated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GeneratorKind {
+    /// Regular lattice.
+    Lattice,
+    /// Non-overlapping random positions.
+    Random,
+}
+
+/// What a simulation does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProtocolKind {
+    /// A fixed number of steps.
+    #[default]
+    Run,
+    /// Damped dynamics to equilibrium.
+    Relax,
+    /// FIRE minimisation (frictionless).
+    Fire,
+    /// Sequential deposition.
+    Deposit,
+    /// Relax, add one grain, relax (the wedge test).
+    #[serde(alias = "add-one")]
+    AddOne,
+}
+
+impl ProtocolKind {
+    /// The name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ProtocolKind::Run => "run",
+            ProtocolKind::Relax => "relax",
+            ProtocolKind::Fire => "fire",
+            ProtocolKind::Deposit => "deposit",
+            ProtocolKind::AddOne => "add_one",
+        }
+    }
+}
+
+impl std::fmt::Display for ProtocolKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Where a deposited grain is inserted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InsertRule {
+    /// 2D: x uniform in [R, W − R]; 3D: centre uniform in the disc of radius D/2 − R.
+    #[default]
+    Uniform,
+    /// On the axis (2D: x = W/2; 3D: x = y = 0).
+    Center,
+}
+
 /// Generated initial packing.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Generator {
-    /// "lattice" (hexagonal rows) or "random" (non-overlapping random positions).
-    pub kind: String,
+    /// `lattice` (hexagonal rows; 3D: stacked square layers, alternate layers shifted) or
+    /// `random` (non-overlapping random positions).
+    pub kind: GeneratorKind,
     /// Number of disks.
     pub n: usize,
     /// Mean diameter [σ].
@@ -240,8 +398,8 @@ fn default_gap() -> f64 {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Protocol {
-    /// "run" | "relax" | "fire" | "deposit" | "add-one".
-    pub kind: String,
+    /// `run`, `relax`, `fire`, `deposit` or `add_one`.
+    pub kind: ProtocolKind,
     /// run: number of steps.
     pub steps: u64,
     /// relax/deposit/add-one: kinetic energy per disk threshold [Mgσ].
@@ -264,13 +422,16 @@ pub struct Protocol {
     pub insert_polydispersity: f64,
     /// deposit: initial downward speed of an inserted disk [√(gσ)].
     pub insert_speed: f64,
-    /// deposit: where a disk is inserted: "uniform" (x uniform in [R, W − R]) or "center"
-    /// (x = W/2).
-    pub insert_rule: String,
+    /// deposit: where a grain is inserted (`uniform` or `center`).
+    pub insert_rule: InsertRule,
+    /// deposit: stop at the first settled record whose pile top (max centre height + R)
+    /// reaches this fill height [σ] (0 = insert all `n_insert` grains).
+    pub target_height: f64,
     /// add-one: the disk to add (x, y, diameter) — y is ignored when `add_on_top`.
     pub add_x: f64,
     /// add-one: y of the added disk [σ].
     pub add_y: f64,
+
     /// add-one: diameter of the added disk [σ].
     pub add_diameter: f64,
     /// add-one: drop it just above the pile top at add_x instead of at add_y.
@@ -280,7 +441,7 @@ pub struct Protocol {
 impl Default for Protocol {
     fn default() -> Self {
         Protocol {
-            kind: "run".into(),
+            kind: ProtocolKind::Run,
             steps: 1000,
             ke_per_disk: 1.0e-8,
             max_force: 0.0,
@@ -292,7 +453,8 @@ impl Default for Protocol {
             insert_diameter: 1.0,
             insert_polydispersity: 0.0,
             insert_speed: 0.0,
-            insert_rule: "uniform".into(),
+            insert_rule: InsertRule::Uniform,
+            target_height: 0.0,
             add_x: 0.0,
             add_y: 0.0,
             add_diameter: 1.0,
@@ -311,6 +473,12 @@ pub struct Output {
     pub contacts: bool,
     /// Write snapshot.svg.
     pub snapshot: bool,
+    /// deposit: fill heights H [σ] at which `wall_contacts_h{H}.csv` is written (every
+    /// grain–side-wall contact at the first settled record with pile top ≥ H).
+    pub wall_contacts_at: Vec<f64>,
+    /// deposit: fill heights H [σ] at which `contacts_h{H}.csv` (every grain–grain contact)
+    /// is written.
+    pub contacts_at: Vec<f64>,
 }
 
 impl Default for Output {
@@ -319,6 +487,8 @@ impl Default for Output {
             dump_every: 0,
             contacts: true,
             snapshot: true,
+            wall_contacts_at: vec![],
+            contacts_at: vec![],
         }
     }
 }
@@ -342,12 +512,10 @@ impl Default for Safety {
     }
 }
 
-/// The protocol kinds.
-pub const PROTOCOLS: [&str; 5] = ["run", "relax", "fire", "deposit", "add-one"];
-
 impl Default for Scene {
     fn default() -> Self {
         Scene {
+            dimension: Dimension::Two,
             name: default_name(),
             seed: 0,
             container: Container::default(),
@@ -365,6 +533,20 @@ impl Default for Scene {
 }
 
 impl Scene {
+    /// An input error unless the scene has `n` dimensions (an engine of the other dimension
+    /// was asked to run it).
+    pub fn check_dimension(&self, n: usize) -> Result<()> {
+        if self.dimension.n() == n {
+            Ok(())
+        } else {
+            Err(Error::input(
+                "dimension",
+                format!("a {}D scene given to the {n}D engine", self.dimension.n()),
+                "run it with the engine of its dimension (janssen simulate picks it from `dimension`)",
+            ))
+        }
+    }
+
     /// Loads `path`, applies `--set` overrides (`section.key=value`, value in TOML syntax), validates.
     pub fn load(path: impl AsRef<Path>, sets: &[String]) -> Result<Scene> {
         let path = path.as_ref();
@@ -382,7 +564,18 @@ impl Scene {
     /// Parses scene text (named `origin`), applies overrides, validates.
     pub fn parse(text: &str, origin: &str, sets: &[String]) -> Result<Scene> {
         // Parse first as a typed scene so errors carry file:line:col.
-        let scene: Scene = crate::io::parse_toml(text, origin)?;
+        let mut scene: Scene = crate::io::parse_toml(text, origin)?;
+        if scene.dimension == Dimension::Three {
+            // the density default depends on the dimension: 6/π gives unit spheres mass 1
+            let given = text
+                .parse::<toml::Table>()
+                .ok()
+                .and_then(|t| t.get("material")?.get("density").cloned())
+                .is_some();
+            if !given {
+                scene.material.density = 6.0 / std::f64::consts::PI;
+            }
+        }
         if sets.is_empty() {
             scene.validate(origin, &[])?;
             return Ok(scene);
@@ -437,11 +630,32 @@ impl Scene {
             }
         };
         let c = &self.container;
-        pos(
-            "container.width",
-            c.width,
-            "width of the slot in σ, e.g. 10",
-        )?;
+        match (self.dimension, c.kind) {
+            (Dimension::Two, ContainerKind::Slot) => pos(
+                "container.width",
+                c.width,
+                "width of the slot in σ, e.g. 10",
+            )?,
+            (Dimension::Three, ContainerKind::Cylinder) => pos(
+                "container.diameter",
+                c.diameter,
+                "inner diameter of the cylinder in σ, e.g. 6",
+            )?,
+            (Dimension::Two, ContainerKind::Cylinder) => {
+                return Err(Error::input(
+                    loc("container.kind"),
+                    "a cylinder needs a 3D scene",
+                    "set dimension = 3 at the top of the scene, or container.kind = \"slot\"",
+                ))
+            }
+            (Dimension::Three, ContainerKind::Slot) => {
+                return Err(Error::input(
+                    loc("container.kind"),
+                    "3D scenes have a cylinder, not a slot",
+                    "set container.kind = \"cylinder\" and container.diameter",
+                ))
+            }
+        }
         pos("container.escape_height", c.escape_height, "e.g. 1e4")?;
         let m = &self.material;
         pos("material.kn", m.kn, "default 2e5 Mg/σ")?;
@@ -456,7 +670,11 @@ impl Scene {
         nonneg("material.gamma_t", m.gamma_t(), "default gamma_n/2")?;
         nonneg("material.mu", m.mu, "default 0.2")?;
         nonneg("material.mu_wall", m.mu_wall(), "default mu")?;
-        pos("material.density", m.density, "areal density, default 4/π")?;
+        pos(
+            "material.density",
+            m.density,
+            "default 4/π (2D, areal) or 6/π (3D): unit-diameter grains of mass 1",
+        )?;
         let it = &self.integrator;
         pos("integrator.dt", it.dt, "default 1e-4")?;
         nonneg("integrator.skin", it.skin, "default 0.1 σ")?;
@@ -472,12 +690,10 @@ impl Scene {
         }
         for (k, p) in self.particles.iter().enumerate() {
             let key = format!("particles[{k}]");
-            if !(p.x.is_finite()
-                && p.y.is_finite()
-                && p.vx.is_finite()
-                && p.vy.is_finite()
-                && p.omega.is_finite())
-            {
+            let all = [
+                p.x, p.y, p.z, p.vx, p.vy, p.vz, p.omega_x, p.omega_y, p.omega_z,
+            ];
+            if !all.iter().all(|v| v.is_finite()) {
                 return Err(Error::input(
                     loc(&key),
                     "non-finite coordinate or velocity",
@@ -489,15 +705,17 @@ impl Scene {
                 p.diameter,
                 "diameter in σ, e.g. 1",
             )?;
-        }
-        if let Some(g) = &self.generator {
-            if g.kind != "lattice" && g.kind != "random" {
+            if self.dimension == Dimension::Two
+                && [p.z, p.vz, p.omega_x, p.omega_y].iter().any(|v| *v != 0.0)
+            {
                 return Err(Error::input(
-                    loc("generator.kind"),
-                    format!("unknown generator kind '{}'", g.kind),
-                    "allowed: \"lattice\", \"random\"",
+                    loc(&key),
+                    "z, vz, omega_x and omega_y exist only in 3D scenes",
+                    "set dimension = 3 (with a cylinder), or drop those keys",
                 ));
             }
+        }
+        if let Some(g) = &self.generator {
             pos("generator.diameter", g.diameter, "mean diameter in σ")?;
             if !(0.0..0.9).contains(&g.polydispersity) {
                 return Err(Error::input(
@@ -507,22 +725,15 @@ impl Scene {
                 ));
             }
             nonneg("generator.gap", g.gap, "extra lattice spacing, e.g. 0.05")?;
-            if g.diameter * (1.0 + g.polydispersity) >= c.width {
+            if g.diameter * (1.0 + g.polydispersity) >= c.size() {
                 return Err(Error::input(
                     loc("generator.diameter"),
-                    "generated disks do not fit between the side walls",
-                    format!("largest diameter must be < container.width = {}", c.width),
+                    "generated grains do not fit in the container",
+                    format!("largest diameter must be < {} = {}", c.size_key(), c.size()),
                 ));
             }
         }
         let p = &self.protocol;
-        if !PROTOCOLS.contains(&p.kind.as_str()) {
-            return Err(Error::input(
-                loc("protocol.kind"),
-                format!("unknown protocol '{}'", p.kind),
-                format!("allowed: {}", PROTOCOLS.join(", ")),
-            ));
-        }
         nonneg("protocol.ke_per_disk", p.ke_per_disk, "e.g. 1e-8")?;
         nonneg(
             "protocol.max_force",
@@ -555,13 +766,6 @@ impl Scene {
         )?;
         pos("protocol.insert_diameter", p.insert_diameter, "e.g. 1")?;
         pos("protocol.add_diameter", p.add_diameter, "e.g. 1")?;
-        if p.insert_rule != "uniform" && p.insert_rule != "center" {
-            return Err(Error::input(
-                loc("protocol.insert_rule"),
-                format!("unknown insertion rule '{}'", p.insert_rule),
-                "allowed: \"uniform\", \"center\"",
-            ));
-        }
         if !(0.0..0.9).contains(&p.insert_polydispersity) {
             return Err(Error::input(
                 loc("protocol.insert_polydispersity"),
@@ -569,14 +773,35 @@ impl Scene {
                 "e.g. 0.1",
             ));
         }
-        if p.kind == "deposit" && p.insert_diameter * (1.0 + p.insert_polydispersity) >= c.width {
+        if p.kind == ProtocolKind::Deposit
+            && p.insert_diameter * (1.0 + p.insert_polydispersity) >= c.size()
+        {
             return Err(Error::input(
                 loc("protocol.insert_diameter"),
-                "inserted disks do not fit between the side walls",
-                format!("must be < container.width = {}", c.width),
+                "inserted grains do not fit in the container",
+                format!("must be < {} = {}", c.size_key(), c.size()),
             ));
         }
-        if (p.kind == "fire" || p.fire) && (self.effects.friction || self.effects.wall_friction) {
+        nonneg(
+            "protocol.target_height",
+            p.target_height,
+            "fill height in σ at which deposition stops, e.g. 16 (0 = insert n_insert grains)",
+        )?;
+        for (key, hs) in [
+            ("output.wall_contacts_at", &self.output.wall_contacts_at),
+            ("output.contacts_at", &self.output.contacts_at),
+        ] {
+            if let Some(h) = hs.iter().find(|h| !(h.is_finite() && **h > 0.0)) {
+                return Err(Error::input(
+                    loc(key),
+                    format!("fill height {h} must be a finite number > 0"),
+                    "give fill heights in σ, e.g. [6, 8, 10, 12, 14, 16]",
+                ));
+            }
+        }
+        if (p.kind == ProtocolKind::Fire || p.fire)
+            && (self.effects.friction || self.effects.wall_friction)
+        {
             return Err(Error::input(
                 loc("protocol.kind"),
                 "FIRE minimisation needs a frictionless scene (friction history is not an energy)",
@@ -617,10 +842,10 @@ impl Scene {
             d = d.min(g.diameter * (1.0 - g.polydispersity));
         }
         let p = &self.protocol;
-        if p.kind == "deposit" {
+        if p.kind == ProtocolKind::Deposit {
             d = d.min(p.insert_diameter * (1.0 - p.insert_polydispersity));
         }
-        if p.kind == "add-one" {
+        if p.kind == ProtocolKind::AddOne {
             d = d.min(p.add_diameter);
         }
         if d.is_finite() {
@@ -632,7 +857,7 @@ impl Scene {
 
     /// Collision time t_c = π/√(kn/m_eff − γn²/4) of two disks of diameter `d`.
     pub fn collision_time(&self, d: f64) -> f64 {
-        let m = self.material.mass(d);
+        let m = self.material.grain_mass(d, self.dimension);
         let meff = 0.5 * m;
         let g = if self.effects.damping {
             self.material.gamma_n
@@ -722,6 +947,32 @@ mod tests {
         let e = Scene::parse("", "t.toml", &["material.zz=1".into()]).unwrap_err();
         assert!(e.to_string().contains("zz"), "{e}");
         let e = Scene::parse("", "t.toml", &["protocol.kind=\"dance\"".into()]).unwrap_err();
-        assert!(e.to_string().contains("allowed"), "{e}");
+        assert!(e.to_string().contains("expected one of `run`"), "{e}");
+        assert_eq!(e.exit_code(), 2);
+        let e = Scene::parse("[generator]\nkind = \"grid\"\nn = 3\n", "t.toml", &[]).unwrap_err();
+        assert!(e.to_string().contains("`lattice`, `random`"), "{e}");
+    }
+
+    #[test]
+    fn three_d_scenes_have_a_cylinder_and_unit_spheres() {
+        let s = Scene::parse(
+            "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 5.0\n[[particles]]\nx = 0.1\ny = 0.2\nz = 3.0\nomega_x = 1.0\n",
+            "t.toml",
+            &[],
+        )
+        .unwrap();
+        assert_eq!(s.dimension, Dimension::Three);
+        assert_eq!(s.container.size(), 5.0);
+        assert!((s.material.grain_mass(1.0, s.dimension) - 1.0).abs() < 1e-15);
+        // a slot in 3D, a cylinder in 2D, 3D keys in a 2D scene and dimension 4 are refused
+        for bad in [
+            "dimension = 3\n",
+            "[container]\nkind = \"cylinder\"\n",
+            "[[particles]]\nx = 1.0\ny = 1.0\nz = 2.0\n",
+            "dimension = 4\n",
+        ] {
+            let e = Scene::parse(bad, "t.toml", &[]).unwrap_err();
+            assert_eq!(e.exit_code(), 2, "{bad}: {e}");
+        }
     }
 }

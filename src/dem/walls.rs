@@ -1,6 +1,9 @@
-//! Flat walls as LAMMPS `fix wall/gran hooke/history ... xplane 0 W` (both side walls in one
-//! fix: each disk interacts with the nearer one) and `... yplane 0 NULL` (the floor). The wall is
-//! a body of infinite mass and radius at rest: m_eff = m_i, no ω_j term, one history per disk.
+//! Walls as LAMMPS `fix wall/gran hooke/history`. 2D: `... xplane 0 W` (both side walls in one
+//! fix: each disk interacts with the nearer one) and `... yplane 0 NULL` (the floor); 3D:
+//! `... zcylinder R` around the z axis and `... zplane 0 NULL`. The wall is a body of infinite
+//! mass and radius at rest: m_eff = m_i, no ω_j term, one history per grain and wall.
+
+use super::dim::{Dim, Three, Two};
 
 /// Index of the walls in totals and contact records.
 pub const LEFT: usize = 0;
@@ -14,11 +17,11 @@ pub const NAMES: [&str; 3] = ["left", "right", "bottom"];
 /// The container's walls.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Walls {
-    /// Side walls at x = 0 and x = width.
+    /// Side walls (2D: x = 0 and x = width; 3D: the cylinder of diameter `width`).
     pub side: bool,
-    /// Slot width [σ].
+    /// Slot width (2D) or cylinder diameter (3D) [σ].
     pub width: f64,
-    /// Floor at y = 0.
+    /// Floor at up = 0 (y in 2D, z in 3D).
     pub bottom: bool,
 }
 
@@ -49,12 +52,88 @@ pub fn floor_gap(y: f64) -> f64 {
 }
 
 /// Totals of the force one wall exerts on the disks.
+/// 3D: the side wall of a cylinder of radius R around the z axis, as LAMMPS
+/// `fix wall/gran ... zcylinder R`: for a grain at (x, y), with ρ = √(x² + y²) and
+/// δ_r = R − ρ, no contact when δ_r > r_i (the separation is then set to (0, 0, R), so that
+/// |d|² > r_i² also clears the history), else d = (−δ_r/ρ · x, −δ_r/ρ · y, 0).
+#[inline(always)]
+pub fn cylinder_del(x: f64, y: f64, cylradius: f64, radius: f64) -> [f64; 3] {
+    let delxy = (x * x + y * y).sqrt();
+    let delr = cylradius - delxy;
+    if delr > radius {
+        [0.0, 0.0, cylradius]
+    } else {
+        [-delr / delxy * x, -delr / delxy * y, 0.0]
+    }
+}
+
+/// Index of the cylinder's side wall in the wall totals (3D).
+pub const SIDE: usize = 0;
+/// Wall names in 3D outputs.
+pub const NAMES_3D: [&str; 3] = ["side", "unused", "bottom"];
+
+/// The walls' geometry per dimension: the separation vector d = x_i − (contact point) of a
+/// grain from the side walls and from the floor, and which wall total it adds to.
+pub trait WallGeometry: Dim {
+    /// Names of the wall totals.
+    const WALL_NAMES: [&'static str; 3];
+    /// Separation from the side wall(s) of a container of width (2D) or diameter (3D) `width`.
+    fn side_del(p: &Self::V, width: f64, radius: f64) -> (Self::V, usize);
+    /// Separation from the floor at up = 0.
+    fn floor_del(p: &Self::V) -> Self::V;
+    /// Whether a grain within `reach` of a wall could touch it before the next list build.
+    fn near_wall(p: &Self::V, w: &Walls, reach: f64) -> bool;
+    /// Whether a grain is outside the container by more than its radius.
+    fn outside(p: &Self::V, w: &Walls, r: f64) -> bool;
+}
+
+impl WallGeometry for Two {
+    const WALL_NAMES: [&'static str; 3] = NAMES;
+    #[inline(always)]
+    fn side_del(p: &[f64; 2], width: f64, _radius: f64) -> ([f64; 2], usize) {
+        let (dx, which) = side_gap(p[0], width);
+        ([dx, 0.0], which)
+    }
+    #[inline(always)]
+    fn floor_del(p: &[f64; 2]) -> [f64; 2] {
+        [0.0, floor_gap(p[1])]
+    }
+    fn near_wall(p: &[f64; 2], w: &Walls, r: f64) -> bool {
+        (w.side && (p[0] < r || p[0] > w.width - r)) || (w.bottom && p[1] < r)
+    }
+    fn outside(p: &[f64; 2], w: &Walls, r: f64) -> bool {
+        (w.side && (p[0] < -r || p[0] > w.width + r)) || (w.bottom && p[1] < -r)
+    }
+}
+
+impl WallGeometry for Three {
+    const WALL_NAMES: [&'static str; 3] = NAMES_3D;
+    #[inline(always)]
+    fn side_del(p: &[f64; 3], width: f64, radius: f64) -> ([f64; 3], usize) {
+        (cylinder_del(p[0], p[1], 0.5 * width, radius), SIDE)
+    }
+    #[inline(always)]
+    fn floor_del(p: &[f64; 3]) -> [f64; 3] {
+        [0.0, 0.0, floor_gap(p[2])]
+    }
+    fn near_wall(p: &[f64; 3], w: &Walls, r: f64) -> bool {
+        let rho = (p[0] * p[0] + p[1] * p[1]).sqrt();
+        (w.side && 0.5 * w.width - rho < r) || (w.bottom && p[2] < r)
+    }
+    fn outside(p: &[f64; 3], w: &Walls, r: f64) -> bool {
+        let rho = (p[0] * p[0] + p[1] * p[1]).sqrt();
+        (w.side && rho > 0.5 * w.width + r) || (w.bottom && p[2] < -r)
+    }
+}
+
+/// Sum of one wall's forces on the grains at the last force evaluation.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct WallTotal {
-    /// Total force [x, y] on the disks [Mg].
-    pub force: [f64; 2],
-    /// Its tangential (friction) part [x, y] [Mg].
-    pub tangential: [f64; 2],
-    /// Number of disks touching it.
+#[serde(bound = "")]
+pub struct WallTotal<D: Dim> {
+    /// Total force (normal + tangential).
+    pub force: D::V,
+    /// Tangential part.
+    pub tangential: D::V,
+    /// Number of contacts.
     pub contacts: usize,
 }

@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 /// The deck text for a `deposit` scene; `command` is recorded in the header.
 pub fn render(scene: &Scene, command: &str) -> Result<String> {
     let loc = |k: &str| format!("scene {}: {k}", scene.name);
-    if scene.protocol.kind != "deposit" {
+    if scene.protocol.kind != crate::dem::scene::ProtocolKind::Deposit {
         return Err(Error::input(
             loc("protocol.kind"),
             format!("'{}' is not a deposit protocol", scene.protocol.kind),

@@ -2,15 +2,24 @@
 //! force network) and the
 //! accuracy-vs-cost figure of `janssen accuracy dem`.
 
-use crate::dem::Engine;
+use crate::dem::dim::dot;
+use crate::dem::walls::WallGeometry;
+use crate::dem::EngineN;
 use crate::error::Result;
 use crate::plot::style::{color, e2s, render_svg, FONT, SIZE};
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Draws the disks to scale, the walls, and a title with the step and kinetic energy.
-pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
+/// Draws the grains to scale, the walls, and a title with the step and kinetic energy (3D:
+/// a side view, x against z, of the spheres in the cylinder).
+pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> Result<()> {
     let n = eng.n();
+    let off = if D::N == 3 {
+        0.5 * eng.walls.width
+    } else {
+        0.0
+    };
+    let hx = |i: usize| eng.pos(i)[0] + off;
     let w = eng.walls.width;
     let top = eng.top().max(1.0);
     let (x0, x1) = (-0.5, w + 0.5);
@@ -25,7 +34,7 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
     // 5 % (paper Fig. 2c/d) in a second colour.
     let mut chains: Vec<(usize, usize, f64)> = contacts
         .iter()
-        .filter_map(|c| c.j.map(|j| (c.i, j, c.fn_xy[0].hypot(c.fn_xy[1]))))
+        .filter_map(|c| c.j.map(|j| (c.i, j, dot::<D>(&c.fn_v, &c.fn_v).sqrt())))
         .collect();
     chains.sort_by(|a, b| b.2.partial_cmp(&a.2).unwrap_or(std::cmp::Ordering::Equal));
     let fmax = chains.first().map(|c| c.2).unwrap_or(1.0).max(1e-300);
@@ -47,8 +56,12 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("x [σ]")
-            .y_desc("y [σ]")
+            .x_desc(if D::N == 3 {
+                "x + D/2 [σ] (side view)"
+            } else {
+                "x [σ]"
+            })
+            .y_desc(if D::N == 3 { "z [σ]" } else { "y [σ]" })
             .label_style((FONT, 13))
             .draw()
             .map_err(e2s)?;
@@ -83,7 +96,7 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
             chart
                 .draw_series((0..n).filter(|&i| ncont[i].min(3) == k).map(|i| {
                     Circle::new(
-                        (eng.x[i], eng.y[i]),
+                        (hx(i), eng.up(i)),
                         (eng.radius[i] * scale).max(1.0) as i32,
                         col.mix(0.55).filled(),
                     )
@@ -100,7 +113,7 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
             };
             let w = (1.0 + 5.0 * f / fmax).round() as u32;
             PathElement::new(
-                vec![(eng.x[i], eng.y[i]), (eng.x[j], eng.y[j])],
+                vec![(hx(i), eng.up(i)), (hx(j), eng.up(j))],
                 col.stroke_width(w),
             )
         };

@@ -1,30 +1,32 @@
-//! The wedge test (paper Fig. 4b): relax a packing, add one disk, relax again, and report the
-//! equilibrium displacement of every disk.
+//! The wedge test (paper Fig. 4b): relax a packing, add one grain, relax again, and report the
+//! equilibrium displacement of every grain (disks or spheres).
 
 use super::{fire::fire, fire::FireParams, relax::relax, Guard, RelaxParams, RelaxReport};
-use crate::dem::engine::Engine;
+use crate::dem::dim::Dim;
+use crate::dem::engine::EngineN;
+use crate::dem::walls::WallGeometry;
 use crate::error::Result;
 
-/// Where to add the disk.
+/// What to add (from `[protocol]`).
 #[derive(Debug, Clone, Copy)]
 pub struct AddOne {
-    /// x of the added disk.
+    /// x of the added grain [σ].
     pub x: f64,
-    /// y of the added disk (ignored with `on_top`).
+    /// y of the added grain [σ] (2D: its height unless `on_top`; 3D: horizontal, and the
+    /// grain is always dropped on top).
     pub y: f64,
-    /// Diameter.
+    /// Diameter [σ].
     pub diameter: f64,
-    /// Place it just above the pile top (gap `gap`) at x.
+    /// Drop it just above the pile top (gap `gap`) instead of at its given height.
     pub on_top: bool,
-    /// Gap above the top when `on_top`.
+    /// Gap above the pile top [σ].
     pub gap: f64,
-    /// Use FIRE (frictionless scenes).
+    /// Relax with FIRE (frictionless scenes) instead of damped dynamics.
     pub fire: bool,
 }
 
 impl AddOne {
-    /// The disk a scene's `[protocol]` asks to add (`add_x`, `add_y`, `add_diameter`,
-    /// `add_on_top`, gap `drop_height`, `fire`).
+    /// From a scene.
     pub fn from_scene(scene: &crate::dem::Scene) -> AddOne {
         let p = &scene.protocol;
         AddOne {
@@ -38,27 +40,27 @@ impl AddOne {
     }
 }
 
-/// Result: relax reports and per-disk displacements (dx, dy) of the original disks.
+/// The outcome: both relaxations, positions before, displacements.
 #[derive(Debug, Clone)]
-pub struct AddOneResult {
+pub struct AddOneResult<D: Dim> {
     /// First relaxation.
     pub before: RelaxReport,
     /// Second relaxation.
     pub after: RelaxReport,
-    /// Positions before adding.
-    pub x0: Vec<(f64, f64)>,
-    /// Displacements of the original disks.
-    pub displacement: Vec<(f64, f64)>,
+    /// Positions of the original grains before the addition.
+    pub x0: Vec<D::V>,
+    /// Their displacements.
+    pub displacement: Vec<D::V>,
 }
 
-/// Runs the wedge test.
-pub fn add_one(
-    eng: &mut Engine,
-    guard: &mut Guard,
+/// Runs the protocol.
+pub fn add_one<D: WallGeometry>(
+    eng: &mut EngineN<D>,
+    guard: &mut Guard<D>,
     p: &RelaxParams,
     a: &AddOne,
-) -> Result<AddOneResult> {
-    let go = |eng: &mut Engine, guard: &mut Guard| {
+) -> Result<AddOneResult<D>> {
+    let go = |eng: &mut EngineN<D>, guard: &mut Guard<D>| {
         if a.fire {
             fire(eng, guard, p, &FireParams::default())
         } else {
@@ -67,16 +69,20 @@ pub fn add_one(
     };
     let before = go(eng, guard)?;
     let n0 = eng.n();
-    let x0: Vec<(f64, f64)> = (0..n0).map(|i| (eng.x[i], eng.y[i])).collect();
-    let y = if a.on_top {
+    let x0: Vec<D::V> = (0..n0).map(|i| eng.pos(i)).collect();
+    let up = if a.on_top || D::N == 3 {
         eng.top() + a.gap + 0.5 * a.diameter
     } else {
         a.y
     };
-    eng.add_disk(a.x, y, a.diameter, 0.0, 0.0, 0.0);
+    let pos = D::vec(|k| if k == D::UP { up } else { [a.x, a.y][k] });
+    eng.add_grain(pos, a.diameter, D::V::default(), D::W::default());
     let after = go(eng, guard)?;
     let displacement = (0..n0)
-        .map(|i| (eng.x[i] - x0[i].0, eng.y[i] - x0[i].1))
+        .map(|i| {
+            let p = eng.pos(i);
+            D::vec(|k| p[k] - x0[i][k])
+        })
         .collect();
     Ok(AddOneResult {
         before,

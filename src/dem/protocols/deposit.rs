@@ -1,12 +1,16 @@
-//! Sequential deposition (paper protocol): insert one disk at a random x just above the pile
-//! top (+ drop height), relax to equilibrium, record base force, wall friction and the state,
-//! repeat. Insertion n draws its position and diameter from an RNG derived from (seed, n) only,
-//! so a resumed run makes exactly the same choices as an uninterrupted one.
+//! Sequential deposition (paper protocol): insert one grain at a random horizontal position
+//! just above the pile top (+ drop height), relax to equilibrium, record base force, wall
+//! friction and the state, repeat. 2D: x uniform in [R, W − R]; 3D: the centre uniform in the
+//! disc of radius D/2 − R around the axis (as `janssen lammps deck`). Insertion n draws its
+//! position and diameter from an RNG derived from (seed, n) only, so a resumed run makes
+//! exactly the same choices as an uninterrupted one, and a LAMMPS deck can be given the same
+//! positions.
 
 use super::{relax::relax, Guard, RelaxParams, RelaxReport};
-use crate::dem::engine::Engine;
-use crate::dem::scene::Scene;
-use crate::dem::walls::{BOTTOM, LEFT, NAMES, RIGHT};
+use crate::dem::dim::Dim;
+use crate::dem::engine::EngineN;
+use crate::dem::scene::{InsertRule, Scene};
+use crate::dem::walls::{WallGeometry, BOTTOM};
 use crate::error::Result;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -14,24 +18,26 @@ use rand_chacha::ChaCha8Rng;
 /// Header of the per-insertion CSV (the fit toolkit reads these columns).
 pub const CSV_COLUMNS: &str =
     "n,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps";
-/// Header of the per-insertion wall-contact CSV.
+/// Header of the per-insertion wall-contact CSV (2D).
 pub const WALL_CSV_COLUMNS: &str =
     "n,disk,wall,x_sigma,y_sigma,depth_sigma,f_n,f_t,f_t_over_mu_f_n";
 
 /// Insertion parameters (from `[protocol]`).
 #[derive(Debug, Clone, Copy)]
 pub struct DepositParams {
-    /// Disks to insert in total.
+    /// Grains to insert at most.
     pub n_insert: usize,
-    /// Gap between pile top and the new disk's bottom [σ].
+    /// Stop at the first settled record whose pile top reaches this height (0 = never).
+    pub target_height: f64,
+    /// Gap between pile top and the new grain's bottom [σ].
     pub drop_height: f64,
-    /// Diameter of inserted disks [σ].
+    /// Diameter of inserted grains [σ].
     pub diameter: f64,
-    /// Relative polydispersity of inserted disks.
+    /// Relative polydispersity of inserted grains.
     pub polydispersity: f64,
     /// Initial downward speed.
     pub speed: f64,
-    /// Insert at the slot centre instead of a uniform random x.
+    /// Insert on the axis instead of at a uniform random position.
     pub center: bool,
     /// Scene seed.
     pub seed: u64,
@@ -45,44 +51,43 @@ impl DepositParams {
         let p = &scene.protocol;
         DepositParams {
             n_insert: p.n_insert,
+            target_height: p.target_height,
             drop_height: p.drop_height,
             diameter: p.insert_diameter,
             polydispersity: p.insert_polydispersity,
             speed: p.insert_speed,
-            center: p.insert_rule == "center",
+            center: p.insert_rule == InsertRule::Center,
             seed: scene.seed,
             relax: RelaxParams::from_scene(scene),
         }
     }
 }
 
-/// One wall contact of a relaxed pile.
-#[derive(Debug, Clone, Copy, serde::Serialize)]
-pub struct WallContact {
-    /// Disk index.
+/// One side-wall contact of a relaxed pile.
+#[derive(Debug, Clone, Copy)]
+pub struct WallContact<D: Dim> {
+    /// Grain index.
     pub disk: usize,
-    /// Wall index (walls::LEFT or RIGHT).
+    /// Wall index (2D: walls::LEFT or RIGHT; 3D: walls::SIDE).
     pub wall: usize,
-    /// Disk centre.
-    pub x: f64,
-    /// Disk centre.
-    pub y: f64,
+    /// Grain centre.
+    pub pos: D::V,
     /// Depth below the pile top [σ].
     pub depth: f64,
     /// Normal force magnitude [Mg].
     pub f_n: f64,
-    /// Vertical friction force on the disk (positive = up, supportive) [Mg].
+    /// Vertical friction force on the grain (positive = up, supportive) [Mg].
     pub f_t: f64,
 }
 
 /// What is recorded after each insertion.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct InsertionRecord {
-    /// Number of disks inserted so far (1-based).
+#[derive(Debug, Clone)]
+pub struct InsertionRecord<D: Dim> {
+    /// Number of grains inserted so far (1-based).
     pub n: usize,
-    /// Pile top max(y + R) [σ].
+    /// Pile top max(up + R) [σ].
     pub height: f64,
-    /// Total mass of the disks [M].
+    /// Total mass of the grains [M].
     pub added_mass: f64,
     /// Base force / g [M].
     pub apparent_mass: f64,
@@ -95,10 +100,10 @@ pub struct InsertionRecord {
     /// Relaxation outcome.
     pub relax: RelaxReport,
     /// Side-wall contacts.
-    pub wall_contacts: Vec<WallContact>,
+    pub wall_contacts: Vec<WallContact<D>>,
 }
 
-impl InsertionRecord {
+impl<D: Dim> InsertionRecord<D> {
     /// The CSV row (fixed formatting: same state, same bytes).
     pub fn csv_row(&self) -> String {
         format!(
@@ -113,8 +118,8 @@ impl InsertionRecord {
         )
     }
 
-    /// Wall-contact CSV rows; `mu_wall` scales the mobilisation column.
-    pub fn wall_rows(&self, mu_wall: f64) -> Vec<String> {
+    /// Wall-contact CSV rows (2D layout); `mu_wall` scales the mobilisation column.
+    pub fn wall_rows(&self, mu_wall: f64, names: &[&str; 3]) -> Vec<String> {
         self.wall_contacts
             .iter()
             .map(|c| {
@@ -125,7 +130,7 @@ impl InsertionRecord {
                 };
                 format!(
                     "{},{},{},{:.6},{:.6},{:.6},{:.9e},{:.9e},{:.6}",
-                    self.n, c.disk, NAMES[c.wall], c.x, c.y, c.depth, c.f_n, c.f_t, mob
+                    self.n, c.disk, names[c.wall], c.pos[0], c.pos[1], c.depth, c.f_n, c.f_t, mob
                 )
             })
             .collect()
@@ -139,36 +144,63 @@ pub fn insertion_rng(seed: u64, n: usize) -> ChaCha8Rng {
     rng
 }
 
-/// Inserts disk number `n` (0-based) above the pile.
-pub fn insert(eng: &mut Engine, p: &DepositParams, n: usize) {
+/// Diameter and horizontal position (x, y; y unused in 2D) of insertion `n` (0-based) into a
+/// container of lateral size `size` (slot width or cylinder diameter).
+pub fn insertion<D: Dim>(p: &DepositParams, size: f64, n: usize) -> (f64, [f64; 2]) {
     let mut rng = insertion_rng(p.seed, n);
     let u: f64 = rng.gen();
     let v: f64 = rng.gen();
     let d = p.diameter * (1.0 + p.polydispersity * (2.0 * u - 1.0));
     let r = 0.5 * d;
-    let w = eng.walls.width;
-    let x = if p.center { 0.5 * w } else { r + (w - d) * v };
-    let y = eng.top() + p.drop_height + r;
-    eng.add_disk(x, y, d, 0.0, -p.speed, 0.0);
+    if D::N == 2 {
+        let x = if p.center {
+            0.5 * size
+        } else {
+            r + (size - d) * v
+        };
+        (d, [x, 0.0])
+    } else if p.center {
+        (d, [0.0, 0.0])
+    } else {
+        let w: f64 = rng.gen();
+        let rho = (0.5 * size - r) * v.sqrt();
+        let th = 2.0 * std::f64::consts::PI * w;
+        (d, [rho * th.cos(), rho * th.sin()])
+    }
+}
+
+/// Inserts grain number `n` (0-based) above the pile.
+pub fn insert<D: WallGeometry>(eng: &mut EngineN<D>, p: &DepositParams, n: usize) {
+    let (d, xy) = insertion::<D>(p, eng.walls.width, n);
+    let up = eng.top() + p.drop_height + 0.5 * d;
+    let pos = D::vec(|k| if k == D::UP { up } else { xy[k] });
+    let vel = D::vec(|k| if k == D::UP { -p.speed } else { 0.0 });
+    eng.add_grain(pos, d, vel, D::W::default());
 }
 
 /// Records the relaxed state.
-pub fn record(eng: &Engine, n: usize, steps: u64, relax: RelaxReport) -> InsertionRecord {
+pub fn record<D: WallGeometry>(
+    eng: &EngineN<D>,
+    n: usize,
+    steps: u64,
+    relax: RelaxReport,
+) -> InsertionRecord<D> {
     let top = eng.top();
     let wt = &eng.wall_totals;
     let mut wall_contacts = vec![];
-    for c in eng.contacts() {
-        if c.j.is_none() && (c.wall == LEFT || c.wall == RIGHT) {
-            let f_n = (c.fn_xy[0] * c.fn_xy[0] + c.fn_xy[1] * c.fn_xy[1]).sqrt();
-            wall_contacts.push(WallContact {
-                disk: c.i,
-                wall: c.wall,
-                x: eng.x[c.i],
-                y: eng.y[c.i],
-                depth: top - eng.y[c.i],
-                f_n,
-                f_t: c.ft_xy[1],
-            });
+    for i in 0..eng.n() {
+        for c in eng.wall_contacts_of(i) {
+            if c.wall != BOTTOM {
+                let f_n = crate::dem::dim::dot::<D>(&c.fn_v, &c.fn_v).sqrt();
+                wall_contacts.push(WallContact {
+                    disk: c.i,
+                    wall: c.wall,
+                    pos: eng.pos(c.i),
+                    depth: top - eng.up(c.i),
+                    f_n,
+                    f_t: c.ft_v[D::UP],
+                });
+            }
         }
     }
     // Reduced units: forces are in M g with g = 1.
@@ -176,8 +208,8 @@ pub fn record(eng: &Engine, n: usize, steps: u64, relax: RelaxReport) -> Inserti
         n,
         height: top,
         added_mass: eng.mass.iter().sum(),
-        apparent_mass: wt[BOTTOM].force[1],
-        wall_friction: wt[LEFT].tangential[1] + wt[RIGHT].tangential[1],
+        apparent_mass: wt[BOTTOM].force[D::UP],
+        wall_friction: eng.wall_vertical_force(),
         kinetic_energy: eng.kinetic_energy(),
         steps,
         relax,
@@ -185,20 +217,29 @@ pub fn record(eng: &Engine, n: usize, steps: u64, relax: RelaxReport) -> Inserti
     }
 }
 
-/// Runs insertions `start..p.n_insert` (0-based); `on_insert` gets the engine and each record
-/// (the CLI writes the CSVs and a checkpoint there).
-pub fn deposit(
-    eng: &mut Engine,
-    guard: &mut Guard,
+/// Runs insertions `start..p.n_insert` (0-based), stopping early at the target height;
+/// `on_insert` gets the engine and each record (the caller writes the CSVs and a checkpoint
+/// there). Returns the number of insertions done in total.
+pub fn deposit<D: WallGeometry>(
+    eng: &mut EngineN<D>,
+    guard: &mut Guard<D>,
     p: &DepositParams,
     start: usize,
-    mut on_insert: impl FnMut(&Engine, &InsertionRecord) -> Result<()>,
-) -> Result<()> {
+    mut on_insert: impl FnMut(&EngineN<D>, &InsertionRecord<D>) -> Result<()>,
+) -> Result<usize> {
     for n in start..p.n_insert {
         insert(eng, p, n);
         let rep = relax(eng, guard, &p.relax)?;
         let rec = record(eng, n + 1, rep.steps, rep);
         on_insert(eng, &rec)?;
+        if reached(p, &rec) {
+            return Ok(n + 1);
+        }
     }
-    Ok(())
+    Ok(p.n_insert)
+}
+
+/// Whether a record ends the deposition (settled and at the target height).
+pub fn reached<D: Dim>(p: &DepositParams, rec: &InsertionRecord<D>) -> bool {
+    p.target_height > 0.0 && rec.relax.converged && rec.height >= p.target_height
 }

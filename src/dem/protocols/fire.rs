@@ -4,7 +4,9 @@
 //! α ← 0.99 α; P ≤ 0: v ← 0, dt ← dt/2, α ← α_start. Stops when the relax thresholds are met.
 
 use super::{Guard, RelaxParams, RelaxReport};
-use crate::dem::engine::Engine;
+use crate::dem::dim::dot;
+use crate::dem::engine::EngineN;
+use crate::dem::walls::WallGeometry;
 use crate::error::Result;
 
 /// FIRE parameters (Bitzek's defaults).
@@ -29,9 +31,9 @@ impl Default for FireParams {
 }
 
 /// Minimises; restores the scene's dt afterwards.
-pub fn fire(
-    eng: &mut Engine,
-    guard: &mut Guard,
+pub fn fire<D: WallGeometry>(
+    eng: &mut EngineN<D>,
+    guard: &mut Guard<D>,
     p: &RelaxParams,
     fp: &FireParams,
 ) -> Result<RelaxReport> {
@@ -48,15 +50,19 @@ pub fn fire(
             let n = eng.n();
             let (mut pw, mut vv, mut ff) = (0.0, 0.0, 0.0);
             for i in 0..n {
-                pw += eng.fx[i] * eng.vx[i] + eng.fy[i] * eng.vy[i];
-                vv += eng.vx[i] * eng.vx[i] + eng.vy[i] * eng.vy[i];
-                ff += eng.fx[i] * eng.fx[i] + eng.fy[i] * eng.fy[i];
+                let (f, v) = (eng.force(i), eng.vel(i));
+                pw += dot::<D>(&f, &v);
+                vv += dot::<D>(&v, &v);
+                ff += dot::<D>(&f, &f);
             }
             if pw > 0.0 {
                 let s = if ff > 0.0 { (vv / ff).sqrt() } else { 0.0 };
-                for i in 0..n {
-                    eng.vx[i] = (1.0 - alpha) * eng.vx[i] + alpha * s * eng.fx[i];
-                    eng.vy[i] = (1.0 - alpha) * eng.vy[i] + alpha * s * eng.fy[i];
+                for k in 0..D::N {
+                    let f: Vec<f64> = (0..n).map(|i| eng.force(i)[k]).collect();
+                    let v = eng.vel_axis_mut(k);
+                    for i in 0..n {
+                        v[i] = (1.0 - alpha) * v[i] + alpha * s * f[i];
+                    }
                 }
                 npos += 1;
                 if npos > fp.n_min {
@@ -65,9 +71,8 @@ pub fn fire(
                     eng.set_dt(dt);
                 }
             } else {
-                for i in 0..n {
-                    eng.vx[i] = 0.0;
-                    eng.vy[i] = 0.0;
+                for k in 0..D::N {
+                    eng.vel_axis_mut(k).iter_mut().for_each(|v| *v = 0.0);
                 }
                 dt *= 0.5;
                 alpha = fp.alpha_start;

@@ -14,13 +14,14 @@ pub mod fire;
 pub mod relax;
 pub mod run;
 
-use super::engine::{Engine, Snapshot};
+use super::engine::{EngineN, Snapshot};
 use super::scene::Scene;
+use super::walls::WallGeometry;
 use crate::error::{Error, Result};
 
 /// Blow-up detection with a last good state.
 #[derive(Debug, Clone)]
-pub struct Guard {
+pub struct Guard<D: WallGeometry> {
     /// Kinetic energy per disk limit.
     pub max_ke_per_disk: f64,
     /// |y| limit.
@@ -28,12 +29,12 @@ pub struct Guard {
     /// Steps between checks.
     pub check_every: u64,
     /// The state at the last passed check.
-    pub last_good: Option<Snapshot>,
+    pub last_good: Option<Snapshot<D>>,
 }
 
-impl Guard {
+impl<D: WallGeometry> Guard<D> {
     /// From the scene's `[safety]` and `[container]`.
-    pub fn from_scene(scene: &Scene) -> Guard {
+    pub fn from_scene(scene: &Scene) -> Guard<D> {
         Guard {
             max_ke_per_disk: scene.safety.max_ke_per_disk,
             escape_height: scene.container.escape_height,
@@ -43,7 +44,7 @@ impl Guard {
     }
 
     /// Checks the engine now; on success remembers its state.
-    pub fn check(&mut self, eng: &Engine) -> Result<()> {
+    pub fn check(&mut self, eng: &EngineN<D>) -> Result<()> {
         match eng.check(self.max_ke_per_disk, self.escape_height) {
             Ok(()) => {
                 self.last_good = Some(eng.snapshot());
@@ -54,7 +55,7 @@ impl Guard {
     }
 
     /// Runs `n` steps, checking every `check_every` steps (and at the end).
-    pub fn steps(&mut self, eng: &mut Engine, n: u64) -> Result<()> {
+    pub fn steps(&mut self, eng: &mut EngineN<D>, n: u64) -> Result<()> {
         let mut left = n;
         while left > 0 {
             let k = left.min(self.check_every);
@@ -98,7 +99,7 @@ impl RelaxParams {
     }
 
     /// Whether the engine's current state meets the thresholds.
-    pub fn met(&self, eng: &Engine) -> bool {
+    pub fn met<D: WallGeometry>(&self, eng: &EngineN<D>) -> bool {
         let n = eng.n().max(1) as f64;
         eng.kinetic_energy() / n < self.ke_per_disk
             && (self.max_force <= 0.0 || eng.max_net_force() < self.max_force)

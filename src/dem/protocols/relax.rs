@@ -2,11 +2,16 @@
 //! the scene's thresholds (checked every `check_every` steps), or `max_steps`.
 
 use super::{Guard, RelaxParams, RelaxReport};
-use crate::dem::engine::Engine;
+use crate::dem::engine::EngineN;
+use crate::dem::walls::WallGeometry;
 use crate::error::Result;
 
 /// Relaxes by plain dynamics (the scene's damping and friction dissipate the energy).
-pub fn relax(eng: &mut Engine, guard: &mut Guard, p: &RelaxParams) -> Result<RelaxReport> {
+pub fn relax<D: WallGeometry>(
+    eng: &mut EngineN<D>,
+    guard: &mut Guard<D>,
+    p: &RelaxParams,
+) -> Result<RelaxReport> {
     let mut steps = 0;
     loop {
         let k = p.check_every.min(p.max_steps - steps).max(1);

@@ -1,17 +1,18 @@
 //! `run`: a fixed number of steps, with an optional observer called every `every` steps.
 
 use super::Guard;
-use crate::dem::engine::Engine;
+use crate::dem::engine::EngineN;
+use crate::dem::walls::WallGeometry;
 use crate::error::Result;
 
 /// Runs `steps` steps; `observe(engine)` is called at the start and every `every` steps
 /// (`every` = 0: never).
-pub fn run(
-    eng: &mut Engine,
-    guard: &mut Guard,
+pub fn run<D: WallGeometry>(
+    eng: &mut EngineN<D>,
+    guard: &mut Guard<D>,
     steps: u64,
     every: u64,
-    mut observe: impl FnMut(&Engine) -> Result<()>,
+    mut observe: impl FnMut(&EngineN<D>) -> Result<()>,
     mut progress: impl FnMut(u64),
 ) -> Result<()> {
     if every > 0 {

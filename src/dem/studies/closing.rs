@@ -14,7 +14,7 @@ pub fn runs_of_width(sweep: &Path, width: f64) -> Result<Vec<std::path::PathBuf>
     for e in std::fs::read_dir(sweep).map_err(|e| Error::io(sweep, e))? {
         let e = e.map_err(|e| Error::io(sweep, e))?;
         let name = e.file_name().to_string_lossy().to_string();
-        if let Some(r) = crate::cli::sweep::parse_name(&name) {
+        if let Some(r) = crate::dem::sweep::parse_name(&name) {
             if r.values.len() == 1
                 && (r.values[0].1 - width).abs() < 1e-9
                 && e.path().join("metrics.json").exists()
@@ -32,7 +32,7 @@ pub fn widths(sweep: &Path) -> Result<Vec<f64>> {
     let mut w: Vec<f64> = vec![];
     for e in std::fs::read_dir(sweep).map_err(|e| Error::io(sweep, e))? {
         let e = e.map_err(|e| Error::io(sweep, e))?;
-        if let Some(r) = crate::cli::sweep::parse_name(&e.file_name().to_string_lossy()) {
+        if let Some(r) = crate::dem::sweep::parse_name(&e.file_name().to_string_lossy()) {
             if r.values.len() == 1 && e.path().join("metrics.json").exists() {
                 w.push(r.values[0].1);
             }

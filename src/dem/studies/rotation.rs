@@ -8,6 +8,7 @@
 //! engine's shear history exactly while the contact sticks. The sign of the wall friction on
 //! the disk (vertical, + = up, supportive; − = down, compressive) is recorded before and after.
 
+use crate::dem::dim::Two;
 use crate::dem::engine::Engine;
 use crate::dem::protocols::{relax::relax, Guard, RelaxParams, RelaxReport};
 use crate::dem::walls::{LEFT, NAMES, RIGHT};
@@ -57,7 +58,7 @@ pub fn wall_contacts(eng: &Engine) -> Vec<(usize, usize, f64, f64)> {
     eng.contacts()
         .iter()
         .filter(|c| c.j.is_none() && (c.wall == LEFT || c.wall == RIGHT))
-        .map(|c| (c.i, c.wall, c.fn_xy[0].hypot(c.fn_xy[1]), c.ft_xy[1]))
+        .map(|c| (c.i, c.wall, c.fn_v[0].hypot(c.fn_v[1]), c.ft_v[1]))
         .collect()
 }
 
@@ -66,7 +67,7 @@ pub fn wall_contacts(eng: &Engine) -> Vec<(usize, usize, f64, f64)> {
 /// update used). Returns the report and Δθ per disk.
 pub fn relax_tracking(
     eng: &mut Engine,
-    guard: &mut Guard,
+    guard: &mut Guard<Two>,
     p: &RelaxParams,
     watch: &[(usize, usize)],
 ) -> Result<(RelaxReport, Vec<f64>, Vec<bool>)> {
@@ -123,7 +124,7 @@ pub fn relax_tracking(
 /// contact's slip. `addition` labels the rows.
 pub fn add_and_decompose(
     eng: &mut Engine,
-    guard: &mut Guard,
+    guard: &mut Guard<Two>,
     p: &RelaxParams,
     x: f64,
     d: f64,
@@ -134,7 +135,7 @@ pub fn add_and_decompose(
     let top = eng.top();
     let before = wall_contacts(eng);
     let y0: Vec<f64> = eng.y[..n0].to_vec();
-    let s0: Vec<f64> = (0..n0).map(|i| eng.wall_history(i)[1]).collect();
+    let s0: Vec<f64> = (0..n0).map(|i| eng.wall_history(i).0[1]).collect();
     eng.add_disk(x, top + gap + 0.5 * d, d, 0.0, 0.0, 0.0);
     let watch: Vec<(usize, usize)> = before.iter().map(|b| (b.0, b.1)).collect();
     let (rep, theta, continuous) = relax_tracking(eng, guard, p, &watch)?;
@@ -150,7 +151,7 @@ pub fn add_and_decompose(
                 depth: top - y0[i],
                 translational: eng.y[i] - y0[i],
                 rotational: sign * eng.radius[i] * theta[i],
-                history_growth: eng.wall_history(i)[1] - s0[i],
+                history_growth: eng.wall_history(i).0[1] - s0[i],
                 f_t_before: ft0,
                 f_t_after: ft1,
                 f_n_after: fn1,
@@ -250,6 +251,6 @@ pub fn csv(rows: &[WallSlip]) -> String {
 }
 
 /// Runs `relax` first (the packing's own settling), for callers that start from a generator.
-pub fn settle(eng: &mut Engine, guard: &mut Guard, p: &RelaxParams) -> Result<RelaxReport> {
+pub fn settle(eng: &mut Engine, guard: &mut Guard<Two>, p: &RelaxParams) -> Result<RelaxReport> {
     relax(eng, guard, p)
 }

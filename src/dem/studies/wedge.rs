@@ -4,6 +4,7 @@
 //! a disk in contact with b, below it, that moved outward (towards b's wall) — pushed sideways by
 //! the load from above, c drives b up along the wall.
 
+use crate::dem::dim::Two;
 use crate::dem::engine::Engine;
 use crate::dem::protocols::add_one::{add_one, AddOne, AddOneResult};
 use crate::dem::protocols::{Guard, RelaxParams};
@@ -83,23 +84,23 @@ pub fn touching_wall(x: f64, r: f64, w: f64) -> &'static str {
 /// Runs the add-one test and analyses it. `threshold`: smallest rise that counts [σ].
 pub fn wedge_test(
     eng: &mut Engine,
-    guard: &mut Guard,
+    guard: &mut Guard<Two>,
     p: &RelaxParams,
     a: &AddOne,
     threshold: f64,
-) -> Result<(AddOneResult, WedgeFinding)> {
+) -> Result<(AddOneResult<Two>, WedgeFinding)> {
     let w = eng.walls.width;
     let res = add_one(eng, guard, p, a)?;
     let n0 = res.x0.len();
     let disks: Vec<WedgeDisk> = (0..n0)
         .map(|i| WedgeDisk {
             id: i,
-            x: res.x0[i].0,
-            y: res.x0[i].1,
+            x: res.x0[i][0],
+            y: res.x0[i][1],
             r: eng.radius[i],
-            dx: res.displacement[i].0,
-            dy: res.displacement[i].1,
-            wall: touching_wall(res.x0[i].0, eng.radius[i], w),
+            dx: res.displacement[i][0],
+            dy: res.displacement[i][1],
+            wall: touching_wall(res.x0[i][0], eng.radius[i], w),
         })
         .collect();
     let f = analyse(eng, &disks, threshold, &res);
@@ -111,7 +112,7 @@ pub fn analyse(
     eng: &Engine,
     disks: &[WedgeDisk],
     threshold: f64,
-    res: &AddOneResult,
+    res: &AddOneResult<Two>,
 ) -> WedgeFinding {
     let contacts = eng.contacts();
     let top = eng.top();
@@ -132,8 +133,8 @@ pub fn analyse(
                 continue; // the added disk itself
             }
             let c = &disks[other];
-            // fn_xy is the force on i; the push of c on b, vertical component:
-            let push_up = sign * ct.fn_xy[1];
+            // fn_v is the force on i; the push of c on b, vertical component:
+            let push_up = sign * ct.fn_v[1];
             if c.y < b.y
                 && outward(c) > 0.0
                 && push_up > 0.0

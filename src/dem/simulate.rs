@@ -1,0 +1,551 @@
+//! A scene's protocol run to completion, with its outputs: what `janssen simulate` and
+//! `janssen sweep` call. Writes `final.csv`, `summary.json`, `contacts.csv`, `snapshot.svg`,
+//! `scene.toml` (the resolved scene) and per protocol `trajectory.lammpstrj`,
+//! `deposit.csv` (+ `readings.csv`, settled records in the fit toolkit's format;
+//! 2D: `deposit_wall_contacts.csv`; snapshots `wall_contacts_h{H}.csv`, `contacts_h{H}.csv`)
+//! with `checkpoint.bin`, `displacement.csv`. On a blow-up the last good state is written
+//! before the error. Disks and spheres run through the same generic code ([`run_dim`]).
+
+use super::dim::{Three, Two};
+use super::engine::EngineN;
+use super::output::{self, Checkpoint, DumpWriter};
+use super::protocols::RelaxReport;
+use super::protocols::{self, add_one, deposit, fire, relax, run as runp, Guard, RelaxParams};
+use super::scene::{Dimension, ProtocolKind, Scene};
+use super::snapshots;
+use super::walls::{WallGeometry, BOTTOM};
+use crate::error::{Error, Result};
+use crate::io::write_atomic;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// How to run a scene.
+#[derive(Debug, Clone)]
+pub struct SimOptions {
+    /// Output folder (created).
+    pub out: PathBuf,
+    /// Resume a killed deposition from `out/checkpoint.bin`; a finished run is left as it is.
+    pub resume: bool,
+    /// Threads for the engine (1 = serial; every count gives the same bits).
+    pub threads: usize,
+    /// Hide progress bars.
+    pub quiet: bool,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct SimReport {
+    /// The summary also written to `summary.json`.
+    pub summary: serde_json::Value,
+    /// Human-readable result lines.
+    pub lines: Vec<String>,
+    /// Notes (e.g. insertions that hit the step cap).
+    pub notes: Vec<String>,
+    /// The run was already complete (`--resume` on a finished run): nothing was changed.
+    pub already_complete: bool,
+}
+
+/// Runs `scene` with its own dimension.
+pub fn simulate(scene: &Scene, opts: &SimOptions) -> Result<SimReport> {
+    match scene.dimension {
+        Dimension::Two => run_dim::<Two>(scene, opts),
+        Dimension::Three => run_dim::<Three>(scene, opts),
+    }
+}
+
+fn bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(len);
+    pb.set_style(
+        ProgressStyle::with_template(&format!(
+            "{what} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} (eta {{eta}})"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    pb
+}
+
+/// A spinner with elapsed time for protocols of unknown length (cleared on drop).
+struct Spinner(ProgressBar);
+
+impl Spinner {
+    fn new(quiet: bool, what: &str) -> Spinner {
+        if quiet {
+            return Spinner(ProgressBar::hidden());
+        }
+        let pb = ProgressBar::new_spinner();
+        pb.set_style(
+            ProgressStyle::with_template("{spinner} {msg} [{elapsed_precise}]")
+                .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+        );
+        pb.set_message(what.to_string());
+        pb.enable_steady_tick(std::time::Duration::from_millis(200));
+        Spinner(pb)
+    }
+}
+
+impl Drop for Spinner {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// The resolved scene as written to `scene.toml` (the identity of a run).
+pub fn scene_text(scene: &Scene) -> Result<String> {
+    toml::to_string(scene).map_err(|e| Error::runtime(format!("cannot serialise the scene: {e}")))
+}
+
+/// The keys whose values differ between two resolved scenes (`section.key`).
+pub fn scene_differences(a: &str, b: &str) -> Vec<String> {
+    fn flat(prefix: &str, v: &toml::Value, out: &mut Vec<(String, String)>) {
+        match v {
+            toml::Value::Table(t) => {
+                for (k, v) in t {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    flat(&key, v, out);
+                }
+            }
+            other => out.push((prefix.to_string(), other.to_string())),
+        }
+    }
+    let parse = |s: &str| s.parse::<toml::Table>().map(toml::Value::Table).ok();
+    let (Some(va), Some(vb)) = (parse(a), parse(b)) else {
+        return vec!["(unreadable scene.toml)".into()];
+    };
+    let (mut fa, mut fb) = (vec![], vec![]);
+    flat("", &va, &mut fa);
+    flat("", &vb, &mut fb);
+    let mut keys: Vec<String> = fa.iter().chain(&fb).map(|(k, _)| k.clone()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter(|k| {
+            let get =
+                |f: &Vec<(String, String)>| f.iter().find(|(kk, _)| kk == k).map(|x| x.1.clone());
+            get(&fa) != get(&fb)
+        })
+        .map(|k| {
+            let get = |f: &Vec<(String, String)>| {
+                f.iter()
+                    .find(|(kk, _)| *kk == k)
+                    .map(|x| x.1.clone())
+                    .unwrap_or_else(|| "(absent)".into())
+            };
+            format!("{k}: {} → {}", get(&fa), get(&fb))
+        })
+        .collect()
+}
+
+/// Runs a scene in dimension `D`.
+pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimReport> {
+    let out = opts.out.clone();
+    let resolved = scene_text(scene)?;
+    if opts.resume {
+        if let Ok(old) = std::fs::read_to_string(out.join("scene.toml")) {
+            if old != resolved {
+                let diff = scene_differences(&old, &resolved);
+                return Err(Error::input(
+                    "--resume",
+                    format!(
+                        "{} was made from a different scene: {}",
+                        out.display(),
+                        diff.join("; ")
+                    ),
+                    "resume with the same scene file and --set flags, or use a new --out folder",
+                ));
+            }
+            if let Ok(s) = std::fs::read_to_string(out.join("summary.json")) {
+                if let Ok(v) = serde_json::from_str::<serde_json::Value>(&s) {
+                    if v.get("complete").and_then(|c| c.as_bool()) == Some(true) {
+                        return Ok(SimReport {
+                            summary: v,
+                            lines: vec![format!(
+                                "{} is already complete: nothing to do",
+                                out.display()
+                            )],
+                            notes: vec![],
+                            already_complete: true,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    if opts.resume && scene.protocol.kind != ProtocolKind::Deposit {
+        return Err(Error::input(
+            "--resume",
+            format!("protocol '{}' does not checkpoint", scene.protocol.kind),
+            "only kind = \"deposit\" runs can be resumed; drop --resume",
+        ));
+    }
+    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    write_atomic(out.join("scene.toml"), resolved.as_bytes())?;
+    let mut eng = EngineN::<D>::from_scene(scene)?;
+    eng.set_threads(opts.threads);
+    let mut guard = Guard::from_scene(scene);
+    let t0 = Instant::now();
+    let cpu0 = cpu_seconds(opts.threads);
+    let mut st = RunState::default();
+    let result = run_protocol(scene, opts, &out, &mut eng, &mut guard, &mut st);
+    if let Err(e) = result {
+        if matches!(e, Error::Input { .. }) {
+            return Err(e);
+        }
+        if let Some(s) = &guard.last_good {
+            write_atomic(
+                out.join("final.csv"),
+                output::final_csv(s, eng.density).as_bytes(),
+            )?;
+            return Err(Error::runtime(format!(
+                "{e}\n  the last good state (step {}) is in {}",
+                s.step,
+                out.join("final.csv").display()
+            )));
+        }
+        return Err(e);
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu_seconds(opts.threads) - cpu0;
+    output::write_final(&eng, &out.join("final.csv"))?;
+    let t = Instant::now();
+    if scene.output.contacts {
+        output::write_contacts(&eng, &out.join("contacts.csv"))?;
+    }
+    if scene.output.snapshot {
+        let title = format!("{}: {} grains, step {}", scene.name, eng.n(), eng.step);
+        crate::plot::dem::snapshot(&eng, &title, &out.join("snapshot.svg"))?;
+    }
+    eng.timers.observe += t.elapsed().as_secs_f64();
+    let summary = summary_json(scene, &eng, &st, wall, cpu, opts.threads);
+    write_atomic(
+        out.join("summary.json"),
+        (serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n").as_bytes(),
+    )?;
+    let _ = std::fs::remove_file(out.join("checkpoint.bin"));
+    let wt = &eng.wall_totals;
+    let lines = vec![
+        format!(
+            "{}: {}D, protocol {}, {} grains, {} steps in {:.2} s ({:.2} M particle-steps/s, {} thread{})",
+            scene.name,
+            D::N,
+            scene.protocol.kind,
+            eng.n(),
+            eng.step,
+            wall,
+            eng.step as f64 * eng.n() as f64 / wall.max(1e-9) / 1e6,
+            opts.threads,
+            if opts.threads == 1 { "" } else { "s" }
+        ),
+        format!(
+            "  kinetic energy {:.3e}, base force (vertical) {:.6}, weight {:.6}, wall friction (vertical) {:.6}",
+            eng.kinetic_energy(),
+            wt[BOTTOM].force[D::UP],
+            eng.weight(),
+            eng.wall_vertical_force()
+        ),
+        format!("  wrote {}", out.display()),
+    ];
+    let mut notes = vec![];
+    // Deposition caps each insertion at protocol.max_steps (as the paper's LAMMPS runs do) and
+    // records the steps taken; other protocols must reach equilibrium.
+    let capped = st.reports.iter().filter(|r| !r.converged).count();
+    if scene.protocol.kind == ProtocolKind::Deposit {
+        if capped > 0 {
+            notes.push(format!(
+                "note: {capped} of {} insertions stopped at protocol.max_steps = {} before the thresholds were met",
+                st.reports.len(),
+                scene.protocol.max_steps
+            ));
+        }
+    } else if let Some(r) = st.reports.iter().find(|r| !r.converged) {
+        return Err(protocols::not_converged(r, "relaxation"));
+    }
+    Ok(SimReport {
+        summary,
+        lines,
+        notes,
+        already_complete: false,
+    })
+}
+
+/// Protocol bookkeeping for the summary.
+#[derive(Debug, Default)]
+struct RunState {
+    reports: Vec<RelaxReport>,
+    insertions: usize,
+    settled_steps: u64,
+}
+
+fn run_protocol<D: WallGeometry>(
+    scene: &Scene,
+    opts: &SimOptions,
+    out: &Path,
+    eng: &mut EngineN<D>,
+    guard: &mut Guard<D>,
+    st: &mut RunState,
+) -> Result<()> {
+    let p = &scene.protocol;
+    let quiet = opts.quiet;
+    let rp = RelaxParams::from_scene(scene);
+    eng.setup();
+    guard.check(eng)?;
+    match p.kind {
+        ProtocolKind::Run => {
+            let every = scene.output.dump_every;
+            let mut dump = if every > 0 {
+                Some(DumpWriter::create(&out.join("trajectory.lammpstrj"))?)
+            } else {
+                None
+            };
+            let pb = bar(p.steps, quiet, "run");
+            runp::run(
+                eng,
+                guard,
+                p.steps,
+                every,
+                |e| match dump.as_mut() {
+                    Some(d) => d.frame(e),
+                    None => Ok(()),
+                },
+                |k| pb.set_position(k),
+            )?;
+            pb.finish_and_clear();
+            if let Some(d) = dump {
+                d.commit()?;
+            }
+        }
+        ProtocolKind::Relax | ProtocolKind::Fire => {
+            let _spin = Spinner::new(quiet, "relaxing");
+            let r = if p.kind == ProtocolKind::Fire || p.fire {
+                fire::fire(eng, guard, &rp, &fire::FireParams::default())?
+            } else {
+                relax::relax(eng, guard, &rp)?
+            };
+            st.reports.push(r);
+        }
+        ProtocolKind::AddOne => {
+            let a = add_one::AddOne::from_scene(scene);
+            let spin = Spinner::new(quiet, "add-one: relax, add, relax");
+            let r = add_one::add_one(eng, guard, &rp, &a)?;
+            drop(spin);
+            st.reports.push(r.before);
+            st.reports.push(r.after);
+            let axes = ["x", "y", "z"];
+            let mut t = String::from("id");
+            for a in &axes[..D::N] {
+                t.push_str(&format!(",{a}"));
+            }
+            for a in &axes[..D::N] {
+                t.push_str(&format!(",d{a}"));
+            }
+            t.push('\n');
+            for (i, (d, x0)) in r.displacement.iter().zip(&r.x0).enumerate() {
+                t.push_str(&i.to_string());
+                for k in 0..D::N {
+                    t.push_str(&format!(",{:.12}", x0[k]));
+                }
+                for k in 0..D::N {
+                    t.push_str(&format!(",{:.9e}", d[k]));
+                }
+                t.push('\n');
+            }
+            write_atomic(out.join("displacement.csv"), t.as_bytes())?;
+        }
+        ProtocolKind::Deposit => deposit_protocol(scene, opts, out, eng, guard, st)?,
+    }
+    Ok(())
+}
+
+fn deposit_protocol<D: WallGeometry>(
+    scene: &Scene,
+    opts: &SimOptions,
+    out: &Path,
+    eng: &mut EngineN<D>,
+    guard: &mut Guard<D>,
+    st: &mut RunState,
+) -> Result<()> {
+    let quiet = opts.quiet;
+    let dp = deposit::DepositParams::from_scene(scene);
+    let hash = output::scene_hash(scene)?;
+    let ck_path = out.join("checkpoint.bin");
+    let mut rows: Vec<String> = vec![];
+    let mut wall_rows: Vec<String> = vec![];
+    let readings: std::cell::RefCell<Vec<String>> = Default::default();
+    let mut start = 0;
+    if opts.resume && ck_path.exists() {
+        let ck = Checkpoint::<D>::read(&ck_path)?;
+        if ck.scene_hash != hash {
+            return Err(Error::input(
+                "--resume",
+                format!("{} was written for a different scene or --set values", ck_path.display()),
+                "resume with the same scene file and --set flags, or remove the checkpoint to start over",
+            ));
+        }
+        eng.restore(&ck.state)?;
+        start = ck.done;
+        rows = ck.rows;
+        wall_rows = ck.wall_rows;
+        *readings.borrow_mut() = ck.readings;
+        if !quiet {
+            eprintln!("resuming after insertion {start} (step {})", eng.step);
+        }
+    } else if opts.resume && !quiet {
+        eprintln!(
+            "no checkpoint in {}: starting from the beginning",
+            out.display()
+        );
+    }
+    let geometry = if D::N == 2 { "slot" } else { "cylinder" };
+    let header = format!(
+        "# janssen deposit: scene={} seed={} (simulated, {}D DEM)\n# geometry={geometry} diameter_sigma={}\n",
+        scene.name,
+        scene.seed,
+        D::N,
+        scene.container.size()
+    );
+    let mu_wall = if scene.effects.wall_friction {
+        scene.material.mu_wall()
+    } else {
+        0.0
+    };
+    let pb = bar(dp.n_insert as u64, quiet, "deposit");
+    pb.set_position(start as u64);
+    let csv_path = out.join("deposit.csv");
+    let wall_path = out.join("deposit_wall_contacts.csv");
+    let write_csvs = |rows: &[String], wall_rows: &[String]| -> Result<()> {
+        let mut t = header.clone();
+        t.push_str(deposit::CSV_COLUMNS);
+        t.push('\n');
+        rows.iter().for_each(|r| {
+            t.push_str(r);
+            t.push('\n');
+        });
+        write_atomic(&csv_path, t.as_bytes())?;
+        write_atomic(
+            out.join("readings.csv"),
+            snapshots::readings_csv(scene, &readings.borrow()).as_bytes(),
+        )?;
+        if D::N == 2 {
+            let mut t = header.clone();
+            t.push_str(deposit::WALL_CSV_COLUMNS);
+            t.push('\n');
+            wall_rows.iter().for_each(|r| {
+                t.push_str(r);
+                t.push('\n');
+            });
+            write_atomic(&wall_path, t.as_bytes())?;
+        }
+        Ok(())
+    };
+    write_csvs(&rows, &wall_rows)?;
+    let mut snaps = snapshots::Snapshots::new(scene, out);
+    let done = deposit::deposit(eng, guard, &dp, start, |e, rec| {
+        rows.push(rec.csv_row());
+        readings
+            .borrow_mut()
+            .extend(snapshots::readings_row(scene, rec));
+        if D::N == 2 {
+            wall_rows.extend(rec.wall_rows(mu_wall, &D::WALL_NAMES));
+        }
+        write_csvs(&rows, &wall_rows)?;
+        snaps.after_record(e, rec)?;
+        Checkpoint {
+            scene_hash: hash,
+            done: rec.n,
+            state: e.snapshot(),
+            rows: rows.clone(),
+            wall_rows: wall_rows.clone(),
+            readings: readings.borrow().clone(),
+        }
+        .write(&ck_path)?;
+        st.reports.push(rec.relax);
+        st.insertions = rec.n;
+        pb.set_position(rec.n as u64);
+        Ok(())
+    })?;
+    pb.finish_and_clear();
+    st.insertions = done;
+    st.settled_steps = 0;
+    Ok(())
+}
+
+fn summary_json<D: WallGeometry>(
+    scene: &Scene,
+    eng: &EngineN<D>,
+    st: &RunState,
+    wall: f64,
+    cpu: f64,
+    threads: usize,
+) -> serde_json::Value {
+    let wt = &eng.wall_totals;
+    let t = eng.timers;
+    let steps_total: u64 = eng.step;
+    let settled = st.reports.iter().filter(|r| r.converged).count();
+    let _ = st.settled_steps;
+    serde_json::json!({
+        "name": scene.name,
+        "dimension": D::N,
+        "protocol": scene.protocol.kind.name(),
+        "complete": true,
+        "engine": format!("janssen {}", env!("CARGO_PKG_VERSION")),
+        "threads": threads,
+        "disks": eng.n(),
+        "grains": eng.n(),
+        "steps": steps_total,
+        "kinetic_energy": eng.kinetic_energy(),
+        "base_force": wt[BOTTOM].force,
+        "left_wall_force": wt[0].force,
+        "right_wall_force": wt[1].force,
+        "wall_friction_vertical": eng.wall_vertical_force(),
+        "weight": eng.weight(),
+        "max_net_force": eng.max_net_force(),
+        "insertions": st.insertions,
+        "steps_per_grain": if st.insertions > 0 { steps_total as f64 / st.insertions as f64 } else { 0.0 },
+        "settled_fraction": if st.reports.is_empty() { 1.0 } else { settled as f64 / st.reports.len() as f64 },
+        "relaxations": st.reports.len(),
+        "relax_converged": st.reports.iter().all(|r| r.converged),
+        "last_relax": st.reports.last(),
+        "terms": eng.terms(),
+        "neighbour_builds": eng.list.builds,
+        "cpu_seconds": cpu,
+        "wall_seconds": wall,
+        "timings_seconds": {
+            "neighbours": t.neighbours,
+            "forces": t.forces,
+            "integrate": t.integrate,
+            "sync": t.sync,
+            "observe": t.observe,
+            "total": wall,
+        },
+        "particle_steps_per_second": if wall > 0.0 { steps_total as f64 * eng.n() as f64 / wall } else { 0.0 },
+    })
+}
+
+/// CPU seconds (user + system) of the calling thread when the engine runs serially (a sweep
+/// job), else of the whole process, from /proc; 0 where unavailable.
+pub fn cpu_seconds(threads: usize) -> f64 {
+    let file = if threads <= 1 {
+        "/proc/thread-self/stat"
+    } else {
+        "/proc/self/stat"
+    };
+    let Ok(s) = std::fs::read_to_string(file) else {
+        return 0.0;
+    };
+    // fields after the command name in parentheses: utime is field 14, stime 15 (1-based)
+    let rest = match s.rfind(')') {
+        Some(k) => &s[k + 2..],
+        None => return 0.0,
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = 100.0; // USER_HZ on Linux
+    let get = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (get(11) + get(12)) / tick
+}

@@ -1,0 +1,227 @@
+//! What a deposition keeps besides its records: `readings.csv` (the settled records in the
+//! fit toolkit's readings format) and per-contact snapshots at chosen fill heights —
+//! `wall_contacts_h{H}.csv` (every grain–side-wall contact: position, radius, the wall's
+//! normal and tangential force on the grain, and the contact-point slip of the last step
+//! split into its translational and rotational parts) at the first settled record with pile
+//! top ≥ H, the same for the next record (`wall_contacts_h{H}_next.csv`, for friction
+//! reversals between consecutive additions), and `contacts_h{H}.csv` (every grain–grain
+//! contact). Heights in σ as plain numbers (`wall_contacts_h10.csv`).
+
+use super::dim::{dot, Dim};
+use super::engine::EngineN;
+use super::protocols::deposit::InsertionRecord;
+use super::scene::Scene;
+use super::walls::{WallGeometry, BOTTOM};
+use crate::error::Result;
+use crate::io::write_atomic;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Columns of `readings.csv`.
+pub const READINGS_COLUMNS: &str =
+    "series,geometry,diameter_sigma,height_sigma,added_mass_M,apparent_mass_M";
+
+/// Series name of a deposition run: `dem3d_D4_seed1` (2D: `dem2d_W4_seed1`).
+pub fn series_name(scene: &Scene) -> String {
+    let (tag, letter) = match scene.dimension.n() {
+        2 => ("dem2d", "W"),
+        _ => ("dem3d", "D"),
+    };
+    format!(
+        "{tag}_{letter}{}_seed{}",
+        scene.container.size(),
+        scene.seed
+    )
+}
+
+/// A readings row of a settled record.
+pub fn readings_row<D: Dim>(scene: &Scene, rec: &InsertionRecord<D>) -> Option<String> {
+    if !rec.relax.converged {
+        return None;
+    }
+    let geometry = if D::N == 2 { "slot" } else { "cylinder" };
+    Some(format!(
+        "{},{geometry},{},{:.10},{:.10},{:.12}",
+        series_name(scene),
+        scene.container.size(),
+        rec.height,
+        rec.added_mass,
+        rec.apparent_mass
+    ))
+}
+
+/// The whole `readings.csv` from its rows.
+pub fn readings_csv(scene: &Scene, rows: &[String]) -> String {
+    let mut t = format!(
+        "# simulated: janssen {}D DEM sequential deposition, scene={} seed={} {}={} mu={} (settled records only)\n# reduced units sigma = M = g = 1; height_sigma = pile top = max grain-centre height + radius; apparent_mass_M = floor force / g\n",
+        scene.dimension.n(),
+        scene.name,
+        scene.seed,
+        scene.container.size_key(),
+        scene.container.size(),
+        scene.material.mu
+    );
+    t.push_str(READINGS_COLUMNS);
+    t.push('\n');
+    for r in rows {
+        t.push_str(r);
+        t.push('\n');
+    }
+    t
+}
+
+/// A fill height as a file-name number (`10`, `12.5`).
+pub fn height_tag(h: f64) -> String {
+    format!("{h}")
+}
+
+/// Snapshot bookkeeping of one deposition run.
+pub struct Snapshots {
+    dir: PathBuf,
+    wall_at: Vec<f64>,
+    pairs_at: Vec<f64>,
+    next_due: Vec<f64>,
+}
+
+impl Snapshots {
+    /// From the scene's `[output] wall_contacts_at`, `contacts_at`.
+    pub fn new(scene: &Scene, dir: &Path) -> Snapshots {
+        Snapshots {
+            dir: dir.to_path_buf(),
+            wall_at: scene.output.wall_contacts_at.clone(),
+            pairs_at: scene.output.contacts_at.clone(),
+            next_due: vec![],
+        }
+    }
+
+    fn path(&self, what: &str, h: f64, suffix: &str) -> PathBuf {
+        self.dir
+            .join(format!("{what}_h{}{suffix}.csv", height_tag(h)))
+    }
+
+    /// Writes the snapshots that `rec` (just recorded, engine in that state) is due for. A
+    /// snapshot already on disk (a resumed run) is not rewritten.
+    pub fn after_record<D: WallGeometry>(
+        &mut self,
+        eng: &EngineN<D>,
+        rec: &InsertionRecord<D>,
+    ) -> Result<()> {
+        for h in std::mem::take(&mut self.next_due) {
+            let p = self.path("wall_contacts", h, "_next");
+            write_atomic(&p, wall_contacts_csv(eng, rec).as_bytes())?;
+        }
+        if !rec.relax.converged {
+            return Ok(());
+        }
+        for h in self.wall_at.clone() {
+            let p = self.path("wall_contacts", h, "");
+            if rec.height >= h && !p.exists() {
+                write_atomic(&p, wall_contacts_csv(eng, rec).as_bytes())?;
+                self.next_due.push(h);
+            }
+        }
+        for h in self.pairs_at.clone() {
+            let p = self.path("contacts", h, "");
+            if rec.height >= h && !p.exists() {
+                write_atomic(&p, pair_contacts_csv(eng, rec).as_bytes())?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn axes<D: Dim>(prefix: &str) -> String {
+    ["x", "y", "z"][..D::N]
+        .iter()
+        .map(|a| format!("{prefix}{a}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// Every grain–side-wall contact of the state.
+pub fn wall_contacts_csv<D: WallGeometry>(eng: &EngineN<D>, rec: &InsertionRecord<D>) -> String {
+    let mut t = format!(
+        "# simulated ({}D DEM): side-wall contacts after insertion {} (pile top {:.6} sigma, {} grains, settled={}); forces of the wall on the grain [Mg]; slip_t/slip_r = translational/rotational contact-point slip of one step [sigma]\n",
+        D::N,
+        rec.n,
+        rec.height,
+        eng.n(),
+        rec.relax.converged
+    );
+    let _ = writeln!(
+        t,
+        "id,{},radius,{},{},{},{}",
+        axes::<D>(""),
+        axes::<D>("fn_"),
+        axes::<D>("ft_"),
+        axes::<D>("slip_t_"),
+        axes::<D>("slip_r_")
+    );
+    for i in 0..eng.n() {
+        for c in eng.wall_contacts_of(i) {
+            if c.wall == BOTTOM {
+                continue;
+            }
+            let p = eng.pos(i);
+            let v = eng.vel(i);
+            let rsq = dot::<D>(&c.del, &c.del);
+            let vnnr = dot::<D>(&v, &c.del);
+            let vt = D::vec(|k| v[k] - c.del[k] * vnnr / rsq);
+            let wsum = if eng.flags.rotation {
+                D::wscale(eng.radius[i], eng.omega[i])
+            } else {
+                D::W::default()
+            };
+            let vtr = D::slip(vt, c.del, wsum, 1.0 / rsq.sqrt());
+            let _ = write!(t, "{i}");
+            for k in 0..D::N {
+                let _ = write!(t, ",{:.9}", p[k]);
+            }
+            let _ = write!(t, ",{}", eng.radius[i]);
+            for q in [&c.fn_v, &c.ft_v] {
+                for k in 0..D::N {
+                    let _ = write!(t, ",{:.9e}", q[k]);
+                }
+            }
+            for k in 0..D::N {
+                let _ = write!(t, ",{:.6e}", vt[k] * eng.dt);
+            }
+            for k in 0..D::N {
+                let _ = write!(t, ",{:.6e}", (vtr[k] - vt[k]) * eng.dt);
+            }
+            t.push('\n');
+        }
+    }
+    t
+}
+
+/// Every grain–grain contact of the state: |F_n|, |F_t| and both centres.
+pub fn pair_contacts_csv<D: WallGeometry>(eng: &EngineN<D>, rec: &InsertionRecord<D>) -> String {
+    let mut t = format!(
+        "# simulated ({}D DEM): grain-grain contacts after insertion {} (pile top {:.6} sigma, {} grains); fn, ft = normal and tangential force magnitudes [Mg]\n",
+        D::N,
+        rec.n,
+        rec.height,
+        eng.n()
+    );
+    let _ = writeln!(t, "i,j,fn,ft,{},{}", axes::<D>("i_"), axes::<D>("j_"));
+    for c in eng.contacts() {
+        let Some(j) = c.j else { continue };
+        let (pi, pj) = (eng.pos(c.i), eng.pos(j));
+        let _ = write!(
+            t,
+            "{},{j},{:.9e},{:.9e}",
+            c.i,
+            dot::<D>(&c.fn_v, &c.fn_v).sqrt(),
+            dot::<D>(&c.ft_v, &c.ft_v).sqrt()
+        );
+        for k in 0..D::N {
+            let _ = write!(t, ",{:.6}", pi[k]);
+        }
+        for k in 0..D::N {
+            let _ = write!(t, ",{:.6}", pj[k]);
+        }
+        t.push('\n');
+    }
+    t
+}
