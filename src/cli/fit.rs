@@ -88,9 +88,14 @@ pub struct Options {
     /// Seed for the random starts and the bootstrap.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Bootstrap replicates (pairs bootstrap within each series).
+    /// Bootstrap replicates (pairs bootstrap within each series; with --replicates, cluster
+    /// bootstrap over replicates, default 200).
     #[arg(long, default_value_t = 0)]
     pub bootstrap: usize,
+    /// Replicate-aware mode: series with the same geometry and size are replicates (seeds);
+    /// errors include the scatter between them (cluster bootstrap, `janssen ensemble`).
+    #[arg(long, conflicts_with_all = ["compare", "svg", "curve"])]
+    pub replicates: bool,
     /// Predict max(m_a/m) − 1 at these sizes (σ): list 10,20 or START:STOP:N.
     #[arg(long)]
     pub predict_diameter: Option<String>,
@@ -271,6 +276,17 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         },
     };
 
+    if args.replicates {
+        return crate::cli::ensemble::run_fit_replicates(
+            law,
+            &readings,
+            &cfg,
+            args.bootstrap,
+            args.seed,
+            args.out.as_deref(),
+            quiet,
+        );
+    }
     let fits: Vec<FitResult> = if args.compare {
         fitter::fit_all(&readings.series, &cfg)?
     } else {

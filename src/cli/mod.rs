@@ -3,6 +3,7 @@
 pub mod accuracy;
 pub mod accuracy_continuum;
 pub mod accuracy_dem;
+pub mod ensemble;
 pub mod figures;
 pub mod fit;
 pub mod lammps;
@@ -50,6 +51,8 @@ pub enum Command {
     Sweep(sweep::Args),
     /// Write LAMMPS input decks and read LAMMPS output back.
     Lammps(lammps::Args),
+    /// Ensembles of replicate runs: binned maximum, comparisons, replicate-aware fits, twin experiment.
+    Ensemble(ensemble::Args),
     /// Rebuild every figure of the project.
     Figures(figures::Args),
 }
@@ -67,6 +70,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Study(a) => study::run(a, quiet),
         Command::Sweep(a) => sweep::run(a, quiet),
         Command::Lammps(a) => lammps::run(a, quiet),
+        Command::Ensemble(a) => ensemble::run(a, quiet),
         Command::Figures(a) => figures::run(a, quiet),
     }
 }

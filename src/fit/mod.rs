@@ -8,16 +8,25 @@
 //! - [`uncertainty`]: covariance, correlations, identifiability flags, bootstrap, propagation;
 //! - [`compare`]: χ², AIC, BIC, ΔAIC;
 //! - [`report`]: the stdout table and the JSON report;
-//! - [`synth`]: synthetic readings from a law.
+//! - [`synth`]: synthetic readings from a law;
+//! - [`ensemble`]: replicate runs (seeds), the binned seed-mean curve, its maximum, comparisons;
+//! - [`replicates`]: replicate-aware fits (cluster bootstrap over seeds);
+//! - [`twin`]: the twin experiment that checks their coverage;
+//! - [`nc`]: the n_c(D) fit (Eq. S-ncd); [`stats`]: small-sample statistics.
 
 pub mod compare;
+pub mod ensemble;
 pub mod fitter;
 pub mod loss;
 pub mod models;
+pub mod nc;
 pub mod problem;
 pub mod readings;
+pub mod replicates;
 pub mod report;
 pub mod reverse;
 pub mod solvers;
+pub mod stats;
 pub mod synth;
+pub mod twin;
 pub mod uncertainty;

@@ -1,0 +1,794 @@
+//! Ensembles of replicate runs (seeds) of one protocol: loading the sweep layout, the binned
+//! m_a/m curve averaged over seeds, the exactly defined binned maximum, and the bin-by-bin
+//! comparison of two ensembles.
+//!
+//! Layout read (issue 10): `DIR/D{D}/seed{S}/readings.csv` (a sweep over diameters) or
+//! `DIR/seed{S}/readings.csv` (one ensemble, e.g. `data/dem3d/lammps-D4`), settled records only,
+//! in the readings format `series,geometry,diameter_sigma,height_sigma,added_mass_M,apparent_mass_M`.
+//!
+//! The binned maximum (issue 10, item 2), so that anyone can recompute it: bin the fill height
+//! in 2σ bins from 4σ ([4,6), [6,8), …, [14,16)); per seed, the mean m_a/m of the records in
+//! each bin, kept only for bins with at least 2 records; average the seeds bin by bin (the
+//! seed-mean curve, with its standard error over seeds, sd/√n); `binned_max_mean` = the largest
+//! bin of the seed-mean curve among the bins every seed has, minus 1; `binned_max_se` = the
+//! standard error over seeds of that same bin; `h_at_max` = that bin's centre.
+
+use super::readings::{self, fmt_size, ReadOptions, Series};
+use super::stats;
+use crate::continuum::Geometry;
+use crate::error::{Error, Result};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// One replicate run: a seed's settled readings.
+#[derive(Debug, Clone)]
+pub struct Replicate {
+    /// Label (`seed3`, or the series name when read from files without the layout).
+    pub label: String,
+    /// Seed number, when the folder or label says it.
+    pub seed: Option<u64>,
+    /// The readings (one series, reduced units).
+    pub series: Series,
+}
+
+/// Replicates of one protocol in one column (same geometry and size).
+#[derive(Debug, Clone)]
+pub struct Ensemble {
+    /// Geometry of the column.
+    pub geometry: Geometry,
+    /// Column size D (σ).
+    pub diameter: f64,
+    /// The replicates, by seed.
+    pub replicates: Vec<Replicate>,
+}
+
+impl Ensemble {
+    /// `D=4` style label.
+    pub fn label(&self) -> String {
+        format!("D={}", fmt_size(self.diameter))
+    }
+
+    /// The replicates whose seed satisfies `keep` (a label without a seed is never kept).
+    pub fn subset(&self, keep: impl Fn(u64) -> bool) -> Ensemble {
+        Ensemble {
+            geometry: self.geometry,
+            diameter: self.diameter,
+            replicates: self
+                .replicates
+                .iter()
+                .filter(|r| r.seed.map(&keep).unwrap_or(false))
+                .cloned()
+                .collect(),
+        }
+    }
+}
+
+/// Number after `prefix` in a folder name (`D4` → 4, `seed12` → 12).
+fn number_after(name: &str, prefix: &str) -> Option<f64> {
+    name.strip_prefix(prefix)?.parse::<f64>().ok()
+}
+
+/// Seed number at the end of a series name such as `lammps3d_D4_seed3`.
+pub fn seed_from_name(name: &str) -> Option<u64> {
+    let i = name.rfind("seed")?;
+    name[i + 4..].parse().ok()
+}
+
+fn sorted_dirs(dir: &Path) -> Result<Vec<PathBuf>> {
+    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.is_dir())
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
+/// Reads one replicate file (all its series must be one column; they are merged).
+pub fn read_replicate(path: &Path, label: &str, seed: Option<u64>) -> Result<Replicate> {
+    let r = readings::read_file(path, &ReadOptions::default(), false)?;
+    let mut it = r.series.into_iter();
+    let mut series = it.next().ok_or_else(|| {
+        Error::input(
+            path.display().to_string(),
+            "no readings",
+            "a replicate's readings.csv needs settled records",
+        )
+    })?;
+    for s in it {
+        if s.column != series.column {
+            return Err(Error::input(
+                path.display().to_string(),
+                format!(
+                    "series {} and {} are different columns; one replicate is one column",
+                    series.name, s.name
+                ),
+                "give one file per seed",
+            ));
+        }
+        series.points.extend(s.points);
+    }
+    let seed = seed.or_else(|| seed_from_name(&series.name));
+    Ok(Replicate {
+        label: label.to_string(),
+        seed,
+        series,
+    })
+}
+
+/// Loads `DIR/D{D}/seed{S}/readings.csv` (one ensemble per D) or, when `dir` holds `seed{S}`
+/// folders itself, `DIR/seed{S}/readings.csv` (one ensemble). Seeds are ordered by number.
+pub fn load_dir(dir: &Path) -> Result<Vec<Ensemble>> {
+    let subdirs = sorted_dirs(dir)?;
+    let seed_dirs: Vec<&PathBuf> = subdirs
+        .iter()
+        .filter(|p| name_of(p).and_then(|n| number_after(&n, "seed")).is_some())
+        .collect();
+    let mut out = Vec::new();
+    if !seed_dirs.is_empty() {
+        out.push(load_seeds(dir, None)?);
+    } else {
+        let mut ds: Vec<(f64, &PathBuf)> = subdirs
+            .iter()
+            .filter_map(|p| Some((number_after(&name_of(p)?, "D")?, p)))
+            .collect();
+        ds.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (d, p) in ds {
+            let e = load_seeds(p, Some(d))?;
+            if !e.replicates.is_empty() {
+                out.push(e);
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::input(
+            dir.display().to_string(),
+            "no replicates found",
+            "expected DIR/D{D}/seed{S}/readings.csv or DIR/seed{S}/readings.csv",
+        ));
+    }
+    Ok(out)
+}
+
+fn name_of(p: &Path) -> Option<String> {
+    Some(p.file_name()?.to_string_lossy().into_owned())
+}
+
+/// The `seed{S}` folders of `dir` that hold a `readings.csv`.
+fn load_seeds(dir: &Path, diameter: Option<f64>) -> Result<Ensemble> {
+    let mut seeds: Vec<(u64, PathBuf)> = sorted_dirs(dir)?
+        .into_iter()
+        .filter_map(|p| {
+            let s = name_of(&p)?.strip_prefix("seed")?.parse::<u64>().ok()?;
+            let f = p.join("readings.csv");
+            f.is_file().then_some((s, f))
+        })
+        .collect();
+    seeds.sort_by_key(|s| s.0);
+    let mut reps = Vec::new();
+    for (s, f) in &seeds {
+        reps.push(read_replicate(f, &format!("seed{s}"), Some(*s))?);
+    }
+    let Some(first) = reps.first() else {
+        return Ok(Ensemble {
+            geometry: Geometry::Cylinder,
+            diameter: diameter.unwrap_or(f64::NAN),
+            replicates: vec![],
+        });
+    };
+    let column = first.series.column;
+    for r in &reps {
+        if r.series.column != column {
+            return Err(Error::input(
+                r.series.source.clone(),
+                format!(
+                    "{} is a {} of size {}σ but {} is a {} of size {}σ",
+                    r.label,
+                    r.series.column.geometry,
+                    fmt_size(r.series.column.size),
+                    first.label,
+                    column.geometry,
+                    fmt_size(column.size)
+                ),
+                "one ensemble folder holds one column",
+            ));
+        }
+    }
+    if let Some(d) = diameter {
+        if (d - column.size).abs() > 1e-9 * d.max(1.0) {
+            return Err(Error::input(
+                dir.display().to_string(),
+                format!(
+                    "folder says D = {} but the readings say {}σ",
+                    fmt_size(d),
+                    fmt_size(column.size)
+                ),
+                "the D{D} folder and the readings' diameter_sigma must agree",
+            ));
+        }
+    }
+    Ok(Ensemble {
+        geometry: column.geometry,
+        diameter: column.size,
+        replicates: reps,
+    })
+}
+
+/// Groups series into ensembles: series with the same geometry and size are replicates.
+pub fn group_series(series: &[Series]) -> Vec<Ensemble> {
+    let mut out: Vec<Ensemble> = Vec::new();
+    for s in series {
+        let rep = Replicate {
+            label: s.name.clone(),
+            seed: seed_from_name(&s.name),
+            series: s.clone(),
+        };
+        match out
+            .iter_mut()
+            .find(|e| e.geometry == s.column.geometry && e.diameter == s.column.size)
+        {
+            Some(e) => e.replicates.push(rep),
+            None => out.push(Ensemble {
+                geometry: s.column.geometry,
+                diameter: s.column.size,
+                replicates: vec![rep],
+            }),
+        }
+    }
+    out
+}
+
+/// Height bins [start + i·width, start + (i+1)·width) up to `stop`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bins {
+    /// Lower edge of the first bin (σ).
+    pub start: f64,
+    /// Bin width (σ).
+    pub width: f64,
+    /// Upper edge of the last bin (σ).
+    pub stop: f64,
+    /// Fewest records a seed needs in a bin for that bin to count for the seed.
+    pub min_records: usize,
+}
+
+impl Default for Bins {
+    /// Issue 10's definition: 2σ bins from 4σ to 16σ, at least 2 records per seed and bin.
+    fn default() -> Self {
+        Bins {
+            start: 4.0,
+            width: 2.0,
+            stop: 16.0,
+            min_records: 2,
+        }
+    }
+}
+
+impl Bins {
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        ((self.stop - self.start) / self.width + 1e-9)
+            .floor()
+            .max(0.0) as usize
+    }
+    /// True when there are no bins.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Lower edge of bin `i`.
+    pub fn lo(&self, i: usize) -> f64 {
+        self.start + i as f64 * self.width
+    }
+    /// Upper edge of bin `i`.
+    pub fn hi(&self, i: usize) -> f64 {
+        self.start + (i + 1) as f64 * self.width
+    }
+    /// Centre of bin `i`.
+    pub fn centre(&self, i: usize) -> f64 {
+        self.start + (i as f64 + 0.5) * self.width
+    }
+    /// The bin holding height `h` (lower edge included, upper excluded).
+    pub fn index(&self, h: f64) -> Option<usize> {
+        if h.is_nan() || h < self.start {
+            return None;
+        }
+        let i = ((h - self.start) / self.width).floor() as usize;
+        // Guard the edges against round-off: h must lie in [lo(i), hi(i)).
+        let i = if h < self.lo(i) {
+            i.checked_sub(1)?
+        } else if h >= self.hi(i) {
+            i + 1
+        } else {
+            i
+        };
+        (i < self.len()).then_some(i)
+    }
+    /// Checks the bins; errors name the flag.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.width > 0.0 && self.start.is_finite() && self.stop > self.start)
+            || self.is_empty()
+        {
+            return Err(Error::input(
+                "--bins",
+                format!(
+                    "bins from {} to {} by {} are empty",
+                    self.start, self.stop, self.width
+                ),
+                "e.g. --bins 4:16:2",
+            ));
+        }
+        if self.min_records == 0 {
+            return Err(Error::input("--min-records", "must be ≥ 1", "default 2"));
+        }
+        Ok(())
+    }
+}
+
+/// One seed's binned curve.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeedBins {
+    /// Replicate label.
+    pub label: String,
+    /// Seed number.
+    pub seed: Option<u64>,
+    /// Records per bin.
+    pub counts: Vec<usize>,
+    /// Mean m_a/m per bin; None when the bin has fewer than `min_records` records.
+    pub means: Vec<Option<f64>>,
+}
+
+/// Bins one seed's readings: mean m_a/m (apparent/added) per bin with ≥ `min_records` records.
+pub fn seed_bins(rep: &Replicate, bins: &Bins) -> SeedBins {
+    let n = bins.len();
+    let mut sums = vec![0.0; n];
+    let mut counts = vec![0usize; n];
+    for p in &rep.series.points {
+        if let Some(i) = bins.index(p.height) {
+            sums[i] += p.apparent_mass / p.added_mass;
+            counts[i] += 1;
+        }
+    }
+    let means = (0..n)
+        .map(|i| (counts[i] >= bins.min_records).then(|| sums[i] / counts[i] as f64))
+        .collect();
+    SeedBins {
+        label: rep.label.clone(),
+        seed: rep.seed,
+        counts,
+        means,
+    }
+}
+
+/// One bin of the seed-mean curve.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct BinStat {
+    /// Lower edge (σ).
+    pub lo: f64,
+    /// Upper edge (σ).
+    pub hi: f64,
+    /// Centre (σ).
+    pub centre: f64,
+    /// Seeds with this bin (≥ `min_records` records).
+    pub seeds: usize,
+    /// Records in the bin over those seeds.
+    pub records: usize,
+    /// Mean over seeds of the per-seed bin means (NaN when no seed has the bin).
+    pub mean: f64,
+    /// Standard deviation over seeds (None for fewer than 2 seeds).
+    pub sd: Option<f64>,
+    /// Standard error over seeds, sd/√seeds (None for fewer than 2 seeds).
+    pub se: Option<f64>,
+    /// Every seed of the ensemble has this bin.
+    pub in_every_seed: bool,
+}
+
+/// The binned maximum of the seed-mean curve (issue 10, item 2).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct BinnedMax {
+    /// Index of the bin.
+    pub bin: usize,
+    /// Largest seed-mean bin (over bins every seed has) minus 1.
+    pub mean: f64,
+    /// Standard error over seeds of that bin (None with one seed: between-seed error unknown).
+    pub se: Option<f64>,
+    /// Centre of that bin (σ).
+    pub h_at_max: f64,
+    /// Seeds.
+    pub seeds: usize,
+}
+
+/// The seed-mean binned curve of one ensemble.
+#[derive(Debug, Clone, Serialize)]
+pub struct BinnedCurve {
+    /// Geometry.
+    pub geometry: Geometry,
+    /// Column size (σ).
+    pub diameter: f64,
+    /// Seeds in the ensemble.
+    pub seeds: usize,
+    /// The bins.
+    pub bins: Bins,
+    /// Seed-mean statistics per bin.
+    pub stats: Vec<BinStat>,
+    /// The per-seed curves.
+    pub per_seed: Vec<SeedBins>,
+}
+
+/// Bins every seed of `ens` and averages the seeds bin by bin.
+pub fn binned_curve(ens: &Ensemble, bins: &Bins) -> BinnedCurve {
+    let per_seed: Vec<SeedBins> = ens.replicates.iter().map(|r| seed_bins(r, bins)).collect();
+    let stats = (0..bins.len())
+        .map(|i| {
+            let v: Vec<f64> = per_seed.iter().filter_map(|s| s.means[i]).collect();
+            let records = per_seed
+                .iter()
+                .filter(|s| s.means[i].is_some())
+                .map(|s| s.counts[i])
+                .sum();
+            BinStat {
+                lo: bins.lo(i),
+                hi: bins.hi(i),
+                centre: bins.centre(i),
+                seeds: v.len(),
+                records,
+                mean: stats::mean(&v),
+                sd: stats::sd(&v),
+                se: stats::se(&v),
+                in_every_seed: !per_seed.is_empty() && v.len() == per_seed.len(),
+            }
+        })
+        .collect();
+    BinnedCurve {
+        geometry: ens.geometry,
+        diameter: ens.diameter,
+        seeds: per_seed.len(),
+        bins: *bins,
+        stats,
+        per_seed,
+    }
+}
+
+impl BinnedCurve {
+    /// The binned maximum over the bins every seed has (None when no bin is shared by all).
+    pub fn max(&self) -> Option<BinnedMax> {
+        let (i, b) = self
+            .stats
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.in_every_seed)
+            .max_by(|a, b| a.1.mean.total_cmp(&b.1.mean))?;
+        Some(BinnedMax {
+            bin: i,
+            mean: b.mean - 1.0,
+            se: b.se,
+            h_at_max: b.centre,
+            seeds: self.seeds,
+        })
+    }
+}
+
+/// One bin of a comparison of two ensembles.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct BinComparison {
+    /// Lower edge (σ).
+    pub lo: f64,
+    /// Upper edge (σ).
+    pub hi: f64,
+    /// Seed-mean m_a/m of ensemble A.
+    pub mean_a: f64,
+    /// Its standard error over seeds.
+    pub se_a: f64,
+    /// Seeds of A with the bin.
+    pub seeds_a: usize,
+    /// Seed-mean m_a/m of ensemble B.
+    pub mean_b: f64,
+    /// Its standard error.
+    pub se_b: f64,
+    /// Seeds of B with the bin.
+    pub seeds_b: usize,
+    /// mean_a − mean_b.
+    pub diff: f64,
+    /// Combined standard error √(se_a² + se_b²).
+    pub se: f64,
+    /// |diff|/se.
+    pub z: f64,
+    /// |z| ≤ the threshold.
+    pub agree: bool,
+}
+
+/// Bin-by-bin comparison of two seed-mean curves (same bins): difference, combined standard
+/// error √(se_a² + se_b²), |z| and agreement within `z_max` combined standard errors. Bins
+/// where either side has fewer than 2 seeds (no standard error) are left out.
+pub fn compare_curves(a: &BinnedCurve, b: &BinnedCurve, z_max: f64) -> Result<Vec<BinComparison>> {
+    if a.bins != b.bins {
+        return Err(Error::input(
+            "compare",
+            "the two curves use different bins",
+            "bin both ensembles with the same --bins",
+        ));
+    }
+    Ok(a.stats
+        .iter()
+        .zip(&b.stats)
+        .filter_map(|(x, y)| {
+            let (sa, sb) = (x.se?, y.se?);
+            let diff = x.mean - y.mean;
+            let se = (sa * sa + sb * sb).sqrt();
+            let z = diff.abs() / se;
+            Some(BinComparison {
+                lo: x.lo,
+                hi: x.hi,
+                mean_a: x.mean,
+                se_a: sa,
+                seeds_a: x.seeds,
+                mean_b: y.mean,
+                se_b: sb,
+                seeds_b: y.seeds,
+                diff,
+                se,
+                z,
+                agree: z <= z_max,
+            })
+        })
+        .collect())
+}
+
+/// One row of `summary.csv`: the binned maximum and the replicate-aware fit's heights of one
+/// ensemble. Errors are None when unknown (a single seed, or no fit).
+#[derive(Debug, Clone, Serialize)]
+pub struct SummaryRow {
+    /// Column size (σ).
+    pub diameter_sigma: f64,
+    /// Seeds.
+    pub seeds: usize,
+    /// Binned maximum − 1 (module docs).
+    pub binned_max_mean: Option<f64>,
+    /// Its standard error over seeds.
+    pub binned_max_se: Option<f64>,
+    /// Centre of the maximum's bin (σ).
+    pub h_at_max: Option<f64>,
+    /// h_a from the replicate-aware fit (σ).
+    pub h_a: Option<f64>,
+    /// Its between-seed standard error.
+    pub h_a_se: Option<f64>,
+    /// h* (σ).
+    pub h_star: Option<f64>,
+    /// Its between-seed standard error.
+    pub h_star_se: Option<f64>,
+    /// h_d (σ).
+    pub h_d: Option<f64>,
+    /// Its between-seed standard error.
+    pub h_d_se: Option<f64>,
+}
+
+/// The summary row of one ensemble from its binned curve and (optionally) its replicate fit.
+pub fn summary_row(
+    curve: &BinnedCurve,
+    fit: Option<&super::replicates::ReplicateFit>,
+) -> SummaryRow {
+    let m = curve.max();
+    let group = format!("D={}", fmt_size(curve.diameter));
+    let q = |name: &str| fit.and_then(|f| f.get(name, &group));
+    let val = |name: &str| q(name).map(|x| x.value).filter(|v| v.is_finite());
+    let se = |name: &str| q(name).and_then(|x| x.between.map(|b| b.se));
+    SummaryRow {
+        diameter_sigma: curve.diameter,
+        seeds: curve.seeds,
+        binned_max_mean: m.map(|m| m.mean),
+        binned_max_se: m.and_then(|m| m.se),
+        h_at_max: m.map(|m| m.h_at_max),
+        h_a: val("h_a"),
+        h_a_se: se("h_a"),
+        h_star: val("h_star"),
+        h_star_se: se("h_star"),
+        h_d: val("h_d"),
+        h_d_se: se("h_d"),
+    }
+}
+
+fn cell(v: Option<f64>) -> String {
+    match v {
+        Some(x) if x.is_finite() => format!("{x:.6}"),
+        _ => String::new(),
+    }
+}
+
+/// `summary.csv` text: header `diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,
+/// h_a_se,h_star,h_star_se,h_d,h_d_se`; unknown values are empty cells.
+pub fn summary_csv(rows: &[SummaryRow]) -> String {
+    let mut s = String::from(
+        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{}\n",
+            fmt_size(r.diameter_sigma),
+            r.seeds,
+            cell(r.binned_max_mean),
+            cell(r.binned_max_se),
+            cell(r.h_at_max),
+            cell(r.h_a),
+            cell(r.h_a_se),
+            cell(r.h_star),
+            cell(r.h_star_se),
+            cell(r.h_d),
+            cell(r.h_d_se)
+        ));
+    }
+    s
+}
+
+/// Per-bin table of the seed-mean curves: `diameter_sigma,bin_lo_sigma,bin_hi_sigma,
+/// bin_centre_sigma,seeds,records,mean_ratio,sd_ratio,se_ratio,in_every_seed`.
+pub fn bins_csv(curves: &[BinnedCurve]) -> String {
+    let mut s = String::from("diameter_sigma,bin_lo_sigma,bin_hi_sigma,bin_centre_sigma,seeds,records,mean_ratio,sd_ratio,se_ratio,in_every_seed\n");
+    for c in curves {
+        for b in &c.stats {
+            s.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{},{}\n",
+                fmt_size(c.diameter),
+                fmt_size(b.lo),
+                fmt_size(b.hi),
+                fmt_size(b.centre),
+                b.seeds,
+                b.records,
+                cell(Some(b.mean)),
+                cell(b.sd),
+                cell(b.se),
+                u8::from(b.in_every_seed)
+            ));
+        }
+    }
+    s
+}
+
+/// Per-seed, per-bin means: `diameter_sigma,seed,bin_lo_sigma,bin_hi_sigma,records,mean_ratio`
+/// (mean empty when the bin has too few records).
+pub fn seed_bins_csv(curves: &[BinnedCurve]) -> String {
+    let mut s = String::from("diameter_sigma,seed,bin_lo_sigma,bin_hi_sigma,records,mean_ratio\n");
+    for c in curves {
+        for p in &c.per_seed {
+            for i in 0..c.bins.len() {
+                s.push_str(&format!(
+                    "{},{},{},{},{},{}\n",
+                    fmt_size(c.diameter),
+                    p.seed
+                        .map(|x| x.to_string())
+                        .unwrap_or_else(|| p.label.clone()),
+                    fmt_size(c.bins.lo(i)),
+                    fmt_size(c.bins.hi(i)),
+                    p.counts[i],
+                    cell(p.means[i])
+                ));
+            }
+        }
+    }
+    s
+}
+
+/// The readable table of a binned curve and its maximum.
+pub fn curve_table(c: &BinnedCurve) -> String {
+    let mut s = format!(
+        "D = {}σ ({}), {} seed{}: seed-mean m_a/m in {}σ bins (seeds with ≥ {} records in the bin)\n",
+        fmt_size(c.diameter),
+        c.geometry,
+        c.seeds,
+        if c.seeds == 1 { "" } else { "s" },
+        fmt_size(c.bins.width),
+        c.bins.min_records
+    );
+    s.push_str("  bin/σ        seeds  records   mean m_a/m   s.e.     s.d.\n");
+    for b in &c.stats {
+        s.push_str(&format!(
+            "  [{:>4},{:>4})  {:>5}  {:>7}   {:>10}  {:>7}  {:>7}{}\n",
+            fmt_size(b.lo),
+            fmt_size(b.hi),
+            b.seeds,
+            b.records,
+            if b.mean.is_finite() {
+                format!("{:.4}", b.mean)
+            } else {
+                "—".into()
+            },
+            b.se.map(|x| format!("{x:.4}"))
+                .unwrap_or_else(|| "—".into()),
+            b.sd.map(|x| format!("{x:.4}"))
+                .unwrap_or_else(|| "—".into()),
+            if b.in_every_seed {
+                ""
+            } else {
+                "  (not in every seed: excluded from the maximum)"
+            }
+        ));
+    }
+    match c.max() {
+        Some(m) => s.push_str(&format!(
+            "  binned maximum − 1 = {:.4} ± {} at h = {}σ (bin [{}, {}))\n",
+            m.mean,
+            m.se.map(|x| format!("{x:.4}"))
+                .unwrap_or_else(|| "? (1 seed: between-seed error unknown)".into()),
+            fmt_size(m.h_at_max),
+            fmt_size(c.bins.lo(m.bin)),
+            fmt_size(c.bins.hi(m.bin))
+        )),
+        None => s.push_str("  no bin is shared by every seed: no binned maximum\n"),
+    }
+    s
+}
+
+/// The readable table of a comparison.
+pub fn comparison_table(rows: &[BinComparison], name_a: &str, name_b: &str, z_max: f64) -> String {
+    let mut s =
+        format!("bin-by-bin comparison: A = {name_a}, B = {name_b} (agree: |z| ≤ {z_max})\n");
+    s.push_str("  bin/σ        mean A ± s.e. (n)        mean B ± s.e. (n)         A − B   comb. s.e.    |z|  agree\n");
+    for r in rows {
+        s.push_str(&format!(
+            "  [{:>4},{:>4})  {:.4} ± {:.4} ({:>2})   {:.4} ± {:.4} ({:>2})   {:+.4}     {:.4}  {:>5.2}  {}\n",
+            fmt_size(r.lo),
+            fmt_size(r.hi),
+            r.mean_a,
+            r.se_a,
+            r.seeds_a,
+            r.mean_b,
+            r.se_b,
+            r.seeds_b,
+            r.diff,
+            r.se,
+            r.z,
+            if r.agree { "yes" } else { "NO" }
+        ));
+    }
+    let n_ok = rows.iter().filter(|r| r.agree).count();
+    s.push_str(&format!(
+        "  {n_ok} of {} bins agree within {z_max} combined s.e.\n",
+        rows.len()
+    ));
+    s
+}
+
+/// `compare.csv` text.
+pub fn comparison_csv(rows: &[BinComparison]) -> String {
+    let mut s = String::from("bin_lo_sigma,bin_hi_sigma,mean_a,se_a,seeds_a,mean_b,se_b,seeds_b,diff,se_combined,abs_z,agree\n");
+    for r in rows {
+        s.push_str(&format!(
+            "{},{},{:.6},{:.6},{},{:.6},{:.6},{},{:.6},{:.6},{:.4},{}\n",
+            fmt_size(r.lo),
+            fmt_size(r.hi),
+            r.mean_a,
+            r.se_a,
+            r.seeds_a,
+            r.mean_b,
+            r.se_b,
+            r.seeds_b,
+            r.diff,
+            r.se,
+            r.z,
+            u8::from(r.agree)
+        ));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bin_edges_follow_the_definition() {
+        let b = Bins::default();
+        assert_eq!(b.len(), 6);
+        assert_eq!(b.index(3.999), None);
+        assert_eq!(b.index(4.0), Some(0));
+        assert_eq!(b.index(5.999_999), Some(0));
+        assert_eq!(b.index(6.0), Some(1));
+        assert_eq!(b.index(15.99), Some(5));
+        assert_eq!(b.index(16.0), None);
+        assert_eq!((b.lo(5), b.hi(5), b.centre(5)), (14.0, 16.0, 15.0));
+    }
+
+    #[test]
+    fn seed_from_series_name() {
+        assert_eq!(seed_from_name("lammps3d_D4_seed12"), Some(12));
+        assert_eq!(seed_from_name("D=4"), None);
+    }
+}
