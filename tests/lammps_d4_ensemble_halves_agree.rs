@@ -64,8 +64,8 @@ fn shipped_summary_matches_its_definition() {
     assert!((f(3) - m.se.unwrap()).abs() < 1e-6);
     assert_eq!(f(4), m.h_at_max);
     // The heights come from the replicate fit and carry between-seed errors.
-    for i in 5..11 {
-        assert!(row[i].parse::<f64>().unwrap().is_finite(), "column {i}");
+    for (i, cell) in row.iter().enumerate().skip(5) {
+        assert!(cell.parse::<f64>().unwrap().is_finite(), "column {i}");
     }
 }
 

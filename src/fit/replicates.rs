@@ -436,6 +436,11 @@ pub fn fit_replicates(
                     }
                 })
             };
+            if let Some(b) = &between {
+                if b.se.is_nan() || b.se > value.abs() {
+                    flags.push("between-seed s.e. > 100% (not determined by these columns)".into());
+                }
+            }
             let within = within_se(q, &main, gname.as_deref().unwrap_or(&pooled[0].name));
             Quantity {
                 name: q.name.clone(),
