@@ -184,21 +184,22 @@ mod tests {
 
     #[test]
     fn t_quantiles_match_tables() {
-        // Standard tables (e.g. Abramowitz & Stegun Table 26.10).
+        // Values from mpmath (30 digits; they agree with Abramowitz & Stegun Table 26.10). dof = 1e9
+        // is evaluated at dof = 1e7, within 3e-7 of the normal quantile.
         let cases = [
             (0.975, 1.0, 12.7062047362),
             (0.975, 2.0, 4.30265272975),
-            (0.975, 5.0, 2.57058183661),
+            (0.975, 5.0, 2.57058183564),
             (0.975, 9.0, 2.26215716280),
             (0.975, 30.0, 2.04227245630),
             (0.95, 3.0, 2.35336343480),
-            (0.841_344_746, 5.0, 1.11046),
+            (0.841_344_746, 5.0, 1.110_506_578_01),
             (0.975, 1e9, 1.95996398454),
         ];
         for (p, dof, want) in cases {
             let got = t_quantile(p, dof);
             assert!(
-                (got - want).abs() < 1e-5 * want,
+                (got - want).abs() < if dof > 1e6 { 3e-7 } else { 1e-9 } * want,
                 "t({p}, {dof}) = {got}, want {want}"
             );
             assert!((t_quantile(1.0 - p, dof) + got).abs() < 1e-12);
