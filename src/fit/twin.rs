@@ -5,7 +5,9 @@
 //!
 //! Synthetic seed s (readings at h = h_min, h_min + Δh, …, h_max; m = ρAh):
 //!
-//!     m_a/m = R(h; θ_true) + δ_s(h) + ε
+//! ```text
+//! m_a/m = R(h; θ_true) + δ_s(h) + ε
+//! ```
 //!
 //! with δ_s an Ornstein–Uhlenbeck process in h (stationary s.d. `correlated`, correlation length
 //! `corr_length`): a deviation that persists along the column, different for every seed, as a
