@@ -41,6 +41,43 @@ pub enum Sub {
     Twin(TwinArgs),
     /// Fit a, b of n_c(D) (paper Eq. S-ncd) to measured wall contacts per unit height.
     Nc(NcArgs),
+    /// The 3D mechanism from the runs' snapshots: wall friction and mobilisation by depth
+    /// (fw_profile.csv), rotation vs translation at the wall (rotation.csv), n_c per D (nc.csv).
+    Mechanism(MechanismArgs),
+    /// The 3D ensemble figures (Figs. 2a, 3a, 4 analogues) and the slope of ln(excess) vs ln D.
+    Figures(FiguresArgs),
+}
+
+/// Arguments of `janssen ensemble figures`.
+#[derive(Debug, clap::Args)]
+pub struct FiguresArgs {
+    /// Ensemble folder with summary.csv and summary_bins.csv (janssen ensemble summary).
+    pub dir: PathBuf,
+    /// A LAMMPS ensemble folder to overlay (its summary_bins.csv).
+    #[arg(long)]
+    pub lammps: Option<PathBuf>,
+    /// fw_profile.csv (janssen ensemble mechanism) for the wall-friction figure.
+    #[arg(long)]
+    pub fw: Option<PathBuf>,
+    /// Output folder for the SVGs.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Arguments of `janssen ensemble mechanism`.
+#[derive(Debug, clap::Args)]
+pub struct MechanismArgs {
+    /// Ensemble folder with D{D}/seed{S}/ runs (e.g. data/dem3d/sweep-diameter).
+    pub dir: PathBuf,
+    /// Fill heights of the snapshots [σ].
+    #[arg(long, default_value = "6,8,10,12,14,16")]
+    pub heights: String,
+    /// Wall friction coefficient (mobilisation = |f_t|/(mu |f_n|)).
+    #[arg(long, default_value_t = 0.2)]
+    pub mu: f64,
+    /// Output folder (fw_profile.csv, rotation.csv, nc.csv).
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 /// Options of the replicate-aware fits shared by `summary` and `fit`.
@@ -211,6 +248,8 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Fit(a) => fit(a, quiet),
         Sub::Twin(a) => run_twin(a, quiet),
         Sub::Nc(a) => run_nc(a, quiet),
+        Sub::Mechanism(a) => run_mechanism(a),
+        Sub::Figures(a) => run_figures(a),
     }
 }
 
@@ -605,5 +644,46 @@ pub fn run_fit_replicates(
             println!("wrote {}", p.display());
         }
     }
+    Ok(())
+}
+
+fn run_mechanism(a: MechanismArgs) -> Result<()> {
+    use crate::dem::studies::mechanism;
+    let heights = crate::ranges::parse_list(&a.heights, "--heights", false)?;
+    std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
+    let fw = mechanism::fw_profile(&a.dir, &heights, a.mu)?;
+    write_atomic(a.out.join("fw_profile.csv"), fw.as_bytes())?;
+    let rot = mechanism::rotation_table(&a.dir, &heights)?;
+    write_atomic(a.out.join("rotation.csv"), rot.as_bytes())?;
+    let hmax = heights.iter().cloned().fold(0.0, f64::max);
+    let nc = mechanism::nc_points(&a.dir, hmax)?;
+    write_atomic(a.out.join("nc.csv"), nc.as_bytes())?;
+    println!(
+        "wrote {} ({} rows), rotation.csv, nc.csv",
+        a.out.join("fw_profile.csv").display(),
+        fw.lines()
+            .filter(|l| !l.starts_with('#'))
+            .count()
+            .saturating_sub(1)
+    );
+    print!("{rot}");
+    Ok(())
+}
+
+fn run_figures(a: FiguresArgs) -> Result<()> {
+    let fit = crate::dem::studies::ensemble3d::figures(
+        &a.dir,
+        a.lammps.as_deref(),
+        a.fw.as_deref(),
+        &a.out,
+    )?;
+    match fit {
+        Some((c, s, se, n)) => println!(
+            "ln(excess) vs ln D over {n} diameters: slope {s:.3} ± {se:.3} (c = {c:.4}); -1 is {} two standard errors",
+            if (s + 1.0).abs() <= 2.0 * se { "within" } else { "outside" }
+        ),
+        None => println!("fewer than two diameters with a positive excess: no slope"),
+    }
+    println!("wrote figures into {}", a.out.display());
     Ok(())
 }

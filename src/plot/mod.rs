@@ -2,6 +2,7 @@
 
 pub mod continuum;
 pub mod dem;
+pub mod dem3d;
 pub mod fit;
 pub mod lammps;
 pub mod studies;

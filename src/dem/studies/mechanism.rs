@@ -246,3 +246,105 @@ pub fn reversals(a: &WallSnapshot, b: &WallSnapshot) -> (f64, usize, usize, usiz
     }
     (share / ns.max(1) as f64, rr, nr, rt, nt)
 }
+
+/// Wall contacts per unit height n_c [1/σ] of each run at fill height `h` (contacts with
+/// centres between 1σ above the floor and 2σ below the pile top, over that span), then mean
+/// and standard error over seeds per D: CSV `diameter_sigma,n_c_per_sigma,n_c_se,seeds`
+/// (the input of `janssen ensemble nc`).
+pub fn nc_points(dir: &Path, h: f64) -> Result<String> {
+    let runs = ensemble_runs(dir)?;
+    let mut t = String::from(
+        "# simulated (3D DEM ensembles): side-wall contacts per unit height, from wall_contacts_h*.csv, mean and s.e. over seeds\ndiameter_sigma,n_c_per_sigma,n_c_se,seeds\n",
+    );
+    let mut ds: Vec<f64> = runs.iter().map(|r| r.0).collect();
+    ds.dedup();
+    for d in ds {
+        let mut per = vec![];
+        for (_, _, p) in runs.iter().filter(|r| r.0 == d) {
+            let f = p.join(format!("wall_contacts_h{h}.csv"));
+            if !f.exists() {
+                continue;
+            }
+            let s = read_wall_snapshot(&f)?;
+            let (lo, hi) = (1.0, s.top - 2.0);
+            if hi <= lo {
+                continue;
+            }
+            let n = s.rows.iter().filter(|r| r.z >= lo && r.z < hi).count();
+            per.push(n as f64 / (hi - lo));
+        }
+        if per.is_empty() {
+            continue;
+        }
+        let (m, sd) = mean_std(&per);
+        let se = if per.len() > 1 {
+            sd / (per.len() as f64).sqrt()
+        } else {
+            f64::NAN
+        };
+        t.push_str(&format!("{d},{m:.6},{se:.6},{}\n", per.len()));
+    }
+    Ok(t)
+}
+
+/// The rotation study over an ensemble: per D and fill height, mean over seeds of the
+/// rotational share of wall slip and of the reversal fractions (rotation-dominated,
+/// translation-dominated), with standard errors. CSV.
+pub fn rotation_table(dir: &Path, heights: &[f64]) -> Result<String> {
+    let runs = ensemble_runs(dir)?;
+    let mut t = String::from(
+        "# simulated (3D DEM ensembles): wall contacts between the snapshot at fill height h and the next addition; share = |slip_r|/(|slip_t|+|slip_r|) of the last step; reversed = vertical wall friction changed sign\ndiameter_sigma,fill_height_sigma,seeds,rotation_share_mean,rotation_share_se,rotation_dominated_fraction,reversed_when_rotation_dominated,reversed_when_rotation_dominated_se,reversed_when_translation_dominated,reversed_when_translation_dominated_se\n",
+    );
+    let mut ds: Vec<f64> = runs.iter().map(|r| r.0).collect();
+    ds.dedup();
+    let se = |v: &[f64]| {
+        let (_, s) = mean_std(v);
+        if v.len() > 1 {
+            s / (v.len() as f64).sqrt()
+        } else {
+            f64::NAN
+        }
+    };
+    for d in ds {
+        for &h in heights {
+            let (mut sh, mut rr, mut rt, mut dom) = (vec![], vec![], vec![], vec![]);
+            for (_, _, p) in runs.iter().filter(|r| r.0 == d) {
+                let (fa, fb) = (
+                    p.join(format!("wall_contacts_h{h}.csv")),
+                    p.join(format!("wall_contacts_h{h}_next.csv")),
+                );
+                if !(fa.exists() && fb.exists()) {
+                    continue;
+                }
+                let (s, a, na, b, nb) =
+                    reversals(&read_wall_snapshot(&fa)?, &read_wall_snapshot(&fb)?);
+                sh.push(s);
+                if na > 0 {
+                    rr.push(a as f64 / na as f64);
+                }
+                if nb > 0 {
+                    rt.push(b as f64 / nb as f64);
+                }
+                if na + nb > 0 {
+                    dom.push(na as f64 / (na + nb) as f64);
+                }
+            }
+            if sh.is_empty() {
+                continue;
+            }
+            let m = |v: &[f64]| mean_std(v).0;
+            t.push_str(&format!(
+                "{d},{h},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}\n",
+                sh.len(),
+                m(&sh),
+                se(&sh),
+                m(&dom),
+                m(&rr),
+                se(&rr),
+                m(&rt),
+                se(&rt)
+            ));
+        }
+    }
+    Ok(t)
+}

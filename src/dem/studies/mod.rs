@@ -2,6 +2,7 @@
 //!
 //! - [`profiles`]: reading deposition outputs, binning by depth or height, n_c;
 //! - [`closing`]: readings for the continuum fit, φ and n_c(W) measured, n_c fitted;
+//! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and their figures;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`metrics`]: per-run numbers of a deposition (for sweeps) and seed averages;
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
@@ -9,6 +10,7 @@
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
 pub mod closing;
+pub mod ensemble3d;
 pub mod mechanism;
 pub mod metrics;
 pub mod network;
