@@ -1,7 +1,11 @@
-//! Files in and out: atomic writes, TOML loading with located errors, small CSV helpers.
+//! Files in and out: the one CSV reader, checked outputs (`-` = stdout, atomic replace for
+//! regular files, in-place writes for FIFOs and devices), TOML loading with located errors.
 
 pub mod atomic;
+pub mod csv;
+pub mod output;
 pub mod tomlfile;
 
 pub use atomic::{write_atomic, AtomicWriter};
+pub use output::{check_dir_path, write_all, Output};
 pub use tomlfile::{load_toml, parse_toml};
