@@ -37,6 +37,67 @@ impl Grain {
     }
 }
 
+/// The dimension of a named quantity of the model or the fit, for showing it in lab units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dimension {
+    /// A length in σ, shown in mm.
+    Length,
+    /// A mass in M, shown in g. A force in Mg (F_c) is shown as the mass whose weight it is,
+    /// also in g (gram-force).
+    Mass,
+    /// A pure number.
+    None,
+}
+
+impl Dimension {
+    /// The dimension of parameter or derived quantity `name` (`xi`, `h_star`, `f_c`, `m_inf`,
+    /// `k`, ...); unknown names are treated as pure numbers.
+    pub fn of(name: &str) -> Dimension {
+        match name {
+            "xi"
+            | "h_a"
+            | "h_star"
+            | "h_d"
+            | "z0"
+            | "b"
+            | "anomaly_min_diameter"
+            | "height"
+            | "diameter" => Dimension::Length,
+            "f_c" | "m_inf" | "added_mass" | "apparent_mass" => Dimension::Mass,
+            _ => Dimension::None,
+        }
+    }
+
+    /// The lab unit: `"mm"`, `"g"` or `""`.
+    pub fn lab_unit(&self) -> &'static str {
+        match self {
+            Dimension::Length => "mm",
+            Dimension::Mass => "g",
+            Dimension::None => "",
+        }
+    }
+
+    /// The reduced unit: `"σ"`, `"M"` (`"Mg"` for F_c is written by the caller) or `""`.
+    pub fn reduced_unit(&self) -> &'static str {
+        match self {
+            Dimension::Length => "σ",
+            Dimension::Mass => "M",
+            Dimension::None => "",
+        }
+    }
+}
+
+impl Grain {
+    /// A value (or a standard error) of dimension `d` in reduced units → lab units.
+    pub fn to_lab(&self, d: Dimension, v: f64) -> f64 {
+        match d {
+            Dimension::Length => self.sigma_to_mm(v),
+            Dimension::Mass => self.m_to_g(v),
+            Dimension::None => v,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -46,5 +107,9 @@ mod tests {
         assert!((g.sigma_to_mm(g.mm_to_sigma(49.1)) - 49.1).abs() < 1e-12);
         assert!((g.m_to_g(g.g_to_m(3.0)) - 3.0).abs() < 1e-12);
         assert!((g.mm_to_sigma(172.0) - 28.956).abs() < 1e-3);
+        assert_eq!(g.to_lab(Dimension::of("h_star"), 10.0), 59.4);
+        assert!((g.to_lab(Dimension::of("m_inf"), 1000.0) - 112.6).abs() < 1e-12);
+        assert_eq!(g.to_lab(Dimension::of("k"), 0.1), 0.1);
+        assert_eq!(Dimension::of("f_c").lab_unit(), "g");
     }
 }

@@ -66,9 +66,9 @@ fn bad_inputs_exit_2_naming_the_field() {
             "--diameter",
             "8",
             "--heights",
-            "10:1:1",
+            "10:1:step=1",
         ],
-        &["--heights", "STOP"],
+        &["--heights", "STOP must be >= START"],
     );
     fails_with(
         &[
@@ -78,9 +78,9 @@ fn bad_inputs_exit_2_naming_the_field() {
             "--diameter",
             "8",
             "--heights",
-            "0:10:1",
+            "0:10:step=1",
         ],
-        &["--heights", "START"],
+        &["--heights", "height 0 must be > 0"],
     );
     fails_with(
         &[
@@ -135,8 +135,22 @@ fn bad_inputs_exit_2_naming_the_field() {
         &["--diameters", "> 0"],
     );
     fails_with(
-        &["scaling", "--model", M, "--diameters", "1:10:1"],
+        &["scaling", "--model", M, "--diameters", "1:10:n=1"],
         &["--diameters", "N >= 2"],
+    );
+    // A bare third number is refused: the message shows both readings (issue 11: one
+    // self-describing range syntax).
+    fails_with(
+        &["scaling", "--model", M, "--diameters", "1:10:1"],
+        &["--diameters", "1:10:step=1", "1:10:n=1"],
+    );
+    fails_with(
+        &["predict", "--model", M, "--diameter", "8", "--diameter-mm", "49"],
+        &["--diameter"],
+    );
+    fails_with(
+        &["predict", "--model", M, "--diameter-mm", "49"],
+        &["--diameter-mm", "grain"],
     );
 }
 

@@ -96,7 +96,7 @@ fn bad_synth_flags_exit_2() {
     for args in [
         vec!["--noise", "-0.1", "--diameters", "8"],
         vec!["--diameters", "8,x"],
-        vec!["--diameters", "8", "--heights", "5:1:1"],
+        vec!["--diameters", "8", "--heights", "5:1:step=1"],
         vec!["--diameters", "8", "--realizations", "0"],
         vec!["--diameters", "8", "--law", "linear"],
         vec!["--diameters", "8", "--set", "xi=-2"],

@@ -33,7 +33,7 @@ fn compare(law: &str, seed: &str, dir: &Path) -> serde_json::Value {
         "--diameters",
         "8.27,16,28.96",
         "--heights",
-        "1:60:1",
+        "1:60:step=1",
         "--noise",
         "0.02",
         "--realizations",

@@ -16,6 +16,8 @@ fn spec(law: LawKind) -> SynthSpec {
         diameters: vec![8.0, 16.0, 29.0],
         heights: (1..=60).map(|i| i as f64).collect(),
         noise: 0.0,
+        noise_abs: 0.0,
+        std_column: true,
         height_jitter: 0.0,
         realizations: 1,
         seed: 1,
@@ -32,6 +34,7 @@ fn config(start: Params, z0: f64) -> FitConfig {
             z0,
         },
         loss: Default::default(),
+        weights: None,
         solver: SolverSettings {
             tol: 1e-14,
             ..SolverSettings::default()

@@ -40,6 +40,8 @@ fn twin(seed: u64) -> Vec<(String, f64, f64, f64)> {
         diameters: DIAMETERS.to_vec(),
         heights: (1..=60).map(|i| i as f64).collect(),
         noise: 0.02,
+        noise_abs: 0.0,
+        std_column: true,
         height_jitter: 0.0,
         realizations: 3,
         seed,
@@ -70,6 +72,7 @@ fn twin(seed: u64) -> Vec<(String, f64, f64, f64)> {
             z0: 10.0,
         },
         loss: Default::default(),
+        weights: None,
         solver: SolverSettings {
             starts: 2,
             seed,
@@ -127,6 +130,8 @@ fn slot_twin_recovers_the_simulation_set() {
         diameters: vec![6.0, 10.0, 20.0],
         heights: (1..=80).map(|i| 0.5 * i as f64).collect(),
         noise: 0.02,
+        noise_abs: 0.0,
+        std_column: true,
         height_jitter: 0.0,
         realizations: 3,
         seed: 31,
@@ -149,6 +154,7 @@ fn slot_twin_recovers_the_simulation_set() {
             z0: 10.0,
         },
         loss: Default::default(),
+        weights: None,
         solver: SolverSettings {
             starts: 2,
             ..SolverSettings::default()

@@ -60,7 +60,7 @@ fn curve_matches_closed_form_and_independent_solution() {
             "--diameter",
             &d.to_string(),
             "--heights",
-            "0.25:40:0.25",
+            "0.25:40:step=0.25",
             "--out",
             out.to_str().unwrap(),
         ]);

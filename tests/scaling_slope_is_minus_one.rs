@@ -14,8 +14,7 @@ fn slope_is_minus_one_and_rows_match_maxan() {
         "--model",
         "models/paper-simulation.toml",
         "--diameters",
-        "50:100000:25",
-        "--log",
+        "50:100000:log=25",
         "--out",
         out.to_str().unwrap(),
     ]);

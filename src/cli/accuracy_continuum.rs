@@ -1,8 +1,8 @@
 //! `janssen accuracy continuum`: the work–precision table and figure of the Σ(z) solvers.
 
-use crate::cli::predict::build_model;
-use crate::cli::util::parse_step_range;
+use crate::cli::util::parse_range;
 use crate::continuum::accuracy::{default_settings, report};
+use crate::continuum::{load_and_build, ModelSpec};
 use crate::error::{Error, Result};
 use crate::plot::xy::{Mark, Series, XyPlot};
 use std::io::Write;
@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long, default_value_t = 8.0)]
     pub diameter: f64,
     /// Heights of the curve START:STOP:STEP (σ); default: 1000 points up to 40σ.
-    #[arg(long, default_value = "0.04:40:0.04")]
+    #[arg(long, default_value = "0.04:40:step=0.04")]
     pub heights: String,
     /// Minimum timing per setting (s).
     #[arg(long, default_value_t = 0.05)]
@@ -33,13 +33,19 @@ pub struct Args {
 
 /// Runs `janssen accuracy continuum`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
-    let b = build_model(&args.model, args.diameter, None, &[])?;
-    let heights = parse_step_range(&args.heights, "--heights")?;
+    let b = load_and_build(
+        &args.model,
+        &ModelSpec {
+            size: args.diameter,
+            ..ModelSpec::default()
+        },
+    )?;
+    let heights = parse_range(&args.heights, "--heights")?;
     if heights[0] <= 0.0 {
         return Err(Error::input(
             "--heights",
             "START must be > 0",
-            "e.g. 0.04:40:0.04",
+            "e.g. 0.04:40:step=0.04",
         ));
     }
     let settings = default_settings();

@@ -67,7 +67,7 @@ fn jobs() -> Vec<Job> {
         job(&["model-heights-simulation.svg"], "Fig. 2b / 1d", "h_a, h*, h_d vs D from the model",
             "__heights models/paper-simulation.toml 2.01,3,4,6,8,12,16,24,32,48,64,128 {out}/model-heights-simulation.svg", false, None),
         job(&["scaling-paper-simulation.svg", "scaling-paper-simulation.csv"], "Fig. 4", "max(m_a/m) − 1 vs D with Eq. maxan and the 1/D law",
-            "scaling --model models/paper-simulation.toml --diameters 2.5:100000:30 --log --svg {out}/scaling-paper-simulation.svg --out {out}/scaling-paper-simulation.csv", false, None),
+            "scaling --model models/paper-simulation.toml --diameters 2.5:100000:log=30 --svg {out}/scaling-paper-simulation.svg --out {out}/scaling-paper-simulation.csv", false, None),
         job(&["accuracy-continuum.svg", "accuracy-continuum.csv"], "—", "work–precision of the Σ(z) solvers (1000-point curve)",
             "accuracy continuum --svg {out}/accuracy-continuum.svg --out {out}/accuracy-continuum.csv", false, None),
         job(&["fit-example.svg"], "Fig. 1c (fit)", "the README fit: reverse law on synthetic readings, three diameters, with residuals",

@@ -44,7 +44,7 @@ pub enum Command {
     Synth(synth::Args),
     /// Run a 2D disk DEM scene.
     Simulate(simulate::Args),
-    /// The 2D studies: wedge, rotation, deposition profiles (issue 5).
+    /// The 2D studies: wedge, rotation, deposition profiles, closing the loop with the fit.
     Study(study::Args),
     /// Run a DEM scene over a parameter sweep and several seeds.
     Sweep(sweep::Args),

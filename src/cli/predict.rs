@@ -1,10 +1,13 @@
 //! `janssen predict`: m_a/m(h) and the characteristic heights of one column from a model file.
 
-use crate::cli::util::{parse_assignment, parse_step_range};
-use crate::continuum::{Column, Geometry, KSource, Model, ModelFile, Solver, SolverKind, Summary};
+use crate::cli::util::{
+    grain_from, parse_geometry, parse_overrides, parse_range, sizes_sigma, Text, RANGE_FORMS,
+};
+use crate::continuum::{build, Built, Geometry, ModelFile, ModelSpec, Solver, SolverKind, Summary};
 use crate::error::{Error, Result};
+use crate::io::output::{check_distinct, write_all, Output};
 use crate::plot::xy::{Mark, Series, XyPlot};
-use std::io::Write;
+use crate::units::Grain;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -15,21 +18,31 @@ pub struct Args {
     #[arg(long)]
     pub model: PathBuf,
     /// Column size in grain diameters σ: D (cylinder), W (slot) or L (square).
+    #[arg(long, conflicts_with = "diameter_mm", allow_negative_numbers = true)]
+    pub diameter: Option<f64>,
+    /// Column size in millimetres (converted with the model's [grain] or --grain-diameter-mm).
+    #[arg(long, allow_negative_numbers = true)]
+    pub diameter_mm: Option<f64>,
+    /// Grain diameter in mm for lab sizes (overrides the model's [grain]; with --grain-mass-mg).
     #[arg(long)]
-    pub diameter: f64,
-    /// Column heights START:STOP:STEP in σ.
-    #[arg(long, default_value = "0.1:40:0.1")]
+    pub grain_diameter_mm: Option<f64>,
+    /// Grain mass in mg for lab sizes (with --grain-diameter-mm).
+    #[arg(long)]
+    pub grain_mass_mg: Option<f64>,
+    /// Column heights in σ: START:STOP:step=S, START:STOP:n=N or a list.
+    #[arg(long, default_value = "0.1:40:step=0.1")]
     pub heights: String,
     /// Geometry, parameter overrides and solver.
     #[command(flatten)]
     pub model_args: ModelArgs,
-    /// Write the curve as CSV: h_over_sigma,m_over_M,ma_over_M,ma_over_m.
+    /// The curve as CSV (h_over_sigma,m_over_M,ma_over_M,ma_over_m; with lab sizes also
+    /// h_mm,m_g,ma_g); `-` for stdout.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write an SVG of m_a/m vs h.
+    /// Figure of m_a/m vs h (SVG); `-` for stdout.
     #[arg(long)]
     pub svg: Option<PathBuf>,
-    /// Print a JSON summary instead of text.
+    /// Print a JSON summary on stdout instead of the text summary.
     #[arg(long)]
     pub json: bool,
 }
@@ -48,10 +61,10 @@ pub struct ModelArgs {
     #[arg(long, default_value = "exact")]
     pub solver: String,
     /// Relative tolerance (exact, dopri5, dop853).
-    #[arg(long, default_value_t = 1e-12)]
+    #[arg(long, default_value = "1e-12")]
     pub rtol: f64,
     /// Absolute tolerance on Δ = Σ − ρgz (dopri5, dop853).
-    #[arg(long, default_value_t = 1e-14)]
+    #[arg(long, default_value = "1e-14")]
     pub atol: f64,
     /// Number of steps (rk4).
     #[arg(long, default_value_t = 4000)]
@@ -63,92 +76,48 @@ impl ModelArgs {
     pub fn solver(&self) -> Result<Solver> {
         parse_solver(&self.solver, self.rtol, self.atol, self.steps)
     }
-}
-
-/// A model built from a model file, a size, a geometry and `--set` overrides, with notes on how.
-pub struct Built {
-    /// The model.
-    pub model: Model,
-    /// The file it came from.
-    pub file: ModelFile,
-    /// How k was obtained.
-    pub k_source: KSource,
-    /// Human-readable notes (k interpolation, suppression, overrides).
-    pub notes: Vec<String>,
-}
-
-/// Loads `path` and builds the model for `size` (σ) in `geometry` with `--set` overrides.
-pub fn build_model(
-    path: &std::path::Path,
-    size: f64,
-    geometry: Option<&str>,
-    sets: &[String],
-) -> Result<Built> {
-    let file = ModelFile::load(path)?;
-    let geometry: Geometry = match geometry {
-        Some(g) => g.parse().map_err(|_| {
-            Error::input(
-                "--geometry",
-                format!("unknown geometry '{g}'"),
-                "allowed values: cylinder, slot, square",
-            )
-        })?,
-        None => file.geometry(),
-    };
-    let column = Column::new(geometry, size).map_err(|_| {
-        Error::input(
-            "--diameter",
-            format!("column size must be a finite number > 0 (got {size})"),
-            "give D (or W, L) in grain diameters σ, e.g. --diameter 8",
-        )
-    })?;
-    let mut params = file.params_for(size)?;
-    let (_, mut k_source) = file.k_for(size)?;
-    let mut notes = Vec::new();
-    for s in sets {
-        let (name, value) = parse_assignment(s, "--set")?;
-        params.set(&name, value).map_err(|e| match e {
-            Error::Input { message, hint, .. } => {
-                Error::input(format!("--set {name}"), message, hint)
-            }
-            other => other,
-        })?;
-        if name == "k" {
-            k_source = KSource::Single;
-        }
-        notes.push(format!("--set {name} = {value}"));
+    /// The geometry flag.
+    pub fn geometry(&self) -> Result<Option<Geometry>> {
+        parse_geometry(self.geometry.as_deref())
     }
-    params.validate().map_err(|e| match e {
+    /// The `--set` overrides.
+    pub fn overrides(&self) -> Result<Vec<(String, f64)>> {
+        parse_overrides(&self.set)
+    }
+}
+
+/// Builds the model of `file` for one size with the flags' geometry and overrides; library
+/// errors are moved onto the flags (`--set NAME`, `--diameter`).
+pub fn build_for(
+    file: &ModelFile,
+    origin: &str,
+    size: f64,
+    ma: &ModelArgs,
+    size_flag: &str,
+) -> Result<Built> {
+    let overrides = ma.overrides()?;
+    let spec = ModelSpec {
+        size,
+        geometry: ma.geometry()?,
+        overrides: overrides.clone(),
+    };
+    build(file.clone(), origin, &spec).map_err(|e| match e {
         Error::Input {
             location,
             message,
             hint,
-        } => Error::input(format!("{} ({location})", path.display()), message, hint),
+        } if location.starts_with("parameter '") => {
+            let name = location
+                .trim_start_matches("parameter '")
+                .trim_end_matches('\'');
+            Error::input(format!("--set {name}"), message, hint)
+        }
+        Error::Input { location, .. } if location == "diameter" => Error::input(
+            size_flag,
+            format!("column size must be a finite number > 0 (got {size})"),
+            "give D (or W, L) in grain diameters σ, e.g. --diameter 8",
+        ),
         other => other,
-    })?;
-    match k_source {
-        KSource::Interpolated => notes.push(format!(
-            "k = {:.4} interpolated in ln D from the model's [k_by_diameter] table",
-            params.k
-        )),
-        KSource::Clamped => notes.push(format!(
-            "k = {:.4}: D = {size} is outside the [k_by_diameter] table; held at the nearest entry",
-            params.k
-        )),
-        _ => {}
-    }
-    let model = Model::new(params, column)?;
-    if model.profile().suppressed {
-        notes.push(format!(
-            "D = {size}σ < anomaly_min_diameter = {}σ: no wedge can form, F_c taken as 0 (paper SM)",
-            params.anomaly_min_diameter
-        ));
-    }
-    Ok(Built {
-        model,
-        file,
-        k_source,
-        notes,
     })
 }
 
@@ -165,16 +134,53 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
 }
 
 /// Runs `janssen predict`.
-pub fn run(args: Args, _quiet: bool) -> Result<()> {
+pub fn run(args: Args, quiet: bool) -> Result<()> {
+    // Everything the user typed is checked before any work.
+    let out = Output::optional("--out", args.out.as_ref())?;
+    let svg = Output::optional("--svg", args.svg.as_ref())?;
+    let outs: Vec<&Output> = out.iter().chain(svg.iter()).collect();
+    check_distinct(&outs)?;
+    if args.json && outs.iter().any(|o| o.is_stdout()) {
+        return Err(Error::input(
+            "--json",
+            "--json prints on stdout, and so does an output given as -",
+            "send the other output to a file, or drop --json",
+        ));
+    }
+    let file = ModelFile::load(&args.model)?;
+    let grain = grain_from(args.grain_diameter_mm, args.grain_mass_mg, Some(&file))?;
+    let ds = args.diameter.map(|d| d.to_string());
+    let dm = args.diameter_mm.map(|d| d.to_string());
+    let (sizes, lab) = sizes_sigma(
+        ds.as_deref(),
+        dm.as_deref(),
+        ("--diameter", "--diameter-mm"),
+        grain,
+    )?;
+    if sizes.len() != 1 {
+        return Err(Error::input(
+            "--diameter",
+            "predict takes one column size",
+            "use janssen scaling for several sizes",
+        ));
+    }
+    let size_flag = if lab { "--diameter-mm" } else { "--diameter" };
+    let lab_grain = if lab { grain } else { None };
     let ma = &args.model_args;
-    let built = build_model(&args.model, args.diameter, ma.geometry.as_deref(), &ma.set)?;
+    let built = build_for(
+        &file,
+        &args.model.display().to_string(),
+        sizes[0],
+        ma,
+        size_flag,
+    )?;
     let solver = ma.solver()?;
-    let heights = parse_step_range(&args.heights, "--heights")?;
-    if heights[0] <= 0.0 {
+    let heights = parse_range(&args.heights, "--heights")?;
+    if let Some(h) = heights.iter().find(|h| **h <= 0.0) {
         return Err(Error::input(
             "--heights",
-            format!("START = {} must be > 0 (m_a/m is 0/0 at h = 0)", heights[0]),
-            "start the range above 0, e.g. 0.1:40:0.1",
+            format!("height {h} must be > 0 (m_a/m is 0/0 at h = 0)"),
+            format!("start the range above 0, e.g. 0.1:40:step=0.1 ({RANGE_FORMS})"),
         ));
     }
     let m = &built.model;
@@ -193,55 +199,137 @@ pub fn run(args: Args, _quiet: bool) -> Result<()> {
             [h, mm, ma, 1.0 + d / (rho * h)]
         })
         .collect();
-    if let Some(out) = &args.out {
-        let mut w = crate::io::AtomicWriter::create(out)?;
-        let mut text = String::from("h_over_sigma,m_over_M,ma_over_M,ma_over_m\n");
-        for r in &rows {
-            text.push_str(&format!("{},{},{},{}\n", r[0], r[1], r[2], r[3]));
-        }
-        w.write_all(text.as_bytes())
-            .map_err(|e| Error::io(out, e))?;
-        w.commit()?;
+    let mut items = Vec::new();
+    if let Some(o) = &out {
+        items.push((o, Ok(curve_csv(&rows, lab_grain).into_bytes())));
     }
-    if let Some(svg) = &args.svg {
-        let mut p = XyPlot::new(
-            &format!(
-                "{}: m_a/m vs filling height, {} {} = {}σ",
-                built.file.name,
-                m.column.geometry,
-                if m.column.geometry == Geometry::Slot {
-                    "W"
-                } else {
-                    "D"
-                },
-                args.diameter
-            ),
-            "filling height h / σ",
-            "m_a / m",
-        );
-        p.series.push(Series::new(
-            format!("model ({})", solver.name()),
-            rows.iter().map(|r| (r[0], r[3])).collect(),
-            Mark::Line,
-            0,
+    if let Some(o) = &svg {
+        items.push((
+            o,
+            figure(
+                &built,
+                &summary,
+                &solver,
+                &rows,
+                heights[heights.len() - 1],
+                lab_grain,
+            )
+            .and_then(|p| p.render())
+            .map(String::into_bytes),
         ));
-        p.h_lines.push((1.0, "m_a = m (hydrostatic)".into()));
-        p.v_lines.push((summary.h_a, "h_a".into()));
-        p.v_lines.push((summary.h_star, "h*".into()));
-        if let Some(hd) = summary.h_d {
-            if hd <= heights[heights.len() - 1] {
-                p.v_lines.push((hd, "h_d".into()));
-            }
-        }
-        p.save(svg)?;
     }
+    let text = Text {
+        to_stderr: outs.iter().any(|o| o.is_stdout()),
+        quiet,
+    };
     if args.json {
-        let v = summary_json(&built, &summary, &solver, &sol, seconds, heights.len());
+        let v = summary_json(
+            &built,
+            &summary,
+            &solver,
+            &sol,
+            seconds,
+            heights.len(),
+            lab_grain,
+        );
         println!("{}", serde_json::to_string_pretty(&v).expect("json"));
     } else {
-        print_summary(&built, &summary, &solver, &sol, seconds, heights.len());
+        text.result(&summary_text(
+            &built,
+            &summary,
+            &solver,
+            &sol,
+            seconds,
+            heights.len(),
+            lab_grain,
+        ));
+    }
+    for w in write_all(items)? {
+        text.chatter(&format!("wrote {w}\n"));
     }
     Ok(())
+}
+
+fn curve_csv(rows: &[[f64; 4]], grain: Option<Grain>) -> String {
+    let mut text = String::from("h_over_sigma,m_over_M,ma_over_M,ma_over_m");
+    text.push_str(if grain.is_some() {
+        ",h_mm,m_g,ma_g\n"
+    } else {
+        "\n"
+    });
+    for r in rows {
+        text.push_str(&format!("{},{},{},{}", r[0], r[1], r[2], r[3]));
+        if let Some(g) = grain {
+            text.push_str(&format!(
+                ",{},{},{}",
+                g.sigma_to_mm(r[0]),
+                g.m_to_g(r[1]),
+                g.m_to_g(r[2])
+            ));
+        }
+        text.push('\n');
+    }
+    text
+}
+
+fn size_label(m: &crate::continuum::Model, grain: Option<Grain>) -> String {
+    let letter = if m.column.geometry == Geometry::Slot {
+        "W"
+    } else {
+        "D"
+    };
+    match grain {
+        Some(g) => format!(
+            "{letter} = {} mm ({}σ)",
+            fmt_g(g.sigma_to_mm(m.column.size)),
+            fmt_g(m.column.size)
+        ),
+        None => format!("{letter} = {}σ", fmt_g(m.column.size)),
+    }
+}
+
+fn fmt_g(v: f64) -> String {
+    crate::fit::readings::fmt_size(v)
+}
+
+fn figure(
+    b: &Built,
+    s: &Summary,
+    solver: &Solver,
+    rows: &[[f64; 4]],
+    h_max: f64,
+    grain: Option<Grain>,
+) -> Result<XyPlot> {
+    let m = &b.model;
+    let x = |h: f64| grain.map(|g| g.sigma_to_mm(h)).unwrap_or(h);
+    let mut p = XyPlot::new(
+        &format!(
+            "{}: m_a/m vs filling height, {} {}",
+            b.file.name,
+            m.column.geometry,
+            size_label(m, grain)
+        ),
+        &match grain {
+            Some(g) => format!("filling height h / mm (σ = {} mm)", g.diameter_mm),
+            None => "filling height h / σ".into(),
+        },
+        "m_a / m",
+    );
+    p.series.push(Series::new(
+        format!("model ({})", solver.name()),
+        rows.iter().map(|r| (x(r[0]), r[3])).collect(),
+        Mark::Line,
+        0,
+    ));
+    p.h_lines.push((1.0, "m_a = m (hydrostatic)".into()));
+    p.v_lines.push((x(s.h_a), "h_a".into()));
+    p.v_lines.push((x(s.h_star), "h*".into()));
+    if let Some(hd) = s.h_d {
+        if hd <= h_max {
+            p.v_lines.push((x(hd), "h_d".into()));
+        }
+    }
+    Ok(p)
 }
 
 fn summary_json(
@@ -251,8 +339,9 @@ fn summary_json(
     sol: &crate::continuum::Solution,
     seconds: f64,
     n: usize,
+    grain: Option<Grain>,
 ) -> serde_json::Value {
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "model": b.file.name,
         "geometry": b.model.column.geometry.name(),
         "diameter": b.model.column.size,
@@ -278,43 +367,71 @@ fn summary_json(
         "error_estimate": sol.error_estimate,
         "seconds": seconds,
         "notes": b.notes,
-    })
+    });
+    if let Some(g) = grain {
+        v["lab"] = serde_json::json!({
+            "grain": g,
+            "diameter_mm": g.sigma_to_mm(b.model.column.size),
+            "h_a_mm": g.sigma_to_mm(s.h_a),
+            "h_star_mm": g.sigma_to_mm(s.h_star),
+            "h_d_mm": s.h_d.map(|h| g.sigma_to_mm(h)),
+            "m_inf_g": s.m_inf.map(|m| g.m_to_g(m)),
+        });
+    }
+    v
 }
 
-fn print_summary(
+fn summary_text(
     b: &Built,
     s: &Summary,
     solver: &Solver,
     sol: &crate::continuum::Solution,
     seconds: f64,
     n: usize,
-) {
+    grain: Option<Grain>,
+) -> String {
     let m = &b.model;
-    println!(
-        "model {} | {} size {}σ | solver {}",
-        b.file.name, m.column.geometry, m.column.size, solver
+    let mm = |h: f64| match grain {
+        Some(g) => format!(" ({} mm)", fmt_g(g.sigma_to_mm(h))),
+        None => String::new(),
+    };
+    let mut t = format!(
+        "model {} | {} {} | solver {}\n",
+        b.file.name,
+        m.column.geometry,
+        size_label(m, grain),
+        solver
     );
-    println!(
-        "  rho = {:.6} | n_c = {:.4}/σ | k = {} | F_c = {} Mg",
+    t.push_str(&format!(
+        "  rho = {:.6} | n_c = {:.4}/σ | k = {} | F_c = {} Mg\n",
         s.rho,
         s.n_c,
         m.params.k,
         m.profile().f_c
-    );
-    println!(
-        "  max m_a/m = {:.10} at h* = {}σ   (excess {:.6e}; Eq. maxan {:.6e})",
-        s.max_ratio, s.h_star, s.excess, s.excess_analytic
-    );
-    println!(
-        "  h_a = {}σ | h_d = {} | m_inf = {} M",
+    ));
+    t.push_str(&format!(
+        "  max m_a/m = {:.10} at h* = {}σ{}   (excess {:.6e}; Eq. maxan {:.6e})\n",
+        s.max_ratio,
+        s.h_star,
+        mm(s.h_star),
+        s.excess,
+        s.excess_analytic
+    ));
+    t.push_str(&format!(
+        "  h_a = {}σ{} | h_d = {} | m_inf = {} M{}\n",
         s.h_a,
+        mm(s.h_a),
         s.h_d
-            .map(|h| format!("{h:.6}σ"))
+            .map(|h| format!("{h:.6}σ{}", mm(h)))
             .unwrap_or_else(|| "none".into()),
-        fmt_opt(s.m_inf, 4)
-    );
-    println!(
-        "  {} heights in {:.3} ms | {} evaluations, {} steps | error estimate {}",
+        fmt_opt(s.m_inf, 4),
+        match (grain, s.m_inf) {
+            (Some(g), Some(x)) => format!(" ({:.2} g)", g.m_to_g(x)),
+            _ => String::new(),
+        }
+    ));
+    t.push_str(&format!(
+        "  {} heights in {:.3} ms | {} evaluations, {} steps | error estimate {}\n",
         n,
         seconds * 1e3,
         sol.work.evaluations,
@@ -322,8 +439,9 @@ fn print_summary(
         sol.error_estimate
             .map(|e| format!("{e:.1e}"))
             .unwrap_or_else(|| "n/a".into())
-    );
+    ));
     for note in &b.notes {
-        println!("  note: {note}");
+        t.push_str(&format!("  note: {note}\n"));
     }
+    t
 }

@@ -1,5 +1,5 @@
-//! `janssen study SCENE --out DIR`: the 2D studies of issue 5, one command per scene. What it
-//! does follows from the scene:
+//! `janssen study SCENE --out DIR`: the 2D studies, one command per scene. What it does
+//! follows from the scene:
 //!
 //! - `add-one` without friction: the wedge test (FIRE), `wedge.csv`, `summary.json` with the
 //!   automatic finding, `wedge.svg` (displacements ×10⁵);
@@ -9,9 +9,11 @@
 //! - `deposit`: `janssen simulate` into DIR, then the run's metrics (`metrics.json`);
 //! - a width-sweep folder instead of a scene: closing the loop — per width the seed-averaged
 //!   readings, φ and n_c; σ n_c = 2a/(1 + bσ/W) fitted; the continuum model (slot) fitted per
-//!   width with `janssen fit` (φ, a, b fixed at the measured values); `fits.csv` + reports.
+//!   width through the fit toolkit ([`FitJob`], φ, a, b fixed at the measured values);
+//!   `fits.csv` + reports.
 
 use super::simulate;
+use crate::continuum::Geometry;
 use crate::dem::engine::Engine;
 use crate::dem::protocols::add_one::AddOne;
 use crate::dem::protocols::deposit::insertion_rng;
@@ -19,6 +21,8 @@ use crate::dem::protocols::{not_converged, Guard, RelaxParams};
 use crate::dem::scene::Scene;
 use crate::dem::studies::{profiles, rotation, wedge};
 use crate::error::{Error, Result};
+use crate::fit::job::FitJob;
+use crate::fit::problem::Choices;
 use crate::io::write_atomic;
 use rand::Rng;
 use std::path::PathBuf;
@@ -282,6 +286,11 @@ fn run_deposit(args: &Args, quiet: bool) -> Result<()> {
     Ok(())
 }
 
+/// `x` to 6 decimals (the values the fits are fixed at, as the reports print them).
+fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
 fn run_closing(args: &Args, quiet: bool) -> Result<()> {
     use crate::dem::studies::{closing, metrics};
     let sweep = &args.scene;
@@ -331,76 +340,61 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
     let names = ["xi", "h_a", "h_star", "f_c", "k"];
     let mut csv = String::from("# continuum model (slot) fitted to the seed-averaged 2D DEM depositions (simulated); phi, a, b fixed at the measured values; weighted by the standard error across seeds per 1σ bin (absolute errors)\nwidth_sigma,seeds,phi,n_c,xi,xi_se,h_a,h_a_se,h_star,h_star_se,f_c,f_c_se,k,k_se,h_d,h_d_se,excess,excess_se,reduced_chi2\n");
     for (w, seeds, phi, nc, _, file) in &per_w {
-        let report = out.join(format!("fit-W={w}.json"));
-        let curve = out.join(format!("fit-curve-W={w}.csv"));
-        let argv: Vec<String> = vec![
-            "janssen".into(),
-            "--quiet".into(),
-            "fit".into(),
-            file.display().to_string(),
-            "--geometry".into(),
-            "slot".into(),
-            "--fix".into(),
-            format!("phi={phi:.6}"),
-            "--fix".into(),
-            format!("a={a:.6}"),
-            "--fix".into(),
-            format!("b={b:.6}"),
-            "--out".into(),
-            report.display().to_string(),
-            "--curve".into(),
-            curve.display().to_string(),
-        ];
-        let cli = <super::Cli as clap::Parser>::try_parse_from(&argv)
-            .map_err(|e| Error::runtime(e.to_string()))?;
-        if let Err(e) = super::run(cli) {
-            if !quiet {
-                eprintln!("note: fit at W = {w} failed: {e}");
+        let job = FitJob {
+            files: vec![file.clone()],
+            geometry: Some(Geometry::Slot),
+            choices: Choices {
+                fix: vec![
+                    ("phi".into(), Some(round6(*phi))),
+                    ("a".into(), Some(round6(a))),
+                    ("b".into(), Some(round6(b))),
+                ],
+                ..Choices::default()
+            },
+            ..FitJob::default()
+        };
+        let run = match job.run() {
+            Ok(r) => r,
+            Err(e) => {
+                if !quiet {
+                    eprintln!("note: fit at W = {w} failed: {e}");
+                }
+                continue;
             }
-            continue;
-        }
-        let v: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(&report).map_err(|e| Error::io(&report, e))?,
-        )
-        .map_err(|e| Error::runtime(e.to_string()))?;
-        let fit = &v["fits"][0];
-        let get = |n: &str| -> (f64, f64) {
-            fit["params"]
-                .as_array()
-                .and_then(|ps| ps.iter().find(|p| p["name"] == n))
-                .map(|p| {
-                    (
-                        p["value"].as_f64().unwrap_or(f64::NAN),
-                        p["se"].as_f64().unwrap_or(f64::NAN),
-                    )
-                })
-                .unwrap_or((f64::NAN, f64::NAN))
         };
-        let der = |n: &str| -> (f64, f64) {
-            fit["derived"]
-                .as_array()
-                .and_then(|ps| ps.iter().find(|p| p["name"] == n))
-                .map(|p| {
-                    (
-                        p["value"].as_f64().unwrap_or(f64::NAN),
-                        p["se"].as_f64().unwrap_or(f64::NAN),
-                    )
-                })
-                .unwrap_or((f64::NAN, f64::NAN))
-        };
+        let rep = run.report(run.seconds);
+        write_atomic(
+            out.join(format!("fit-W={w}.json")),
+            serde_json::to_string_pretty(&rep)
+                .map_err(|e| Error::runtime(e.to_string()))?
+                .as_bytes(),
+        )?;
+        write_atomic(
+            out.join(format!("fit-curve-W={w}.csv")),
+            run.curves_csv()?.as_bytes(),
+        )?;
+        // A quantity that does not exist (h_d when m_a/m never returns to 1) or an error that
+        // cannot be propagated is an empty cell, not a number.
+        let cell = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
+        let series = run.readings.series[0].name.clone();
         let mut row = format!("{w},{seeds},{phi:.5},{nc:.5}");
         for n in names {
-            let (x, e) = get(n);
-            row.push_str(&format!(",{x:.6e},{e:.6e}"));
+            let e = run.estimate(n, Some(&series));
+            row.push_str(&format!(
+                ",{},{}",
+                cell(e.map(|x| x.0)),
+                cell(e.map(|x| x.1))
+            ));
         }
         for n in ["h_d", "excess"] {
-            let (x, e) = der(n);
-            row.push_str(&format!(",{x:.6e},{e:.6e}"));
+            let d = run.derived(n, &series);
+            row.push_str(&format!(
+                ",{},{}",
+                cell(d.map(|x| x.0)),
+                cell(d.and_then(|x| x.1))
+            ));
         }
-        row.push_str(&format!(
-            ",{:.4}",
-            fit["reduced_chi2"].as_f64().unwrap_or(f64::NAN)
-        ));
+        row.push_str(&format!(",{:.4}", run.main_fit().reduced_chi2));
         if !quiet {
             println!("W = {w}: {row}");
         }

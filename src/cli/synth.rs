@@ -1,11 +1,15 @@
 //! `janssen synth`: synthetic readings from a model file and a law, labelled synthetic in the
-//! file's first comment line (noise model in `fit::synth`).
+//! file's first comment line (noise model in `fit::synth`), in reduced units or, with
+//! `--diameters-mm` (or `--units lab`), in mm and g like a lab's scale readings.
 
-use crate::cli::util::{parse_assignment, parse_list, parse_step_range};
-use crate::continuum::{Geometry, ModelFile, Params};
+use crate::cli::util::{
+    grain_from, need_grain, parse_assignment, parse_geometry, parse_range, sizes_sigma, Text,
+};
+use crate::continuum::{ModelFile, Params};
 use crate::error::{Error, Result};
 use crate::fit::models::LawKind;
-use crate::fit::synth::{generate, to_csv, SynthSpec};
+use crate::fit::synth::{generate, to_csv, to_csv_lab, SynthSpec};
+use crate::io::output::Output;
 use std::path::PathBuf;
 
 /// Arguments of `janssen synth`.
@@ -17,17 +21,37 @@ pub struct Args {
     /// Law that makes the data: reverse, janssen, janssen-offset, hydrostatic.
     #[arg(long, default_value = "reverse")]
     pub law: String,
-    /// Column sizes in σ: list 8.27,16,28.96 or START:STOP:N.
+    /// Column sizes in σ: a list 8.27,16,28.96 or START:STOP:n=N.
+    #[arg(long, conflicts_with = "diameters_mm")]
+    pub diameters: Option<String>,
+    /// Column sizes in mm (same syntax; needs the grain); the file is then in lab units.
     #[arg(long)]
-    pub diameters: String,
-    /// True filling heights START:STOP:STEP in σ.
-    #[arg(long, default_value = "1:60:1")]
+    pub diameters_mm: Option<String>,
+    /// Grain diameter in mm (overrides the model's [grain]; with --grain-mass-mg).
+    #[arg(long)]
+    pub grain_diameter_mm: Option<f64>,
+    /// Grain mass in mg (with --grain-diameter-mm).
+    #[arg(long)]
+    pub grain_mass_mg: Option<f64>,
+    /// Units of the file: lab (mm, g) or reduced (σ, M). Default: lab with --diameters-mm,
+    /// else reduced.
+    #[arg(long, value_name = "lab|reduced")]
+    pub units: Option<String>,
+    /// True filling heights in σ: START:STOP:step=S, START:STOP:n=N or a list.
+    #[arg(long, default_value = "1:60:step=1")]
     pub heights: String,
     /// Relative Gaussian noise on the apparent mass (0.02 = 2%).
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value = "0.02")]
     pub noise: f64,
+    /// Absolute Gaussian noise on the apparent mass, the scale's resolution (g in lab units,
+    /// M in reduced units).
+    #[arg(long, default_value = "0")]
+    pub noise_abs: f64,
+    /// Leave out the apparent_mass_std column (as real scale readings have none).
+    #[arg(long)]
+    pub no_std: bool,
     /// Absolute Gaussian jitter on the recorded heights (σ).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value = "0")]
     pub height_jitter: f64,
     /// Realizations per diameter (same heights, fresh noise).
     #[arg(long, default_value_t = 1)]
@@ -41,24 +65,40 @@ pub struct Args {
     /// Override a parameter: NAME=VALUE (model parameters, or z0 for janssen-offset).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Output CSV (reduced units).
+    /// The readings CSV; `-` for stdout.
     #[arg(long)]
     pub out: PathBuf,
 }
 
 /// Runs `janssen synth`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
+    let out = Output::file("--out", &args.out)?;
     let file = ModelFile::load(&args.model)?;
     let law: LawKind = args.law.parse()?;
-    let geometry: Geometry = match &args.geometry {
-        Some(g) => g.parse().map_err(|_| {
-            Error::input(
-                "--geometry",
-                format!("unknown geometry '{g}'"),
-                "allowed: cylinder, slot, square",
-            )
-        })?,
-        None => file.geometry(),
+    let geometry = parse_geometry(args.geometry.as_deref())?.unwrap_or(file.geometry());
+    let grain = grain_from(args.grain_diameter_mm, args.grain_mass_mg, Some(&file))?;
+    let (diameters, lab_sizes) = sizes_sigma(
+        args.diameters.as_deref(),
+        args.diameters_mm.as_deref(),
+        ("--diameters", "--diameters-mm"),
+        grain,
+    )?;
+    let lab = match args.units.as_deref() {
+        None => lab_sizes,
+        Some("lab") => true,
+        Some("reduced") => false,
+        Some(other) => {
+            return Err(Error::input(
+                "--units",
+                format!("unknown units '{other}'"),
+                "allowed: lab (mm, g), reduced (σ, M)",
+            ))
+        }
+    };
+    let lab_grain = if lab {
+        Some(need_grain(grain, "--units lab")?)
+    } else {
+        None
     };
     let sets: Vec<(String, f64)> = args
         .set
@@ -74,12 +114,18 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Ok(p)
     };
     let phi = params_at(10.0)?.phi;
+    let noise_abs = match lab_grain {
+        Some(g) => g.g_to_m(args.noise_abs),
+        None => args.noise_abs,
+    };
     let spec = SynthSpec {
         law,
         geometry,
-        diameters: parse_list(&args.diameters, "--diameters", false)?,
-        heights: parse_step_range(&args.heights, "--heights")?,
+        diameters,
+        heights: parse_range(&args.heights, "--heights")?,
         noise: args.noise,
+        noise_abs,
+        std_column: !args.no_std,
         height_jitter: args.height_jitter,
         realizations: args.realizations,
         seed: args.seed,
@@ -101,7 +147,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     };
     let series = generate(&spec, &values)?;
     let cmd: Vec<String> = std::env::args().skip(1).collect();
-    let comments = vec![
+    let mut comments = vec![
         format!(
             "synthetic readings (janssen synth, not measured): law={} model={} noise={} (relative, on apparent mass) height_jitter={} realizations={} seed={}",
             law.name(),
@@ -112,17 +158,44 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             args.seed
         ),
         format!("made by: janssen {}", cmd.join(" ")),
-        "reduced units (σ = M = g = 1); apparent_mass_std_M is the known noise level".to_string(),
     ];
-    crate::io::write_atomic(&args.out, to_csv(&series, &comments).as_bytes())?;
-    if !quiet {
-        let n: usize = series.iter().map(|s| s.points.len()).sum();
-        println!(
-            "wrote {} ({} series, {} readings, synthetic)",
-            args.out.display(),
-            series.len(),
-            n
-        );
+    if args.noise_abs > 0.0 {
+        comments.push(format!(
+            "absolute noise (scale resolution) {} {} added to the apparent mass",
+            args.noise_abs,
+            if lab { "g" } else { "M" }
+        ));
     }
+    let std_note = if args.no_std {
+        "no std column (as a real scale's readings)"
+    } else {
+        "apparent_mass_std is the known noise level"
+    };
+    let text = match lab_grain {
+        Some(g) => {
+            comments.push(format!(
+                "lab units: mm and g, grain sigma = {} mm, M = {} mg; {std_note}",
+                g.diameter_mm, g.mass_mg
+            ));
+            to_csv_lab(&series, &comments, g)
+        }
+        None => {
+            comments.push(format!("reduced units (σ = M = g = 1); {std_note}"));
+            to_csv(&series, &comments)
+        }
+    };
+    out.write(text.as_bytes())?;
+    let n: usize = series.iter().map(|s| s.points.len()).sum();
+    Text {
+        to_stderr: out.is_stdout(),
+        quiet,
+    }
+    .chatter(&format!(
+        "wrote {} ({} series, {} readings, synthetic, {} units)\n",
+        out.describe(),
+        series.len(),
+        n,
+        if lab { "lab" } else { "reduced" }
+    ));
     Ok(())
 }

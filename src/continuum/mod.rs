@@ -2,12 +2,15 @@
 //! (PHYSICS.md §3), its three solver paths, and derived quantities.
 
 pub mod accuracy;
+pub mod build;
 pub mod geometry;
 pub mod model;
 pub mod params;
 pub mod profile;
+pub mod scaling;
 pub mod solve;
 
+pub use build::{build, load_and_build, Built, ModelSpec};
 pub use geometry::{Column, Geometry};
 pub use model::{Model, Summary};
 pub use params::{KSource, ModelFile, Params};

@@ -3,12 +3,13 @@
 
 use super::loss::Loss;
 use super::models::{Law, LawKind};
-use super::problem::{Choices, FitProblem, Layout};
+use super::problem::{Choices, FitProblem, Layout, Weights};
 use super::readings::Series;
 use super::solvers::{self, Outcome, SolverSettings};
 use super::uncertainty::{self, Interval};
 use crate::continuum::{Column, Params};
 use crate::error::{Error, Result};
+use crate::units::{Dimension, Grain};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -47,6 +48,9 @@ pub struct FitConfig {
     pub starts: StartValues,
     /// Robust loss.
     pub loss: Loss,
+    /// Residual weights; None: the std column when every reading has one, else relative
+    /// ([`Weights::default_for`]).
+    pub weights: Option<Weights>,
     /// Global stage and refinement settings.
     pub solver: SolverSettings,
     /// Relative tolerance of the continuum solver (reverse law).
@@ -78,6 +82,15 @@ pub struct Estimate {
     pub flags: Vec<String>,
     /// Bootstrap interval, with `--bootstrap`.
     pub bootstrap: Option<Interval>,
+    /// Value in lab units (readings in mm and g only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value_lab: Option<f64>,
+    /// Standard error in lab units (readings in mm and g only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub se_lab: Option<f64>,
+    /// Lab unit: "mm", "g" (F_c: gram-force) or "" (readings in mm and g only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unit_lab: Option<&'static str>,
 }
 
 /// A derived quantity with its propagated standard error.
@@ -91,6 +104,15 @@ pub struct Derived {
     pub value: f64,
     /// Propagated standard error (None when it cannot be computed).
     pub se: Option<f64>,
+    /// Value in lab units (readings in mm and g only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value_lab: Option<f64>,
+    /// Standard error in lab units (readings in mm and g only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub se_lab: Option<f64>,
+    /// Lab unit: "mm", "g" or "" (readings in mm and g only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unit_lab: Option<&'static str>,
 }
 
 /// A finished fit.
@@ -102,8 +124,12 @@ pub struct FitResult {
     pub n: usize,
     /// Free parameters p.
     pub p: usize,
-    /// Residuals were weighted by the readings' std.
+    /// Residuals were weighted by the readings' std (absolute errors).
     pub weighted: bool,
+    /// How the residuals were weighted.
+    pub weights: Weights,
+    /// The grain of lab-unit readings (values are then also given in mm and g).
+    pub grain: Option<Grain>,
     /// χ²/(n − p).
     pub reduced_chi2: f64,
     /// s² applied to (JᵀJ)⁻¹.
@@ -163,13 +189,18 @@ pub fn fit(kind: LawKind, series: &[Series], cfg: &FitConfig) -> Result<FitResul
     let layout = Layout::new(law.as_ref(), &names, &cfg.choices, &|n, s| {
         cfg.starts.get(n, s)
     })?;
+    let has_std = series
+        .iter()
+        .all(|s| s.points.iter().all(|p| p.std.is_some()));
+    let weights = cfg.weights.unwrap_or(Weights::default_for(has_std));
     let problem = FitProblem::new(
         law.as_ref(),
         series.to_vec(),
         layout.clone(),
         cfg.loss,
         cfg.rtol,
-    );
+    )
+    .with_weights(weights)?;
     let n = problem.n_points();
     let p = layout.n_free();
     if n <= p {
@@ -196,12 +227,23 @@ pub fn fit(kind: LawKind, series: &[Series], cfg: &FitConfig) -> Result<FitResul
     }
     let dof = (n - p) as f64;
     let reduced = rs.norm_squared() / dof;
-    let scale = if problem.weighted { 1.0 } else { reduced };
+    let scale = if weights.absolute_errors() {
+        1.0
+    } else {
+        reduced
+    };
     let cov = uncertainty::covariance(&j, scale);
     let se = cov.se();
 
     let boot = if cfg.bootstrap > 0 && p > 0 {
-        Some(bootstrap(law.as_ref(), series, &layout, cfg, &theta)?)
+        Some(bootstrap(
+            law.as_ref(),
+            series,
+            &layout,
+            cfg,
+            weights,
+            &theta,
+        )?)
     } else {
         None
     };
@@ -222,6 +264,9 @@ pub fn fit(kind: LawKind, series: &[Series], cfg: &FitConfig) -> Result<FitResul
             },
             flags: uncertainty::flags(v, se[i], cov.undetermined[i], layout.lo[i], layout.hi[i]),
             bootstrap: boot.as_ref().and_then(|b| uncertainty::interval(&b[i])),
+            value_lab: None,
+            se_lab: None,
+            unit_lab: None,
         });
     }
     let fixed = layout
@@ -237,7 +282,9 @@ pub fn fit(kind: LawKind, series: &[Series], cfg: &FitConfig) -> Result<FitResul
         law: kind,
         n,
         p,
-        weighted: problem.weighted,
+        weighted: weights.absolute_errors(),
+        weights,
+        grain: series.iter().find_map(|s| s.grain),
         reduced_chi2: outcome.chi2 / dof,
         covariance_scale: scale,
         condition: cov.condition,
@@ -249,6 +296,20 @@ pub fn fit(kind: LawKind, series: &[Series], cfg: &FitConfig) -> Result<FitResul
         layout: Some(layout.clone()),
     };
     result.derived = derived(kind, law.as_ref(), series, &layout, &theta, &cov.cov, cfg);
+    if let Some(g) = result.grain {
+        for e in &mut result.params {
+            let d = Dimension::of(&e.name);
+            e.value_lab = Some(g.to_lab(d, e.value));
+            e.se_lab = Some(g.to_lab(d, e.se));
+            e.unit_lab = Some(d.lab_unit());
+        }
+        for e in &mut result.derived {
+            let d = Dimension::of(&e.name);
+            e.value_lab = Some(g.to_lab(d, e.value));
+            e.se_lab = e.se.map(|x| g.to_lab(d, x));
+            e.unit_lab = Some(d.lab_unit());
+        }
+    }
     Ok(result)
 }
 
@@ -259,6 +320,7 @@ fn bootstrap(
     series: &[Series],
     layout: &Layout,
     cfg: &FitConfig,
+    weights: Weights,
     theta: &[f64],
 ) -> Result<Vec<Vec<f64>>> {
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.bootstrap_seed);
@@ -274,7 +336,8 @@ fn bootstrap(
                 t
             })
             .collect();
-        let prob = FitProblem::new(law, resampled, layout.clone(), cfg.loss, cfg.rtol);
+        let prob = FitProblem::new(law, resampled, layout.clone(), cfg.loss, cfg.rtol)
+            .with_weights(weights)?;
         if let Ok((t, c, _, _)) = solvers::refine(&prob, theta, cfg.solver.tol, cfg.solver.lm_iters)
         {
             if c.is_finite() {
@@ -313,6 +376,9 @@ fn derived(
                 series: label,
                 value: v,
                 se,
+                value_lab: None,
+                se_lab: None,
+                unit_lab: None,
             });
         }
     };
@@ -345,11 +411,11 @@ fn derived(
                         super::reverse::summary(&layout.values(&feasible(t), 0), &col, cfg.rtol)
                             .map(|x| x.excess)
                     };
-                    push(
-                        "predicted_excess",
-                        format!("D={}", super::readings::fmt_size(d)),
-                        &q,
-                    );
+                    let label = match first.grain {
+                        Some(g) => format!("D={}mm", super::readings::fmt_size(g.sigma_to_mm(d))),
+                        None => format!("D={}", super::readings::fmt_size(d)),
+                    };
+                    push("predicted_excess", label, &q);
                 }
             }
         }

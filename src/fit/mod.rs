@@ -8,10 +8,12 @@
 //! - [`uncertainty`]: covariance, correlations, identifiability flags, bootstrap, propagation;
 //! - [`compare`]: χ², AIC, BIC, ΔAIC;
 //! - [`report`]: the stdout table and the JSON report;
+//! - [`job`]: a whole fit from a configuration struct (what the CLI and the studies call);
 //! - [`synth`]: synthetic readings from a law.
 
 pub mod compare;
 pub mod fitter;
+pub mod job;
 pub mod loss;
 pub mod models;
 pub mod problem;

@@ -2,9 +2,10 @@
 //! implements argmin's `CostFunction`, `Operator` (weighted residuals) and `Jacobian`
 //! (finite differences that respect the bounds).
 //!
-//! Residuals are r_i = (m_a,i − m_i R(h_i; θ))/s_i with s_i the reading's std (weighted least
-//! squares) or 1. Parameters live in one vector θ: shared ones once, `--per-series` ones once
-//! per series; fixed ones are not in θ.
+//! Residuals are r_i = (m_a,i − m_i R(h_i; θ))/s_i with s_i chosen by [`Weights`]: the
+//! reading's std (`column`, absolute errors), the reading m_a,i itself (`relative`: scale noise
+//! grows with the load) or 1 (`absolute`). Parameters live in one vector θ: shared ones once,
+//! `--per-series` ones once per series; fixed ones are not in θ.
 
 use super::loss::Loss;
 use super::models::{bounds, Law};
@@ -12,7 +13,86 @@ use super::readings::Series;
 use crate::error::{Error, Result};
 use argmin::core::{CostFunction, Jacobian, Operator};
 use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+use std::str::FromStr;
 use std::sync::atomic::{AtomicU64, Ordering};
+
+/// How residuals are weighted (`--weights`).
+///
+/// Lab scale readings carry noise that grows with the load (a relative error, plus a small
+/// absolute resolution); with equal (absolute) weights the widest, heaviest column dominates
+/// the fit and its errors are wrong. The default is `column` when every reading has a std,
+/// else `relative`: the twin experiments in `tests/fit_weights_cover_the_truth.rs` show that
+/// these give intervals that cover the truth at the stated rate on realistic lab noise, and
+/// `absolute` does not (README "Weights").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Weights {
+    /// Residuals divided by the reading m_a (relative errors); the noise level is estimated,
+    /// so standard errors are scaled by the reduced χ².
+    Relative,
+    /// Residuals in units of mass, all readings equal; errors scaled by the reduced χ².
+    Absolute,
+    /// Residuals divided by the file's std column; errors are absolute (not rescaled).
+    Column,
+}
+
+impl Weights {
+    /// All weightings, as on the command line.
+    pub const NAMES: [&'static str; 3] = ["relative", "absolute", "column"];
+
+    /// The default: `column` when every reading has a std, else `relative`.
+    pub fn default_for(has_std: bool) -> Weights {
+        if has_std {
+            Weights::Column
+        } else {
+            Weights::Relative
+        }
+    }
+
+    /// Name as on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Weights::Relative => "relative",
+            Weights::Absolute => "absolute",
+            Weights::Column => "column",
+        }
+    }
+
+    /// One line for reports and figures.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Weights::Relative => {
+                "relative weights (residual / reading), errors scaled by reduced χ²"
+            }
+            Weights::Absolute => {
+                "absolute weights (equal, in mass units), errors scaled by reduced χ²"
+            }
+            Weights::Column => "weighted by the std column, absolute errors",
+        }
+    }
+
+    /// Whether the standard errors are absolute (not rescaled by the reduced χ²).
+    pub fn absolute_errors(&self) -> bool {
+        *self == Weights::Column
+    }
+}
+
+impl FromStr for Weights {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s.trim() {
+            "relative" => Ok(Weights::Relative),
+            "absolute" => Ok(Weights::Absolute),
+            "column" => Ok(Weights::Column),
+            other => Err(Error::input(
+                "--weights",
+                format!("unknown weighting '{other}'"),
+                "allowed: relative (residual / reading), absolute (equal weights), column (the apparent_mass_std column)",
+            )),
+        }
+    }
+}
 
 /// How one parameter of the law enters the fit.
 #[derive(Debug, Clone, PartialEq)]
@@ -240,7 +320,9 @@ pub struct FitProblem<'a> {
     pub layout: Layout,
     /// Robust loss (linear = ordinary least squares).
     pub loss: Loss,
-    /// Residuals are divided by the readings' std (weighted least squares).
+    /// How residuals are weighted.
+    pub weights: Weights,
+    /// Residuals are divided by the readings' std (`weights == Column`).
     pub weighted: bool,
     /// Relative finite-difference step (√ of the model's relative accuracy).
     pub fd_step: f64,
@@ -249,7 +331,8 @@ pub struct FitProblem<'a> {
 }
 
 impl<'a> FitProblem<'a> {
-    /// A problem over `series`; weighted when every reading has a std.
+    /// A problem over `series`, weighted by [`Weights::default_for`] (the std column when
+    /// every reading has one, else relative).
     pub fn new(
         law: &'a dyn Law,
         series: Vec<Series>,
@@ -257,9 +340,10 @@ impl<'a> FitProblem<'a> {
         loss: Loss,
         model_rtol: f64,
     ) -> FitProblem<'a> {
-        let weighted = series
+        let has_std = series
             .iter()
             .all(|s| s.points.iter().all(|p| p.std.is_some()));
+        let weights = Weights::default_for(has_std);
         let heights = series
             .iter()
             .map(|s| s.points.iter().map(|p| p.height).collect())
@@ -269,10 +353,50 @@ impl<'a> FitProblem<'a> {
             series,
             layout,
             loss,
-            weighted,
+            weights,
+            weighted: weights == Weights::Column,
             fd_step: model_rtol.max(f64::EPSILON).sqrt().max(1e-7),
             heights,
             evaluations: AtomicU64::new(0),
+        }
+    }
+
+    /// The same problem with `weights`; an input error (naming `file:line`) when a reading
+    /// cannot be weighted that way (no std for `column`, a zero reading for `relative`).
+    pub fn with_weights(mut self, weights: Weights) -> Result<Self> {
+        for ser in &self.series {
+            for p in &ser.points {
+                match weights {
+                    Weights::Column if p.std.is_none() => {
+                        return Err(Error::input(
+                            format!("{}:{}", ser.source, p.line),
+                            "--weights column needs a std for every reading, and this one has none",
+                            "add an apparent_mass_std_g (or _M) column, or use --weights relative",
+                        ))
+                    }
+                    Weights::Relative if p.apparent_mass <= 0.0 => return Err(Error::input(
+                        format!("{}:{}", ser.source, p.line),
+                        format!(
+                            "a reading of {} cannot be weighted relatively (residual / reading)",
+                            p.apparent_mass
+                        ),
+                        "drop the reading, or use --weights absolute",
+                    )),
+                    _ => {}
+                }
+            }
+        }
+        self.weights = weights;
+        self.weighted = weights == Weights::Column;
+        Ok(self)
+    }
+
+    /// The divisor s_i of each reading's residual under the problem's weights.
+    pub fn scale_of(&self, p: &super::readings::Point) -> f64 {
+        match self.weights {
+            Weights::Column => p.std.unwrap_or(1.0),
+            Weights::Relative => p.apparent_mass,
+            Weights::Absolute => 1.0,
         }
     }
 
@@ -313,12 +437,7 @@ impl<'a> FitProblem<'a> {
         let mut r = Vec::with_capacity(self.n_points());
         for (ser, pr) in self.series.iter().zip(pred) {
             for (p, m) in ser.points.iter().zip(pr) {
-                let s = if self.weighted {
-                    p.std.unwrap_or(1.0)
-                } else {
-                    1.0
-                };
-                let v = (p.apparent_mass - m) / s;
+                let v = (p.apparent_mass - m) / self.scale_of(p);
                 if !v.is_finite() {
                     return Err(Error::runtime(format!(
                         "law {} gave a non-finite prediction for series {} at θ = {:?}",
@@ -466,6 +585,7 @@ mod tests {
             source: "test".into(),
             heights_derived: false,
             masses_derived: false,
+            grain: None,
         }
     }
 

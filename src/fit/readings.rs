@@ -1,16 +1,25 @@
 //! The readings reader: scale readings (lab or reduced units), the 2D DEM per-insertion CSV and
 //! the LAMMPS ingest CSV, all into [`Series`] in reduced units (σ = M = g = 1).
 //!
-//! Format (README "Fitting readings"): CSV with a header whose names carry units, `#` comment
-//! lines anywhere, blank lines ignored. Lab units: `series, diameter_mm, height_mm,
-//! added_mass_g, apparent_mass_g[, apparent_mass_std_g]`; reduced units: `diameter_sigma,
-//! height_sigma, added_mass_M, apparent_mass_M[, apparent_mass_std_M]`. Optional `series` and
-//! `geometry` columns. Either heights or added masses may be missing (derived with φ; the report
-//! says so). Columns the reader does not know (the DEM's `n`, `wall_friction_M`, ...) are listed
-//! in the notes and not used. Every bad row is an error naming `file:line` and the column.
+//! Format (README "Fitting readings"): CSV with a header whose names carry units, read by the
+//! crate's one CSV reader ([`crate::io::csv`]: quotes, BOM, CRLF, `#` comments, `sep=` line,
+//! `,` `;` or tab). Lab units: `series, diameter_mm, height_mm, added_mass_g,
+//! apparent_mass_g[, apparent_mass_std_g]`; reduced units: `diameter_sigma, height_sigma,
+//! added_mass_M, apparent_mass_M[, apparent_mass_std_M]`. Optional `series` and `geometry`
+//! columns; names are matched without regard to case, and `diameter (mm)` reads as
+//! `diameter_mm`. Either heights or added masses may be missing (derived with φ; the report says
+//! so). Columns the reader does not know (the DEM's `n`, `wall_friction_M`, ...) are listed in
+//! the notes. Every bad row is an error naming `file:line` and the column; duplicate rows and
+//! implausible values (a diameter above 1 m, a reading above ten times the added mass, a packing
+//! fraction the units cannot give) are warnings naming the line.
+//!
+//! The parser runs in four steps: [`scan`] (CSV table and comment tokens) → [`header`] (what
+//! each column is, in which units) → [`rows`] (one checked reading per line, in σ and M) →
+//! [`group`] (series, derived quantities, warnings).
 
 use crate::continuum::{Column, Geometry};
 use crate::error::{Error, Result};
+use crate::io::csv::{self, Layout, Table};
 use crate::units::Grain;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -69,6 +78,8 @@ pub struct Series {
     pub heights_derived: bool,
     /// Added masses were derived from heights with φ (m = ρAh).
     pub masses_derived: bool,
+    /// The grain that converted them, when the file was in lab units (mm, g).
+    pub grain: Option<Grain>,
 }
 
 /// Everything read from the files given to `janssen fit`.
@@ -80,6 +91,8 @@ pub struct Readings {
     pub provenance: Vec<String>,
     /// Things the reader did that the report must mention (derived heights, ignored columns).
     pub notes: Vec<String>,
+    /// Suspicious but readable input (`file:line: ...`): duplicate rows, implausible values.
+    pub warnings: Vec<String>,
 }
 
 impl Readings {
@@ -91,13 +104,22 @@ impl Readings {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
-    /// True when every reading carries a standard deviation (weighted least squares).
+    /// True when every reading carries a standard deviation (a std column in every file).
     pub fn weighted(&self) -> bool {
+        self.has_std()
+    }
+    /// True when every reading carries a standard deviation.
+    pub fn has_std(&self) -> bool {
         !self.is_empty()
             && self
                 .series
                 .iter()
                 .all(|s| s.points.iter().all(|p| p.std.is_some()))
+    }
+    /// The grain of the lab-unit files, if any file was in lab units (results are then also
+    /// shown in mm and g).
+    pub fn grain(&self) -> Option<Grain> {
+        self.series.iter().find_map(|s| s.grain)
     }
 }
 
@@ -121,9 +143,10 @@ enum Units {
     None,
 }
 
+/// What a canonical (normalized, lower-case) column name is.
 fn classify(name: &str) -> Option<(Quantity, Units)> {
     use Quantity::*;
-    Some(match name.to_ascii_lowercase().as_str() {
+    Some(match name {
         "series" => (Series, Units::None),
         "geometry" => (Geometry, Units::None),
         "diameter_mm" => (Diameter, Units::Lab),
@@ -140,8 +163,27 @@ fn classify(name: &str) -> Option<(Quantity, Units)> {
     })
 }
 
+/// The documented name of a quantity in a unit system (for messages).
+fn doc_name(q: Quantity, lab: bool) -> &'static str {
+    use Quantity::*;
+    match (q, lab) {
+        (Series, _) => "series",
+        (Geometry, _) => "geometry",
+        (Diameter, true) => "diameter_mm",
+        (Diameter, false) => "diameter_sigma",
+        (Height, true) => "height_mm",
+        (Height, false) => "height_sigma",
+        (AddedMass, true) => "added_mass_g",
+        (AddedMass, false) => "added_mass_M",
+        (ApparentMass, true) => "apparent_mass_g",
+        (ApparentMass, false) => "apparent_mass_M",
+        (ApparentStd, true) => "apparent_mass_std_g",
+        (ApparentStd, false) => "apparent_mass_std_M",
+    }
+}
+
 /// Header names that look like ours but lack a unit: a helpful error instead of "missing column".
-const UNITLESS: [(&str, &str); 6] = [
+const UNITLESS: [(&str, &str); 7] = [
     ("diameter", "diameter_mm or diameter_sigma"),
     ("height", "height_mm or height_sigma"),
     ("added_mass", "added_mass_g or added_mass_M"),
@@ -151,6 +193,29 @@ const UNITLESS: [(&str, &str); 6] = [
         "apparent_mass_std_g or apparent_mass_std_M",
     ),
     ("mass", "added_mass_g / apparent_mass_g (or _M)"),
+    ("std", "apparent_mass_std_g or apparent_mass_std_M"),
+];
+
+/// The header layouts the reader accepts (for the "matches no layout" message).
+pub const LAYOUTS: [Layout; 3] = [
+    Layout {
+        name: "lab units (mm, g)",
+        required: &["diameter_mm", "apparent_mass_g"],
+        one_of: &["height_mm", "added_mass_g"],
+        optional: &["apparent_mass_std_g", "series", "geometry"],
+    },
+    Layout {
+        name: "reduced units (σ, M)",
+        required: &["diameter_sigma", "apparent_mass_M"],
+        one_of: &["height_sigma", "added_mass_M"],
+        optional: &["apparent_mass_std_M", "series", "geometry"],
+    },
+    Layout {
+        name: "2D DEM deposit.csv (size from its '# geometry=slot diameter_sigma=W' comment)",
+        required: &["height_sigma", "added_mass_M", "apparent_mass_M"],
+        one_of: &[],
+        optional: &["n", "wall_friction_M", "kinetic_energy", "steps"],
+    },
 ];
 
 const FORMAT_HINT: &str = "header example: series,diameter_mm,height_mm,added_mass_g,apparent_mass_g[,apparent_mass_std_g] (lab) or diameter_sigma,height_sigma,added_mass_M,apparent_mass_M[,apparent_mass_std_M] (reduced); see data/README.md";
@@ -176,6 +241,7 @@ pub fn read_files(paths: &[PathBuf], opts: &ReadOptions) -> Result<Readings> {
         }
         out.provenance.extend(r.provenance);
         out.notes.extend(r.notes);
+        out.warnings.extend(r.warnings);
     }
     Ok(out)
 }
@@ -189,20 +255,17 @@ fn stem(path: &Path) -> String {
 /// Reads one file. `name_by_file`: without a `series` column, name the series after the file
 /// (several files given) rather than after the diameter.
 pub fn read_file(path: &Path, opts: &ReadOptions, name_by_file: bool) -> Result<Readings> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let bytes = std::fs::read(path).map_err(|e| {
         Error::input(
             path.display().to_string(),
             format!("cannot read readings file: {e}"),
-            "check the path (run from the repository root, or give an absolute path)",
+            "check the path (relative paths start from the current folder)",
         )
     })?;
+    let origin = path.display().to_string();
+    let text = csv::utf8(&bytes, &origin)?;
     let file_stem = if name_by_file { Some(stem(path)) } else { None };
-    parse(
-        &text,
-        &path.display().to_string(),
-        opts,
-        file_stem.as_deref(),
-    )
+    parse(text, &origin, opts, file_stem.as_deref())
 }
 
 /// Parses readings `text` (named `origin` in messages). `file_stem`: series name to use when
@@ -213,87 +276,117 @@ pub fn parse(
     opts: &ReadOptions,
     file_stem: Option<&str>,
 ) -> Result<Readings> {
-    let at = |line: usize| format!("{origin}:{line}");
-    let mut out = Readings::default();
-    let mut comment_geometry: Option<(Geometry, usize)> = None;
-    let mut comment_diameter: Option<(f64, usize)> = None;
-    let mut header: Option<(Vec<String>, usize)> = None;
-    let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
-    let mut first_comment = true;
+    let scanned = scan(text, origin)?;
+    let head = header(&scanned, opts)?;
+    let readings = rows(&scanned, &head, opts)?;
+    group(&scanned, &head, readings, opts, file_stem)
+}
 
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let t = raw.trim();
-        if t.is_empty() {
-            continue;
-        }
-        if let Some(c) = t.strip_prefix('#') {
-            let c = c.trim();
-            if first_comment {
-                out.provenance.push(format!("{origin}: {c}"));
-                first_comment = false;
-            }
-            for tok in c.split_whitespace() {
-                if let Some(v) = tok.strip_prefix("geometry=") {
-                    let g: Geometry = v.parse().map_err(|_| {
+/// Step 1: the CSV table, the provenance line and the `# geometry=… diameter_sigma=…` tokens.
+pub struct Scanned {
+    /// The table.
+    pub table: Table,
+    /// First comment line, `origin: text`.
+    pub provenance: Option<String>,
+    /// `geometry=` from a comment, with its line.
+    pub geometry: Option<(Geometry, usize)>,
+    /// `diameter_sigma=` from a comment, with its line.
+    pub diameter: Option<(f64, usize)>,
+}
+
+/// Step 1: reads the CSV and the comment tokens.
+pub fn scan(text: &str, origin: &str) -> Result<Scanned> {
+    let table = csv::parse(text, origin)?;
+    let mut geometry = None;
+    let mut diameter = None;
+    for c in &table.comments {
+        for tok in c.text.split_whitespace() {
+            if let Some(v) = tok.strip_prefix("geometry=") {
+                let g: Geometry = v.parse().map_err(|_| {
+                    Error::input(
+                        table.at(c.line),
+                        format!("comment gives unknown geometry '{v}'"),
+                        "allowed: geometry=cylinder|slot|square",
+                    )
+                })?;
+                geometry = Some((g, c.line));
+            } else if let Some(v) = tok.strip_prefix("diameter_sigma=") {
+                let d: f64 = v
+                    .parse()
+                    .ok()
+                    .filter(|d: &f64| d.is_finite() && *d > 0.0)
+                    .ok_or_else(|| {
                         Error::input(
-                            at(line),
-                            format!("comment gives unknown geometry '{v}'"),
-                            "allowed: geometry=cylinder|slot|square",
+                            table.at(c.line),
+                            format!("comment gives diameter_sigma='{v}', not a number > 0"),
+                            "write e.g. # geometry=slot diameter_sigma=10",
                         )
                     })?;
-                    comment_geometry = Some((g, line));
-                } else if let Some(v) = tok.strip_prefix("diameter_sigma=") {
-                    let d: f64 = v
-                        .parse()
-                        .ok()
-                        .filter(|d: &f64| d.is_finite() && *d > 0.0)
-                        .ok_or_else(|| {
-                            Error::input(
-                                at(line),
-                                format!("comment gives diameter_sigma='{v}', not a number > 0"),
-                                "write e.g. # geometry=slot diameter_sigma=10",
-                            )
-                        })?;
-                    comment_diameter = Some((d, line));
-                }
+                diameter = Some((d, c.line));
             }
-            continue;
-        }
-        let cells: Vec<String> = t.split(',').map(|c| c.trim().to_string()).collect();
-        if header.is_none() {
-            header = Some((cells, line));
-        } else {
-            rows.push((line, cells));
         }
     }
+    let provenance = table
+        .comments
+        .first()
+        .map(|c| format!("{origin}: {}", c.text));
+    Ok(Scanned {
+        table,
+        provenance,
+        geometry,
+        diameter,
+    })
+}
 
-    let (names, hline) = header.ok_or_else(|| {
-        Error::input(
-            at(text.lines().count().max(1)),
-            "empty file: no header and no readings",
-            FORMAT_HINT,
-        )
-    })?;
+/// Step 2: what each column is.
+pub struct Header {
+    cols: BTreeMap<Quantity, (usize, String)>,
+    /// The file is in lab units (mm, g).
+    pub lab: bool,
+    /// The grain converting lab units.
+    pub grain: Option<Grain>,
+    /// Columns not used (as written).
+    pub ignored: Vec<String>,
+    /// File-level geometry (comment, else flag).
+    pub geometry: Option<Geometry>,
+    /// File-level column size in σ (comment, else flag).
+    pub diameter: Option<f64>,
+}
 
-    // Header: classify every column, refuse duplicates, unit-less names and mixed units.
-    let mut cols: BTreeMap<Quantity, (usize, Units, String)> = BTreeMap::new();
+impl Header {
+    fn col(&self, q: Quantity) -> Option<(usize, &str)> {
+        self.cols.get(&q).map(|(j, n)| (*j, n.as_str()))
+    }
+    fn name(&self, q: Quantity) -> String {
+        self.col(q)
+            .map(|c| c.1.to_string())
+            .unwrap_or_else(|| doc_name(q, self.lab).to_string())
+    }
+}
+
+/// Step 2: classifies the header (duplicates, unit-less names, mixed units, missing columns,
+/// the grain for lab units, file-level geometry and size from comments and flags).
+pub fn header(s: &Scanned, opts: &ReadOptions) -> Result<Header> {
+    let t = &s.table;
+    t.require_header(FORMAT_HINT)?;
+    let hat = t.header_at();
+    let names = t.normalized_header();
+    let mut cols: BTreeMap<Quantity, (usize, String, Units)> = BTreeMap::new();
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
     let mut ignored = Vec::new();
-    for (j, n) in names.iter().enumerate() {
+    for (j, (raw, n)) in t.header.iter().zip(&names).enumerate() {
         if n.is_empty() {
             return Err(Error::input(
-                format!("{}, column {}", at(hline), j + 1),
-                "empty header name",
+                format!("{hat}, column {}", j + 1),
+                format!("empty header name (columns seen: {})", t.columns_seen()),
                 FORMAT_HINT,
             ));
         }
-        if let Some(prev) = seen.insert(n.to_ascii_lowercase(), j) {
+        if let Some(prev) = seen.insert(n.clone(), j) {
             return Err(Error::input(
-                format!("{}, column '{n}'", at(hline)),
+                format!("{hat}, column '{raw}'"),
                 format!(
-                    "duplicated header '{n}' (columns {} and {})",
+                    "duplicated header '{raw}' (columns {} and {})",
                     prev + 1,
                     j + 1
                 ),
@@ -302,42 +395,35 @@ pub fn parse(
         }
         match classify(n) {
             Some((q, u)) => {
-                if let Some((k, _, other)) = cols.get(&q) {
+                if let Some((k, other, _)) = cols.get(&q) {
                     return Err(Error::input(
-                        format!("{}, column '{n}'", at(hline)),
+                        format!("{hat}, column '{raw}'"),
                         format!(
-                            "'{n}' and '{other}' (column {}) give the same quantity",
+                            "'{raw}' and '{other}' (column {}) give the same quantity",
                             k + 1
                         ),
                         "keep one of them",
                     ));
                 }
-                cols.insert(q, (j, u, n.clone()));
+                cols.insert(q, (j, raw.clone(), u));
             }
             None => {
-                if let Some((_, fix)) = UNITLESS.iter().find(|(u, _)| n.eq_ignore_ascii_case(u)) {
+                if let Some((_, fix)) = UNITLESS.iter().find(|(u, _)| n == u) {
                     return Err(Error::input(
-                        format!("{}, column '{n}'", at(hline)),
-                        format!("column '{n}' has no unit"),
+                        format!("{hat}, column '{raw}'"),
+                        format!("column '{raw}' has no unit"),
                         format!("write {fix}"),
                     ));
                 }
-                ignored.push(n.clone());
+                ignored.push(raw.clone());
             }
         }
     }
-    let units: Vec<(Units, &String)> = cols
-        .values()
-        .filter(|(_, u, _)| *u != Units::None)
-        .map(|(_, u, n)| (*u, n))
-        .collect();
-    let lab = units.iter().any(|(u, _)| *u == Units::Lab);
-    if let (Some(l), Some(r)) = (
-        units.iter().find(|(u, _)| *u == Units::Lab),
-        units.iter().find(|(u, _)| *u == Units::Reduced),
-    ) {
+    let lab_col = cols.values().find(|c| c.2 == Units::Lab);
+    let red_col = cols.values().find(|c| c.2 == Units::Reduced);
+    if let (Some(l), Some(r)) = (lab_col, red_col) {
         return Err(Error::input(
-            format!("{}, column '{}'", at(hline), r.1),
+            format!("{hat}, column '{}'", r.1),
             format!(
                 "mixed units: '{}' is in lab units (mm, g) but '{}' in reduced units (σ, M)",
                 l.1, r.1
@@ -345,37 +431,29 @@ pub fn parse(
             "use lab units (…_mm, …_g) or reduced units (…_sigma, …_M) for every column",
         ));
     }
-    let suffix = |q: &str| {
-        if lab {
-            match q {
-                "d" => "diameter_mm",
-                "h" => "height_mm",
-                "m" => "added_mass_g",
-                _ => "apparent_mass_g",
-            }
-        } else {
-            match q {
-                "d" => "diameter_sigma",
-                "h" => "height_sigma",
-                "m" => "added_mass_M",
-                _ => "apparent_mass_M",
-            }
-        }
-    };
-    if !cols.contains_key(&Quantity::ApparentMass) {
-        return Err(Error::input(
-            at(hline),
-            format!("missing column '{}'", suffix("ma")),
+    let lab = lab_col.is_some();
+    if lab_col.is_none() && red_col.is_none() {
+        return Err(t.layout_error(
+            &LAYOUTS,
+            "the header matches no accepted layout (no column with a known name and unit)",
             FORMAT_HINT,
         ));
     }
-    if !cols.contains_key(&Quantity::Height) && !cols.contains_key(&Quantity::AddedMass) {
-        return Err(Error::input(
-            at(hline),
-            format!(
+    let has = |q: Quantity| cols.contains_key(&q);
+    if !has(Quantity::ApparentMass) {
+        return Err(t.layout_error(
+            &LAYOUTS,
+            &format!("missing column '{}'", doc_name(Quantity::ApparentMass, lab)),
+            FORMAT_HINT,
+        ));
+    }
+    if !has(Quantity::Height) && !has(Quantity::AddedMass) {
+        return Err(t.layout_error(
+            &LAYOUTS,
+            &format!(
                 "missing columns '{}' and '{}': need at least one of them",
-                suffix("h"),
-                suffix("m")
+                doc_name(Quantity::Height, lab),
+                doc_name(Quantity::AddedMass, lab)
             ),
             FORMAT_HINT,
         ));
@@ -383,7 +461,7 @@ pub fn parse(
     let grain = if lab {
         Some(opts.grain.ok_or_else(|| {
             Error::input(
-                at(hline),
+                &hat,
                 "readings are in lab units (mm, g) but no grain is known to convert them",
                 "give --grain-diameter-mm and --grain-mass-mg, or a --model file with a [grain] section",
             )
@@ -391,18 +469,11 @@ pub fn parse(
     } else {
         None
     };
-    if !ignored.is_empty() {
-        out.notes.push(format!(
-            "{origin}: columns not used by the fit: {}",
-            ignored.join(", ")
-        ));
-    }
-
     // File-level geometry and diameter (comment, then flag; they must agree).
-    let file_geometry = match (comment_geometry, opts.geometry) {
+    let geometry = match (s.geometry, opts.geometry) {
         (Some((c, line)), Some(f)) if c != f => {
             return Err(Error::input(
-                at(line),
+                t.at(line),
                 format!("comment says geometry={c} but --geometry {f}"),
                 "drop --geometry or make it agree with the file",
             ))
@@ -410,10 +481,10 @@ pub fn parse(
         (Some((c, _)), _) => Some(c),
         (None, f) => f,
     };
-    let file_diameter = match (comment_diameter, opts.diameter) {
+    let diameter = match (s.diameter, opts.diameter) {
         (Some((c, line)), Some(f)) if (c - f).abs() > 1e-9 * c.max(1.0) => {
             return Err(Error::input(
-                at(line),
+                t.at(line),
                 format!("comment says diameter_sigma={c} but --diameter {f}"),
                 "drop --diameter or make it agree with the file",
             ))
@@ -421,182 +492,206 @@ pub fn parse(
         (Some((c, _)), _) => Some(c),
         (None, f) => f,
     };
-    if !cols.contains_key(&Quantity::Diameter) && file_diameter.is_none() {
+    if !has(Quantity::Diameter) && diameter.is_none() {
         return Err(Error::input(
-            at(hline),
+            &hat,
             format!(
-                "no '{}' column and no '# geometry=… diameter_sigma=…' comment: the column size is unknown",
-                suffix("d")
+                "no '{}' column and no '# geometry=… diameter_sigma=…' comment: the column size is unknown (columns seen: {})",
+                doc_name(Quantity::Diameter, lab),
+                t.columns_seen()
             ),
-            "add the column, or pass --diameter SIZE (in σ)",
+            "add the column, or pass --diameter SIZE (in σ) or --diameter-mm SIZE",
         ));
     }
-    if rows.is_empty() {
+    if t.rows.is_empty() {
         return Err(Error::input(
-            at(hline),
+            &hat,
             "the file has a header but no readings",
             FORMAT_HINT,
         ));
     }
+    Ok(Header {
+        cols: cols.into_iter().map(|(q, (j, n, _))| (q, (j, n))).collect(),
+        lab,
+        grain,
+        ignored,
+        geometry,
+        diameter,
+    })
+}
 
-    let ncols = names.len();
-    let mut order: Vec<String> = Vec::new();
-    let mut by_name: BTreeMap<String, Series> = BTreeMap::new();
-    let mut any_height_derived = false;
-    let mut any_mass_derived = false;
-    for (line, cells) in rows {
-        if cells.len() != ncols {
-            return Err(Error::input(
-                at(line),
-                format!(
-                    "expected {ncols} fields as in the header (line {hline}), found {}",
-                    cells.len()
-                ),
-                "every row needs one value per header column, separated by commas",
-            ));
-        }
-        let num =
-            |q: Quantity, min_excl: Option<f64>, min_incl: Option<f64>| -> Result<Option<f64>> {
-                let Some((j, _, name)) = cols.get(&q) else {
-                    return Ok(None);
-                };
-                let cell = &cells[*j];
-                let loc = format!("{}, column '{name}'", at(line));
-                if cell.is_empty() {
-                    return Err(Error::input(
-                        loc,
-                        "empty value",
-                        "every reading needs a number here",
-                    ));
-                }
-                let v: f64 = cell.parse().map_err(|_| {
-                    Error::input(
-                        loc.clone(),
-                        format!("'{cell}' is not a number"),
-                        "write a decimal number, e.g. 12.5",
-                    )
-                })?;
-                if !v.is_finite() {
-                    return Err(Error::input(
-                        loc,
-                        format!("'{cell}' is not a finite number"),
-                        "NaN and infinities are not readings; remove the row or fix the value",
-                    ));
-                }
-                if let Some(m) = min_excl {
-                    if v <= m {
-                        return Err(Error::input(
-                            loc,
-                            format!("value {v} must be > {m}"),
-                            "masses, heights, diameters and std must be positive",
-                        ));
-                    }
-                }
-                if let Some(m) = min_incl {
-                    if v < m {
-                        return Err(Error::input(
-                            loc,
-                            format!("value {v} is negative"),
-                            "masses must be >= 0",
-                        ));
-                    }
-                }
-                Ok(Some(v))
+/// Step 3: one checked reading, converted to σ and M.
+#[derive(Debug, Clone)]
+pub struct RowReading {
+    /// 1-based line.
+    pub line: usize,
+    /// The `series` cell, if the file has that column.
+    pub series: Option<String>,
+    /// The column.
+    pub column: Column,
+    /// The reading (height and added mass derived with φ when missing).
+    pub point: Point,
+    /// The row's fields as written (for the duplicate check).
+    pub fields: Vec<String>,
+}
+
+/// Step 3: every row checked and converted (errors name `file:line, column`).
+pub fn rows(s: &Scanned, h: &Header, opts: &ReadOptions) -> Result<Vec<RowReading>> {
+    let t = &s.table;
+    t.check_field_counts()?;
+    let mut out = Vec::with_capacity(t.rows.len());
+    let conv_len = |v: f64| h.grain.map(|g| g.mm_to_sigma(v)).unwrap_or(v);
+    let conv_mass = |v: f64| h.grain.map(|g| g.g_to_m(v)).unwrap_or(v);
+    for r in &t.rows {
+        let line = r.line;
+        let loc = |name: &str| format!("{}, column '{name}'", t.at(line));
+        // A value of quantity q: None when the column is absent; errors name the column.
+        let num = |q: Quantity, positive: bool| -> Result<Option<f64>> {
+            let Some((j, name)) = h.col(q) else {
+                return Ok(None);
             };
-        let geometry = match cols.get(&Quantity::Geometry) {
-            Some((j, _, name)) => cells[*j].parse::<Geometry>().map_err(|_| {
+            let v = csv::parse_number(&r.fields[j], &loc(name))?;
+            if positive && v <= 0.0 {
+                return Err(Error::input(
+                    loc(name),
+                    format!("value {v} must be > 0"),
+                    "masses, heights, diameters and std must be positive",
+                ));
+            }
+            if v < 0.0 {
+                return Err(Error::input(
+                    loc(name),
+                    format!("value {v} is negative"),
+                    "masses and heights must be >= 0",
+                ));
+            }
+            Ok(Some(v))
+        };
+        let geometry = match h.col(Quantity::Geometry) {
+            Some((j, name)) => r.fields[j].parse::<Geometry>().map_err(|_| {
                 Error::input(
-                    format!("{}, column '{name}'", at(line)),
-                    format!("unknown geometry '{}'", cells[*j]),
+                    loc(name),
+                    format!("unknown geometry '{}'", r.fields[j]),
                     "allowed: cylinder, slot, square",
                 )
             })?,
-            None => file_geometry.unwrap_or_default(),
+            None => h.geometry.unwrap_or_default(),
         };
-        let conv_len = |v: f64| grain.map(|g| g.mm_to_sigma(v)).unwrap_or(v);
-        let conv_mass = |v: f64| grain.map(|g| g.g_to_m(v)).unwrap_or(v);
-        let size = match num(Quantity::Diameter, Some(0.0), None)? {
+        let size = match num(Quantity::Diameter, true)? {
             Some(d) => conv_len(d),
-            None => file_diameter.unwrap_or(f64::NAN),
+            None => h.diameter.unwrap_or(f64::NAN),
         };
         let column = Column::new(geometry, size)
-            .map_err(|e| Error::input(at(line), e.to_string(), "column size must be > 0"))?;
+            .map_err(|e| Error::input(t.at(line), e.to_string(), "column size must be > 0"))?;
         let rho_a = column.bulk_density(opts.phi) * column.area();
-        let h = num(Quantity::Height, None, Some(0.0))?.map(conv_len);
-        let m = num(Quantity::AddedMass, Some(0.0), None)?.map(conv_mass);
-        let ma = conv_mass(num(Quantity::ApparentMass, None, Some(0.0))?.unwrap_or(f64::NAN));
-        let std = num(Quantity::ApparentStd, Some(0.0), None)?.map(conv_mass);
-        let (height, added_mass) = match (h, m) {
-            (Some(h), Some(m)) => (h, m),
-            (None, Some(m)) => {
-                any_height_derived = true;
-                (m / rho_a, m)
-            }
-            (Some(h), None) => {
-                any_mass_derived = true;
-                (h, rho_a * h)
-            }
+        let height = num(Quantity::Height, false)?.map(conv_len);
+        let mass = num(Quantity::AddedMass, true)?.map(conv_mass);
+        let ma = num(Quantity::ApparentMass, false)?
+            .map(conv_mass)
+            .expect("header check guarantees the apparent mass column");
+        let std = num(Quantity::ApparentStd, true)?.map(conv_mass);
+        let (height, added_mass) = match (height, mass) {
+            (Some(hh), Some(m)) => (hh, m),
+            (None, Some(m)) => (m / rho_a, m),
+            (Some(hh), None) => (hh, rho_a * hh),
             (None, None) => unreachable!("header check guarantees one of them"),
         };
         if height <= 0.0 {
-            let name = cols
-                .get(&Quantity::Height)
-                .map(|c| c.2.clone())
-                .unwrap_or_else(|| suffix("h").into());
             return Err(Error::input(
-                format!("{}, column '{name}'", at(line)),
+                loc(&h.name(Quantity::Height)),
                 "height must be > 0 (m_a/m is undefined at h = 0)",
                 "drop the empty-column reading or fix the value",
             ));
         }
-        let name = match cols.get(&Quantity::Series) {
-            Some((j, _, sname)) => {
-                if cells[*j].is_empty() {
+        let series = match h.col(Quantity::Series) {
+            Some((j, name)) => {
+                if r.fields[j].is_empty() {
                     return Err(Error::input(
-                        format!("{}, column '{sname}'", at(line)),
+                        loc(name),
                         "empty series name",
                         "give every row a series name",
                     ));
                 }
-                cells[*j].clone()
+                Some(r.fields[j].clone())
             }
+            None => None,
+        };
+        out.push(RowReading {
+            line,
+            series,
+            column,
+            point: Point {
+                height,
+                added_mass,
+                apparent_mass: ma,
+                std,
+                line,
+            },
+            fields: r.fields.clone(),
+        });
+    }
+    Ok(out)
+}
+
+/// Step 4: readings grouped into series (a series is one column), with notes and warnings.
+pub fn group(
+    s: &Scanned,
+    h: &Header,
+    rows: Vec<RowReading>,
+    opts: &ReadOptions,
+    file_stem: Option<&str>,
+) -> Result<Readings> {
+    let t = &s.table;
+    let origin = t.origin.as_str();
+    let mut out = Readings::default();
+    out.provenance.extend(s.provenance.clone());
+    if !h.ignored.is_empty() {
+        out.notes.push(format!(
+            "{origin}: columns not used by the fit: {}",
+            h.ignored.join(", ")
+        ));
+    }
+    let size_name = |c: &Column| match h.grain {
+        Some(g) => format!("{}mm", fmt_size(g.sigma_to_mm(c.size))),
+        None => fmt_size(c.size),
+    };
+    let mut order: Vec<String> = Vec::new();
+    let mut by_name: BTreeMap<String, Series> = BTreeMap::new();
+    let mut first_seen: BTreeMap<Vec<String>, usize> = BTreeMap::new();
+    for r in rows {
+        warn_row(&mut out.warnings, t, h, &r, &mut first_seen);
+        let name = match r.series {
+            Some(n) => n,
             None => match file_stem {
-                Some(s) if file_diameter.is_some() && !cols.contains_key(&Quantity::Diameter) => {
-                    s.to_string()
+                Some(st) if h.diameter.is_some() && h.col(Quantity::Diameter).is_none() => {
+                    st.to_string()
                 }
-                Some(s) => format!("{s}:D={}", fmt_size(size)),
-                None => format!("D={}", fmt_size(size)),
+                Some(st) => format!("{st}:D={}", size_name(&r.column)),
+                None => format!("D={}", size_name(&r.column)),
             },
         };
-        let point = Point {
-            height,
-            added_mass,
-            apparent_mass: ma,
-            std,
-            line,
-        };
         match by_name.get_mut(&name) {
-            Some(s) => {
-                if s.column != column {
-                    let dcol = cols
-                        .get(&Quantity::Diameter)
-                        .or(cols.get(&Quantity::Geometry))
-                        .map(|c| c.2.clone())
-                        .unwrap_or_else(|| suffix("d").into());
+            Some(ser) => {
+                if ser.column != r.column {
+                    let dcol = h
+                        .col(Quantity::Diameter)
+                        .or(h.col(Quantity::Geometry))
+                        .map(|c| c.1.to_string())
+                        .unwrap_or_else(|| doc_name(Quantity::Diameter, h.lab).into());
                     return Err(Error::input(
-                        format!("{}, column '{dcol}'", at(line)),
+                        format!("{}, column '{dcol}'", t.at(r.line)),
                         format!(
                             "series '{name}' changes column: {} {} here, {} {} at line {}",
-                            column.geometry,
-                            fmt_size(column.size),
-                            s.column.geometry,
-                            fmt_size(s.column.size),
-                            s.points[0].line
+                            r.column.geometry,
+                            size_name(&r.column),
+                            ser.column.geometry,
+                            size_name(&ser.column),
+                            ser.points[0].line
                         ),
                         "one series is one column: give each diameter its own series name",
                     ));
                 }
-                s.points.push(point);
+                ser.points.push(r.point);
             }
             None => {
                 order.push(name.clone());
@@ -604,38 +699,115 @@ pub fn parse(
                     name.clone(),
                     Series {
                         name,
-                        column,
-                        points: vec![point],
+                        column: r.column,
+                        points: vec![r.point],
                         source: origin.to_string(),
-                        heights_derived: false,
-                        masses_derived: false,
+                        heights_derived: h.col(Quantity::Height).is_none(),
+                        masses_derived: h.col(Quantity::AddedMass).is_none(),
+                        grain: h.grain,
                     },
                 );
             }
         }
     }
-    if cols.contains_key(&Quantity::ApparentStd) {
-        // A std column must be complete (checked per row above); nothing to do.
-    }
     for n in order {
-        let mut s = by_name.remove(&n).expect("series recorded");
-        s.heights_derived = any_height_derived;
-        s.masses_derived = any_mass_derived;
-        out.series.push(s);
+        let ser = by_name.remove(&n).expect("series recorded");
+        if !ser.heights_derived && !ser.masses_derived {
+            warn_packing(&mut out.warnings, t, h, &ser);
+        }
+        out.series.push(ser);
     }
-    if any_height_derived {
+    if h.col(Quantity::Height).is_none() {
         out.notes.push(format!(
             "{origin}: no height column: heights derived from added masses as h = m/(ρA) with φ = {}",
             opts.phi
         ));
     }
-    if any_mass_derived {
+    if h.col(Quantity::AddedMass).is_none() {
         out.notes.push(format!(
             "{origin}: no added-mass column: added masses derived from heights as m = ρAh with φ = {}",
             opts.phi
         ));
     }
     Ok(out)
+}
+
+/// Largest column a reading may plausibly come from: 1 m.
+const MAX_DIAMETER_MM: f64 = 1000.0;
+
+/// Warnings on one row: an exact repeat of an earlier row, a column wider than 1 m or
+/// narrower than a grain, a reading above ten times the added mass.
+fn warn_row(
+    w: &mut Vec<String>,
+    t: &Table,
+    h: &Header,
+    r: &RowReading,
+    first_seen: &mut BTreeMap<Vec<String>, usize>,
+) {
+    let at = t.at(r.line);
+    if let Some(prev) = first_seen.get(&r.fields) {
+        w.push(format!(
+            "{at}: same values as line {prev} (duplicate row?); both are used"
+        ));
+    } else {
+        first_seen.insert(r.fields.clone(), r.line);
+    }
+    let size = r.column.size;
+    match h.grain {
+        Some(g) if g.sigma_to_mm(size) > MAX_DIAMETER_MM => w.push(format!(
+            "{at}: diameter {} mm is above 1 m: is the unit right (mm)?",
+            fmt_num(g.sigma_to_mm(size))
+        )),
+        None if size > 1e4 => w.push(format!(
+            "{at}: diameter {} σ is wider than 10⁴ grains: is the unit right (σ)?",
+            fmt_num(size)
+        )),
+        _ => {}
+    }
+    if size < 1.0 {
+        w.push(format!(
+            "{at}: the column ({} σ) is narrower than one grain: is the unit right?",
+            fmt_size(size)
+        ));
+    }
+    let p = &r.point;
+    if p.apparent_mass > 10.0 * p.added_mass {
+        let (ma, m, unit) = match h.grain {
+            Some(g) => (g.m_to_g(p.apparent_mass), g.m_to_g(p.added_mass), "g"),
+            None => (p.apparent_mass, p.added_mass, "M"),
+        };
+        w.push(format!(
+            "{at}: apparent mass {} {unit} is more than ten times the added mass {} {unit}",
+            fmt_num(ma),
+            fmt_num(m)
+        ));
+    }
+}
+
+/// Warning when heights and added masses imply a packing fraction no grains can have (checked
+/// on the fullest reading of a series: a units slip such as kg for g or cm for mm shows here).
+fn warn_packing(w: &mut Vec<String>, t: &Table, h: &Header, s: &Series) {
+    let Some(p) = s.points.iter().max_by(|a, b| a.height.total_cmp(&b.height)) else {
+        return;
+    };
+    let phi = p.added_mass / (s.column.bulk_density(1.0) * s.column.area() * p.height);
+    if !(0.15..=1.05).contains(&phi) {
+        w.push(format!(
+            "{}: added mass and height give a packing fraction φ = {} for series '{}'{}: are the units right?",
+            t.at(p.line),
+            fmt_num(phi),
+            s.name,
+            if h.lab { " (lab units: mm and g, with the grain)" } else { "" }
+        ));
+    }
+}
+
+fn fmt_num(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+        format!("{v:.3e}")
+    } else {
+        fmt_size(v)
+    }
 }
 
 /// A column size for names and messages: at most 3 decimals, no trailing zeros.
@@ -690,6 +862,62 @@ mod tests {
         let p = r.series[0].points[0];
         assert!((p.height - 10.0).abs() < 1e-12);
         assert!((p.added_mass - 10.0).abs() < 1e-9);
+        assert_eq!(r.grain(), Some(Grain::PAPER));
+    }
+
+    #[test]
+    fn spreadsheet_exports_read_as_they_are() {
+        let o = ReadOptions {
+            grain: Some(Grain::PAPER),
+            ..opts()
+        };
+        // Semicolons, quotes, unit in brackets, BOM, CRLF, a trailing delimiter.
+        let t = "\u{feff}\"Diameter (mm)\";\"height (mm)\";added_mass_g;apparent mass [g];\r\n49.1;59.4;1.126;1.0;\r\n";
+        let r = parse(t, "x.csv", &o, None).unwrap();
+        assert_eq!(r.series[0].name, "D=49.1mm");
+        assert!((r.series[0].points[0].height - 10.0).abs() < 1e-12);
+        let t = "sep=,\ndiameter_mm,height_mm,added_mass_g,apparent_mass_g\n49.1,59.4,1.126,1.0\n";
+        assert_eq!(parse(t, "x.csv", &o, None).unwrap().len(), 1);
+    }
+
+    #[test]
+    fn unknown_header_lists_what_it_saw_and_what_it_accepts() {
+        let t = "D;h;m;ma\n8;1;1;1\n";
+        let e = parse(t, "h.csv", &opts(), None).unwrap_err().to_string();
+        assert!(
+            e.starts_with("h.csv:1: the header matches no accepted layout"),
+            "{e}"
+        );
+        assert!(
+            e.contains("columns seen: 'D', 'h', 'm', 'ma' (separated by ';'"),
+            "{e}"
+        );
+        assert!(
+            e.contains("lab units (mm, g): diameter_mm, apparent_mass_g"),
+            "{e}"
+        );
+        assert!(e.contains("reduced units (σ, M)"), "{e}");
+    }
+
+    #[test]
+    fn duplicates_and_implausible_values_warn_with_the_line() {
+        let o = ReadOptions {
+            grain: Some(Grain::PAPER),
+            ..opts()
+        };
+        let t = "series,diameter_mm,height_mm,added_mass_g,apparent_mass_g\nA,49.1,59.4,1.126,1.0\nA,49.1,59.4,1.126,1.0\nB,1e9,59.4,1.126,1e12\n";
+        let r = parse(t, "w.csv", &o, None).unwrap();
+        let w = r.warnings.join("\n");
+        assert!(w.contains("w.csv:3: same values as line 2"), "{w}");
+        assert!(
+            w.contains("w.csv:4: diameter 1.000e9 mm is above 1 m"),
+            "{w}"
+        );
+        assert!(
+            w.contains("w.csv:4: apparent mass 1.000e12 g is more than ten times"),
+            "{w}"
+        );
+        assert!(w.contains("packing fraction"), "{w}");
     }
 
     #[test]

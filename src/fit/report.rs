@@ -3,7 +3,9 @@
 
 use super::compare::Row;
 use super::fitter::FitResult;
+use super::problem::Weights;
 use super::readings::{fmt_size, Readings};
+use crate::units::{Dimension, Grain};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -16,6 +18,9 @@ pub struct SeriesInfo {
     pub geometry: String,
     /// Size (σ).
     pub size: f64,
+    /// Size in mm (lab-unit readings only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub size_mm: Option<f64>,
     /// Readings.
     pub n: usize,
     /// Source file.
@@ -46,12 +51,23 @@ pub struct Report {
     pub provenance: Vec<String>,
     /// What the reader derived or ignored.
     pub notes: Vec<String>,
+    /// Suspicious input (duplicate rows, implausible values), `file:line: ...`.
+    pub warnings: Vec<String>,
     /// The series.
     pub series: Vec<SeriesInfo>,
     /// Total readings.
     pub n_readings: usize,
-    /// Weighted by the readings' std.
+    /// Every reading has a std.
     pub weighted: bool,
+    /// How the residuals were weighted: relative, absolute or column.
+    pub weights: Weights,
+    /// The weighting in words.
+    pub weights_text: String,
+    /// `lab` when readings came in mm and g (values are then also given in lab units, with
+    /// `value_lab`, `se_lab`, `unit_lab`), else `reduced`.
+    pub units: &'static str,
+    /// The grain of lab-unit readings.
+    pub grain: Option<Grain>,
     /// Loss name and f_scale.
     pub loss: super::loss::Loss,
     /// Solver settings.
@@ -75,6 +91,7 @@ impl Report {
                 name: s.name.clone(),
                 geometry: s.column.geometry.to_string(),
                 size: s.column.size,
+                size_mm: s.grain.map(|g| g.sigma_to_mm(s.column.size)),
                 n: s.points.len(),
                 source: s.source.clone(),
                 heights_derived: s.heights_derived,
@@ -99,17 +116,13 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
     let o = &f.outcome;
     let _ = writeln!(
         s,
-        "law {}: χ² = {}, reduced χ² = {} (n = {}, p = {}{}), {}",
+        "law {}: χ² = {}, reduced χ² = {} (n = {}, p = {}, {}), {}",
         f.law.name(),
         num(o.chi2),
         num(f.reduced_chi2),
         f.n,
         f.p,
-        if f.weighted {
-            ", weighted"
-        } else {
-            ", errors scaled by reduced χ²"
-        },
+        f.weights.describe(),
         if o.converged {
             "converged"
         } else {
@@ -121,6 +134,31 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         "  solver: {} Nelder–Mead + {} Levenberg–Marquardt iterations, {} cost evaluations, {:.3} s",
         o.nm_iterations, o.lm_iterations, o.cost_evaluations, o.seconds
     );
+    if f.weights != Weights::Column {
+        let _ = writeln!(
+            s,
+            "  residual scatter: {}",
+            super::job::scatter_text(f, f.grain)
+        );
+    }
+    let lab = |name: &str, v: f64, se: Option<f64>| -> String {
+        match f.grain {
+            Some(g) => {
+                let d = Dimension::of(name);
+                match d {
+                    Dimension::None => String::new(),
+                    _ => format!(
+                        "{} ± {} {}",
+                        num(g.to_lab(d, v)),
+                        se.map(|e| num(g.to_lab(d, e)))
+                            .unwrap_or_else(|| "—".into()),
+                        d.lab_unit()
+                    ),
+                }
+            }
+            None => String::new(),
+        }
+    };
     if !f.params.is_empty() {
         let w = f
             .params
@@ -131,8 +169,16 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
             .max(9);
         let _ = writeln!(
             s,
-            "  {:w$}  {:>12}  {:>11}  {:>8}  flags / bootstrap 68%",
-            "parameter", "value", "std.error", "rel.err"
+            "  {:w$}  {:>12}  {:>11}  {:>8}  {}flags / bootstrap 68%",
+            "parameter",
+            "value",
+            "std.error",
+            "rel.err",
+            if f.grain.is_some() {
+                format!("{:<24}", "lab units")
+            } else {
+                String::new()
+            }
         );
         for p in &f.params {
             let mut extra = p.flags.join("; ");
@@ -151,11 +197,16 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
             };
             let _ = writeln!(
                 s,
-                "  {:w$}  {:>12}  {:>11}  {:>8}  {}",
+                "  {:w$}  {:>12}  {:>11}  {:>8}  {}{}",
                 p.label,
                 num(p.value),
                 num(p.se),
                 rel,
+                if f.grain.is_some() {
+                    format!("{:<24}", lab(&p.name, p.value, Some(p.se)))
+                } else {
+                    String::new()
+                },
                 extra
             );
         }
@@ -193,13 +244,19 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         let _ = writeln!(s, "  derived (propagated std.error):");
         for d in &f.derived {
             let se = d.se.map(num).unwrap_or_else(|| "—".into());
+            let l = lab(&d.name, d.value, d.se);
             let _ = writeln!(
                 s,
-                "    {:<18} {:<14} {:>12} ± {}",
+                "    {:<18} {:<14} {:>12} ± {:<12}{}",
                 d.name,
                 d.series,
                 num(d.value),
-                se
+                se,
+                if l.is_empty() {
+                    String::new()
+                } else {
+                    format!(" = {l}")
+                }
             );
         }
     }
@@ -235,25 +292,38 @@ pub fn data_header(r: &Readings) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "readings: {} series, {} readings{}",
+        "readings: {} series, {} readings, {}{}",
         r.series.len(),
         r.len(),
-        if r.weighted() {
-            ", weighted by apparent_mass_std"
+        if r.has_std() {
+            "with a std column"
         } else {
-            ", no std column (unweighted)"
+            "no std column"
+        },
+        match r.grain() {
+            Some(g) => format!(
+                "; lab units (grain σ = {} mm, M = {} mg): results in σ, M and in mm, g",
+                g.diameter_mm, g.mass_mg
+            ),
+            None => String::new(),
         }
     );
     for p in &r.provenance {
         let _ = writeln!(s, "  {p}");
     }
     for ser in &r.series {
+        let mm = |v: f64| match ser.grain {
+            Some(g) => format!(" ({} mm)", fmt_size(g.sigma_to_mm(v))),
+            None => String::new(),
+        };
+        let hmax = ser.points.iter().map(|p| p.height).fold(0.0, f64::max);
         let _ = writeln!(
             s,
-            "  {:<14} {} {}σ, {} readings, h = {}…{}σ",
+            "  {:<14} {} {}σ{}, {} readings, h = {}…{}σ{}",
             ser.name,
             ser.column.geometry,
             fmt_size(ser.column.size),
+            mm(ser.column.size),
             ser.points.len(),
             fmt_size(
                 ser.points
@@ -261,7 +331,8 @@ pub fn data_header(r: &Readings) -> String {
                     .map(|p| p.height)
                     .fold(f64::INFINITY, f64::min)
             ),
-            fmt_size(ser.points.iter().map(|p| p.height).fold(0.0, f64::max)),
+            fmt_size(hmax),
+            mm(hmax),
         );
     }
     for n in &r.notes {

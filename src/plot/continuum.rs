@@ -1,8 +1,7 @@
 //! Figures of the continuum model: m_a/m vs h for several D (paper Fig. 1c/2a analogue), the
 //! characteristic heights h_a, h*, h_d vs D (Fig. 1d/2b), and the 1/D law (Fig. 4).
 
-use crate::cli::predict::build_model;
-use crate::continuum::Solver;
+use crate::continuum::{load_and_build, ModelSpec, Solver};
 use crate::error::Result;
 use crate::plot::xy::{Mark, Series, XyPlot};
 use std::path::Path;
@@ -13,7 +12,13 @@ pub fn ratio_curves(model: &Path, diameters: &[f64], h_max: f64, out: &Path) -> 
     let mut name = String::new();
     let mut p = XyPlot::new("", "filling height h / σ", "m_a / m");
     for (i, &d) in diameters.iter().enumerate() {
-        let b = build_model(model, d, None, &[])?;
+        let b = load_and_build(
+            model,
+            &ModelSpec {
+                size: d,
+                ..ModelSpec::default()
+            },
+        )?;
         name = b.file.name.clone();
         let r = b.model.ratio(&hs, &Solver::default())?;
         p.series.push(Series::new(
@@ -35,7 +40,13 @@ pub fn characteristic_heights(model: &Path, diameters: &[f64], out: &Path) -> Re
     let mut hd = Vec::new();
     let mut name = String::new();
     for &d in diameters {
-        let b = build_model(model, d, None, &[])?;
+        let b = load_and_build(
+            model,
+            &ModelSpec {
+                size: d,
+                ..ModelSpec::default()
+            },
+        )?;
         name = b.file.name.clone();
         let s = b.model.summary(&Solver::default())?;
         if s.excess > 0.0 {

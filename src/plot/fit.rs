@@ -1,7 +1,7 @@
 //! The fit figure: readings m_a/m vs h with error bars, the fitted curve per series, the
 //! m_a = m line, and a residual panel (weighted residuals vs h).
 
-use super::style::{render_svg, SIZE};
+use super::style::{svg_string, SIZE};
 use super::xy::{Mark, Series, XyPlot};
 use crate::error::Result;
 use std::path::Path;
@@ -20,15 +20,26 @@ pub struct FitPanelSeries {
 }
 
 /// Writes the two-panel figure to `path`; `title` names the law, `residual_label` the
-/// residual's units.
+/// residual's units (heights in σ).
 pub fn fit_figure(
     path: impl AsRef<Path>,
     title: &str,
     series: &[FitPanelSeries],
     residual_label: &str,
 ) -> Result<()> {
-    let mut top = XyPlot::new(title, "filling height h (σ)", "m_a / m");
-    let mut bottom = XyPlot::new("", "filling height h (σ)", residual_label);
+    let svg = fit_figure_svg(title, "filling height h (σ)", series, residual_label)?;
+    crate::io::write_atomic(path, svg.as_bytes())
+}
+
+/// The two-panel figure as SVG text; `x_label` names the height axis and its unit.
+pub fn fit_figure_svg(
+    title: &str,
+    x_label: &str,
+    series: &[FitPanelSeries],
+    residual_label: &str,
+) -> Result<String> {
+    let mut top = XyPlot::new(title, x_label, "m_a / m");
+    let mut bottom = XyPlot::new("", x_label, residual_label);
     top.h_lines.push((1.0, "m_a = m".into()));
     bottom.h_lines.push((0.0, String::new()));
     bottom.legend_upper = true;
@@ -65,7 +76,7 @@ pub fn fit_figure(
     top.y_range = Some((lo - 0.05 * span, hi + 0.45 * span));
     bottom.x_range = top.x_range;
     let size = (SIZE.0, SIZE.1 + 260);
-    render_svg(path, size, |root| {
+    svg_string(size, |root| {
         let (a, b) = root.split_vertically(SIZE.1 as i32);
         top.draw_into(&a)?;
         bottom.draw_into(&b)

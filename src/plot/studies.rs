@@ -1,4 +1,4 @@
-//! Figures of the 2D studies (issue 5), rebuilt from the shipped data in `data/dem2d/`
+//! Figures of the 2D studies, rebuilt from the shipped data in `data/dem2d/`
 //! (all of it simulated with the 2D DEM): the wedge displacement field (paper Figs. 3b/4b),
 //! the wall-slip decomposition, m_a/m vs h per W (2a), characteristic heights vs W (2b), force
 //! networks (2c/d), ⟨F_w⟩ vs depth (3a), one disk's wall force as it is buried (3c),
@@ -11,21 +11,17 @@ use crate::plot::xy::{Mark, Series, XyPlot};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
+/// Header and rows of a study CSV, through the crate's CSV reader (every row has as many
+/// fields as the header).
 fn csv_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
-    let t = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let mut lines = t
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
-    let head: Vec<String> = lines
-        .next()
-        .unwrap_or("")
-        .split(',')
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
-    Ok((head, rows))
+    let t = csv_table(path)?;
+    Ok((t.header, t.rows.into_iter().map(|r| r.fields).collect()))
+}
+
+fn csv_table(path: &Path) -> Result<crate::io::csv::Table> {
+    let t = crate::io::csv::read(path)?;
+    t.check_field_counts()?;
+    Ok(t)
 }
 
 fn col(head: &[String], name: &str, path: &Path) -> Result<usize> {
@@ -45,8 +41,9 @@ fn f(s: &str) -> f64 {
 /// The wedge test: disks to scale, the added one shaded, displacement arrows ×10⁵; risen wall
 /// disks and their wedges outlined (paper Figs. 3b/4b).
 pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
-    let (h, rows) = csv_rows(csv)?;
-    let ix = |n: &str| col(&h, n, csv);
+    let table = csv_table(csv)?;
+    let (h, rows) = (&table.header, &table.rows);
+    let ix = |n: &str| col(h, n, csv);
     let (cx, cy, cr, cdx, cdy, crole) = (
         ix("x")?,
         ix("y")?,
@@ -57,6 +54,7 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
     );
     let disks: Vec<(f64, f64, f64, f64, f64, String)> = rows
         .iter()
+        .map(|r| &r.fields)
         .map(|r| {
             (
                 f(&r[cx]),
@@ -68,10 +66,10 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
             )
         })
         .collect();
-    let text = std::fs::read_to_string(csv).map_err(|e| Error::io(csv, e))?;
-    let w = text
-        .lines()
-        .find_map(|l| l.strip_prefix("# width_sigma="))
+    let w = table
+        .comments
+        .iter()
+        .find_map(|c| c.text.strip_prefix("width_sigma="))
         .and_then(|v| v.trim().parse::<f64>().ok())
         .unwrap_or_else(|| disks.iter().map(|d| d.0 + d.2).fold(0.0, f64::max));
     let top = disks.iter().map(|d| d.1 + d.2).fold(0.0, f64::max);
@@ -315,14 +313,8 @@ pub fn network_figure(run: &Path, title: &str, svg: &Path) -> Result<()> {
     let (disks, links) = network::read(run)?;
     let thr = network::threshold(&links, 0.05);
     let fmax = links.iter().map(|l| l.f).fold(1e-300, f64::max);
-    let (_, ins) = crate::dem::studies::profiles::read_deposit(&run.join("deposit.csv"))?;
-    let w = {
-        let t = std::fs::read_to_string(run.join("deposit.csv")).map_err(|e| Error::io(run, e))?;
-        t.lines()
-            .find_map(|l| l.split("diameter_sigma=").nth(1))
-            .and_then(|v| v.trim().parse::<f64>().ok())
-            .unwrap_or(10.0)
-    };
+    let (w, ins) = crate::dem::studies::profiles::read_deposit(&run.join("deposit.csv"))?;
+    let w = if w.is_finite() { w } else { 10.0 };
     let top = ins.last().map(|r| r.height).unwrap_or(10.0);
     let (x0, x1, y0, y1) = (-0.5, w + 0.5, -0.5, top + 0.5 + 3.0);
     let pw = 360.0;

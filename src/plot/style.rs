@@ -26,9 +26,19 @@ pub fn color(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
-/// Renders an SVG into a string with `draw`, then writes it atomically to `path`.
-/// `draw` gets the root drawing area already filled white.
+/// Renders an SVG into a string with `draw`, then writes it to `path` (atomically for regular
+/// files, in place for FIFOs and devices). `draw` gets the root drawing area already filled
+/// white.
 pub fn render_svg<F>(path: impl AsRef<Path>, size: (u32, u32), draw: F) -> Result<()>
+where
+    F: FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> std::result::Result<(), String>,
+{
+    let buf = svg_string(size, draw)?;
+    crate::io::write_atomic(path, buf.as_bytes())
+}
+
+/// Renders an SVG into a string with `draw` (the root area is filled white first).
+pub fn svg_string<F>(size: (u32, u32), draw: F) -> Result<String>
 where
     F: FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> std::result::Result<(), String>,
 {
@@ -41,7 +51,7 @@ where
         root.present()
             .map_err(|e| crate::error::Error::runtime(e.to_string()))?;
     }
-    crate::io::write_atomic(path, buf.as_bytes())
+    Ok(buf)
 }
 
 /// Converts any plotters error into the `String` that [`render_svg`] closures return.

@@ -1,7 +1,7 @@
 //! A small, general x–y figure: lines, markers, error bars, reference lines, linear or log axes.
 //! Most of the project's panels are instances of it.
 
-use super::style::{color, e2s, render_svg, FONT, SIZE};
+use super::style::{color, e2s, svg_string, FONT, SIZE};
 use crate::error::Result;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -137,6 +137,11 @@ impl XyPlot {
 
     /// Renders to an SVG file (atomically).
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
+        crate::io::write_atomic(path, self.render()?.as_bytes())
+    }
+
+    /// Renders the figure as SVG text.
+    pub fn render(&self) -> Result<String> {
         let xr = self
             .x_range
             .unwrap_or_else(|| self.data_range(|p| p.0, self.x_log, false));
@@ -151,7 +156,7 @@ impl XyPlot {
                 }
             }
         }
-        render_svg(path, SIZE, |root| match (self.x_log, self.y_log) {
+        svg_string(SIZE, |root| match (self.x_log, self.y_log) {
             (false, false) => self.draw(root, xr.0..xr.1, yr.0..yr.1),
             (true, false) => self.draw(root, (xr.0..xr.1).log_scale(), yr.0..yr.1),
             (false, true) => self.draw(root, xr.0..xr.1, (yr.0..yr.1).log_scale()),

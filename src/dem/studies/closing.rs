@@ -8,18 +8,34 @@ use super::profiles::{self, bin_profile};
 use crate::error::{Error, Result};
 use std::path::Path;
 
+/// The swept values and the seed of a sweep run folder named `key=value,...,seed=S` (the names
+/// `janssen sweep` gives its runs), or None for any other name.
+pub fn run_name(name: &str) -> Option<(Vec<(String, f64)>, u64)> {
+    let mut values = vec![];
+    let mut seed = None;
+    for part in name.split(',') {
+        let (k, v) = part.split_once('=')?;
+        if k == "seed" {
+            seed = v.parse().ok();
+        } else {
+            values.push((k.to_string(), v.parse().ok()?));
+        }
+    }
+    Some((values, seed?))
+}
+
 /// The runs of one width in a sweep folder (`container.width=W,seed=S`), sorted by seed.
 pub fn runs_of_width(sweep: &Path, width: f64) -> Result<Vec<std::path::PathBuf>> {
     let mut v = vec![];
     for e in std::fs::read_dir(sweep).map_err(|e| Error::io(sweep, e))? {
         let e = e.map_err(|e| Error::io(sweep, e))?;
         let name = e.file_name().to_string_lossy().to_string();
-        if let Some(r) = crate::cli::sweep::parse_name(&name) {
-            if r.values.len() == 1
-                && (r.values[0].1 - width).abs() < 1e-9
+        if let Some((values, seed)) = run_name(&name) {
+            if values.len() == 1
+                && (values[0].1 - width).abs() < 1e-9
                 && e.path().join("metrics.json").exists()
             {
-                v.push((r.seed, e.path()));
+                v.push((seed, e.path()));
             }
         }
     }
@@ -32,9 +48,9 @@ pub fn widths(sweep: &Path) -> Result<Vec<f64>> {
     let mut w: Vec<f64> = vec![];
     for e in std::fs::read_dir(sweep).map_err(|e| Error::io(sweep, e))? {
         let e = e.map_err(|e| Error::io(sweep, e))?;
-        if let Some(r) = crate::cli::sweep::parse_name(&e.file_name().to_string_lossy()) {
-            if r.values.len() == 1 && e.path().join("metrics.json").exists() {
-                w.push(r.values[0].1);
+        if let Some((values, _)) = run_name(&e.file_name().to_string_lossy()) {
+            if values.len() == 1 && e.path().join("metrics.json").exists() {
+                w.push(values[0].1);
             }
         }
     }

@@ -1,4 +1,4 @@
-//! The 2D studies of issue 5, built on the engine and its protocols:
+//! The 2D studies, built on the engine and its protocols:
 //!
 //! - [`profiles`]: reading deposition outputs, binning by depth or height, n_c;
 //! - [`closing`]: readings for the continuum fit, φ and n_c(W) measured, n_c fitted;

@@ -1,0 +1,490 @@
+//! A fit from a configuration struct: [`FitJob`] holds what `janssen fit` takes on the command
+//! line (files, law, model file, choices, weights, solver settings), [`FitJob::run`] reads the
+//! files and fits, and [`FitRun`] gives the report, the fitted curves (CSV) and the figure's
+//! data. The CLI and the 2D study (`janssen study` on a width sweep) both fit through here.
+
+use super::compare;
+use super::fitter::{self, FitConfig, FitResult, StartValues};
+use super::loss::Loss;
+use super::models::LawKind;
+use super::problem::{Choices, Weights};
+use super::readings::{self, fmt_size, ReadOptions, Readings};
+use super::report::{Comparison, Report};
+use super::solvers::SolverSettings;
+use crate::continuum::{Geometry, ModelFile, Params};
+use crate::error::{Error, Result};
+use crate::plot::fit::FitPanelSeries;
+use crate::units::Grain;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Everything a fit needs, as plain data (the flags of `janssen fit`).
+#[derive(Debug, Clone)]
+pub struct FitJob {
+    /// Readings files.
+    pub files: Vec<PathBuf>,
+    /// The law (ignored with `compare`).
+    pub law: LawKind,
+    /// Fit all four laws and compare them.
+    pub compare: bool,
+    /// Model file for start values, the fixed φ, a, b and the grain (None: the built-in paper
+    /// simulation set).
+    pub model: Option<ModelFile>,
+    /// Geometry of files that do not say.
+    pub geometry: Option<Geometry>,
+    /// Column size (σ) of files that do not say.
+    pub diameter: Option<f64>,
+    /// The grain for lab units (None: the model file's `[grain]`).
+    pub grain: Option<Grain>,
+    /// Free / fixed / per-series parameters.
+    pub choices: Choices,
+    /// Start values `NAME = VALUE` (model parameters or `z0`).
+    pub starts: Vec<(String, f64)>,
+    /// Residual weights (None: the std column when every reading has one, else relative).
+    pub weights: Option<Weights>,
+    /// Robust loss.
+    pub loss: Loss,
+    /// Global stage and refinement.
+    pub solver: SolverSettings,
+    /// Continuum solver relative tolerance.
+    pub rtol: f64,
+    /// Bootstrap replicates.
+    pub bootstrap: usize,
+    /// Bootstrap seed.
+    pub bootstrap_seed: u64,
+    /// Sizes (σ) at which to predict max(m_a/m) − 1.
+    pub predict_diameters: Vec<f64>,
+}
+
+impl Default for FitJob {
+    fn default() -> Self {
+        FitJob {
+            files: vec![],
+            law: LawKind::Reverse,
+            compare: false,
+            model: None,
+            geometry: None,
+            diameter: None,
+            grain: None,
+            choices: Choices::default(),
+            starts: vec![],
+            weights: None,
+            loss: Loss::default(),
+            solver: SolverSettings {
+                lm_iters: 200,
+                ..SolverSettings::default()
+            },
+            rtol: 1e-10,
+            bootstrap: 0,
+            bootstrap_seed: 1,
+            predict_diameters: vec![],
+        }
+    }
+}
+
+/// A finished [`FitJob`].
+#[derive(Debug, Clone)]
+pub struct FitRun {
+    /// The readings.
+    pub readings: Readings,
+    /// The configuration the fitter ran with.
+    pub config: FitConfig,
+    /// The fits (one, or four with `compare`).
+    pub fits: Vec<FitResult>,
+    /// The comparison table, with `compare`.
+    pub comparison: Option<Comparison>,
+    /// Index in `fits` of the main fit (the preferred law with `compare`).
+    pub main: usize,
+    /// Files read.
+    pub files: Vec<String>,
+    /// Wall-clock seconds (reading and fitting).
+    pub seconds: f64,
+}
+
+impl FitJob {
+    /// Checks the numbers that are not checked elsewhere (tolerances, f_scale, sizes).
+    pub fn validate(&self) -> Result<()> {
+        if !(self.loss.f_scale.is_finite() && self.loss.f_scale > 0.0) {
+            return Err(Error::input("--f-scale", "must be > 0", "e.g. --f-scale 2"));
+        }
+        let ok = |t: f64| t > 0.0 && t < 1e-2;
+        if !(ok(self.rtol) && ok(self.solver.tol)) {
+            return Err(Error::input(
+                "--rtol/--tol",
+                "tolerances must be in (0, 1e-2)",
+                "e.g. --rtol 1e-10",
+            ));
+        }
+        if let Some(d) = self.diameter {
+            if !(d.is_finite() && d > 0.0) {
+                return Err(Error::input(
+                    "--diameter",
+                    format!("{d} is not > 0"),
+                    "column size in σ, e.g. --diameter 10",
+                ));
+            }
+        }
+        if self.predict_diameters.iter().any(|d| d.is_nan() || *d <= 0.0) {
+            return Err(Error::input(
+                "--predict-diameter",
+                "sizes must be > 0",
+                "e.g. --predict-diameter 10,20,40",
+            ));
+        }
+        fitter::check_names(&self.choices)
+    }
+
+    /// The grain: the job's, else the model file's.
+    pub fn grain(&self) -> Option<Grain> {
+        self.grain
+            .or_else(|| self.model.as_ref().and_then(|m| m.grain))
+    }
+
+    /// Start (and fixed) parameters at column size `size`: the model file's (or the built-in
+    /// set), then the start values, then `--fix NAME=VALUE`.
+    pub fn params_at(&self, size: f64) -> Result<Params> {
+        let mut p = match &self.model {
+            Some(m) => m.params_for(size)?,
+            None => Params::default(),
+        };
+        for (n, v) in &self.starts {
+            if n != "z0" {
+                p.set(n, *v).map_err(|_| {
+                    Error::input(
+                        "--set",
+                        format!("unknown parameter '{n}'"),
+                        format!("allowed: {}, z0", Params::NAMES.join(", ")),
+                    )
+                })?;
+            }
+        }
+        for (n, v) in &self.choices.fix {
+            if let (Some(v), true) = (v, n != "z0") {
+                p.set(n, *v)?;
+            }
+        }
+        Ok(p)
+    }
+
+    /// Reads the files and fits.
+    pub fn run(&self) -> Result<FitRun> {
+        let readings = self.read()?;
+        self.run_on(readings)
+    }
+
+    /// Reads the files (warnings are in the result's `warnings`).
+    pub fn read(&self) -> Result<Readings> {
+        self.validate()?;
+        let opts = ReadOptions {
+            geometry: self.geometry,
+            diameter: self.diameter,
+            grain: self.grain(),
+            phi: self.params_at(10.0)?.phi,
+        };
+        readings::read_files(&self.files, &opts)
+    }
+
+    /// Fits readings already read.
+    pub fn run_on(&self, readings: Readings) -> Result<FitRun> {
+        let t0 = Instant::now();
+        self.validate()?;
+        let per_series = readings
+            .series
+            .iter()
+            .map(|s| self.params_at(s.column.size))
+            .collect::<Result<Vec<_>>>()?;
+        let z0 = self
+            .starts
+            .iter()
+            .rev()
+            .find(|(n, _)| n == "z0")
+            .map(|x| x.1)
+            .or(per_series.first().map(|p| p.h_star))
+            .unwrap_or(10.0);
+        let config = FitConfig {
+            choices: self.choices.clone(),
+            starts: StartValues { per_series, z0 },
+            loss: self.loss,
+            weights: self.weights,
+            solver: self.solver,
+            rtol: self.rtol,
+            bootstrap: self.bootstrap,
+            bootstrap_seed: self.bootstrap_seed,
+            predict_diameters: self.predict_diameters.clone(),
+        };
+        let fits: Vec<FitResult> = if self.compare {
+            fitter::fit_all(&readings.series, &config)?
+        } else {
+            vec![fitter::fit(self.law, &readings.series, &config)?]
+        };
+        let comparison = self.compare.then(|| {
+            let rows: Vec<(String, f64, usize, usize)> = fits
+                .iter()
+                .map(|f| (f.law.name().to_string(), f.outcome.chi2, f.n, f.p))
+                .collect();
+            let absolute = fits.first().map(|f| f.weighted).unwrap_or(false);
+            let (rows, best) = compare::table(&rows, absolute);
+            let next = rows
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != best)
+                .map(|(_, r)| r.delta_aic)
+                .fold(f64::INFINITY, f64::min);
+            Comparison {
+                preferred: rows[best].law.clone(),
+                delta_aic_next: next,
+                rows,
+            }
+        });
+        let main = match &comparison {
+            Some(c) => fits
+                .iter()
+                .position(|f| f.law.name() == c.preferred)
+                .unwrap_or(0),
+            None => 0,
+        };
+        Ok(FitRun {
+            readings,
+            config,
+            fits,
+            comparison,
+            main,
+            files: self.files.iter().map(|p| p.display().to_string()).collect(),
+            seconds: t0.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// A fitted curve of one series on a fine height grid.
+#[derive(Debug, Clone)]
+pub struct Curve {
+    /// Heights (σ) and m_a/m.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl FitRun {
+    /// The main fit.
+    pub fn main_fit(&self) -> &FitResult {
+        &self.fits[self.main]
+    }
+
+    /// The main fit's value of parameter `name` (per-series entries: for series `s`) with its
+    /// standard error, if the parameter was fitted.
+    pub fn estimate(&self, name: &str, series: Option<&str>) -> Option<(f64, f64)> {
+        self.main_fit()
+            .params
+            .iter()
+            .find(|e| e.name == name && (e.series.is_none() || e.series.as_deref() == series))
+            .map(|e| (e.value, e.se))
+    }
+
+    /// The main fit's derived quantity `name` for `series`, with its standard error if known.
+    pub fn derived(&self, name: &str, series: &str) -> Option<(f64, Option<f64>)> {
+        self.main_fit()
+            .derived
+            .iter()
+            .find(|d| d.name == name && d.series == series)
+            .map(|d| (d.value, d.se))
+    }
+
+    /// The JSON report.
+    pub fn report(&self, seconds: f64) -> Report {
+        let r = &self.readings;
+        let w = self.main_fit().weights;
+        Report {
+            program: format!("janssen {}", env!("CARGO_PKG_VERSION")),
+            files: self.files.clone(),
+            provenance: r.provenance.clone(),
+            notes: r.notes.clone(),
+            warnings: r.warnings.clone(),
+            series: Report::series_info(r),
+            n_readings: r.len(),
+            weighted: r.weighted(),
+            weights: w,
+            weights_text: w.describe().to_string(),
+            units: if r.grain().is_some() {
+                "lab"
+            } else {
+                "reduced"
+            },
+            grain: r.grain(),
+            loss: self.config.loss,
+            solver: self.config.solver,
+            model_rtol: self.config.rtol,
+            fits: self.fits.clone(),
+            comparison: self.comparison.clone(),
+            seconds,
+        }
+    }
+
+    /// Fitted m_a/m of the main fit on a fine height grid for series `s` (to 3 % above the
+    /// highest reading).
+    pub fn curve(&self, s: usize) -> Result<Curve> {
+        let ser = &self.readings.series[s];
+        let hmax = ser.points.iter().map(|p| p.height).fold(0.0, f64::max) * 1.03;
+        let n = 300;
+        let h: Vec<f64> = (1..=n).map(|i| hmax * i as f64 / n as f64).collect();
+        let fit = self.main_fit();
+        let law = fit.law.build(self.config.rtol);
+        let r = law.ratio(&fit.values(s), &ser.column, &h)?;
+        Ok(Curve {
+            points: h.into_iter().zip(r).collect(),
+        })
+    }
+
+    /// The fitted curves as CSV (σ and M; with lab readings also mm and g).
+    pub fn curves_csv(&self) -> Result<String> {
+        let fit = self.main_fit();
+        let grain = self.readings.grain();
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "# janssen fit: fitted {} curves ({}; m = ρAh with φ of the fit)",
+            fit.law.name(),
+            fit.weights.describe()
+        );
+        s.push_str(
+            "series,geometry,diameter_sigma,height_sigma,ratio,added_mass_M,apparent_mass_M",
+        );
+        s.push_str(if grain.is_some() {
+            ",diameter_mm,height_mm,added_mass_g,apparent_mass_g\n"
+        } else {
+            "\n"
+        });
+        for (i, ser) in self.readings.series.iter().enumerate() {
+            let phi = self.config.starts.per_series[i].phi;
+            let rho_a = ser.column.bulk_density(phi) * ser.column.area();
+            for (h, r) in self.curve(i)?.points {
+                let _ = write!(
+                    s,
+                    "{},{},{},{:.6},{:.8},{:.6},{:.6}",
+                    ser.name,
+                    ser.column.geometry,
+                    fmt_size(ser.column.size),
+                    h,
+                    r,
+                    rho_a * h,
+                    rho_a * h * r
+                );
+                if let Some(g) = grain {
+                    let _ = write!(
+                        s,
+                        ",{},{:.4},{:.6},{:.6}",
+                        fmt_size(g.sigma_to_mm(ser.column.size)),
+                        g.sigma_to_mm(h),
+                        g.m_to_g(rho_a * h),
+                        g.m_to_g(rho_a * h * r)
+                    );
+                }
+                s.push('\n');
+            }
+        }
+        Ok(s)
+    }
+
+    /// The figure's data: readings (m_a/m with error bars), fitted curve and residuals per
+    /// series, heights in mm for lab readings. Residuals are in the fit's weighting: in units
+    /// of the std (column), in % of the reading (relative), or in M / g (absolute).
+    pub fn panels(&self) -> Result<Vec<FitPanelSeries>> {
+        let fit = self.main_fit();
+        let law = fit.law.build(self.config.rtol);
+        let grain = self.readings.grain();
+        let x = |h: f64| grain.map(|g| g.sigma_to_mm(h)).unwrap_or(h);
+        let mut panels = Vec::new();
+        for (s, ser) in self.readings.series.iter().enumerate() {
+            let h: Vec<f64> = ser.points.iter().map(|p| p.height).collect();
+            let r = law.ratio(&fit.values(s), &ser.column, &h)?;
+            panels.push(FitPanelSeries {
+                name: series_label(ser),
+                data: ser
+                    .points
+                    .iter()
+                    .map(|p| {
+                        (
+                            x(p.height),
+                            p.apparent_mass / p.added_mass,
+                            p.std.unwrap_or(0.0) / p.added_mass,
+                        )
+                    })
+                    .collect(),
+                curve: self
+                    .curve(s)?
+                    .points
+                    .into_iter()
+                    .map(|(h, r)| (x(h), r))
+                    .collect(),
+                residuals: ser
+                    .points
+                    .iter()
+                    .zip(&r)
+                    .map(|(p, ri)| {
+                        let d = p.apparent_mass - p.added_mass * ri;
+                        let v = match fit.weights {
+                            Weights::Column => d / p.std.unwrap_or(1.0),
+                            Weights::Relative => 100.0 * d / p.apparent_mass,
+                            Weights::Absolute => grain.map(|g| g.m_to_g(d)).unwrap_or(d),
+                        };
+                        (x(p.height), v)
+                    })
+                    .collect(),
+            });
+        }
+        Ok(panels)
+    }
+
+    /// Title, x label and residual label of the figure.
+    pub fn figure_labels(&self) -> (String, String, String) {
+        let fit = self.main_fit();
+        let grain = self.readings.grain();
+        let title = format!(
+            "janssen fit: {} law, {} weights, {}",
+            fit.law.name(),
+            fit.weights.name(),
+            scatter_text(fit, grain)
+        );
+        let xl = match grain {
+            Some(g) => format!("filling height h (mm; σ = {} mm)", g.diameter_mm),
+            None => "filling height h (σ)".into(),
+        };
+        let rl = match (fit.weights, grain) {
+            (Weights::Column, _) => "(m_a − fit)/std".to_string(),
+            (Weights::Relative, _) => "(m_a − fit)/m_a (%)".to_string(),
+            (Weights::Absolute, Some(_)) => "m_a − fit (g)".to_string(),
+            (Weights::Absolute, None) => "m_a − fit (M)".to_string(),
+        };
+        (title, xl, rl)
+    }
+
+    /// The figure as SVG text.
+    pub fn figure_svg(&self) -> Result<String> {
+        let (t, x, r) = self.figure_labels();
+        crate::plot::fit::fit_figure_svg(&t, &x, &self.panels()?, &r)
+    }
+}
+
+/// A series' legend label: its name, and for lab series its diameter in mm.
+pub fn series_label(s: &readings::Series) -> String {
+    match s.grain {
+        Some(g) if !s.name.contains("mm") => format!(
+            "{} (D = {} mm)",
+            s.name,
+            fmt_size(g.sigma_to_mm(s.column.size))
+        ),
+        _ => s.name.clone(),
+    }
+}
+
+/// The scatter of the residuals in the fit's weighting, in words: `reduced χ² = 0.98`
+/// (std column), `scatter 1.5 % of the reading` (relative), `scatter 3.1 M` (absolute).
+pub fn scatter_text(f: &FitResult, grain: Option<Grain>) -> String {
+    let s = f.reduced_chi2.max(0.0).sqrt();
+    match f.weights {
+        Weights::Column => format!("reduced χ² = {:.3}", f.reduced_chi2),
+        Weights::Relative => format!("scatter {:.2} % of the reading", 100.0 * s),
+        Weights::Absolute => match grain {
+            Some(g) => format!("scatter {:.3} g", g.m_to_g(s)),
+            None => format!("scatter {s:.4} M"),
+        },
+    }
+}
