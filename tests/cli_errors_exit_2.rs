@@ -145,7 +145,15 @@ fn bad_inputs_exit_2_naming_the_field() {
         &["--diameters", "1:10:step=1", "1:10:n=1"],
     );
     fails_with(
-        &["predict", "--model", M, "--diameter", "8", "--diameter-mm", "49"],
+        &[
+            "predict",
+            "--model",
+            M,
+            "--diameter",
+            "8",
+            "--diameter-mm",
+            "49",
+        ],
         &["--diameter"],
     );
     fails_with(

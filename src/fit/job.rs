@@ -125,7 +125,11 @@ impl FitJob {
                 ));
             }
         }
-        if self.predict_diameters.iter().any(|d| d.is_nan() || *d <= 0.0) {
+        if self
+            .predict_diameters
+            .iter()
+            .any(|d| d.is_nan() || *d <= 0.0)
+        {
             return Err(Error::input(
                 "--predict-diameter",
                 "sizes must be > 0",

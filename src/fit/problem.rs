@@ -374,14 +374,16 @@ impl<'a> FitProblem<'a> {
                             "add an apparent_mass_std_g (or _M) column, or use --weights relative",
                         ))
                     }
-                    Weights::Relative if p.apparent_mass <= 0.0 => return Err(Error::input(
-                        format!("{}:{}", ser.source, p.line),
-                        format!(
+                    Weights::Relative if p.apparent_mass <= 0.0 => {
+                        return Err(Error::input(
+                            format!("{}:{}", ser.source, p.line),
+                            format!(
                             "a reading of {} cannot be weighted relatively (residual / reading)",
                             p.apparent_mass
                         ),
-                        "drop the reading, or use --weights absolute",
-                    )),
+                            "drop the reading, or use --weights absolute",
+                        ))
+                    }
                     _ => {}
                 }
             }

@@ -135,11 +135,7 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         o.nm_iterations, o.lm_iterations, o.cost_evaluations, o.seconds
     );
     if f.weights != Weights::Column {
-        let _ = writeln!(
-            s,
-            "  residual scatter: {}",
-            super::job::scatter_text(f, f.grain)
-        );
+        let _ = writeln!(s, "  residual {}", super::job::scatter_text(f, f.grain));
     }
     let lab = |name: &str, v: f64, se: Option<f64>| -> String {
         match f.grain {

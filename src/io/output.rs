@@ -256,14 +256,14 @@ pub fn check_distinct(outputs: &[&Output]) -> Result<()> {
 }
 
 /// Writes every output whose content could be made, even when others fail. Returns the
-/// descriptions of the files written (`--svg fit.svg`); when any failed, the error lists each
+/// paths written (`stdout` for `-`); when any failed, the error lists each
 /// failed output with its reason (exit code 2 if every failure is an input error, else 1).
 pub fn write_all(items: Vec<(&Output, Result<Vec<u8>>)>) -> Result<Vec<String>> {
     let mut written = Vec::new();
     let mut failed: Vec<(String, Error)> = Vec::new();
     for (out, content) in items {
         match content.and_then(|bytes| out.write(&bytes)) {
-            Ok(()) => written.push(format!("{} {}", out.flag, out.describe())),
+            Ok(()) => written.push(out.describe()),
             Err(e) => failed.push((out.flag.clone(), e)),
         }
     }
