@@ -1,64 +1,142 @@
-//! `janssen accuracy dem [--out CSV] [--svg SVG]`: what DEM accuracy costs in time — the time
-//! step (restitution error, static base force of a relaxed pile) and the relax/FIRE thresholds
-//! (base-force error of a frictionless pile vs wall time).
+//! `janssen accuracy dem [--out CSV] [--svg SVG] [--from CSV]`: what DEM accuracy costs in time —
+//! the time step (restitution error, static base force of a relaxed pile) and the relax/FIRE
+//! thresholds (base-force error of a frictionless pile vs wall time). `--from` redraws a table
+//! written earlier instead of running the study (about a minute): its timings are those of the
+//! run that wrote it.
 
+use crate::cli::util::Text;
 use crate::dem::accuracy::{dt_study, threshold_study, Row};
-use crate::error::Result;
-use crate::io::write_atomic;
+use crate::error::{Error, Result};
+use crate::io::csv::{self, Layout};
+use crate::io::output::{check_distinct, write_all, Output};
 use indicatif::ProgressBar;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `janssen accuracy dem`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// CSV report (columns study,x_name,x,quantity,value,error,seconds).
+    /// The table as CSV (study,x_name,x,quantity,value,error,seconds); `-` for stdout.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// SVG figure (e.g. figures/accuracy-dem.svg).
+    /// The figure (SVG); `-` for stdout.
     #[arg(long)]
     pub svg: Option<PathBuf>,
+    /// Redraw from a table written earlier by --out instead of running the study.
+    #[arg(long)]
+    pub from: Option<PathBuf>,
+}
+
+const LAYOUT: [Layout; 1] = [Layout {
+    name: "janssen accuracy dem table",
+    required: &[
+        "study", "x_name", "x", "quantity", "value", "error", "seconds",
+    ],
+    one_of: &[],
+    optional: &[],
+}];
+
+/// Reads a table written by `janssen accuracy dem --out`.
+pub fn read_rows(path: &Path) -> Result<Vec<Row>> {
+    let t = csv::read(path)?;
+    let hint = "give a CSV written by janssen accuracy dem --out";
+    t.require_header(hint)?;
+    let m = t.match_layout(&LAYOUT, hint)?;
+    t.check_field_counts()?;
+    let col = |n: &str| m.get(n).expect("layout matched");
+    t.rows
+        .iter()
+        .map(|r| {
+            let num = |n: &str| {
+                csv::parse_number(
+                    &r.fields[col(n)],
+                    &format!("{}, column '{n}'", t.at(r.line)),
+                )
+            };
+            Ok(Row {
+                study: r.fields[col("study")].clone(),
+                x_name: r.fields[col("x_name")].clone(),
+                x: num("x")?,
+                quantity: r.fields[col("quantity")].clone(),
+                value: num("value")?,
+                error: num("error")?,
+                seconds: num("seconds")?,
+            })
+        })
+        .collect()
 }
 
 /// Runs `janssen accuracy dem`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
-    let fractions = [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001];
-    let thresholds = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
-    let pb = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new((fractions.len() + 2 * thresholds.len()) as u64)
+    let out = Output::optional("--out", args.out.as_ref())?;
+    let svg = Output::optional("--svg", args.svg.as_ref())?;
+    let outs: Vec<&Output> = out.iter().chain(svg.iter()).collect();
+    check_distinct(&outs)?;
+    let (rows, source) = match &args.from {
+        Some(p) => (read_rows(p)?, format!("drawn from {}", p.display())),
+        None => {
+            let fractions = [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001];
+            let thresholds = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+            let pb = if quiet {
+                ProgressBar::hidden()
+            } else {
+                ProgressBar::new((fractions.len() + 2 * thresholds.len()) as u64)
+            };
+            let mut rows = dt_study(&fractions, || pb.inc(1))?;
+            rows.extend(threshold_study(&thresholds, || pb.inc(1))?);
+            pb.finish_and_clear();
+            (rows, String::new())
+        }
     };
-    let mut rows = dt_study(&fractions, || pb.inc(1))?;
-    rows.extend(threshold_study(&thresholds, || pb.inc(1))?);
-    pb.finish_and_clear();
-    let mut csv = String::from("study,x_name,x,quantity,value,error,seconds\n");
+    if rows.is_empty() {
+        return Err(Error::input(
+            "--from",
+            "the table has no rows",
+            "give a CSV written by janssen accuracy dem --out",
+        ));
+    }
+    let mut table = String::from("study,x_name,x,quantity,value,error,seconds\n");
     for r in &rows {
-        csv.push_str(&format!(
+        table.push_str(&format!(
             "{},{},{:e},{},{:.12e},{:.4e},{:.4e}\n",
             r.study, r.x_name, r.x, r.quantity, r.value, r.error, r.seconds
         ));
     }
-    if let Some(p) = &args.out {
-        write_atomic(p, csv.as_bytes())?;
+    let text = Text {
+        to_stderr: outs.iter().any(|o| o.is_stdout()),
+        quiet,
+    };
+    text.result(&print_table(&rows, &source));
+    let mut items = Vec::new();
+    if let Some(o) = &out {
+        items.push((o, Ok(table.into_bytes())));
     }
-    if let Some(p) = &args.svg {
-        crate::plot::dem::accuracy(&rows, p)?;
+    if let Some(o) = &svg {
+        items.push((
+            o,
+            crate::plot::dem::accuracy_svg(&rows, &source).map(String::into_bytes),
+        ));
     }
-    if !quiet || args.out.is_none() {
-        print_table(&rows);
+    for w in write_all(items)? {
+        text.chatter(&format!("wrote {w}\n"));
     }
     Ok(())
 }
 
-fn print_table(rows: &[Row]) {
-    println!(
-        "{:<6} {:<11} {:>9} {:<22} {:>16} {:>10} {:>9}",
+fn print_table(rows: &[Row], source: &str) -> String {
+    let mut s = if source.is_empty() {
+        String::from("DEM accuracy (seconds are timings on this machine)\n")
+    } else {
+        format!("DEM accuracy, {source} (seconds are the timings of that run)\n")
+    };
+    s.push_str(&format!(
+        "{:<6} {:<11} {:>9} {:<22} {:>16} {:>10} {:>9}\n",
         "study", "x_name", "x", "quantity", "value", "error", "seconds"
-    );
+    ));
     for r in rows {
-        println!(
-            "{:<6} {:<11} {:>9.1e} {:<22} {:>16.10} {:>10.2e} {:>9.3}",
+        s.push_str(&format!(
+            "{:<6} {:<11} {:>9.1e} {:<22} {:>16.10} {:>10.2e} {:>9.3}\n",
             r.study, r.x_name, r.x, r.quantity, r.value, r.error, r.seconds
-        );
+        ));
     }
+    s
 }

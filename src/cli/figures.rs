@@ -1,111 +1,500 @@
-//! `janssen figures`: rebuilds every figure of the project. Each figure is made by a `janssen`
-//! command line (so `figures/README.md` can print the exact command), or, for the 2D study
-//! panels, by the study code from the data in `data/dem2d/`. Without `--quick` the wedge and
-//! rotation experiments are simulated afresh first (seconds); with it every panel comes from
-//! shipped models and data. The deposition sweeps (tens of CPU-minutes) are always read from
-//! `data/dem2d/`; their commands are in `data/dem2d/README.md`.
+//! `janssen figures`: rebuilds every figure of the project from the shipped models and data,
+//! from any folder, writing only under `--out`.
+//!
+//! The inputs are found under a root folder: `--root DIR`, else the current folder when it holds
+//! `models/` and `data/`, else the source tree this binary was built from. Each figure is made
+//! by a `janssen` command line run from the root (so `OUT/README.md` prints the exact command),
+//! or by a library call for the few panels that have no command. With `--quick` it takes
+//! seconds: the accuracy studies (a minute of DEM runs, and solver timings) are redrawn from
+//! their shipped tables (`figures/accuracy-*.csv` under the root) and the wedge and rotation
+//! experiments are not simulated afresh. A failing job prints one line and its row in the index
+//! says FAILED; the index stays a well-formed table.
 
-use crate::cli::{self, Cli};
+use crate::cli::util::Text;
 use crate::error::{Error, Result};
-use clap::Parser;
+use crate::io::output::check_dir_path;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `janssen figures`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Output folder.
+    /// Output folder (created if missing); every file is written under it, with an index
+    /// README.md.
     #[arg(long, default_value = "figures")]
     pub out: PathBuf,
-    /// Skip the figures that need fresh simulations.
+    /// Folder holding the shipped models/ and data/ (default: the current folder when it holds
+    /// them, else the source tree this binary was built from).
+    #[arg(long)]
+    pub root: Option<PathBuf>,
+    /// Take seconds: redraw the accuracy studies from their shipped tables and skip the fresh
+    /// wedge and rotation simulations.
     #[arg(long)]
     pub quick: bool,
 }
 
-/// One figure (or family of figures) and how it is made.
-struct Job {
-    /// Files it writes, relative to the output folder.
-    files: Vec<String>,
-    /// The paper panel it mirrors.
-    panel: &'static str,
-    /// What it shows.
-    what: &'static str,
-    /// The command line (after `janssen`), with `{out}` for the output folder.
-    args: Vec<String>,
-    /// Needs a fresh simulation (skipped by --quick).
-    fresh: bool,
-    /// A shipped input that must exist, else the job is skipped with a note.
-    needs: Option<&'static str>,
+/// How a figure is made.
+enum Make {
+    /// A `janssen` command line (words after `janssen`, `{out}` for the output folder), run
+    /// from the root folder.
+    Command(&'static str),
+    /// m_a/m vs h for several D from a model file (library call).
+    Curves {
+        model: &'static str,
+        diameters: &'static [f64],
+        h_max: f64,
+        file: &'static str,
+    },
+    /// h_a, h*, h_d vs D from a model file (library call).
+    Heights {
+        model: &'static str,
+        diameters: &'static [f64],
+        file: &'static str,
+    },
 }
 
-fn job(
-    files: &[&str],
+/// One figure (or family of figures).
+struct Job {
+    files: &'static [&'static str],
     panel: &'static str,
     what: &'static str,
-    args: &str,
-    fresh: bool,
+    make: Make,
+    /// With --quick: this command instead (None: the same as without).
+    quick: Option<&'static str>,
+    /// A shipped input (relative to the root) without which the job is skipped with a note.
     needs: Option<&'static str>,
-) -> Job {
-    Job {
-        files: files.iter().map(|s| s.to_string()).collect(),
-        panel,
-        what,
-        args: args.split_whitespace().map(|s| s.to_string()).collect(),
-        fresh,
-        needs,
-    }
+    /// The figure's numbers include timings: a re-run changes them.
+    timing: bool,
 }
+
+const CURVE_D: [f64; 4] = [4.0, 8.0, 16.0, 29.0];
+const CURVE_D_EXP: [f64; 3] = [8.27, 16.0, 28.96];
+const HEIGHT_D: [f64; 12] = [
+    2.01, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 48.0, 64.0, 128.0,
+];
 
 fn jobs() -> Vec<Job> {
     vec![
-        job(&["predict-paper-simulation-D8.svg"], "Fig. 2a (one D)", "m_a/m vs h from the simulation parameter set, D = 8σ, with h_a, h*, h_d",
-            "predict --model models/paper-simulation.toml --diameter 8 --svg {out}/predict-paper-simulation-D8.svg", false, None),
-        job(&["model-curves-simulation.svg"], "Fig. 2a", "m_a/m vs h for D = 4, 8, 16, 29σ (simulation set)",
-            "__curves models/paper-simulation.toml 4,8,16,29 40 {out}/model-curves-simulation.svg", false, None),
-        job(&["model-curves-experiment.svg"], "Fig. 1c", "m_a/m vs h for D = 8.27, 16, 28.96σ (experiment set, k per D)",
-            "__curves models/paper-experiment.toml 8.27,16,28.96 60 {out}/model-curves-experiment.svg", false, None),
-        job(&["model-heights-simulation.svg"], "Fig. 2b / 1d", "h_a, h*, h_d vs D from the model",
-            "__heights models/paper-simulation.toml 2.01,3,4,6,8,12,16,24,32,48,64,128 {out}/model-heights-simulation.svg", false, None),
-        job(&["scaling-paper-simulation.svg", "scaling-paper-simulation.csv"], "Fig. 4", "max(m_a/m) − 1 vs D with Eq. maxan and the 1/D law",
-            "scaling --model models/paper-simulation.toml --diameters 2.5:100000:log=30 --svg {out}/scaling-paper-simulation.svg --out {out}/scaling-paper-simulation.csv", false, None),
-        job(&["accuracy-continuum.svg", "accuracy-continuum.csv"], "—", "work–precision of the Σ(z) solvers (1000-point curve)",
-            "accuracy continuum --svg {out}/accuracy-continuum.svg --out {out}/accuracy-continuum.csv", false, None),
-        job(&["fit-example.svg"], "Fig. 1c (fit)", "the README fit: reverse law on synthetic readings, three diameters, with residuals",
-            "fit data/synthetic-reverse.csv --compare --per-series k --predict-diameter 4,50 --svg {out}/fit-example.svg", false, Some("data/synthetic-reverse.csv")),
-        job(&["accuracy-dem.svg", "accuracy-dem.csv"], "—", "DEM: restitution and static base-force errors vs dt, relax/FIRE thresholds vs time",
-            "accuracy dem --svg {out}/accuracy-dem.svg --out {out}/accuracy-dem.csv", false, None),
-        job(&["lammps3d-ratio.svg", "lammps3d-wall-force.svg"], "Fig. 2a / 3a (3D)", "shipped 3D LAMMPS runs: m_a/m vs h and ⟨F_w⟩ vs depth",
-            "lammps plot data/lammps3d/D4/log.lammps data/lammps3d/D6/log.lammps --out {out}/lammps3d-ratio.svg --fw-out {out}/lammps3d-wall-force.svg", false, Some("data/lammps3d/D4/log.lammps")),
-        job(&["fit-lammps3d.svg"], "Fig. 2a (3D, fitted)", "the reverse law fitted to the shipped 3D runs (D = 4σ, 6σ; settled records; k per D)",
-            "fit data/lammps3d/D4/readings_settled.csv data/lammps3d/D6/readings_settled.csv --compare --per-series k --starts 8 --nm-iters 200 --predict-diameter 8,29 --svg {out}/fit-lammps3d.svg", false, Some("data/lammps3d/D4/readings_settled.csv")),
-        job(&["dem-pile/snapshot.svg"], "—", "DEM: a relaxed frictional pile (a short simulation, under a second)",
-            "simulate models/scenes/pile.toml --out {out}/dem-pile", false, Some("models/scenes/pile.toml")),
+        Job {
+            files: &["predict-paper-simulation-D8.svg"],
+            panel: "Fig. 2a (one D)",
+            what: "m_a/m vs h from the simulation parameter set, D = 8σ, with h_a, h*, h_d",
+            make: Make::Command("predict --model models/paper-simulation.toml --diameter 8 --svg {out}/predict-paper-simulation-D8.svg"),
+            quick: None,
+            needs: Some("models/paper-simulation.toml"),
+            timing: false,
+        },
+        Job {
+            files: &["model-curves-simulation.svg"],
+            panel: "Fig. 2a",
+            what: "m_a/m vs h for D = 4, 8, 16, 29σ (simulation set)",
+            make: Make::Curves {
+                model: "models/paper-simulation.toml",
+                diameters: &CURVE_D,
+                h_max: 40.0,
+                file: "model-curves-simulation.svg",
+            },
+            quick: None,
+            needs: Some("models/paper-simulation.toml"),
+            timing: false,
+        },
+        Job {
+            files: &["model-curves-experiment.svg"],
+            panel: "Fig. 1c",
+            what: "m_a/m vs h for D = 8.27, 16, 28.96σ (experiment set, k per D)",
+            make: Make::Curves {
+                model: "models/paper-experiment.toml",
+                diameters: &CURVE_D_EXP,
+                h_max: 60.0,
+                file: "model-curves-experiment.svg",
+            },
+            quick: None,
+            needs: Some("models/paper-experiment.toml"),
+            timing: false,
+        },
+        Job {
+            files: &["model-heights-simulation.svg"],
+            panel: "Fig. 2b / 1d",
+            what: "h_a, h*, h_d vs D from the model",
+            make: Make::Heights {
+                model: "models/paper-simulation.toml",
+                diameters: &HEIGHT_D,
+                file: "model-heights-simulation.svg",
+            },
+            quick: None,
+            needs: Some("models/paper-simulation.toml"),
+            timing: false,
+        },
+        Job {
+            files: &["scaling-paper-simulation.svg", "scaling-paper-simulation.csv"],
+            panel: "Fig. 4",
+            what: "max(m_a/m) − 1 vs D with Eq. maxan and the 1/D law",
+            make: Make::Command("scaling --model models/paper-simulation.toml --diameters 2.5:100000:log=30 --svg {out}/scaling-paper-simulation.svg --out {out}/scaling-paper-simulation.csv"),
+            quick: None,
+            needs: Some("models/paper-simulation.toml"),
+            timing: false,
+        },
+        Job {
+            files: &["accuracy-continuum.svg", "accuracy-continuum.csv"],
+            panel: "—",
+            what: "work–precision of the Σ(z) solvers (1000-point curve)",
+            make: Make::Command("accuracy continuum --svg {out}/accuracy-continuum.svg --out {out}/accuracy-continuum.csv"),
+            quick: Some("accuracy continuum --from figures/accuracy-continuum.csv --svg {out}/accuracy-continuum.svg"),
+            needs: Some("models/paper-simulation.toml"),
+            timing: true,
+        },
+        Job {
+            files: &["fit-example.svg"],
+            panel: "Fig. 1c (fit)",
+            what: "the README fit: reverse law on synthetic readings, three diameters, with residuals",
+            make: Make::Command("fit data/synthetic-reverse.csv --compare --per-series k --predict-diameter 4,50 --svg {out}/fit-example.svg"),
+            quick: None,
+            needs: Some("data/synthetic-reverse.csv"),
+            timing: false,
+        },
+        Job {
+            files: &["accuracy-dem.svg", "accuracy-dem.csv"],
+            panel: "—",
+            what: "DEM: restitution and static base-force errors vs dt, relax/FIRE thresholds vs time",
+            make: Make::Command("accuracy dem --svg {out}/accuracy-dem.svg --out {out}/accuracy-dem.csv"),
+            quick: Some("accuracy dem --from figures/accuracy-dem.csv --svg {out}/accuracy-dem.svg"),
+            needs: None,
+            timing: true,
+        },
+        Job {
+            files: &["lammps3d-ratio.svg", "lammps3d-wall-force.svg"],
+            panel: "Fig. 2a / 3a (3D)",
+            what: "shipped 3D LAMMPS runs: m_a/m vs h and ⟨F_w⟩ vs depth",
+            make: Make::Command("lammps plot data/lammps3d/D4/log.lammps data/lammps3d/D6/log.lammps --out {out}/lammps3d-ratio.svg --fw-out {out}/lammps3d-wall-force.svg"),
+            quick: None,
+            needs: Some("data/lammps3d/D4/log.lammps"),
+            timing: false,
+        },
+        Job {
+            files: &["fit-lammps3d.svg"],
+            panel: "Fig. 2a (3D, fitted)",
+            what: "the reverse law fitted to the shipped 3D runs (D = 4σ, 6σ; settled records; k per D)",
+            make: Make::Command("fit data/lammps3d/D4/readings_settled.csv data/lammps3d/D6/readings_settled.csv --compare --per-series k --starts 8 --nm-iters 200 --predict-diameter 8,29 --svg {out}/fit-lammps3d.svg"),
+            quick: None,
+            needs: Some("data/lammps3d/D4/readings_settled.csv"),
+            timing: false,
+        },
+        Job {
+            files: &["dem-pile/snapshot.svg"],
+            panel: "—",
+            what: "DEM: a relaxed frictional pile (a short simulation, under a second)",
+            make: Make::Command("simulate models/scenes/pile.toml --out {out}/dem-pile"),
+            quick: None,
+            needs: Some("models/scenes/pile.toml"),
+            timing: false,
+        },
     ]
 }
 
-/// Runs one `janssen` command line given as words.
-fn run_words(words: &[String], quiet: bool) -> Result<()> {
-    match words.first().map(|s| s.as_str()) {
-        Some("__curves") | Some("__heights") => {
-            let model = Path::new(&words[1]);
-            let ds = cli::util::parse_list(&words[2], "diameters", false)?;
-            if words[0] == "__curves" {
-                let h_max: f64 = words[3].parse().map_err(|_| Error::runtime("bad h_max"))?;
-                crate::plot::continuum::ratio_curves(model, &ds, h_max, Path::new(&words[4]))
-            } else {
-                crate::plot::continuum::characteristic_heights(model, &ds, Path::new(&words[3]))
+/// The root folder: `--root`, else the current folder when it holds models/ and data/, else
+/// the source tree the binary was built from.
+pub fn find_root(given: Option<&Path>) -> Result<PathBuf> {
+    let holds = |p: &Path| p.join("models").is_dir() && p.join("data").is_dir();
+    if let Some(r) = given {
+        if !holds(r) {
+            return Err(Error::input(
+                "--root",
+                format!("'{}' does not hold models/ and data/", r.display()),
+                "give the janssen checkout (the folder with Cargo.toml, models/, data/)",
+            ));
+        }
+        return Ok(r.to_path_buf());
+    }
+    let cwd = std::env::current_dir().map_err(|e| Error::io(".", e))?;
+    if holds(&cwd) {
+        return Ok(cwd);
+    }
+    let built = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if holds(&built) {
+        return Ok(built);
+    }
+    Err(Error::input(
+        "--root",
+        format!(
+            "neither the current folder nor the source tree {} holds models/ and data/",
+            built.display()
+        ),
+        "run from the janssen checkout, or pass --root DIR",
+    ))
+}
+
+/// The first line of a failure, fit for one table cell: no newlines, no `|`.
+fn one_line(text: &str) -> String {
+    let line = text
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with("error:"))
+        .or_else(|| text.lines().map(str::trim).find(|l| !l.is_empty()))
+        .unwrap_or("failed without a message");
+    let mut l = line.trim_start_matches("error:").trim().replace('|', "/");
+    if l.chars().count() > 200 {
+        l = l.chars().take(200).collect::<String>() + "…";
+    }
+    l
+}
+
+/// Runs one `janssen` command line from `root`, its output captured; Err(one line) on failure.
+fn run_command(words: &[String], root: &Path) -> std::result::Result<(), String> {
+    let exe =
+        std::env::current_exe().map_err(|e| format!("cannot find the janssen binary: {e}"))?;
+    let out = std::process::Command::new(exe)
+        .arg("--quiet")
+        .args(words)
+        .current_dir(root)
+        .output()
+        .map_err(|e| format!("cannot run janssen: {e}"))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(one_line(&String::from_utf8_lossy(&out.stderr)))
+    }
+}
+
+fn cell(s: &str) -> String {
+    s.replace('|', "/").replace('\n', " ")
+}
+
+/// Runs `janssen figures`.
+pub fn run(args: Args, quiet: bool) -> Result<()> {
+    check_dir_path("--out", &args.out)?;
+    let root = find_root(args.root.as_deref())?;
+    let root = std::fs::canonicalize(&root).map_err(|e| Error::io(&root, e))?;
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    let out = std::fs::canonicalize(&args.out).map_err(|e| Error::io(&args.out, e))?;
+    // Commands run from the root: show the output folder relative to it when it is inside.
+    let out_shown = out
+        .strip_prefix(&root)
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|_| out.display().to_string());
+    let text = Text {
+        to_stderr: false,
+        quiet,
+    };
+    let t0 = Instant::now();
+    let mut rows: Vec<[String; 5]> = Vec::new();
+    let mut failed: Vec<String> = Vec::new();
+    let mut record = |files: String,
+                      panel: &str,
+                      what: String,
+                      cmd: String,
+                      status: std::result::Result<String, String>,
+                      failed: &mut Vec<String>| {
+        let status = match status {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("figures: FAILED {files}: {e}");
+                failed.push(files.clone());
+                format!("FAILED: {e}")
+            }
+        };
+        text.chatter(&format!("{files:<60} {status}\n"));
+        rows.push([
+            cell(&files),
+            cell(panel),
+            cell(&what),
+            cell(&cmd),
+            cell(&status),
+        ]);
+    };
+    for j in jobs() {
+        let command = match (&j.make, args.quick, j.quick) {
+            (Make::Command(_), true, Some(q)) => Some(q),
+            (Make::Command(c), _, _) => Some(*c),
+            _ => None,
+        };
+        // The files this run makes (a --quick redraw does not rewrite the shipped table).
+        let files = j
+            .files
+            .iter()
+            .filter(|f| command.map(|c| c.contains(*f)).unwrap_or(true))
+            .map(|f| format!("`{f}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let what = if j.timing {
+            format!("{} (timings: a re-run changes these numbers)", j.what)
+        } else {
+            j.what.to_string()
+        };
+        if let Some(n) = j.needs.filter(|n| !root.join(n).exists()) {
+            record(
+                files,
+                j.panel,
+                what,
+                "—".into(),
+                Ok(format!("skipped ({n} is not under the root)")),
+                &mut failed,
+            );
+            continue;
+        }
+        let t = Instant::now();
+        let made = |r: std::result::Result<(), String>| {
+            r.map(|()| format!("made in {:.1} s", t.elapsed().as_secs_f64()))
+        };
+        match &j.make {
+            Make::Command(_) => {
+                let c = command.expect("a command job has a command");
+                if let Some(from) = c.split_whitespace().skip_while(|w| *w != "--from").nth(1) {
+                    if !root.join(from).exists() {
+                        record(
+                            files,
+                            j.panel,
+                            what,
+                            "—".into(),
+                            Ok(format!(
+                                "skipped (--quick draws from {from}, which is not under the root)"
+                            )),
+                            &mut failed,
+                        );
+                        continue;
+                    }
+                }
+                let words: Vec<String> = c
+                    .split_whitespace()
+                    .map(|w| w.replace("{out}", &out.display().to_string()))
+                    .collect();
+                let shown = format!("`janssen {}`", c.replace("{out}", &out_shown));
+                let status = made(run_command(&words, &root));
+                let what = if args.quick && j.quick.is_some() {
+                    format!("{what}; --quick: drawn from the shipped table")
+                } else {
+                    what
+                };
+                record(files, j.panel, what, shown, status, &mut failed);
+            }
+            Make::Curves {
+                model,
+                diameters,
+                h_max,
+                file,
+            } => {
+                let r = crate::plot::continuum::ratio_curves(
+                    &root.join(model),
+                    diameters,
+                    *h_max,
+                    &out.join(file),
+                )
+                .map_err(|e| one_line(&e.to_string()));
+                let shown = format!(
+                    "library: `janssen::plot::continuum::ratio_curves({model}, {diameters:?}, h_max = {h_max}σ)`"
+                );
+                record(files, j.panel, what, shown, made(r), &mut failed);
+            }
+            Make::Heights {
+                model,
+                diameters,
+                file,
+            } => {
+                let r = crate::plot::continuum::characteristic_heights(
+                    &root.join(model),
+                    diameters,
+                    &out.join(file),
+                )
+                .map_err(|e| one_line(&e.to_string()));
+                let shown = format!(
+                    "library: `janssen::plot::continuum::characteristic_heights({model}, {diameters:?})`"
+                );
+                record(files, j.panel, what, shown, made(r), &mut failed);
             }
         }
-        _ => {
-            let mut argv = vec!["janssen".to_string()];
-            argv.extend(words.iter().cloned());
-            if quiet {
-                argv.push("--quiet".into());
-            }
-            let parsed = Cli::try_parse_from(&argv)
-                .map_err(|e| Error::runtime(format!("internal figure command is invalid: {e}")))?;
-            cli::run(parsed)
+    }
+    // The 2D study panels from data/dem2d; without --quick the wedge and rotation experiments
+    // are simulated afresh into a copy of it under --out (removed afterwards).
+    let shipped = root.join("data/dem2d");
+    let fresh = out.join(".fresh-dem2d");
+    let data = if !args.quick && shipped.exists() {
+        let _ = std::fs::remove_dir_all(&fresh);
+        copy_dir(&shipped, &fresh)?;
+        for scene in ["wedge", "rotation"] {
+            let c = format!("study models/scenes/{scene}.toml --out {{out}}/.fresh-dem2d/{scene}");
+            let words: Vec<String> = c
+                .split_whitespace()
+                .map(|w| w.replace("{out}", &out.display().to_string()))
+                .collect();
+            let t = Instant::now();
+            let status = run_command(&words, &root)
+                .map(|()| format!("simulated in {:.1} s", t.elapsed().as_secs_f64()));
+            record(
+                format!("(data for `dem2d-*{scene}*.svg`)"),
+                "Fig. 3b/4b, SM",
+                format!("fresh {scene} simulation for the study panels"),
+                format!("`janssen {}`", c.replace("{out}", &out_shown)),
+                status,
+                &mut failed,
+            );
         }
+        fresh.clone()
+    } else {
+        shipped.clone()
+    };
+    if data.exists() {
+        let t = Instant::now();
+        match crate::plot::studies::study_figures(&data, &out) {
+            Ok(files) => {
+                let list = files
+                    .iter()
+                    .map(|f| format!("`{}`", f.strip_prefix(&out).unwrap_or(f).display()))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                record(
+                    list,
+                    "Figs. 2c/d, 3a–d, 4, SM (2D)",
+                    "2D DEM studies: wedge, rotation, deposition, sweeps, fitted model (see README \"2D studies\")".into(),
+                    "library: `janssen::plot::studies::study_figures(data/dem2d, OUT)`".into(),
+                    Ok(format!("made in {:.1} s", t.elapsed().as_secs_f64())),
+                    &mut failed,
+                );
+            }
+            Err(e) => record(
+                "`dem2d-*.svg`".into(),
+                "Figs. 2c/d, 3a–d, 4, SM (2D)",
+                "2D DEM studies".into(),
+                "library: `janssen::plot::studies::study_figures(data/dem2d, OUT)`".into(),
+                Err(one_line(&e.to_string())),
+                &mut failed,
+            ),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&fresh);
+    let mut md = format!(
+        "# Figures\n\nEvery figure here is rebuilt by `janssen figures` (add `--quick` to redraw the accuracy\n\
+         studies from their shipped tables and skip the fresh simulations: seconds instead of about a\n\
+         minute). Commands run from the root folder (the checkout). Each row gives the paper panel it\n\
+         mirrors (Mahajan et al., \"Reverse Janssen effect in narrow granular columns\") and the command\n\
+         that made it. Rows marked \"timings\" show wall times: a re-run changes those numbers.\n\n\
+         Last run: `janssen figures{}` in {:.1} s.\n\n\
+         | file | paper panel | what it shows | command | last run |\n|---|---|---|---|---|\n",
+        if args.quick { " --quick" } else { "" },
+        t0.elapsed().as_secs_f64()
+    );
+    for r in &rows {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            r[0], r[1], r[2], r[3], r[4]
+        ));
+    }
+    crate::io::write_atomic(out.join("README.md"), md.as_bytes())?;
+    text.result(&format!(
+        "figures: {} jobs, {} failed, in {:.1} s; index in {}/README.md\n",
+        rows.len(),
+        failed.len(),
+        t0.elapsed().as_secs_f64(),
+        args.out.display()
+    ));
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::runtime(format!(
+            "{} of {} figure jobs failed: {} (see {}/README.md)",
+            failed.len(),
+            rows.len(),
+            failed.join(", "),
+            args.out.display()
+        )))
     }
 }
 
@@ -122,162 +511,4 @@ fn copy_dir(from: &Path, to: &Path) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// Shows an internal pseudo-command as the library call it is.
-fn shown(words: &[String]) -> String {
-    match words.first().map(|s| s.as_str()) {
-        Some("__curves") => format!(
-            "library: janssen::plot::continuum::ratio_curves({}, [{}], h_max = {}σ)",
-            words[1], words[2], words[3]
-        ),
-        Some("__heights") => format!(
-            "library: janssen::plot::continuum::characteristic_heights({}, [{}])",
-            words[1], words[2]
-        ),
-        _ => format!("janssen {}", words.join(" ")),
-    }
-}
-
-/// Runs `janssen figures`.
-pub fn run(args: Args, quiet: bool) -> Result<()> {
-    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
-    let out = args.out.display().to_string();
-    let t0 = Instant::now();
-    let mut rows: Vec<(String, String, String, String, String)> = Vec::new();
-    let mut failures = Vec::new();
-    let all = jobs();
-    let bar = if quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(all.len() as u64 + 1)
-    };
-    for j in &all {
-        let words: Vec<String> = j.args.iter().map(|w| w.replace("{out}", &out)).collect();
-        let cmd = shown(&words);
-        bar.set_message(j.files[0].clone());
-        let status = if j.fresh && args.quick {
-            "skipped (--quick: needs a fresh simulation)".to_string()
-        } else if let Some(n) = j.needs.filter(|n| !Path::new(n).exists()) {
-            format!("skipped ({n} is not in this checkout)")
-        } else {
-            let t = Instant::now();
-            // Subcommands print their own reports; the figure command only keeps the files.
-            match run_words(&words, true) {
-                Ok(()) => format!("made in {:.1} s", t.elapsed().as_secs_f64()),
-                Err(e) => {
-                    failures.push(format!("{}: {e}", j.files[0]));
-                    format!("FAILED: {e}")
-                }
-            }
-        };
-        bar.inc(1);
-        rows.push((
-            j.files
-                .iter()
-                .map(|f| format!("`{f}`"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            j.panel.to_string(),
-            j.what.to_string(),
-            format!("`{cmd}`"),
-            status,
-        ));
-    }
-    // The 2D study panels, from the shipped data in data/dem2d.
-    bar.set_message("2D study panels");
-    let shipped = Path::new("data/dem2d");
-    // Without --quick the wedge and rotation experiments are simulated afresh (into a copy of
-    // the shipped data, so the sweeps' panels still come from data/dem2d).
-    let fresh = args.out.join(".fresh-dem2d");
-    let data: PathBuf = if !args.quick && shipped.exists() {
-        bar.set_message("fresh wedge and rotation simulations");
-        let _ = std::fs::remove_dir_all(&fresh);
-        copy_dir(shipped, &fresh)?;
-        for scene in ["wedge", "rotation"] {
-            let words: Vec<String> = format!(
-                "study models/scenes/{scene}.toml --out {}",
-                fresh.join(scene).display()
-            )
-            .split_whitespace()
-            .map(|w| w.to_string())
-            .collect();
-            let t = Instant::now();
-            let status = match run_words(&words, true) {
-                Ok(()) => format!("simulated in {:.1} s", t.elapsed().as_secs_f64()),
-                Err(e) => {
-                    failures.push(format!("{scene} study: {e}"));
-                    format!("FAILED: {e}")
-                }
-            };
-            rows.push((
-                format!("(data for `dem2d-*{scene}*.svg`)"),
-                "Fig. 3b/4b, SM".into(),
-                format!("fresh {scene} simulation for the study panels"),
-                format!("`janssen {}`", words.join(" ")),
-                status,
-            ));
-        }
-        fresh.clone()
-    } else {
-        shipped.to_path_buf()
-    };
-    let study = if data.exists() {
-        match crate::plot::studies::study_figures(&data, &args.out) {
-            Ok(files) => files
-                .iter()
-                .map(|f| f.strip_prefix(&args.out).unwrap_or(f).display().to_string())
-                .collect::<Vec<_>>(),
-            Err(e) => {
-                failures.push(format!("2D study figures: {e}"));
-                Vec::new()
-            }
-        }
-    } else {
-        Vec::new()
-    };
-    bar.finish_and_clear();
-    let _ = std::fs::remove_dir_all(&fresh);
-    if !study.is_empty() {
-        rows.push((
-            study.iter().map(|f| format!("`{f}`")).collect::<Vec<_>>().join(", "),
-            "Figs. 2c/d, 3a–d, 4, SM (2D)".into(),
-            "2D DEM studies: wedge, rotation, deposition, sweeps, fitted model (see README \"2D studies\")".into(),
-            "library: `janssen::plot::studies::study_figures(data/dem2d, figures)`".into(),
-            "made".into(),
-        ));
-    }
-    let mut md = String::from(
-        "# Figures\n\nEvery figure here is rebuilt by `cargo run --release -- figures` (add `--quick` to skip the\n\
-         panels that need fresh simulations). Each row gives the paper panel it mirrors (Mahajan et al.,\n\
-         \"Reverse Janssen effect in narrow granular columns\") and the command that made it.\n\n\
-         | file | paper panel | what it shows | command | last run |\n|---|---|---|---|---|\n",
-    );
-    for r in &rows {
-        md.push_str(&format!(
-            "| {} | {} | {} | {} | {} |\n",
-            r.0, r.1, r.2, r.3, r.4
-        ));
-    }
-    crate::io::write_atomic(args.out.join("README.md"), md.as_bytes())?;
-    if !quiet {
-        for r in &rows {
-            println!("{:<60} {}", r.0, r.4);
-        }
-        println!(
-            "figures: {} jobs in {:.1} s; index in {}/README.md",
-            rows.len(),
-            t0.elapsed().as_secs_f64(),
-            out
-        );
-    }
-    if failures.is_empty() {
-        Ok(())
-    } else {
-        Err(Error::runtime(format!(
-            "{} figure(s) failed:\n  {}",
-            failures.len(),
-            failures.join("\n  ")
-        )))
-    }
 }

@@ -1,9 +1,9 @@
 //! `janssen lammps`: write LAMMPS input decks (`deck`) and read LAMMPS logs and dumps back
 //! (`ingest`) into the fit toolkit's readings format and wall-force profiles.
 
-use crate::cli::util::parse_list;
+use crate::cli::util::{parse_range, Text};
 use crate::error::{Error, Result};
-use crate::io::write_atomic;
+use crate::io::output::{check_dir_path, check_distinct, write_all, Output};
 use crate::lammps::deck3d::Deck3d;
 use crate::lammps::ingest;
 use std::path::PathBuf;
@@ -33,10 +33,10 @@ pub struct PlotArgs {
     /// LAMMPS logs of janssen decks (their dumps are read from the log's folder).
     #[arg(required = true)]
     pub logs: Vec<PathBuf>,
-    /// m_a/m vs h figure (SVG).
+    /// m_a/m vs h figure (SVG); `-` for stdout.
     #[arg(long)]
     pub out: PathBuf,
-    /// ⟨F_w⟩ vs depth figure (SVG), from every dump named in the logs.
+    /// ⟨F_w⟩ vs depth figure (SVG), from every dump named in the logs; `-` for stdout.
     #[arg(long)]
     pub fw_out: Option<PathBuf>,
 }
@@ -62,11 +62,12 @@ pub struct DeckArgs {
     /// Grains inserted per cycle.
     #[arg(long, default_value_t = 1)]
     pub chunk: usize,
-    /// Fill heights at which to dump per-grain wall forces: `5,10,20` or `START:STOP:N`.
+    /// Fill heights (σ) at which to dump per-grain wall forces: a list 5,10,20 or
+    /// START:STOP:step=S, START:STOP:n=N.
     #[arg(long)]
     pub dump_heights: Option<String>,
     /// Equilibrium threshold on kinetic energy per grain (protocol: 1e-8).
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value = "1e-8")]
     pub ke_threshold: f64,
     /// Steps between equilibrium checks.
     #[arg(long, default_value_t = 1000)]
@@ -82,9 +83,9 @@ pub struct DeckArgs {
     /// Scene overrides for --scene: section.key=value (TOML syntax), repeatable.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
-    /// Output deck (3D) or folder (2D, --scene).
-    #[arg(long, default_value = "in.deposit")]
-    pub out: PathBuf,
+    /// The deck: a file (3D; `-` for stdout) or, with --scene, a folder (default lammps-2d).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// Arguments of `janssen lammps ingest`.
@@ -95,12 +96,16 @@ pub struct IngestArgs {
     /// Folder holding the wall-force dumps named in the log's JANSSEN_DUMP lines.
     #[arg(long)]
     pub dumps: Option<PathBuf>,
-    /// Readings CSV to write.
+    /// The readings CSV (series,geometry,diameter_sigma,height_sigma,added_mass_M,
+    /// apparent_mass_M); `-` for stdout.
     #[arg(long)]
-    pub out: PathBuf,
-    /// Wall-force profile CSV (⟨F_w⟩ and f_t/(μ f_n) vs depth); needs --dumps.
+    pub out: Option<PathBuf>,
+    /// Wall-force profile CSV (⟨F_w⟩ and f_t/(μ f_n) vs depth); needs --dumps; `-` for stdout.
     #[arg(long)]
     pub profile_out: Option<PathBuf>,
+    /// Print the log's summary as JSON on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
     /// Series name in the readings (default lammps3d_D<D>_seed<S>).
     #[arg(long)]
     pub series: Option<String>,
@@ -128,12 +133,9 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
                 "give either --scene SCENE or --diameter D --height H",
             ));
         }
+        let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("lammps-2d"));
+        check_dir_path("--out", &dir)?;
         let scene = crate::dem::Scene::load(scene_path, &a.set)?;
-        let dir = if a.out.as_os_str() == "in.deposit" {
-            PathBuf::from("lammps-2d")
-        } else {
-            a.out.clone()
-        };
         let deck = if scene.protocol.kind == "deposit" {
             let cmd = format!(
                 "janssen lammps deck --scene {} --out {}{}",
@@ -170,6 +172,12 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
         return Ok(());
     }
     // ---- 3D cylinder deposition ----
+    let out = Output::file(
+        "--out",
+        a.out
+            .as_deref()
+            .unwrap_or(std::path::Path::new("in.deposit")),
+    )?;
     let diameter = a.diameter.ok_or_else(|| {
         Error::input(
             "--diameter",
@@ -185,7 +193,7 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
         )
     })?;
     let dump_heights = match &a.dump_heights {
-        Some(t) => parse_list(t, "--dump-heights", false)?,
+        Some(t) => parse_range(t, "--dump-heights")?,
         None => Vec::new(),
     };
     let command = std::iter::once("janssen".to_string())
@@ -206,23 +214,53 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
         command,
     };
     let text = deck.render()?;
-    write_atomic(&a.out, text.as_bytes())?;
-    if !quiet {
-        println!(
-            "wrote {} (D = {} σ, H = {} σ, μ = {}, seed {}, at most {} insertions); run: lmp -in {}",
-            a.out.display(),
-            deck.diameter,
-            deck.height,
-            deck.mu,
-            deck.seed,
-            deck.max_cycles(),
-            a.out.display()
-        );
+    out.write(text.as_bytes())?;
+    Text {
+        to_stderr: out.is_stdout(),
+        quiet,
     }
+    .chatter(&format!(
+        "wrote {} (D = {} σ, H = {} σ, μ = {}, seed {}, at most {} insertions); run: lmp -in {}\n",
+        out.describe(),
+        deck.diameter,
+        deck.height,
+        deck.mu,
+        deck.seed,
+        deck.max_cycles(),
+        out.describe()
+    ));
     Ok(())
 }
 
 fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
+    let out = Output::optional("--out", a.out.as_ref())?;
+    let profile_out = Output::optional("--profile-out", a.profile_out.as_ref())?;
+    let outs: Vec<&Output> = out.iter().chain(profile_out.iter()).collect();
+    check_distinct(&outs)?;
+    if a.json && outs.iter().any(|o| o.is_stdout()) {
+        return Err(Error::input(
+            "--json",
+            "--json prints on stdout, and so does an output given as -",
+            "send the other output to a file, or drop --json",
+        ));
+    }
+    match (&a.dumps, &profile_out) {
+        (None, Some(_)) => {
+            return Err(Error::input(
+                "--profile-out",
+                "a wall-force profile needs the dumps",
+                "add --dumps DIR (the folder where LAMMPS ran)",
+            ))
+        }
+        (Some(_), None) => {
+            return Err(Error::input(
+                "--dumps",
+                "dumps given but nowhere to write the profile",
+                "add --profile-out fw.csv",
+            ))
+        }
+        _ => {}
+    }
     let mut log = ingest::parse_log_file(&a.log)?;
     let s = ingest::summary(&log);
     if a.settled_only {
@@ -245,10 +283,32 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
         a.log.display().to_string()
     };
     let csv = ingest::readings_csv(&log, &source, &series)?;
-    write_atomic(&a.out, csv.as_bytes())?;
-    if !quiet {
-        println!(
-            "{}: {} records ({} settled), settled |base + wall − n|/n: median {:.2e}, max {:.2e}; {:.0} steps per grain; max m_a/m (settled) = {:.4} at h = {:.3} σ (n = {}) -> {}{}",
+    let dumps = match &a.dumps {
+        Some(dir) => Some(ingest::read_dumps(&log, dir)?),
+        None => None,
+    };
+    let text = Text {
+        to_stderr: outs.iter().any(|o| o.is_stdout()),
+        quiet,
+    };
+    if a.json {
+        let v = serde_json::json!({
+            "log": a.log.display().to_string(),
+            "series": series,
+            "geometry": log.deck.geometry,
+            "diameter_sigma": log.deck.diameter,
+            "mu": log.deck.mu,
+            "seed": log.deck.seed,
+            "done": log.done,
+            "lammps_version": log.version,
+            "summary": s,
+            "records_written": log.records.len(),
+            "dumps": dumps.as_ref().map(|d| d.len()),
+        });
+        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+    } else {
+        text.result(&format!(
+            "{}: {} records ({} settled), settled |base + wall − n|/n: median {:.2e}, max {:.2e}; {:.0} steps per grain; max m_a/m (settled) = {:.4} at h = {:.3} σ (n = {}){}{}\n",
             a.log.display(),
             s.records,
             s.settled,
@@ -258,45 +318,44 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
             s.max_ratio,
             s.max_ratio_height,
             s.max_ratio_n,
-            a.out.display(),
+            out.as_ref().map(|o| format!(" -> {}", o.describe())).unwrap_or_default(),
             if a.settled_only {
                 format!(" ({} settled records)", log.records.len())
             } else {
                 String::new()
             }
-        );
-    }
-    match (&a.dumps, &a.profile_out) {
-        (Some(dir), Some(out)) => {
-            let dumps = ingest::read_dumps(&log, dir)?;
-            let csv = ingest::profile_csv(&log, &dumps, &a.log.display().to_string())?;
-            write_atomic(out, csv.as_bytes())?;
-            if !quiet {
-                println!(
-                    "{} dumps from {} -> {}",
-                    dumps.len(),
-                    dir.display(),
-                    out.display()
-                );
-            }
-            Ok(())
+        ));
+        if let (Some(d), Some(dir), Some(p)) = (&dumps, &a.dumps, &profile_out) {
+            text.result(&format!(
+                "{} dumps from {} -> {}\n",
+                d.len(),
+                dir.display(),
+                p.describe()
+            ));
         }
-        (None, Some(_)) => Err(Error::input(
-            "--profile-out",
-            "a wall-force profile needs the dumps",
-            "add --dumps DIR (the folder where LAMMPS ran)",
-        )),
-        (Some(_), None) => Err(Error::input(
-            "--dumps",
-            "dumps given but nowhere to write the profile",
-            "add --profile-out fw.csv",
-        )),
-        (None, None) => Ok(()),
     }
+    let mut items = Vec::new();
+    if let Some(o) = &out {
+        items.push((o, Ok(csv.into_bytes())));
+    }
+    if let (Some(o), Some(d)) = (&profile_out, &dumps) {
+        items.push((
+            o,
+            ingest::profile_csv(&log, d, &a.log.display().to_string()).map(String::into_bytes),
+        ));
+    }
+    write_all(items)?;
+    Ok(())
 }
 
 fn run_plot(a: PlotArgs, quiet: bool) -> Result<()> {
-    use crate::plot::lammps::{ratio_vs_height, wall_force_vs_depth, ProfileSeries, RatioSeries};
+    use crate::plot::lammps::{
+        ratio_vs_height_svg, wall_force_vs_depth_svg, ProfileSeries, RatioSeries,
+    };
+    let out = Output::file("--out", &a.out)?;
+    let fw_out = Output::optional("--fw-out", a.fw_out.as_ref())?;
+    let outs: Vec<&Output> = std::iter::once(&out).chain(fw_out.iter()).collect();
+    check_distinct(&outs)?;
     let mut ratios = Vec::new();
     let mut profiles = Vec::new();
     for path in &a.logs {
@@ -328,22 +387,26 @@ fn run_plot(a: PlotArgs, quiet: bool) -> Result<()> {
             }
         }
     }
-    ratio_vs_height(&a.out, &ratios)?;
-    if !quiet {
-        println!("wrote {}", a.out.display());
+    if fw_out.is_some() && profiles.is_empty() {
+        return Err(Error::input(
+            "--fw-out",
+            "none of the logs names a wall-force dump",
+            "make the decks with --dump-heights and keep the dumps next to the logs",
+        ));
     }
-    if let Some(out) = &a.fw_out {
-        if profiles.is_empty() {
-            return Err(Error::input(
-                "--fw-out",
-                "none of the logs names a wall-force dump",
-                "make the decks with --dump-heights and keep the dumps next to the logs",
-            ));
-        }
-        wall_force_vs_depth(out, &profiles)?;
-        if !quiet {
-            println!("wrote {}", out.display());
-        }
+    let mut items = vec![(&out, ratio_vs_height_svg(&ratios).map(String::into_bytes))];
+    if let Some(o) = &fw_out {
+        items.push((
+            o,
+            wall_force_vs_depth_svg(&profiles).map(String::into_bytes),
+        ));
+    }
+    let text = Text {
+        to_stderr: outs.iter().any(|o| o.is_stdout()),
+        quiet,
+    };
+    for w in write_all(items)? {
+        text.chatter(&format!("wrote {w}\n"));
     }
     Ok(())
 }

@@ -119,3 +119,49 @@ pub fn report(
         .map(|s| measure(model, heights, &r, s, min_seconds))
         .collect()
 }
+
+/// Reads a table written by `janssen accuracy continuum --out`
+/// (`solver,setting,max_rel_error,evaluations,steps,seconds_per_curve,repeats`).
+pub fn read_table(path: &std::path::Path) -> Result<Vec<Entry>> {
+    use crate::io::csv::{self, Layout};
+    const LAYOUT: [Layout; 1] = [Layout {
+        name: "janssen accuracy continuum table",
+        required: &[
+            "solver",
+            "setting",
+            "max_rel_error",
+            "evaluations",
+            "steps",
+            "seconds_per_curve",
+            "repeats",
+        ],
+        one_of: &[],
+        optional: &[],
+    }];
+    let hint = "give a CSV written by janssen accuracy continuum --out";
+    let t = csv::read(path)?;
+    t.require_header(hint)?;
+    let m = t.match_layout(&LAYOUT, hint)?;
+    t.check_field_counts()?;
+    let col = |n: &str| m.get(n).expect("layout matched");
+    t.rows
+        .iter()
+        .map(|r| {
+            let num = |n: &str| {
+                csv::parse_number(
+                    &r.fields[col(n)],
+                    &format!("{}, column '{n}'", t.at(r.line)),
+                )
+            };
+            Ok(Entry {
+                solver: r.fields[col("solver")].clone(),
+                setting: num("setting")?,
+                max_rel_error: num("max_rel_error")?,
+                evaluations: num("evaluations")? as u64,
+                steps: num("steps")? as u64,
+                seconds_per_curve: num("seconds_per_curve")?,
+                repeats: num("repeats")? as u32,
+            })
+        })
+        .collect()
+}

@@ -210,14 +210,20 @@ pub fn parse(text: &str, origin: &str) -> Result<Table> {
         if fields.iter().all(|f| f.is_empty()) {
             continue;
         }
-        // Spreadsheets often end every line with a delimiter: drop trailing empty fields.
-        while fields.len() > 1 && fields.last().map(|f| f.is_empty()).unwrap_or(false) {
-            fields.pop();
-        }
+        // Spreadsheets often end every line with a delimiter: drop trailing empty header names,
+        // and trailing empty fields of a row beyond the header's length.
         if first {
+            while fields.len() > 1 && fields.last().map(|f| f.is_empty()).unwrap_or(false) {
+                fields.pop();
+            }
             header = fields;
             first = false;
         } else {
+            while fields.len() > header.len()
+                && fields.last().map(|f| f.is_empty()).unwrap_or(false)
+            {
+                fields.pop();
+            }
             rows.push(Row { line, fields });
         }
     }
@@ -670,6 +676,9 @@ mod tests {
         assert_eq!(t.rows[0].fields, ["A; left", "49,1", "10"]);
         assert_eq!(t.rows[1].line, 7);
         assert_eq!(t.rows[1].fields, ["B", "95", "20"]);
+        // Empty trailing fields within the header's width are values.
+        let t = parse("a,b,c\n1,,\n", "e.csv").unwrap();
+        assert_eq!(t.rows[0].fields, ["1", "", ""]);
         assert_eq!(t.comments[0].line, 2);
         assert_eq!(t.comments[1].text, "mid");
         let e = parse_number("49,1", "x.csv:5").unwrap_err().to_string();

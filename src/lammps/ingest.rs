@@ -267,7 +267,7 @@ pub fn default_series(log: &Log) -> String {
 }
 
 /// Summary numbers of a log.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Summary {
     /// Number of records.
     pub records: usize,

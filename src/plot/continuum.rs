@@ -80,3 +80,36 @@ pub fn characteristic_heights(model: &Path, diameters: &[f64], out: &Path) -> Re
     p.legend_upper = false;
     p.save(out)
 }
+
+/// The work–precision figure of the Σ(z) solvers: max relative error of m_a/m against wall
+/// time per curve. Its x axis is a timing (it changes from run to run); `source` says where the
+/// table came from when it was not measured just now.
+pub fn work_precision(
+    entries: &[crate::continuum::accuracy::Entry],
+    diameter: f64,
+    source: &str,
+) -> XyPlot {
+    let mut p = XyPlot::new(
+        &format!(
+            "Work–precision of the Σ(z) solvers (D = {diameter}σ; timings{})",
+            if source.is_empty() {
+                ", vary run to run".to_string()
+            } else {
+                format!(", {source}")
+            }
+        ),
+        "wall time per curve / s (a timing on this machine)",
+        "max relative error of m_a/m (floored at 1e-16)",
+    );
+    p.x_log = true;
+    p.y_log = true;
+    for (i, name) in ["exact", "dopri5", "dop853", "rk4"].iter().enumerate() {
+        let pts: Vec<(f64, f64)> = entries
+            .iter()
+            .filter(|e| e.solver == *name)
+            .map(|e| (e.seconds_per_curve, e.max_rel_error.max(1e-16)))
+            .collect();
+        p.series.push(Series::new(*name, pts, Mark::LinePoints, i));
+    }
+    p
+}

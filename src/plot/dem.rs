@@ -4,7 +4,7 @@
 
 use crate::dem::Engine;
 use crate::error::Result;
-use crate::plot::style::{color, e2s, render_svg, FONT, SIZE};
+use crate::plot::style::{color, e2s, render_svg, svg_string, FONT, SIZE};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -155,6 +155,13 @@ pub fn snapshot(eng: &Engine, title: &str, path: &Path) -> Result<()> {
 /// The accuracy figure: left, error vs dt/t_c; right, base-force error vs wall time for
 /// relax and FIRE. Log–log axes; zero errors are drawn at the axis floor.
 pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
+    let svg = accuracy_svg(rows, "")?;
+    crate::io::write_atomic(path, svg.as_bytes())
+}
+
+/// [`accuracy`] as SVG text; `source` (e.g. `drawn from figures/accuracy-dem.csv`) is added to
+/// the timing panel's caption. The right panel's x axis is wall time: a re-run changes it.
+pub fn accuracy_svg(rows: &[crate::dem::accuracy::Row], source: &str) -> Result<String> {
     let floor = 1e-16; // errors at round-off are drawn at this floor
     let series = |study: &str, q: &str, by_time: bool| -> Vec<(f64, f64)> {
         rows.iter()
@@ -169,7 +176,12 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
             .collect()
     };
     let size = (SIZE.0 + 400, SIZE.1);
-    render_svg(path, size, |root| {
+    let timing_caption = if source.is_empty() {
+        "thresholds: error vs wall time (timings: vary run to run)".to_string()
+    } else {
+        format!("thresholds: error vs wall time (timings, {source})")
+    };
+    svg_string(size, |root| {
         let (left, right) = root.split_horizontally(size.0 / 2);
         let mut c = ChartBuilder::on(&left)
             .caption("time step: error vs dt / t_c", (FONT, 18))
@@ -217,14 +229,14 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
             .map_err(e2s)?;
 
         let mut c = ChartBuilder::on(&right)
-            .caption("thresholds: base-force error vs wall time", (FONT, 18))
+            .caption(timing_caption.as_str(), (FONT, 16))
             .margin(14)
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d((1e-4f64..30f64).log_scale(), (1e-14f64..1f64).log_scale())
             .map_err(e2s)?;
         c.configure_mesh()
-            .x_desc("wall time [s]")
+            .x_desc("wall time [s] (a timing on this machine)")
             .y_desc("|F_base − W| / W (frictionless pile)")
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .x_label_formatter(&|v| format!("{v:.0e}"))

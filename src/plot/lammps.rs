@@ -1,7 +1,7 @@
 //! Figures of 3D LAMMPS deposition runs: m_a/m vs fill height, and wall friction vs depth.
 
 use crate::error::Result;
-use crate::plot::style::{color, e2s, render_svg, FONT, SIZE};
+use crate::plot::style::{color, e2s, svg_string, FONT, SIZE};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -41,6 +41,12 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
 /// line: settled records; hollow markers: records whose run hit the step cap (only those inside
 /// the settled records' range are drawn).
 pub fn ratio_vs_height(path: impl AsRef<Path>, series: &[RatioSeries]) -> Result<()> {
+    let svg = ratio_vs_height_svg(series)?;
+    crate::io::write_atomic(path, svg.as_bytes())
+}
+
+/// [`ratio_vs_height`] as SVG text.
+pub fn ratio_vs_height_svg(series: &[RatioSeries]) -> Result<String> {
     let (x0, x1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     // The y range follows the settled records: an unsettled one can have a grain hitting the
     // floor (m_a/m of 10 or more) and would flatten the curve; such points are left out.
@@ -52,7 +58,7 @@ pub fn ratio_vs_height(path: impl AsRef<Path>, series: &[RatioSeries]) -> Result
             .chain([1.0]),
     );
     let inside = move |p: &&(f64, f64, bool)| p.1 >= y0 && p.1 <= y1;
-    render_svg(path, SIZE, |root| {
+    svg_string(SIZE, |root| {
         let mut ch = ChartBuilder::on(root)
             .caption(
                 "3D sequential deposition (LAMMPS): apparent / added mass",
@@ -104,6 +110,12 @@ pub fn ratio_vs_height(path: impl AsRef<Path>, series: &[RatioSeries]) -> Result
 
 /// ⟨F_w⟩ vs depth for several dumps, with ±1 standard error bars and the zero line.
 pub fn wall_force_vs_depth(path: impl AsRef<Path>, series: &[ProfileSeries]) -> Result<()> {
+    let svg = wall_force_vs_depth_svg(series)?;
+    crate::io::write_atomic(path, svg.as_bytes())
+}
+
+/// [`wall_force_vs_depth`] as SVG text.
+pub fn wall_force_vs_depth_svg(series: &[ProfileSeries]) -> Result<String> {
     let (x0, x1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let (y0, y1) = bounds(
         series
@@ -111,7 +123,7 @@ pub fn wall_force_vs_depth(path: impl AsRef<Path>, series: &[ProfileSeries]) -> 
             .flat_map(|s| s.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2]))
             .chain([0.0]),
     );
-    render_svg(path, SIZE, |root| {
+    svg_string(SIZE, |root| {
         let mut ch = ChartBuilder::on(root)
             .caption(
                 "3D LAMMPS: vertical wall friction per wall grain (+ = up)",
