@@ -1,11 +1,13 @@
 //! Every kind of bad readings file in tests/data/bad/ makes `janssen fit` exit with code 2
-//! and a message naming file:line (and the column where there is one); none panics.
+//! and a message naming file:line (and the column where there is one) and saying what is wrong;
+//! none panics. Suspicious but readable files in tests/data/warn/ fit, with a warning naming
+//! the line.
 
 use std::path::Path;
 use std::process::Command;
 
 /// (file, line the message must name, text the message must contain)
-const CASES: [(&str, usize, &str); 23] = [
+const CASES: [(&str, usize, &str); 34] = [
     ("empty.csv", 1, "empty file"),
     ("comments_only.csv", 2, "empty file"),
     ("header_only.csv", 1, "no readings"),
@@ -37,6 +39,33 @@ const CASES: [(&str, usize, &str); 23] = [
     ("bad_comment_diameter.csv", 2, "diameter_sigma='wide'"),
     ("negative_diameter.csv", 2, "column 'diameter_sigma'"),
     ("empty_header_name.csv", 1, "empty header name"),
+    (
+        "rows_use_another_delimiter.csv",
+        2,
+        "this line looks separated by ',' (comma) but the header by ';'",
+    ),
+    ("unknown_header.csv", 1, "columns seen: 'D', 'h', 'm', 'ma'"),
+    ("space_separated.csv", 1, "looks separated by space"),
+    ("decimal_comma.csv", 2, "decimal comma? write 8.5"),
+    ("unit_in_cell.csv", 3, "the unit belongs in the column name"),
+    ("not_utf8.csv", 3, "not UTF-8"),
+    ("unclosed_quote.csv", 3, "never closed"),
+    (
+        "duplicated_after_normalising.csv",
+        1,
+        "duplicated header 'Diameter (mm)'",
+    ),
+    (
+        "negative_height.csv",
+        2,
+        "column 'height_sigma': value -1 is negative",
+    ),
+    ("only_series_column.csv", 1, "accepted layouts:"),
+    (
+        "sep_line_disagrees.csv",
+        2,
+        "looks separated by ',' (comma), not by ';'",
+    ),
 ];
 
 #[test]
@@ -48,7 +77,7 @@ fn every_bad_file_exits_2_naming_the_line() {
         CASES.len(),
         "every file in tests/data/bad has a case"
     );
-    assert!(CASES.len() >= 15);
+    assert!(CASES.len() >= 25);
     for (file, line, text) in CASES {
         let path = dir.join(file);
         let out = Command::new(env!("CARGO_BIN_EXE_janssen"))
@@ -66,6 +95,40 @@ fn every_bad_file_exits_2_naming_the_line() {
 }
 
 #[test]
+fn suspicious_files_fit_with_a_warning_naming_the_line() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/warn");
+    const WARN: [(&str, &str); 4] = [
+        ("duplicate_rows.csv", ":4: same values as line 3"),
+        (
+            "diameter_above_1m.csv",
+            ":3: diameter 1.000e9 mm is above 1 m",
+        ),
+        (
+            "reading_above_10x.csv",
+            ":4: apparent mass 1.000e12 g is more than ten times",
+        ),
+        ("kilograms_for_grams.csv", "packing fraction"),
+    ];
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), WARN.len());
+    for (file, text) in WARN {
+        let path = dir.join(file);
+        let out = Command::new(env!("CARGO_BIN_EXE_janssen"))
+            .args(["fit", "--law", "janssen", "--starts", "0"])
+            .args(["--grain-diameter-mm", "5.94", "--grain-mass-mg", "112.6"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{file}: {err}");
+        let want = format!("warning: {}{text}", path.display());
+        assert!(
+            err.contains(&want) || (text == "packing fraction" && err.contains(text)),
+            "{file}: expected '{want}' in: {err}"
+        );
+    }
+}
+
+#[test]
 fn bad_flags_exit_2() {
     let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic-reverse.csv");
     for args in [
@@ -74,6 +137,11 @@ fn bad_flags_exit_2() {
         vec!["--free", "zeta"],
         vec!["--fix", "xi=-1"],
         vec!["--per-series", "kk"],
+        vec!["--weights", "sqrt"],
+        vec!["--predict-diameter", "4:50:5"],
+        vec!["--predict-diameter-mm", "49"],
+        vec!["--diameter-mm", "49"],
+        vec!["--grain-diameter-mm", "5.94"],
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_janssen"))
             .arg("fit")

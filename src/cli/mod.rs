@@ -22,7 +22,7 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "janssen", version, about, long_about = None)]
 pub struct Cli {
-    /// Suppress progress bars and informational output.
+    /// Hide progress bars and chatter ("wrote …"); results are always printed.
     #[arg(long, global = true)]
     pub quiet: bool,
     #[command(subcommand)]

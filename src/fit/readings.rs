@@ -378,7 +378,7 @@ pub fn header(s: &Scanned, opts: &ReadOptions) -> Result<Header> {
         if n.is_empty() {
             return Err(Error::input(
                 format!("{hat}, column {}", j + 1),
-                format!("empty header name (columns seen: {})", t.columns_seen()),
+                format!("empty header name; columns seen: {}", t.columns_seen()),
                 FORMAT_HINT,
             ));
         }
@@ -496,7 +496,7 @@ pub fn header(s: &Scanned, opts: &ReadOptions) -> Result<Header> {
         return Err(Error::input(
             &hat,
             format!(
-                "no '{}' column and no '# geometry=… diameter_sigma=…' comment: the column size is unknown (columns seen: {})",
+                "no '{}' column and no '# geometry=… diameter_sigma=…' comment: the column size is unknown; columns seen: {}",
                 doc_name(Quantity::Diameter, lab),
                 t.columns_seen()
             ),
@@ -793,7 +793,7 @@ fn warn_packing(w: &mut Vec<String>, t: &Table, h: &Header, s: &Series) {
     let phi = p.added_mass / (s.column.bulk_density(1.0) * s.column.area() * p.height);
     if !(0.15..=1.05).contains(&phi) {
         w.push(format!(
-            "{}: added mass and height give a packing fraction φ = {} for series '{}'{}: are the units right?",
+            "{}: added mass and height give a packing fraction φ = {} for series '{}' (poured grains: about 0.55–0.65){}: are the units right?",
             t.at(p.line),
             fmt_num(phi),
             s.name,

@@ -469,6 +469,13 @@ impl Table {
                     .copied()
                     .filter(|d| *d != self.delimiter)
                     .find(|d| count_outside_quotes(&joined, *d) + 1 == n);
+                if r.fields.iter().any(|f| f.contains('\n')) {
+                    return Err(Error::input(
+                        self.at(r.line),
+                        "a quote (\") opened on this line is never closed: it swallows the lines after it",
+                        "close the quote, or remove it",
+                    ));
+                }
                 let mut msg = format!(
                     "expected {n} fields as in the header (line {}), found {}",
                     self.header_line,

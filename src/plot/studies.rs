@@ -487,14 +487,8 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
             excess_rows(&h, &rows, "curve_max_ratio", "curve_max_ratio_sem");
         let per_run: Vec<(f64, f64, f64)> =
             excess_rows(&h, &rows, "max_ratio_mean", "max_ratio_std");
-        // c/W through the W ≥ 2σ points, weighted by 1/se².
-        let (mut num, mut den) = (0.0, 0.0);
-        for &(w, e, s) in pts.iter().filter(|p| p.0 >= 2.0) {
-            let wt = 1.0 / (s * s).max(1e-8);
-            num += wt * e / w;
-            den += wt / (w * w);
-        }
-        let c = if den > 0.0 { num / den } else { 0.0 };
+        // c/W through the W ≥ 2σ points, weighted by 1/se² (study code).
+        let c = closing::fit_inverse_width(&pts, 2.0);
         let mut p = XyPlot::new(
             "strength of the anomaly vs slot width (simulated 2D DEM, μ = 0.2)",
             "slot width W [σ]",

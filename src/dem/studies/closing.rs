@@ -173,3 +173,40 @@ pub fn fit_nc(points: &[(f64, f64)]) -> (f64, f64, f64, f64) {
     };
     (a, b, sa, sb)
 }
+
+/// The 1/W law through the maxima of m_a/m − 1: c of excess = c/W, fitted by weighted least
+/// squares (weights 1/se², se floored at 1e-4) to the points (W, excess, se) with W ≥ `w_min`;
+/// 0 when no point qualifies.
+pub fn fit_inverse_width(points: &[(f64, f64, f64)], w_min: f64) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for &(w, e, s) in points.iter().filter(|p| p.0 >= w_min) {
+        let wt = 1.0 / (s * s).max(1e-8);
+        num += wt * e / w;
+        den += wt / (w * w);
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_width_law_and_run_names() {
+        let pts: Vec<(f64, f64, f64)> = [1.5, 2.0, 4.0, 8.0]
+            .iter()
+            .map(|&w| (w, 0.19 / w + if w < 2.0 { 1.0 } else { 0.0 }, 0.01))
+            .collect();
+        assert!((fit_inverse_width(&pts, 2.0) - 0.19).abs() < 1e-12);
+        assert_eq!(fit_inverse_width(&pts, 100.0), 0.0);
+        assert_eq!(
+            run_name("container.width=8,seed=2"),
+            Some((vec![("container.width".to_string(), 8.0)], 2))
+        );
+        assert_eq!(run_name(".tmp-x"), None);
+    }
+}
