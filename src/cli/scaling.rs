@@ -6,6 +6,7 @@ use crate::cli::util::{grain_from, sizes_sigma, Text};
 use crate::continuum::scaling::{self, Row, Slopes};
 use crate::continuum::ModelFile;
 use crate::error::{Error, Result};
+use crate::fit::readings::fmt_size;
 use crate::io::output::{check_distinct, write_all, Output};
 use crate::plot::xy::{Mark, Series, XyPlot};
 use crate::units::Grain;
@@ -194,12 +195,14 @@ fn table_text(rows: &[Row], slopes: &Slopes, grain: Option<Grain>) -> String {
         _ => return t,
     };
     t.push_str(&format!(
-        "log-log slope of excess vs D: {} over D = {first}..{last}σ; {} over the large-D half (D >= {}σ); 1/D law: -1\n",
+        "log-log slope of excess vs D: {} over D = {}..{}σ; {} over the large-D half (D >= {}σ); 1/D law: -1\n",
         fmt(slopes.all),
+        fmt_size(first),
+        fmt_size(last),
         fmt(slopes.large_half),
         slopes
             .large_half_from
-            .map(|d| d.to_string())
+            .map(fmt_size)
             .unwrap_or_else(|| "-".into())
     ));
     t

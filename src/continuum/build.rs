@@ -71,15 +71,17 @@ pub fn build(file: ModelFile, origin: &str, spec: &ModelSpec) -> Result<Built> {
             params.k
         )),
         KSource::Clamped => notes.push(format!(
-            "k = {:.4}: D = {size} is outside the [k_by_diameter] table; held at the nearest entry",
-            params.k
+            "k = {:.4}: D = {}σ is outside the [k_by_diameter] table; held at the nearest entry",
+            params.k,
+            short(size)
         )),
         _ => {}
     }
     let model = Model::new(params, column)?;
     if model.profile().suppressed {
         notes.push(format!(
-            "D = {size}σ < anomaly_min_diameter = {}σ: no wedge can form, F_c taken as 0 (paper SM)",
+            "D = {}σ < anomaly_min_diameter = {}σ: no wedge can form, F_c taken as 0 (paper SM)",
+            short(size),
             params.anomaly_min_diameter
         ));
     }
@@ -89,6 +91,12 @@ pub fn build(file: ModelFile, origin: &str, spec: &ModelSpec) -> Result<Built> {
         k_source,
         notes,
     })
+}
+
+/// A size for notes: at most 4 decimals, no trailing zeros.
+fn short(x: f64) -> String {
+    let t = format!("{x:.4}");
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 #[cfg(test)]

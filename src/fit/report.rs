@@ -191,8 +191,7 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
             } else {
                 "—".into()
             };
-            let _ = writeln!(
-                s,
+            let line = format!(
                 "  {:w$}  {:>12}  {:>11}  {:>8}  {}{}",
                 p.label,
                 num(p.value),
@@ -205,6 +204,7 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
                 },
                 extra
             );
+            let _ = writeln!(s, "{}", line.trim_end());
         }
     }
     if !f.fixed.is_empty() {
@@ -241,8 +241,7 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         for d in &f.derived {
             let se = d.se.map(num).unwrap_or_else(|| "—".into());
             let l = lab(&d.name, d.value, d.se);
-            let _ = writeln!(
-                s,
+            let line = format!(
                 "    {:<18} {:<14} {:>12} ± {:<12}{}",
                 d.name,
                 d.series,
@@ -254,6 +253,7 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
                     format!(" = {l}")
                 }
             );
+            let _ = writeln!(s, "{}", line.trim_end());
         }
     }
     s
@@ -271,8 +271,14 @@ pub fn comparison_table(c: &Comparison) -> String {
     for r in &c.rows {
         let _ = writeln!(
             s,
-            "  {:<15} {:>3} {:>12.2} {:>10.3} {:>12.2} {:>12.2} {:>10.2}",
-            r.law, r.p, r.chi2, r.reduced_chi2, r.aic, r.bic, r.delta_aic
+            "  {:<15} {:>3} {:>12} {:>10} {:>12.2} {:>12.2} {:>10.2}",
+            r.law,
+            r.p,
+            num(r.chi2),
+            num(r.reduced_chi2),
+            r.aic,
+            r.bic,
+            r.delta_aic
         );
     }
     let _ = writeln!(
