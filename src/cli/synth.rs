@@ -166,10 +166,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             if lab { "g" } else { "M" }
         ));
     }
-    let std_note = if args.no_std {
-        "no std column (as a real scale's readings)"
-    } else {
-        "apparent_mass_std is the known noise level"
+    let std_note = match (args.no_std, lab) {
+        (true, _) => "no std column (as a real scale's readings)",
+        (false, true) => "apparent_mass_std_g is the known noise level",
+        (false, false) => "apparent_mass_std_M is the known noise level",
     };
     let text = match lab_grain {
         Some(g) => {
