@@ -107,7 +107,7 @@ mod tests {
         assert!((g.sigma_to_mm(g.mm_to_sigma(49.1)) - 49.1).abs() < 1e-12);
         assert!((g.m_to_g(g.g_to_m(3.0)) - 3.0).abs() < 1e-12);
         assert!((g.mm_to_sigma(172.0) - 28.956).abs() < 1e-3);
-        assert_eq!(g.to_lab(Dimension::of("h_star"), 10.0), 59.4);
+        assert!((g.to_lab(Dimension::of("h_star"), 10.0) - 59.4).abs() < 1e-12);
         assert!((g.to_lab(Dimension::of("m_inf"), 1000.0) - 112.6).abs() < 1e-12);
         assert_eq!(g.to_lab(Dimension::of("k"), 0.1), 0.1);
         assert_eq!(Dimension::of("f_c").lab_unit(), "g");

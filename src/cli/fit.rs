@@ -41,8 +41,8 @@ pub struct Options {
     /// simulation set, ξ = h_a = 5.6σ, h* = 10.5σ, F_c = −0.36 Mg, k = 0.14, φ = 0.6, no grain).
     #[arg(long)]
     pub model: Option<PathBuf>,
-    /// Residual weights: relative (residual / reading), absolute (equal weights) or column
-    /// (the apparent_mass_std column). Default: column when every reading has a std, else
+    /// Residual weights: relative (residual / the reading expected from the fit), absolute
+    /// (equal weights) or column (the apparent_mass_std column). Default: column when every reading has a std, else
     /// relative.
     #[arg(long, value_name = "relative|absolute|column")]
     pub weights: Option<String>,

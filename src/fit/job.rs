@@ -426,7 +426,7 @@ impl FitRun {
                         let d = p.apparent_mass - p.added_mass * ri;
                         let v = match fit.weights {
                             Weights::Column => d / p.std.unwrap_or(1.0),
-                            Weights::Relative => 100.0 * d / p.apparent_mass,
+                            Weights::Relative => 100.0 * d / (p.added_mass * ri),
                             Weights::Absolute => grain.map(|g| g.m_to_g(d)).unwrap_or(d),
                         };
                         (x(p.height), v)
@@ -453,7 +453,7 @@ impl FitRun {
         };
         let rl = match (fit.weights, grain) {
             (Weights::Column, _) => "(m_a − fit)/std".to_string(),
-            (Weights::Relative, _) => "(m_a − fit)/m_a (%)".to_string(),
+            (Weights::Relative, _) => "(m_a − fit)/fit (%)".to_string(),
             (Weights::Absolute, Some(_)) => "m_a − fit (g)".to_string(),
             (Weights::Absolute, None) => "m_a − fit (M)".to_string(),
         };
@@ -485,7 +485,7 @@ pub fn scatter_text(f: &FitResult, grain: Option<Grain>) -> String {
     let s = f.reduced_chi2.max(0.0).sqrt();
     match f.weights {
         Weights::Column => format!("reduced χ² = {:.3}", f.reduced_chi2),
-        Weights::Relative => format!("scatter {:.2} % of the reading", 100.0 * s),
+        Weights::Relative => format!("scatter {:.2} % of the expected reading", 100.0 * s),
         Weights::Absolute => match grain {
             Some(g) => format!("scatter {:.3} g", g.m_to_g(s)),
             None => format!("scatter {s:.4} M"),

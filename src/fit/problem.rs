@@ -3,8 +3,8 @@
 //! (finite differences that respect the bounds).
 //!
 //! Residuals are r_i = (m_a,i − m_i R(h_i; θ))/s_i with s_i chosen by [`Weights`]: the
-//! reading's std (`column`, absolute errors), the reading m_a,i itself (`relative`: scale noise
-//! grows with the load) or 1 (`absolute`). Parameters live in one vector θ: shared ones once,
+//! reading's std (`column`, absolute errors), the reading expected from the fit m_i R(h_i; θ)
+//! (`relative`: scale noise grows with the load) or 1 (`absolute`). Parameters live in one vector θ: shared ones once,
 //! `--per-series` ones once per series; fixed ones are not in θ.
 
 use super::loss::Loss;
@@ -28,8 +28,12 @@ use std::sync::atomic::{AtomicU64, Ordering};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Weights {
-    /// Residuals divided by the reading m_a (relative errors); the noise level is estimated,
-    /// so standard errors are scaled by the reduced χ².
+    /// Residuals divided by the reading, relative errors. The divisor is the reading the fit
+    /// expects, m R(h; θ), not the measured one: a measured reading in the divisor biases the
+    /// fit low (by about twice the squared relative noise) and cannot be 0 (a grain still in
+    /// flight, an empty scale); with the expected reading, as in GraphPad Prism's relative
+    /// weighting, neither happens. The noise level is estimated, so standard errors are scaled
+    /// by the reduced χ².
     Relative,
     /// Residuals in units of mass, all readings equal; errors scaled by the reduced χ².
     Absolute,
@@ -63,7 +67,7 @@ impl Weights {
     pub fn describe(&self) -> &'static str {
         match self {
             Weights::Relative => {
-                "relative weights (residual / reading), errors scaled by reduced χ²"
+                "relative weights (residual / expected reading), errors scaled by reduced χ²"
             }
             Weights::Absolute => {
                 "absolute weights (equal, in mass units), errors scaled by reduced χ²"
@@ -88,7 +92,7 @@ impl FromStr for Weights {
             other => Err(Error::input(
                 "--weights",
                 format!("unknown weighting '{other}'"),
-                "allowed: relative (residual / reading), absolute (equal weights), column (the apparent_mass_std column)",
+                "allowed: relative (residual / expected reading), absolute (equal weights), column (the apparent_mass_std column)",
             )),
         }
     }
@@ -362,29 +366,16 @@ impl<'a> FitProblem<'a> {
     }
 
     /// The same problem with `weights`; an input error (naming `file:line`) when a reading
-    /// cannot be weighted that way (no std for `column`, a zero reading for `relative`).
+    /// cannot be weighted that way (no std for `column`).
     pub fn with_weights(mut self, weights: Weights) -> Result<Self> {
         for ser in &self.series {
             for p in &ser.points {
-                match weights {
-                    Weights::Column if p.std.is_none() => {
-                        return Err(Error::input(
-                            format!("{}:{}", ser.source, p.line),
-                            "--weights column needs a std for every reading, and this one has none",
-                            "add an apparent_mass_std_g (or _M) column, or use --weights relative",
-                        ))
-                    }
-                    Weights::Relative if p.apparent_mass <= 0.0 => {
-                        return Err(Error::input(
-                            format!("{}:{}", ser.source, p.line),
-                            format!(
-                            "a reading of {} cannot be weighted relatively (residual / reading)",
-                            p.apparent_mass
-                        ),
-                            "drop the reading, or use --weights absolute",
-                        ))
-                    }
-                    _ => {}
+                if weights == Weights::Column && p.std.is_none() {
+                    return Err(Error::input(
+                        format!("{}:{}", ser.source, p.line),
+                        "--weights column needs a std for every reading, and this one has none",
+                        "add an apparent_mass_std_g (or _M) column, or use --weights relative",
+                    ));
                 }
             }
         }
@@ -393,11 +384,12 @@ impl<'a> FitProblem<'a> {
         Ok(self)
     }
 
-    /// The divisor s_i of each reading's residual under the problem's weights.
-    pub fn scale_of(&self, p: &super::readings::Point) -> f64 {
+    /// The divisor s_i of a reading's residual under the problem's weights; `expected` is the
+    /// reading the fit predicts, m R(h; θ).
+    pub fn scale_of(&self, p: &super::readings::Point, expected: f64) -> f64 {
         match self.weights {
             Weights::Column => p.std.unwrap_or(1.0),
-            Weights::Relative => p.apparent_mass,
+            Weights::Relative => expected,
             Weights::Absolute => 1.0,
         }
     }
@@ -439,7 +431,7 @@ impl<'a> FitProblem<'a> {
         let mut r = Vec::with_capacity(self.n_points());
         for (ser, pr) in self.series.iter().zip(pred) {
             for (p, m) in ser.points.iter().zip(pr) {
-                let v = (p.apparent_mass - m) / self.scale_of(p);
+                let v = (p.apparent_mass - m) / self.scale_of(p, m);
                 if !v.is_finite() {
                     return Err(Error::runtime(format!(
                         "law {} gave a non-finite prediction for series {} at θ = {:?}",
@@ -614,6 +606,29 @@ mod tests {
         let r0 = prob.residuals(&[0.0]).unwrap();
         let j0 = prob.jacobian_at(&[0.0], &r0).unwrap();
         assert!(j0.column(0).iter().all(|v| v.is_finite() && *v > 0.0));
+    }
+
+    #[test]
+    fn relative_weights_divide_by_the_expected_reading_so_a_zero_reading_is_fine() {
+        let mut s = series(8.0);
+        s.points[0].apparent_mass = 0.0;
+        for p in &mut s.points {
+            p.std = None;
+        }
+        let lay = Layout::new(&Janssen, &["a".into()], &Choices::default(), &|_, _| {
+            Ok(0.1)
+        })
+        .unwrap();
+        let prob = FitProblem::new(&Janssen, vec![s.clone()], lay, Loss::default(), 1e-14);
+        assert_eq!(prob.weights, Weights::Relative);
+        let r = prob.residuals(&[0.1]).unwrap();
+        // r = (m_a − m R)/(m R): −1 for the zero reading.
+        assert!((r[0] + 1.0).abs() < 1e-12);
+        let p = s.points[3];
+        let c = 4.0 / 8.0 * p.height * 0.1;
+        let expected = p.added_mass * (1.0 - (-c as f64).exp()) / c;
+        assert!((r[3] - (p.apparent_mass - expected) / expected).abs() < 1e-12);
+        assert!(prob.with_weights(Weights::Column).is_err());
     }
 
     #[test]

@@ -683,11 +683,11 @@ mod tests {
         assert_eq!(t.rows[0].fields, ["A; left", "49,1", "10"]);
         assert_eq!(t.rows[1].line, 7);
         assert_eq!(t.rows[1].fields, ["B", "95", "20"]);
+        assert_eq!(t.comments[0].line, 2);
+        assert_eq!(t.comments[1].text, "mid");
         // Empty trailing fields within the header's width are values.
         let t = parse("a,b,c\n1,,\n", "e.csv").unwrap();
         assert_eq!(t.rows[0].fields, ["1", "", ""]);
-        assert_eq!(t.comments[0].line, 2);
-        assert_eq!(t.comments[1].text, "mid");
         let e = parse_number("49,1", "x.csv:5").unwrap_err().to_string();
         assert!(e.contains("decimal comma? write 49.1"), "{e}");
     }

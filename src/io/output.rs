@@ -344,7 +344,7 @@ mod tests {
         let s = e.to_string();
         assert!(s.contains("1 of 2 outputs failed"), "{s}");
         assert!(s.contains("--svg: drawing failed: boom"), "{s}");
-        assert!(s.contains("--out"), "{s}");
+        assert!(s.contains("written: ") && s.contains("a.json"), "{s}");
         assert_eq!(std::fs::read(dir.path().join("a.json")).unwrap(), b"{}");
         assert!(!dir.path().join("b.svg").exists());
         assert!(check_distinct(&[&a, &b]).is_ok());
