@@ -626,7 +626,7 @@ mod tests {
         assert!((r[0] + 1.0).abs() < 1e-12);
         let p = s.points[3];
         let c = 4.0 / 8.0 * p.height * 0.1;
-        let expected = p.added_mass * (1.0 - (-c as f64).exp()) / c;
+        let expected = p.added_mass * (1.0 - (-c).exp()) / c;
         assert!((r[3] - (p.apparent_mass - expected) / expected).abs() < 1e-12);
         assert!(prob.with_weights(Weights::Column).is_err());
     }
