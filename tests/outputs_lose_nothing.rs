@@ -210,3 +210,21 @@ fn quiet_hides_chatter_not_results() {
     );
     assert!(String::from_utf8_lossy(&o.stdout).contains("wrote f.svg"));
 }
+
+#[test]
+fn a_closed_stdout_pipe_is_not_a_panic() {
+    // `janssen fit … | head -1`: the reader goes away before the report is printed.
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_janssen"))
+        .args(["fit", DATA, "--law", "janssen"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.code(), Some(0), "{err}");
+}

@@ -230,10 +230,8 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     let json = serde_json::to_string_pretty(&rep)
         .map_err(|e| Error::runtime(format!("cannot serialize the report: {e}")));
     if o.json {
-        println!(
-            "{}",
-            json.as_ref().map_err(|e| Error::runtime(e.to_string()))?
-        );
+        let j = json.as_ref().map_err(|e| Error::runtime(e.to_string()))?;
+        crate::cli::util::print_out(&format!("{j}\n"));
     } else {
         let mut s = report::data_header(&run.readings);
         for (i, f) in run.fits.iter().enumerate() {

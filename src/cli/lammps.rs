@@ -305,7 +305,10 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
             "records_written": log.records.len(),
             "dumps": dumps.as_ref().map(|d| d.len()),
         });
-        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+        crate::cli::util::print_out(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&v).expect("json")
+        ));
     } else {
         text.result(&format!(
             "{}: {} records ({} settled), settled |base + wall − n|/n: median {:.2e}, max {:.2e}; {:.0} steps per grain; max m_a/m (settled) = {:.4} at h = {:.3} σ (n = {}){}{}\n",

@@ -232,7 +232,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             heights.len(),
             lab_grain,
         );
-        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+        crate::cli::util::print_out(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&v).expect("json")
+        ));
     } else {
         text.result(&summary_text(
             &built,

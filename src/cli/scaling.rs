@@ -111,7 +111,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             "large_half_from": slopes.large_half_from,
             "grain": lab_grain,
         });
-        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+        crate::cli::util::print_out(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&v).expect("json")
+        ));
     } else {
         text.result(&table_text(&rows, &slopes, lab_grain));
     }

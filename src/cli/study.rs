@@ -65,9 +65,9 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     match scene.protocol.kind.as_str() {
         "add-one" if !scene.effects.friction && !scene.effects.wall_friction => {
-            run_wedge(&scene, &args, quiet)
+            run_wedge(&scene, &args)
         }
-        "add-one" => run_rotation(&scene, &args, quiet),
+        "add-one" => run_rotation(&scene, &args),
         "deposit" => run_deposit(&args, quiet),
         k => Err(Error::input(
             "protocol.kind",
@@ -77,7 +77,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     }
 }
 
-fn run_wedge(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+fn run_wedge(scene: &Scene, args: &Args) -> Result<()> {
     let mut eng = Engine::from_scene(scene)?;
     let mut guard = Guard::from_scene(scene);
     let p = RelaxParams::from_scene(scene);
@@ -119,15 +119,13 @@ fn run_wedge(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
             .as_bytes(),
     )?;
     crate::plot::studies::wedge_figure(&args.out.join("wedge.csv"), &args.out.join("wedge.svg"))?;
-    if !quiet {
-        println!("{}", finding_text(&f));
-        println!(
-            "  FIRE residual {:.1e} Mg → displacement error ≈ {:.0e} σ; wrote {}",
-            f.residual_after.max(f.residual_before),
-            f.residual_after.max(f.residual_before) / scene.material.kn,
-            args.out.display()
-        );
-    }
+    println!("{}", finding_text(&f));
+    println!(
+        "  FIRE residual {:.1e} Mg → displacement error ≈ {:.0e} σ; wrote {}",
+        f.residual_after.max(f.residual_before),
+        f.residual_after.max(f.residual_before) / scene.material.kn,
+        args.out.display()
+    );
     Ok(())
 }
 
@@ -164,7 +162,7 @@ fn finding_text(f: &wedge::WedgeFinding) -> String {
     )
 }
 
-fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+fn run_rotation(scene: &Scene, args: &Args) -> Result<()> {
     let mut eng = Engine::from_scene(scene)?;
     let mut guard = Guard::from_scene(scene);
     let p = RelaxParams::from_scene(scene);
@@ -214,30 +212,28 @@ fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
         &args.out.join("rotation.csv"),
         &args.out.join("rotation.svg"),
     )?;
-    if !quiet {
-        println!(
-            "rotation: {} persisting wall contacts over {} additions; rotation dominates in {} ({:.0} %)",
-            f.contacts,
-            pr.n_insert.max(1),
-            f.rotation_dominated,
-            100.0 * f.rotation_fraction
-        );
-        println!(
-            "  contacts that never opened during their relaxation: {}, rotation-dominated in {}",
-            f.continuous, f.continuous_rotation_dominated
-        );
-        println!(
-            "  friction turned compressive (down on the disk) in {}, turned supportive in {}; {} more compressive than before; {} compressive after",
-            f.turned_compressive, f.turned_supportive, f.more_compressive, f.compressive_after
-        );
-        println!(
-            "  within 5σ of the top: {} contacts, {} rotation-dominated, {} turned compressive; wrote {}",
-            f.near_top_contacts,
-            f.near_top_rotation_dominated,
-            f.near_top_turned_compressive,
-            args.out.display()
-        );
-    }
+    println!(
+        "rotation: {} persisting wall contacts over {} additions; rotation dominates in {} ({:.0} %)",
+        f.contacts,
+        pr.n_insert.max(1),
+        f.rotation_dominated,
+        100.0 * f.rotation_fraction
+    );
+    println!(
+        "  contacts that never opened during their relaxation: {}, rotation-dominated in {}",
+        f.continuous, f.continuous_rotation_dominated
+    );
+    println!(
+        "  friction turned compressive (down on the disk) in {}, turned supportive in {}; {} more compressive than before; {} compressive after",
+        f.turned_compressive, f.turned_supportive, f.more_compressive, f.compressive_after
+    );
+    println!(
+        "  within 5σ of the top: {} contacts, {} rotation-dominated, {} turned compressive; wrote {}",
+        f.near_top_contacts,
+        f.near_top_rotation_dominated,
+        f.near_top_turned_compressive,
+        args.out.display()
+    );
     Ok(())
 }
 
@@ -260,29 +256,27 @@ fn run_deposit(args: &Args, quiet: bool) -> Result<()> {
         &last.iter().map(|r| (r.depth, r.f_t)).collect::<Vec<_>>(),
         2.0,
     );
-    if !quiet {
-        println!(
-            "deposit: W = {} σ, {} disks to {:.1} σ, {:.0} steps per insertion ({:.0} % capped), max of binned m_a/m {:.4} at h = {:.1} σ, final m_a/m {:.4}, n_c = {:.3}/σ",
-            m.width,
-            m.n_insert,
-            m.final_height,
-            m.steps_per_insertion,
-            100.0 * m.capped_fraction,
-            m.max_ratio,
-            m.h_at_max,
-            m.final_ratio,
-            m.n_c
-        );
-        let s: Vec<String> = fw
-            .iter()
-            .take(8)
-            .map(|b| format!("{:.0}σ:{:+.3}", b.center, b.mean))
-            .collect();
-        println!(
-            "  <F_w> [Mg] vs depth (2σ bins, final pile): {}",
-            s.join(" ")
-        );
-    }
+    println!(
+        "deposit: W = {} σ, {} disks to {:.1} σ, {:.0} steps per insertion ({:.0} % capped), max of binned m_a/m {:.4} at h = {:.1} σ, final m_a/m {:.4}, n_c = {:.3}/σ",
+        m.width,
+        m.n_insert,
+        m.final_height,
+        m.steps_per_insertion,
+        100.0 * m.capped_fraction,
+        m.max_ratio,
+        m.h_at_max,
+        m.final_ratio,
+        m.n_c
+    );
+    let s: Vec<String> = fw
+        .iter()
+        .take(8)
+        .map(|b| format!("{:.0}σ:{:+.3}", b.center, b.mean))
+        .collect();
+    println!(
+        "  <F_w> [Mg] vs depth (2σ bins, final pile): {}",
+        s.join(" ")
+    );
     Ok(())
 }
 
@@ -334,9 +328,7 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
             .unwrap_or_default()
             .as_bytes(),
     )?;
-    if !quiet {
-        println!("n_c(W): a = {a:.4} ± {sa:.4}, b = {b:.4} ± {sb:.4} (σ n_c = 2a/(1 + bσ/W))");
-    }
+    println!("n_c(W): a = {a:.4} ± {sa:.4}, b = {b:.4} ± {sb:.4} (σ n_c = 2a/(1 + bσ/W))");
     let names = ["xi", "h_a", "h_star", "f_c", "k"];
     let mut csv = String::from("# continuum model (slot) fitted to the seed-averaged 2D DEM depositions (simulated); phi, a, b fixed at the measured values; weighted by the standard error across seeds per 1σ bin (absolute errors)\nwidth_sigma,seeds,phi,n_c,xi,xi_se,h_a,h_a_se,h_star,h_star_se,f_c,f_c_se,k,k_se,h_d,h_d_se,excess,excess_se,reduced_chi2\n");
     for (w, seeds, phi, nc, _, file) in &per_w {
@@ -356,9 +348,7 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
         let run = match job.run() {
             Ok(r) => r,
             Err(e) => {
-                if !quiet {
-                    eprintln!("note: fit at W = {w} failed: {e}");
-                }
+                eprintln!("note: fit at W = {w} failed: {e}");
                 continue;
             }
         };
@@ -395,9 +385,7 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
             ));
         }
         row.push_str(&format!(",{:.4}", run.main_fit().reduced_chi2));
-        if !quiet {
-            println!("W = {w}: {row}");
-        }
+        println!("W = {w}: {row}");
         csv.push_str(&row);
         csv.push('\n');
     }

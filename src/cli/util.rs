@@ -233,13 +233,27 @@ pub struct Text {
     pub quiet: bool,
 }
 
+/// Writes `s` to stdout; a closed pipe (`janssen fit … | head`) ends the output quietly
+/// instead of panicking as `print!` does.
+pub fn print_out(s: &str) {
+    use std::io::Write;
+    let mut o = std::io::stdout().lock();
+    let _ = o.write_all(s.as_bytes()).and_then(|_| o.flush());
+}
+
+/// Writes `s` to stderr, ignoring a closed pipe.
+pub fn print_err(s: &str) {
+    use std::io::Write;
+    let _ = std::io::stderr().lock().write_all(s.as_bytes());
+}
+
 impl Text {
     /// Prints a result (always).
     pub fn result(&self, s: &str) {
         if self.to_stderr {
-            eprint!("{s}");
+            print_err(s);
         } else {
-            print!("{s}");
+            print_out(s);
         }
     }
     /// Prints chatter ("wrote …"), unless `--quiet`.

@@ -889,7 +889,7 @@ mod tests {
             "{e}"
         );
         assert!(
-            e.contains("columns seen: 'D', 'h', 'm', 'ma' (separated by ';'"),
+            e.contains("columns seen: 'D', 'h', 'm', 'ma' — separated by ';'"),
             "{e}"
         );
         assert!(

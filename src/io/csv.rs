@@ -360,11 +360,11 @@ impl Table {
         self.header.iter().map(|h| normalize(h)).collect()
     }
 
-    /// `'a', 'b', 'c' (separated by ',')` for messages.
+    /// `'a', 'b', 'c' — separated by ',' (comma)` for messages.
     pub fn columns_seen(&self) -> String {
         let cols: Vec<String> = self.header.iter().map(|h| format!("'{h}'")).collect();
         format!(
-            "{} (separated by {}{})",
+            "{} — separated by {}{}",
             cols.join(", "),
             delimiter_name(self.delimiter),
             if self.sep_line {
