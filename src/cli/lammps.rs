@@ -83,7 +83,8 @@ pub struct DeckArgs {
     /// Scene overrides for --scene: section.key=value (TOML syntax), repeatable.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
-    /// The deck: a file (3D; `-` for stdout) or, with --scene, a folder (default lammps-2d).
+    /// The deck: a file (3D; default in.deposit; `-` for stdout) or, with --scene, a folder
+    /// (default lammps-2d).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }

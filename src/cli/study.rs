@@ -32,7 +32,7 @@ use std::path::PathBuf;
 pub struct Args {
     /// Scene file: models/scenes/wedge.toml, rotation.toml or deposit.toml.
     pub scene: PathBuf,
-    /// Output folder.
+    /// Output folder (created if missing; checked before any work).
     #[arg(long)]
     pub out: PathBuf,
     /// With the data folder (data/dem2d) as SCENE: rebuild every study figure into --out.
@@ -49,6 +49,7 @@ pub const RISE_THRESHOLD: f64 = 1e-8;
 
 /// Runs `janssen study`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
+    crate::io::output::check_dir_path("--out", &args.out)?;
     if args.figures {
         let made = crate::plot::studies::study_figures(&args.scene, &args.out)?;
         if !quiet {
