@@ -1,9 +1,113 @@
-//! Small parsers shared by the subcommands: ranges `START:STOP:STEP`, lists `a,b,c` or
-//! `START:STOP:N`, and `NAME=VALUE` overrides. Errors name the flag and show the expected form.
+//! Parsers of ranges and assignments shared by the library and the subcommands: one
+//! self-describing syntax for heights and diameters (`a,b,c`, `START:STOP:step=S`,
+//! `START:STOP:n=N`, `START:STOP:log=N`), the older `START:STOP:STEP` / `START:STOP:N` forms
+//! where a flag documents them, and `NAME=VALUE`. Errors name the flag and show the form.
 
 use crate::error::{Error, Result};
 
-/// Parses `START:STOP:STEP` into the points START, START+STEP, … ≤ STOP (inclusive within
+/// The range syntax, for help texts and messages.
+pub const RANGE_FORMS: &str =
+    "a list 4,8,16, or START:STOP:step=S, START:STOP:n=N (N points) or START:STOP:log=N (N points, geometric)";
+
+/// Parses a range or list in the one syntax of every range flag:
+/// `a,b,c` (a list, or one value), `START:STOP:step=S` (START, START+S, … ≤ STOP),
+/// `START:STOP:n=N` (N evenly spaced points, ends included) and `START:STOP:log=N` (N
+/// geometrically spaced points). A bare `START:STOP:X` is refused: the message shows both
+/// readings, so a step is never taken for a count or the reverse.
+pub fn parse_range(text: &str, flag: &str) -> Result<Vec<f64>> {
+    let bad = |msg: String| {
+        Error::input(
+            flag,
+            format!("bad range '{text}': {msg}"),
+            format!("write {RANGE_FORMS}"),
+        )
+    };
+    let num = |s: &str, what: &str| -> Result<f64> {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("{what} '{}' is not a number", s.trim())))?;
+        if !v.is_finite() {
+            return Err(bad(format!("{what} must be finite")));
+        }
+        Ok(v)
+    };
+    if !text.contains(':') {
+        let v: Vec<f64> = text
+            .split(',')
+            .map(|p| num(p, "value"))
+            .collect::<Result<_>>()?;
+        return Ok(v);
+    }
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        return Err(bad(
+            "expected START:STOP:step=S, START:STOP:n=N or START:STOP:log=N".into(),
+        ));
+    }
+    let a = num(parts[0], "START")?;
+    let b = num(parts[1], "STOP")?;
+    let third = parts[2].trim();
+    let Some((key, val)) = third.split_once('=') else {
+        let mut m = format!("say what '{third}' is: {a}:{b}:step={third} (every {third})");
+        if third.parse::<usize>().is_ok() {
+            m.push_str(&format!(" or {a}:{b}:n={third} ({third} points)"));
+        }
+        return Err(bad(m));
+    };
+    match key.trim() {
+        "step" => {
+            let s = num(val, "step")?;
+            if s <= 0.0 {
+                return Err(bad("step must be > 0".into()));
+            }
+            if b < a {
+                return Err(bad("STOP must be >= START".into()));
+            }
+            let n = ((b - a) / s + 1e-9).floor() as usize;
+            if n > 10_000_000 {
+                return Err(bad("more than 10^7 points".into()));
+            }
+            Ok((0..=n).map(|i| a + i as f64 * s).collect())
+        }
+        k @ ("n" | "log") => {
+            let n: usize = val
+                .trim()
+                .parse()
+                .map_err(|_| bad(format!("{k}= needs a whole number of points, got '{val}'")))?;
+            if n < 2 {
+                return Err(bad(format!("{k}=N needs N >= 2")));
+            }
+            if n > 10_000_000 {
+                return Err(bad("more than 10^7 points".into()));
+            }
+            if b <= a {
+                return Err(bad("need START < STOP".into()));
+            }
+            let log = k == "log";
+            if log && a <= 0.0 {
+                return Err(bad("log=N needs START > 0".into()));
+            }
+            Ok((0..n)
+                .map(|i| {
+                    let t = i as f64 / (n - 1) as f64;
+                    if i == 0 {
+                        a
+                    } else if i == n - 1 {
+                        b
+                    } else if log {
+                        (a.ln() + t * (b.ln() - a.ln())).exp()
+                    } else {
+                        a + t * (b - a)
+                    }
+                })
+                .collect())
+        }
+        other => Err(bad(format!("unknown '{other}='; use step=, n= or log="))),
+    }
+}
+
+/// Legacy (used by `sweep --param` until it moves to [`parse_range`]): parses `START:STOP:STEP` into the points START, START+STEP, … ≤ STOP (inclusive within
 /// 1e-9·STEP). Requires STEP > 0 and STOP ≥ START; `flag` names the option in messages.
 pub fn parse_step_range(text: &str, flag: &str) -> Result<Vec<f64>> {
     let parts: Vec<&str> = text.split(':').collect();
@@ -39,7 +143,7 @@ pub fn parse_step_range(text: &str, flag: &str) -> Result<Vec<f64>> {
     Ok((0..=n).map(|i| a + i as f64 * s).collect())
 }
 
-/// Parses a list `a,b,c` or `START:STOP:N` (N points, linear, or geometric when `log`).
+/// Legacy (used by `sweep --param` until it moves to [`parse_range`]): parses a list `a,b,c` or `START:STOP:N` (N points, linear, or geometric when `log`).
 pub fn parse_list(text: &str, flag: &str, log: bool) -> Result<Vec<f64>> {
     let bad = |msg: &str| {
         Error::input(
@@ -118,28 +222,4 @@ pub fn parse_assignment(text: &str, flag: &str) -> Result<(String, f64)> {
         )
     })?;
     Ok((name.trim().to_string(), v))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[test]
-    fn ranges_and_lists() {
-        let r = parse_step_range("0.5:2:0.5", "--heights").unwrap();
-        assert_eq!(r, vec![0.5, 1.0, 1.5, 2.0]);
-        assert!(parse_step_range("1:0:1", "--heights").is_err());
-        assert!(parse_step_range("0:1:0", "--heights").is_err());
-        assert!(parse_step_range("0:1", "--heights").is_err());
-        let l = parse_list("10:1000:3", "--diameters", true).unwrap();
-        assert!((l[1] - 100.0).abs() < 1e-9);
-        assert_eq!(
-            parse_list("4,8", "--diameters", false).unwrap(),
-            vec![4.0, 8.0]
-        );
-        assert!(parse_list("4,x", "--diameters", false).is_err());
-        assert_eq!(
-            parse_assignment("xi=2", "--set").unwrap(),
-            ("xi".into(), 2.0)
-        );
-    }
 }

@@ -318,6 +318,8 @@ fn fit_config(o: &FitOpts, per_series: &[String], n_series: usize) -> Result<Fit
             z0: p.h_star,
         },
         loss: Loss::default(),
+        // the twin experiment validated these intervals with absolute weights
+        weights: Some(crate::fit::problem::Weights::Absolute),
         solver: SolverSettings {
             starts: o.starts,
             seed: o.seed,

@@ -23,7 +23,7 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "janssen", version, about, long_about = None)]
 pub struct Cli {
-    /// Suppress progress bars and informational output.
+    /// Hide progress bars and chatter ("wrote …"); results are always printed.
     #[arg(long, global = true)]
     pub quiet: bool,
     #[command(subcommand)]
@@ -45,7 +45,7 @@ pub enum Command {
     Synth(synth::Args),
     /// Run a 2D disk DEM scene.
     Simulate(simulate::Args),
-    /// The 2D studies: wedge, rotation, deposition profiles (issue 5).
+    /// The 2D studies: wedge, rotation, deposition profiles, closing the loop with the fit.
     Study(study::Args),
     /// Run a DEM scene over a parameter sweep and several seeds.
     Sweep(sweep::Args),

@@ -1,5 +1,5 @@
-//! `janssen study SCENE --out DIR`: the 2D studies of issue 5, one command per scene. What it
-//! does follows from the scene:
+//! `janssen study SCENE --out DIR`: the 2D studies, one command per scene. What it does
+//! follows from the scene:
 //!
 //! - `add-one` without friction: the wedge test (FIRE), `wedge.csv`, `summary.json` with the
 //!   automatic finding, `wedge.svg` (displacements ×10⁵);
@@ -9,8 +9,10 @@
 //! - `deposit`: `janssen simulate` into DIR, then the run's metrics (`metrics.json`);
 //! - a width-sweep folder instead of a scene: closing the loop — per width the seed-averaged
 //!   readings, φ and n_c; σ n_c = 2a/(1 + bσ/W) fitted; the continuum model (slot) fitted per
-//!   width with `janssen fit` (φ, a, b fixed at the measured values); `fits.csv` + reports.
+//!   width through the fit toolkit ([`FitJob`], φ, a, b fixed at the measured values);
+//!   `fits.csv` + reports.
 
+use crate::continuum::Geometry;
 use crate::dem::engine::Engine;
 use crate::dem::protocols::add_one::AddOne;
 use crate::dem::protocols::deposit::insertion_rng;
@@ -18,6 +20,8 @@ use crate::dem::protocols::{not_converged, Guard, RelaxParams};
 use crate::dem::scene::Scene;
 use crate::dem::studies::{profiles, rotation, wedge};
 use crate::error::{Error, Result};
+use crate::fit::job::FitJob;
+use crate::fit::problem::Choices;
 use crate::io::write_atomic;
 use rand::Rng;
 use std::path::PathBuf;
@@ -27,7 +31,7 @@ use std::path::PathBuf;
 pub struct Args {
     /// Scene file: models/scenes/wedge.toml, rotation.toml or deposit.toml.
     pub scene: PathBuf,
-    /// Output folder.
+    /// Output folder (created if missing; checked before any work).
     #[arg(long)]
     pub out: PathBuf,
     /// With the data folder (data/dem2d) as SCENE: rebuild every study figure into --out.
@@ -44,6 +48,7 @@ pub const RISE_THRESHOLD: f64 = 1e-8;
 
 /// Runs `janssen study`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
+    crate::io::output::check_dir_path("--out", &args.out)?;
     if args.figures {
         let made = crate::plot::studies::study_figures(&args.scene, &args.out)?;
         if !quiet {
@@ -61,9 +66,9 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     use crate::dem::scene::ProtocolKind;
     match scene.protocol.kind {
         ProtocolKind::AddOne if !scene.effects.friction && !scene.effects.wall_friction => {
-            run_wedge(&scene, &args, quiet)
+            run_wedge(&scene, &args)
         }
-        ProtocolKind::AddOne => run_rotation(&scene, &args, quiet),
+        ProtocolKind::AddOne => run_rotation(&scene, &args),
         ProtocolKind::Deposit => run_deposit(&scene, &args, quiet),
         k => Err(Error::input(
             "protocol.kind",
@@ -73,7 +78,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     }
 }
 
-fn run_wedge(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+fn run_wedge(scene: &Scene, args: &Args) -> Result<()> {
     let mut eng = Engine::from_scene(scene)?;
     let mut guard = Guard::from_scene(scene);
     let p = RelaxParams::from_scene(scene);
@@ -115,15 +120,13 @@ fn run_wedge(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
             .as_bytes(),
     )?;
     crate::plot::studies::wedge_figure(&args.out.join("wedge.csv"), &args.out.join("wedge.svg"))?;
-    if !quiet {
-        println!("{}", finding_text(&f));
-        println!(
-            "  FIRE residual {:.1e} Mg → displacement error ≈ {:.0e} σ; wrote {}",
-            f.residual_after.max(f.residual_before),
-            f.residual_after.max(f.residual_before) / scene.material.kn,
-            args.out.display()
-        );
-    }
+    println!("{}", finding_text(&f));
+    println!(
+        "  FIRE residual {:.1e} Mg → displacement error ≈ {:.0e} σ; wrote {}",
+        f.residual_after.max(f.residual_before),
+        f.residual_after.max(f.residual_before) / scene.material.kn,
+        args.out.display()
+    );
     Ok(())
 }
 
@@ -160,7 +163,7 @@ fn finding_text(f: &wedge::WedgeFinding) -> String {
     )
 }
 
-fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+fn run_rotation(scene: &Scene, args: &Args) -> Result<()> {
     let mut eng = Engine::from_scene(scene)?;
     let mut guard = Guard::from_scene(scene);
     let p = RelaxParams::from_scene(scene);
@@ -210,30 +213,28 @@ fn run_rotation(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
         &args.out.join("rotation.csv"),
         &args.out.join("rotation.svg"),
     )?;
-    if !quiet {
-        println!(
-            "rotation: {} persisting wall contacts over {} additions; rotation dominates in {} ({:.0} %)",
-            f.contacts,
-            pr.n_insert.max(1),
-            f.rotation_dominated,
-            100.0 * f.rotation_fraction
-        );
-        println!(
-            "  contacts that never opened during their relaxation: {}, rotation-dominated in {}",
-            f.continuous, f.continuous_rotation_dominated
-        );
-        println!(
-            "  friction turned compressive (down on the disk) in {}, turned supportive in {}; {} more compressive than before; {} compressive after",
-            f.turned_compressive, f.turned_supportive, f.more_compressive, f.compressive_after
-        );
-        println!(
-            "  within 5σ of the top: {} contacts, {} rotation-dominated, {} turned compressive; wrote {}",
-            f.near_top_contacts,
-            f.near_top_rotation_dominated,
-            f.near_top_turned_compressive,
-            args.out.display()
-        );
-    }
+    println!(
+        "rotation: {} persisting wall contacts over {} additions; rotation dominates in {} ({:.0} %)",
+        f.contacts,
+        pr.n_insert.max(1),
+        f.rotation_dominated,
+        100.0 * f.rotation_fraction
+    );
+    println!(
+        "  contacts that never opened during their relaxation: {}, rotation-dominated in {}",
+        f.continuous, f.continuous_rotation_dominated
+    );
+    println!(
+        "  friction turned compressive (down on the disk) in {}, turned supportive in {}; {} more compressive than before; {} compressive after",
+        f.turned_compressive, f.turned_supportive, f.more_compressive, f.compressive_after
+    );
+    println!(
+        "  within 5σ of the top: {} contacts, {} rotation-dominated, {} turned compressive; wrote {}",
+        f.near_top_contacts,
+        f.near_top_rotation_dominated,
+        f.near_top_turned_compressive,
+        args.out.display()
+    );
     Ok(())
 }
 
@@ -258,30 +259,33 @@ fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
         &last.iter().map(|r| (r.depth, r.f_t)).collect::<Vec<_>>(),
         2.0,
     );
-    if !quiet {
-        println!(
-            "deposit: W = {} σ, {} disks to {:.1} σ, {:.0} steps per insertion ({:.0} % capped), max of binned m_a/m {:.4} at h = {:.1} σ, final m_a/m {:.4}, n_c = {:.3}/σ",
-            m.width,
-            m.n_insert,
-            m.final_height,
-            m.steps_per_insertion,
-            100.0 * m.capped_fraction,
-            m.max_ratio,
-            m.h_at_max,
-            m.final_ratio,
-            m.n_c
-        );
-        let s: Vec<String> = fw
-            .iter()
-            .take(8)
-            .map(|b| format!("{:.0}σ:{:+.3}", b.center, b.mean))
-            .collect();
-        println!(
-            "  <F_w> [Mg] vs depth (2σ bins, final pile): {}",
-            s.join(" ")
-        );
-    }
+    println!(
+        "deposit: W = {} σ, {} disks to {:.1} σ, {:.0} steps per insertion ({:.0} % capped), max of binned m_a/m {:.4} at h = {:.1} σ, final m_a/m {:.4}, n_c = {:.3}/σ",
+        m.width,
+        m.n_insert,
+        m.final_height,
+        m.steps_per_insertion,
+        100.0 * m.capped_fraction,
+        m.max_ratio,
+        m.h_at_max,
+        m.final_ratio,
+        m.n_c
+    );
+    let s: Vec<String> = fw
+        .iter()
+        .take(8)
+        .map(|b| format!("{:.0}σ:{:+.3}", b.center, b.mean))
+        .collect();
+    println!(
+        "  <F_w> [Mg] vs depth (2σ bins, final pile): {}",
+        s.join(" ")
+    );
     Ok(())
+}
+
+/// `x` to 6 decimals (the values the fits are fixed at, as the reports print them).
+fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
 }
 
 fn run_closing(args: &Args, quiet: bool) -> Result<()> {
@@ -327,85 +331,64 @@ fn run_closing(args: &Args, quiet: bool) -> Result<()> {
             .unwrap_or_default()
             .as_bytes(),
     )?;
-    if !quiet {
-        println!("n_c(W): a = {a:.4} ± {sa:.4}, b = {b:.4} ± {sb:.4} (σ n_c = 2a/(1 + bσ/W))");
-    }
+    println!("n_c(W): a = {a:.4} ± {sa:.4}, b = {b:.4} ± {sb:.4} (σ n_c = 2a/(1 + bσ/W))");
     let names = ["xi", "h_a", "h_star", "f_c", "k"];
     let mut csv = String::from("# continuum model (slot) fitted to the seed-averaged 2D DEM depositions (simulated); phi, a, b fixed at the measured values; weighted by the standard error across seeds per 1σ bin (absolute errors)\nwidth_sigma,seeds,phi,n_c,xi,xi_se,h_a,h_a_se,h_star,h_star_se,f_c,f_c_se,k,k_se,h_d,h_d_se,excess,excess_se,reduced_chi2\n");
     for (w, seeds, phi, nc, _, file) in &per_w {
-        let report = out.join(format!("fit-W={w}.json"));
-        let curve = out.join(format!("fit-curve-W={w}.csv"));
-        let argv: Vec<String> = vec![
-            "janssen".into(),
-            "--quiet".into(),
-            "fit".into(),
-            file.display().to_string(),
-            "--geometry".into(),
-            "slot".into(),
-            "--fix".into(),
-            format!("phi={phi:.6}"),
-            "--fix".into(),
-            format!("a={a:.6}"),
-            "--fix".into(),
-            format!("b={b:.6}"),
-            "--out".into(),
-            report.display().to_string(),
-            "--curve".into(),
-            curve.display().to_string(),
-        ];
-        let cli = <super::Cli as clap::Parser>::try_parse_from(&argv)
-            .map_err(|e| Error::runtime(e.to_string()))?;
-        if let Err(e) = super::run(cli) {
-            if !quiet {
+        let job = FitJob {
+            files: vec![file.clone()],
+            geometry: Some(Geometry::Slot),
+            choices: Choices {
+                fix: vec![
+                    ("phi".into(), Some(round6(*phi))),
+                    ("a".into(), Some(round6(a))),
+                    ("b".into(), Some(round6(b))),
+                ],
+                ..Choices::default()
+            },
+            ..FitJob::default()
+        };
+        let run = match job.run() {
+            Ok(r) => r,
+            Err(e) => {
                 eprintln!("note: fit at W = {w} failed: {e}");
+                continue;
             }
-            continue;
-        }
-        let v: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(&report).map_err(|e| Error::io(&report, e))?,
-        )
-        .map_err(|e| Error::runtime(e.to_string()))?;
-        let fit = &v["fits"][0];
-        let get = |n: &str| -> (f64, f64) {
-            fit["params"]
-                .as_array()
-                .and_then(|ps| ps.iter().find(|p| p["name"] == n))
-                .map(|p| {
-                    (
-                        p["value"].as_f64().unwrap_or(f64::NAN),
-                        p["se"].as_f64().unwrap_or(f64::NAN),
-                    )
-                })
-                .unwrap_or((f64::NAN, f64::NAN))
         };
-        let der = |n: &str| -> (f64, f64) {
-            fit["derived"]
-                .as_array()
-                .and_then(|ps| ps.iter().find(|p| p["name"] == n))
-                .map(|p| {
-                    (
-                        p["value"].as_f64().unwrap_or(f64::NAN),
-                        p["se"].as_f64().unwrap_or(f64::NAN),
-                    )
-                })
-                .unwrap_or((f64::NAN, f64::NAN))
-        };
+        let rep = run.report(run.seconds);
+        write_atomic(
+            out.join(format!("fit-W={w}.json")),
+            serde_json::to_string_pretty(&rep)
+                .map_err(|e| Error::runtime(e.to_string()))?
+                .as_bytes(),
+        )?;
+        write_atomic(
+            out.join(format!("fit-curve-W={w}.csv")),
+            run.curves_csv()?.as_bytes(),
+        )?;
+        // A quantity that does not exist (h_d when m_a/m never returns to 1) or an error that
+        // cannot be propagated is an empty cell, not a number.
+        let cell = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
+        let series = run.readings.series[0].name.clone();
         let mut row = format!("{w},{seeds},{phi:.5},{nc:.5}");
         for n in names {
-            let (x, e) = get(n);
-            row.push_str(&format!(",{x:.6e},{e:.6e}"));
+            let e = run.estimate(n, Some(&series));
+            row.push_str(&format!(
+                ",{},{}",
+                cell(e.map(|x| x.0)),
+                cell(e.map(|x| x.1))
+            ));
         }
         for n in ["h_d", "excess"] {
-            let (x, e) = der(n);
-            row.push_str(&format!(",{x:.6e},{e:.6e}"));
+            let d = run.derived(n, &series);
+            row.push_str(&format!(
+                ",{},{}",
+                cell(d.map(|x| x.0)),
+                cell(d.and_then(|x| x.1))
+            ));
         }
-        row.push_str(&format!(
-            ",{:.4}",
-            fit["reduced_chi2"].as_f64().unwrap_or(f64::NAN)
-        ));
-        if !quiet {
-            println!("W = {w}: {row}");
-        }
+        row.push_str(&format!(",{:.4}", run.main_fit().reduced_chi2));
+        println!("W = {w}: {row}");
         csv.push_str(&row);
         csv.push('\n');
     }

@@ -8,6 +8,7 @@
 //! - [`uncertainty`]: covariance, correlations, identifiability flags, bootstrap, propagation;
 //! - [`compare`]: χ², AIC, BIC, ΔAIC;
 //! - [`report`]: the stdout table and the JSON report;
+//! - [`job`]: a whole fit from a configuration struct (what the CLI and the studies call);
 //! - [`synth`]: synthetic readings from a law;
 //! - [`ensemble`]: replicate runs (seeds), the binned seed-mean curve, its maximum, comparisons;
 //! - [`replicates`]: replicate-aware fits (cluster bootstrap over seeds);
@@ -17,6 +18,7 @@
 pub mod compare;
 pub mod ensemble;
 pub mod fitter;
+pub mod job;
 pub mod loss;
 pub mod models;
 pub mod nc;

@@ -220,6 +220,7 @@ fn pool(series: &[Series], members: &[usize]) -> Series {
         source: first.source.clone(),
         heights_derived: first.heights_derived,
         masses_derived: first.masses_derived,
+        grain: None,
     };
     for &m in members {
         s.points.extend_from_slice(&series[m].points);

@@ -198,6 +198,7 @@ pub fn synth_replicates(spec: &TwinSpec, rng: &mut ChaCha8Rng) -> Result<Vec<Ser
             source: "twin experiment (synthetic)".into(),
             heights_derived: false,
             masses_derived: false,
+            grain: None,
         });
     }
     Ok(out)
@@ -261,6 +262,8 @@ fn fit_config(spec: &TwinSpec, n_series: usize) -> FitConfig {
             z0: spec.truth.h_star,
         },
         loss: Loss::default(),
+        // the twin experiment validated these intervals with absolute weights
+        weights: Some(crate::fit::problem::Weights::Absolute),
         solver: SolverSettings {
             starts: spec.starts,
             seed: 1,
@@ -323,6 +326,7 @@ fn binned_fit(spec: &TwinSpec, series: &[Series]) -> Option<Vec<(String, f64, f6
         source: "binned seed means".into(),
         heights_derived: false,
         masses_derived: false,
+        grain: None,
     };
     let f = fitter::fit(LawKind::Reverse, &[s], &fit_config(spec, 1)).ok()?;
     let mut out: Vec<(String, f64, f64)> = f

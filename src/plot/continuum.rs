@@ -1,8 +1,7 @@
 //! Figures of the continuum model: m_a/m vs h for several D (paper Fig. 1c/2a analogue), the
 //! characteristic heights h_a, h*, h_d vs D (Fig. 1d/2b), and the 1/D law (Fig. 4).
 
-use crate::cli::predict::build_model;
-use crate::continuum::Solver;
+use crate::continuum::{load_and_build, ModelSpec, Solver};
 use crate::error::Result;
 use crate::plot::xy::{Mark, Series, XyPlot};
 use std::path::Path;
@@ -13,7 +12,13 @@ pub fn ratio_curves(model: &Path, diameters: &[f64], h_max: f64, out: &Path) -> 
     let mut name = String::new();
     let mut p = XyPlot::new("", "filling height h / σ", "m_a / m");
     for (i, &d) in diameters.iter().enumerate() {
-        let b = build_model(model, d, None, &[])?;
+        let b = load_and_build(
+            model,
+            &ModelSpec {
+                size: d,
+                ..ModelSpec::default()
+            },
+        )?;
         name = b.file.name.clone();
         let r = b.model.ratio(&hs, &Solver::default())?;
         p.series.push(Series::new(
@@ -35,7 +40,13 @@ pub fn characteristic_heights(model: &Path, diameters: &[f64], out: &Path) -> Re
     let mut hd = Vec::new();
     let mut name = String::new();
     for &d in diameters {
-        let b = build_model(model, d, None, &[])?;
+        let b = load_and_build(
+            model,
+            &ModelSpec {
+                size: d,
+                ..ModelSpec::default()
+            },
+        )?;
         name = b.file.name.clone();
         let s = b.model.summary(&Solver::default())?;
         if s.excess > 0.0 {
@@ -68,4 +79,37 @@ pub fn characteristic_heights(model: &Path, diameters: &[f64], out: &Path) -> Re
     ));
     p.legend_upper = false;
     p.save(out)
+}
+
+/// The work–precision figure of the Σ(z) solvers: max relative error of m_a/m against wall
+/// time per curve. Its x axis is a timing (it changes from run to run); `source` says where the
+/// table came from when it was not measured just now.
+pub fn work_precision(
+    entries: &[crate::continuum::accuracy::Entry],
+    diameter: f64,
+    source: &str,
+) -> XyPlot {
+    let mut p = XyPlot::new(
+        &format!(
+            "Work–precision of the Σ(z) solvers (D = {diameter}σ; timings{})",
+            if source.is_empty() {
+                ", vary run to run".to_string()
+            } else {
+                format!(", {source}")
+            }
+        ),
+        "wall time per curve / s (a timing on this machine)",
+        "max relative error of m_a/m (floored at 1e-16)",
+    );
+    p.x_log = true;
+    p.y_log = true;
+    for (i, name) in ["exact", "dopri5", "dop853", "rk4"].iter().enumerate() {
+        let pts: Vec<(f64, f64)> = entries
+            .iter()
+            .filter(|e| e.solver == *name)
+            .map(|e| (e.seconds_per_curve, e.max_rel_error.max(1e-16)))
+            .collect();
+        p.series.push(Series::new(*name, pts, Mark::LinePoints, i));
+    }
+    p
 }
