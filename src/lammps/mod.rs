@@ -4,3 +4,4 @@ pub mod deck2d;
 pub mod deck3d;
 pub mod deposit2d;
 pub mod ingest;
+pub mod rundeck;
