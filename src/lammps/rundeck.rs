@@ -77,11 +77,11 @@ impl Law {
         let kn = 2.0e5;
         Law {
             kn,
-            kt: 2.0 / 7.0 * kn,
+            kt: kn * 2.0 / 7.0,
             gamma_n: 50.0,
             gamma_t: 25.0,
             mu,
-            kt_wall: 2.0 / 7.0 * kn,
+            kt_wall: kn * 2.0 / 7.0,
             gamma_t_wall: 25.0,
             mu_wall: mu,
         }
