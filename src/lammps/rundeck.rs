@@ -310,9 +310,6 @@ pub fn deck_text(s: &RunState, opts: &DeckOptions, header: &str) -> String {
     for (i, m) in s.grains.mass.iter().enumerate() {
         let _ = writeln!(d, "set atom {} mass {}", i + 1, m);
     }
-    if three && opts.column_decomposition {
-        let _ = writeln!(d, "balance 1.0 shift z 20 1.0");
-    }
     let _ = writeln!(
         d,
         "neighbor {} bin\nneigh_modify delay 0 every 1 check yes",
@@ -323,6 +320,10 @@ pub fn deck_text(s: &RunState, opts: &DeckOptions, header: &str) -> String {
         "pair_style gran/hooke/history {}\npair_coeff * *",
         s.law.pair_args()
     );
+    if three && opts.column_decomposition {
+        // after the pair style, so that the balancer knows the ghost cutoff
+        let _ = writeln!(d, "balance 1.0 shift z 20 1.0");
+    }
     let _ = writeln!(d, "timestep {}", s.dt);
     match (s.rotation, three) {
         (true, false) => d.push_str("fix integ all nve/sphere disc\n"),
