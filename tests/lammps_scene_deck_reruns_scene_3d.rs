@@ -1,0 +1,88 @@
+//! `janssen lammps deck --scene` of a 3D run scene writes a deck (spheres in a cylinder, same
+//! law, walls, dt and fix order as the engine) that ends where `janssen simulate` ends, to
+//! round-off (< 1e-10 in every position, velocity and spin), here on the shipped oblique
+//! spinning collision (models/scenes/collision3d.toml) and on 20 000 steps of the shipped
+//! 500-sphere column restarted from its CSV (shear histories re-mobilised from zero).
+
+mod common;
+#[path = "common3d/mod.rs"]
+mod common3d;
+use common::janssen;
+use common3d::*;
+
+fn deck_then_simulate(scene: &str, sets: &[&str]) -> (f64, f64, f64, usize) {
+    let dir = tempfile::tempdir().unwrap();
+    let deck_dir = dir.path().join("deck");
+    let mut args = vec![
+        "--quiet",
+        "lammps",
+        "deck",
+        "--scene",
+        scene,
+        "--out",
+        deck_dir.to_str().unwrap(),
+    ];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let o = janssen(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let deck = std::fs::read_to_string(deck_dir.join("in.deck")).unwrap();
+    for must in [
+        "dimension 3",
+        "gran/hooke/history",
+        "fix integ all nve/sphere\n",
+        "vector 0 0 -1",
+    ] {
+        assert!(
+            deck.contains(must) || (must == "vector 0 0 -1" && !deck.contains("gravity")),
+            "deck lacks {must}"
+        );
+    }
+    assert!(!deck.contains("enforce2d") && !deck.contains("disc"));
+    if !lmp_or_skip("lammps_scene_deck_reruns_scene_3d") {
+        return (0.0, 0.0, 0.0, 0);
+    }
+    janssen::lammps::rundeck::run_lmp(&deck_dir).unwrap();
+    let frame =
+        janssen::lammps::rundeck::read_last_frame_3d(&deck_dir.join("dump.lammpstrj")).unwrap();
+    let sim = dir.path().join("sim");
+    let mut args = vec!["--quiet", "simulate", scene, "--out", sim.to_str().unwrap()];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let o = janssen(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(sim.join("final.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "id,x,y,z,vx,vy,vz,omega_x,omega_y,omega_z,diameter,mass"
+    );
+    let sim_rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .skip(1)
+                .take(9)
+                .map(|c| c.parse().unwrap())
+                .collect()
+        })
+        .collect();
+    let (dx, dv, dw) = max_diff(&frame.rows, &sim_rows);
+    (dx, dv, dw, sim_rows.len())
+}
+
+#[test]
+fn scene_deck_of_a_3d_run_scene_ends_where_simulate_ends() {
+    for (scene, sets) in [
+        ("models/scenes/collision3d.toml", vec![]),
+        ("models/scenes/column500.toml", vec!["protocol.steps=20000"]),
+    ] {
+        let (dx, dv, dw, n) = deck_then_simulate(scene, &sets);
+        eprintln!("{scene} {sets:?}: {n} spheres, max |Δx| = {dx:e}, |Δv| = {dv:e}, |Δω| = {dw:e}");
+        assert!(
+            dx < 1e-10 && dv < 1e-10 && dw < 1e-10,
+            "{scene}: {dx:e} {dv:e} {dw:e}"
+        );
+    }
+}
