@@ -3,5 +3,6 @@
 pub mod deck2d;
 pub mod deck3d;
 pub mod deposit2d;
+pub mod deposit_deck;
 pub mod ingest;
 pub mod rundeck;

@@ -1,0 +1,411 @@
+//! Sequential-deposition decks, 2D (disks in a slot) and 3D (spheres in a cylinder), from a
+//! plain description: the law, the container, the equilibrium rule and the *list of
+//! insertions* (horizontal position, diameter, mass of every grain, in order). The DEM
+//! deposit scenes fill that list from the engine's own insertion RNG
+//! ([`crate::dem::protocols::deposit::insertion`]), so LAMMPS inserts the same grains at the
+//! same horizontal positions as `janssen simulate` ([`super::deposit2d`], [`super::deposit3d`]).
+//!
+//! Loop: insert the next grain at rest (or at the insertion speed, downwards) with its bottom
+//! `drop_height` above the pile top (highest centre + largest radius; the engine uses
+//! max(centre + r), the same for equal grains); run until the kinetic energy per grain
+//! (translational + rotational) is below the threshold, checked every `check_every` steps by
+//! `fix halt`, at most `max_steps`; print one record
+//!
+//! ```text
+//! JANSSEN_RECORD i=<insertion> n=<grains> base_fz=<floor force, up> wall_fz=<side walls, up>
+//!     top=<max centre + 1/2> steps=<steps> settled=<0|1> kepg=<KE per grain> x=<x> y=<y>
+//!     mass=<total grain mass>
+//! ```
+//!
+//! (one line; in 2D `y` is the insertion height, in 3D the second horizontal coordinate), and
+//! stop after the last insertion or at the first settled record whose top reaches the target
+//! height, as the engine does. The `JANSSEN_DECK` / `JANSSEN_RECORD` / `JANSSEN_DONE` lines are
+//! those of [`super::deck3d`], so `janssen lammps ingest` reads slot and cylinder logs alike.
+//! Wall forces come from `fix wall/gran ... contacts` (per-atom force of the wall on the grain),
+//! summed by `compute reduce`: exact per-step totals. With `column_decomposition` (3D) the
+//! deck cuts the domain along z only and keeps the cuts balanced as the pile grows
+//! (`processors 1 1 *`, `fix balance ... shift z 20 1.0`, PHYSICS.md §4b): harmless serially,
+//! LAMMPS's best set-up under `mpirun`.
+
+use super::rundeck::{Geometry, Law};
+use crate::lammps::deck3d::fmt_num;
+
+/// One inserted grain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Insertion {
+    /// Horizontal position: x (2D: y is ignored), or (x, y) in 3D [σ].
+    pub xy: [f64; 2],
+    /// Diameter [σ].
+    pub diameter: f64,
+    /// Mass [M], as the engine computes it.
+    pub mass: f64,
+}
+
+/// A deposition deck.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DepositDeck {
+    /// Scene name (header).
+    pub name: String,
+    /// Scene seed (header and `JANSSEN_DECK`).
+    pub seed: u64,
+    /// Command that made the deck (header).
+    pub command: String,
+    /// Container; must have side walls and a floor.
+    pub geometry: Geometry,
+    /// Contact law (absent terms zeroed).
+    pub law: Law,
+    /// Time step.
+    pub dt: f64,
+    /// Neighbour skin.
+    pub skin: f64,
+    /// Gravity (grains fall along −up).
+    pub gravity: f64,
+    /// The grains to insert, in order.
+    pub insertions: Vec<Insertion>,
+    /// Gap between the pile top and a new grain's bottom [σ].
+    pub drop_height: f64,
+    /// Downward speed of a new grain.
+    pub speed: f64,
+    /// Largest radius of an inserted grain (pile top = highest centre + this).
+    pub r_max: f64,
+    /// Equilibrium threshold on KE per grain, translational + rotational [Mgσ].
+    pub ke_threshold: f64,
+    /// Steps between equilibrium checks.
+    pub check_every: u64,
+    /// Cap on steps per insertion.
+    pub max_steps: u64,
+    /// Stop at the first settled record whose top reaches this height (0 = insert all).
+    pub target_height: f64,
+    /// Height written into `JANSSEN_DECK` (the target, or an estimate of the final fill).
+    pub height: f64,
+    /// 3D: `processors 1 1 *` and `fix balance` along z.
+    pub column_decomposition: bool,
+}
+
+impl DepositDeck {
+    /// The deck text (deterministic: same description, same bytes).
+    pub fn render(&self) -> String {
+        let three = self.geometry.dimension() == 3;
+        let (size, kind) = match self.geometry {
+            Geometry::Slot { width, .. } => (width, "slot"),
+            Geometry::Cylinder { diameter, .. } => (diameter, "cylinder"),
+        };
+        let up = if three { "z" } else { "y" };
+        let grains = if three { "spheres" } else { "disks" };
+        let n = self.insertions.len();
+        let law_p = self.law.pair_args();
+        let law_w = self.law.wall_args();
+        let mut s = String::new();
+        let mut l = |line: &str| {
+            s.push_str(line);
+            s.push('\n');
+        };
+        if three {
+            l("# janssen LAMMPS deck: 3D sequential deposition in a cylinder, from a DEM scene (reverse Janssen effect).");
+        } else {
+            l("# janssen LAMMPS deck: 2D sequential deposition in a slot, from a DEM scene (reverse Janssen effect).");
+        }
+        l(&format!("# made by: {}", self.command));
+        l(&format!(
+            "# janssen version {}; scene '{}', seed {}",
+            env!("CARGO_PKG_VERSION"),
+            self.name,
+            self.seed
+        ));
+        if three {
+            l(&format!(
+                "# cylinder: diameter D = {} (side wall zcylinder radius {}), floor zplane z = 0; {n} spheres",
+                fmt_num(size),
+                fmt_num(0.5 * size)
+            ));
+        } else {
+            l(&format!(
+                "# slot width W = {} (xplane walls at 0 and W), floor yplane y = 0; {n} disks",
+                fmt_num(size)
+            ));
+        }
+        l(&format!(
+            "# law: gran/hooke/history {law_p} (grain-grain), {law_w} (walls); dt = {}",
+            fmt_num(self.dt)
+        ));
+        l(&format!(
+            "# protocol: insert {grains} at the engine's insertion positions, bottom {} above the pile top (max centre + {}), speed {} down; run until KE per grain (trans + rot) < {:e} (checked every {} steps, at most {}){}",
+            fmt_num(self.drop_height),
+            fmt_num(self.r_max),
+            fmt_num(self.speed),
+            self.ke_threshold,
+            self.check_every,
+            self.max_steps,
+            if self.target_height > 0.0 {
+                format!("; stop at the first settled record with top >= {}", fmt_num(self.target_height))
+            } else {
+                String::new()
+            }
+        ));
+        l(&format!(
+            "# record: JANSSEN_RECORD i n base_fz wall_fz top steps settled kepg x y mass (forces on the grains, + = up; top = max centre {up} + 0.5)"
+        ));
+        l("# run: lmp -in in.deposit   or   mpirun -np N lmp -in in.deposit");
+        l("");
+        l("units lj");
+        l("atom_style sphere");
+        if three {
+            l("dimension 3");
+            l("boundary f f f");
+        } else {
+            l("dimension 2");
+            l("boundary f f p");
+        }
+        l("comm_modify vel yes");
+        if three && self.column_decomposition {
+            l("processors 1 1 *");
+        }
+        // Box: the container plus room for the column (1.3 σ² per grain of cross-section).
+        let area = if three {
+            std::f64::consts::PI * 0.25 * size * size
+        } else {
+            size
+        };
+        let d_mean = self
+            .insertions
+            .iter()
+            .map(|g| g.diameter)
+            .fold(0.0, f64::max)
+            .max(1.0);
+        let dim_f = if three { 3 } else { 2 };
+        let fill = 1.3 * n as f64 * d_mean.powi(dim_f) / area;
+        let hi = fmt_num((fill.max(self.height) + self.drop_height + 4.0).ceil());
+        if three {
+            let h = fmt_num(0.5 * size + 1.0);
+            l(&format!(
+                "region box block -{h} {h} -{h} {h} -1 {hi} units box"
+            ));
+        } else {
+            l(&format!(
+                "region box block 0 {} -1 {hi} -0.5 0.5 units box",
+                fmt_num(size)
+            ));
+        }
+        l("create_box 1 box");
+        l(&format!("pair_style gran/hooke/history {law_p}"));
+        l("pair_coeff * *");
+        l(&format!("neighbor {} bin", fmt_num(self.skin)));
+        l("neigh_modify delay 0 every 1 check yes");
+        l(&format!("timestep {}", fmt_num(self.dt)));
+        if three {
+            l("fix integ all nve/sphere");
+            l(&format!(
+                "fix grav all gravity {} vector 0 0 -1",
+                fmt_num(self.gravity)
+            ));
+            l(&format!(
+                "fix side all wall/gran hooke/history {law_w} zcylinder {} contacts",
+                fmt_num(0.5 * size)
+            ));
+            l(&format!(
+                "fix floor all wall/gran hooke/history {law_w} zplane 0.0 NULL contacts"
+            ));
+            if self.column_decomposition {
+                l(&format!(
+                    "fix bal all balance {} 1.0 shift z 20 1.0",
+                    self.check_every
+                ));
+            }
+            l("compute base all reduce sum f_floor[4]");
+            l("compute wallz all reduce sum f_side[4]");
+        } else {
+            l("fix integ all nve/sphere disc");
+            l(&format!(
+                "fix grav all gravity {} vector 0 -1 0",
+                fmt_num(self.gravity)
+            ));
+            l(&format!(
+                "fix side all wall/gran hooke/history {law_w} xplane 0.0 {} contacts",
+                fmt_num(size)
+            ));
+            l(&format!(
+                "fix floor all wall/gran hooke/history {law_w} yplane 0.0 NULL contacts"
+            ));
+            l("fix 2d all enforce2d");
+            l("compute base all reduce sum f_floor[3]");
+            l("compute wallz all reduce sum f_side[3]");
+        }
+        l("compute ket all ke");
+        l("compute ker all erotate/sphere");
+        l("variable kepg equal (c_ket+c_ker)/(count(all)+(count(all)<1))");
+        l("thermo_style custom step atoms v_kepg c_base c_wallz");
+        l("thermo_modify norm no");
+        l(&format!("thermo {}", self.check_every));
+        l(&format!(
+            "fix eq all halt {} v_kepg < {:e} error continue message no",
+            self.check_every, self.ke_threshold
+        ));
+        l(&format!(
+            "print \"JANSSEN_DECK geometry={kind} diameter={} height={} mu={} seed={} drop_height={} chunk=1 ke_threshold={:e} check_every={} max_steps={}\"",
+            fmt_num(size),
+            fmt_num(self.height),
+            fmt_num(self.law.mu),
+            self.seed,
+            fmt_num(self.drop_height),
+            self.ke_threshold,
+            self.check_every,
+            self.max_steps
+        ));
+        let list = |f: &dyn Fn(&Insertion) -> f64| {
+            self.insertions
+                .iter()
+                .map(|g| fmt_num(f(g)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        l(&format!("variable xs index {}", list(&|g| g.xy[0])));
+        if three {
+            l(&format!("variable ys index {}", list(&|g| g.xy[1])));
+        }
+        l(&format!("variable ds index {}", list(&|g| g.diameter)));
+        l(&format!("variable ms index {}", list(&|g| g.mass)));
+        l("label loop");
+        l(&format!("variable i loop {n}"));
+        l(&format!(
+            "  variable h equal $((count(all)>0)*(bound(all,{up}max)+{})+{}+0.5*v_ds:%.17g)",
+            fmt_num(self.r_max),
+            fmt_num(self.drop_height)
+        ));
+        if three {
+            l("  create_atoms 1 single ${xs} ${ys} ${h} units box");
+        } else {
+            l("  create_atoms 1 single ${xs} ${h} 0.0 units box");
+        }
+        l("  variable nid equal $(count(all))");
+        l("  set atom ${nid} diameter ${ds} mass ${ms}");
+        if self.speed != 0.0 {
+            l(&format!(
+                "  set atom ${{nid}} v{up} {}",
+                fmt_num(-self.speed)
+            ));
+        }
+        l("  variable t0 equal $(step)");
+        l(&format!("  run {}", self.max_steps));
+        l("  variable steps equal $(step-v_t0)");
+        l(&format!(
+            "  variable top equal $(bound(all,{up}max)+0.5:%.10f)"
+        ));
+        l(&format!(
+            "  variable settled equal $(v_kepg<{:e})",
+            self.ke_threshold
+        ));
+        let y = if three { "${ys}" } else { "${h}" };
+        l(&format!("  print \"JANSSEN_RECORD i=${{i}} n=$(count(all)) base_fz=$(c_base:%.12g) wall_fz=$(c_wallz:%.12g) top=${{top}} steps=${{steps}} settled=${{settled}} kepg=$(v_kepg:%.4e) x=${{xs}} y={y} mass=$(mass(all):%.12g)\""));
+        if self.target_height > 0.0 {
+            l(&format!(
+                "  if \"${{top}} >= {} && ${{settled}} == 1\" then \"jump SELF done\"",
+                fmt_num(self.target_height)
+            ));
+        }
+        l("  next xs");
+        if three {
+            l("  next ys");
+        }
+        l("  next ds");
+        l("  next ms");
+        l("next i");
+        l("jump SELF loop");
+        l("label done");
+        l(&format!(
+            "print \"JANSSEN_DONE n=$(count(all)) top=$(bound(all,{up}max)+0.5:%.10f) step=$(step)\""
+        ));
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small(three: bool) -> DepositDeck {
+        let geometry = if three {
+            Geometry::Cylinder {
+                diameter: 4.0,
+                side_walls: true,
+                bottom: true,
+            }
+        } else {
+            Geometry::Slot {
+                width: 5.0,
+                side_walls: true,
+                bottom: true,
+            }
+        };
+        let m = if three {
+            super::super::rundeck::sphere_mass(0.5, 6.0 / std::f64::consts::PI)
+        } else {
+            1.0
+        };
+        DepositDeck {
+            name: "t".into(),
+            seed: 3,
+            command: "test".into(),
+            geometry,
+            law: Law::silbert(0.2),
+            dt: 1e-4,
+            skin: 0.1,
+            gravity: 1.0,
+            insertions: [[0.3, -0.7], [-1.1, 0.2], [0.05, 1.2], [0.9, 0.9]]
+                .iter()
+                .map(|&xy| Insertion {
+                    xy: if three { xy } else { [xy[0] + 2.5, 0.0] },
+                    diameter: 1.0,
+                    mass: m,
+                })
+                .collect(),
+            drop_height: 0.0,
+            speed: 0.0,
+            r_max: 0.5,
+            ke_threshold: 1e-8,
+            check_every: 1000,
+            max_steps: 30000,
+            target_height: 0.0,
+            height: 3.0,
+            column_decomposition: three,
+        }
+    }
+
+    #[test]
+    fn three_dimensional_deck_inserts_the_given_grains_in_a_cylinder() {
+        let t = small(true).render();
+        assert_eq!(t, small(true).render());
+        for must in [
+            "dimension 3",
+            "zcylinder 2 contacts",
+            "zplane 0.0 NULL contacts",
+            "fix integ all nve/sphere\n",
+            "compute base all reduce sum f_floor[4]",
+            "variable xs index 0.3 -1.1 0.05 0.9\n",
+            "variable ys index -0.7 0.2 1.2 0.9\n",
+            "create_atoms 1 single ${xs} ${ys} ${h} units box",
+            "processors 1 1 *",
+            "fix bal all balance 1000 1.0 shift z 20 1.0",
+            "JANSSEN_DECK geometry=cylinder diameter=4 ",
+        ] {
+            assert!(t.contains(must), "3D deck lacks {must}:\n{t}");
+        }
+        assert!(!t.contains("enforce2d") && !t.contains("jump SELF done\""));
+    }
+
+    #[test]
+    fn two_dimensional_deck_keeps_the_slot_fixes() {
+        let t = small(false).render();
+        for must in [
+            "dimension 2",
+            "xplane 0.0 5 contacts",
+            "yplane 0.0 NULL contacts",
+            "nve/sphere disc",
+            "enforce2d",
+            "variable ds index",
+            "compute base all reduce sum f_floor[3]",
+        ] {
+            assert!(t.contains(must), "2D deck lacks {must}");
+        }
+        assert!(!t.contains("processors") && !t.contains("variable ys"));
+    }
+}
