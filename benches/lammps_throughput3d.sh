@@ -27,7 +27,7 @@ command -v mpirun >/dev/null || { echo "mpirun not on PATH: install Debian's ope
 MPIFLAGS=()
 [ "$(id -u)" = 0 ] && MPIFLAGS+=(--allow-run-as-root)
 cargo build --release -q
-B=$PWD/target/release/janssen
+B=${CARGO_TARGET_DIR:-$PWD/target}/release/janssen
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 "$B" --quiet lammps deck --scene "$SCENE" --set "protocol.steps=$STEPS" --out "$T/serial"

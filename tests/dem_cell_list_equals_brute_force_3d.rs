@@ -1,8 +1,8 @@
 //! In 3D too, the Verlet list (cell grid + skin, rebuilt on displacement > skin/2, shear
 //! histories carried over rebuilds) and the brute-force all-pairs loop call the same kernel in
 //! the same order, so forces, torques and trajectories of spheres must be bit-identical through
-//! a dense, colliding, polydisperse pile with friction and rotation in a cylinder — across many
-//! list rebuilds.
+//! a polydisperse pile of spheres with friction and rotation poured into a cylinder (falling,
+//! colliding, then dense: about 90 pair contacts) — across many list rebuilds.
 
 #[path = "common3d/mod.rs"]
 mod common3d;
@@ -22,9 +22,9 @@ fn verlet_list_equals_brute_force_in_3d() {
     let mut b = Engine3::from_scene_with_mode(&s, Mode::Brute).unwrap();
     assert!(a.n() >= 50, "{} spheres", a.n());
     let mut max_contacts = 0;
-    for _ in 0..30 {
-        a.run(2000);
-        b.run(2000);
+    for _ in 0..24 {
+        a.run(5000);
+        b.run(5000);
         assert_eq!(a.fx, b.fx);
         assert_eq!(a.fy, b.fy);
         assert_eq!(a.fz, b.fz);
@@ -35,7 +35,7 @@ fn verlet_list_equals_brute_force_in_3d() {
         max_contacts = max_contacts.max(contact_counts(&a).0);
     }
     eprintln!(
-        "{} spheres, 60000 steps: {} list builds, up to {max_contacts} pair contacts, bit-identical",
+        "{} spheres, 120000 steps: {} list builds, up to {max_contacts} pair contacts, bit-identical",
         a.n(),
         a.list.builds
     );

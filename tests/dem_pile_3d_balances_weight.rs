@@ -2,7 +2,7 @@
 //! floor's vertical force plus the side wall's vertical (frictional: the cylinder's normal is
 //! horizontal) force carries the whole weight, F_base + F_wall = Σ m g, to 1e-6 of the weight.
 //! Pair forces cancel in pairs, so the residual is Σ m a_z, bounded by the relaxation's net-force
-//! threshold (40 · 1e-7 ≪ 1e-6 W). The wall carries a visible share here (Janssen), so a wrong
+//! threshold (40 · 1e-8 ≪ 1e-6 W). The wall carries a visible share here (Janssen), so a wrong
 //! sign, a missing wall term or a total that disagrees with the forces applied fails the test.
 
 #[path = "common3d/mod.rs"]
@@ -21,11 +21,14 @@ fn base_plus_side_wall_equals_weight() {
     ));
     let mut e = Engine3::from_scene(&s).unwrap();
     let mut g = Guard::from_scene(&s);
+    // Equilibrium is judged by the net forces: grains resting on the floor may keep twisting
+    // about the vertical (the law has no twisting or rolling resistance), which holds kinetic
+    // energy but no force.
     let p = RelaxParams {
-        ke_per_disk: 1e-12,
-        max_force: 1e-7,
+        ke_per_disk: 1e-4,
+        max_force: 1e-8,
         check_every: 1000,
-        max_steps: 2_000_000,
+        max_steps: 1_000_000,
     };
     let r = relax(&mut e, &mut g, &p).unwrap();
     assert!(r.converged, "{r:?}");

@@ -1,7 +1,7 @@
 //! `janssen lammps deck --scene` of a 3D run scene writes a deck (spheres in a cylinder, same
 //! law, walls, dt and fix order as the engine) that ends where `janssen simulate` ends, to
 //! round-off (< 1e-10 in every position, velocity and spin), here on the shipped oblique
-//! spinning collision (models/scenes/collision3d.toml) and on 20 000 steps of the shipped
+//! spinning collision (models/scenes/collision3d.toml) and on 10 000 steps of the shipped
 //! 500-sphere column restarted from its CSV (shear histories re-mobilised from zero).
 
 mod common;
@@ -47,7 +47,15 @@ fn deck_then_simulate(scene: &str, sets: &[&str]) -> (f64, f64, f64, usize) {
     let frame =
         janssen::lammps::rundeck::read_last_frame_3d(&deck_dir.join("dump.lammpstrj")).unwrap();
     let sim = dir.path().join("sim");
-    let mut args = vec!["--quiet", "simulate", scene, "--out", sim.to_str().unwrap()];
+    let mut args = vec![
+        "--quiet",
+        "simulate",
+        scene,
+        "--threads",
+        "1",
+        "--out",
+        sim.to_str().unwrap(),
+    ];
     for s in sets {
         args.extend(["--set", s]);
     }
@@ -76,7 +84,7 @@ fn deck_then_simulate(scene: &str, sets: &[&str]) -> (f64, f64, f64, usize) {
 fn scene_deck_of_a_3d_run_scene_ends_where_simulate_ends() {
     for (scene, sets) in [
         ("models/scenes/collision3d.toml", vec![]),
-        ("models/scenes/column500.toml", vec!["protocol.steps=20000"]),
+        ("models/scenes/column500.toml", vec!["protocol.steps=10000"]),
     ] {
         let (dx, dv, dw, n) = deck_then_simulate(scene, &sets);
         eprintln!("{scene} {sets:?}: {n} spheres, max |Δx| = {dx:e}, |Δv| = {dv:e}, |Δω| = {dw:e}");

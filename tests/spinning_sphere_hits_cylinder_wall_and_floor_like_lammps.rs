@@ -16,7 +16,7 @@ fn spinning_sphere_in_cylinder_agrees_with_lmp() {
     }
     let text = scene_text(
         "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 3.0\n\
-         [material]\nmu = 0.3\n[protocol]\nkind = \"run\"\nsteps = 10000\n",
+         [material]\nmu = 0.3\n[protocol]\nkind = \"run\"\nsteps = 30000\n",
         &[Sphere {
             pos: [0.3, -0.2, 0.9],
             vel: [1.5, 0.8, -1.0],
@@ -28,19 +28,22 @@ fn spinning_sphere_in_cylinder_agrees_with_lmp() {
     // Count the wall hits along the way in the engine alone.
     let mut e = janssen::dem::Engine3::from_scene(&s).unwrap();
     let (mut side, mut floor, mut was) = (0, 0, (0, 0, 0));
-    for _ in 0..10000 {
+    for _ in 0..30000 {
         e.step();
         let now = contact_counts(&e);
         side += usize::from(now.1 > was.1);
         floor += usize::from(now.2 > was.2);
         was = now;
     }
-    let c = compare_with_lmp(&s, 10000);
+    let c = compare_with_lmp(&s, 30000);
     eprintln!(
         "{side} side-wall and {floor} floor contacts began; max |Δx| = {:e}, |Δv| = {:e}, |Δω| = {:e}",
         c.dx, c.dv, c.dw
     );
-    assert!(side >= 1 && floor >= 1, "the sphere must touch both walls");
+    assert!(
+        side >= 2 && floor >= 2,
+        "the sphere must hit both walls more than once"
+    );
     assert!(c.dx < 1e-12, "positions differ by {:e}", c.dx);
     assert!(c.dv < 1e-10 && c.dw < 1e-10, "Δv {:e}, Δω {:e}", c.dv, c.dw);
 }

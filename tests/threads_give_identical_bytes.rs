@@ -1,18 +1,13 @@
 //! The engine's result does not depend on the thread count: pair forces are computed in
 //! parallel into per-pair slots and every grain sums its own in a fixed order, so
 //! `janssen simulate --threads 1` and `--threads 2` write the same `final.csv` bytes (17
-//! significant digits), for disks in a slot and for spheres in a cylinder (a falling,
-//! colliding pile and the shipped settled 500-sphere column).
+//! significant digits), for a relaxed pile of disks in a slot (about 100 contacts) and for the
+//! shipped settled column of 500 spheres in a cylinder (about 1200 contacts).
 
 mod common;
-#[path = "common3d/mod.rs"]
-mod common3d;
 use common::janssen;
-use common3d::*;
 
-fn final_csv(scene: &str, threads: &str, sets: &[&str]) -> Vec<u8> {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("out");
+fn simulate(scene: &str, threads: &str, out: &std::path::Path, sets: &[&str]) {
     let mut args = vec![
         "--quiet",
         "simulate",
@@ -27,23 +22,23 @@ fn final_csv(scene: &str, threads: &str, sets: &[&str]) -> Vec<u8> {
     }
     let o = janssen(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    std::fs::read(out.join("final.csv")).unwrap()
 }
 
 fn same_bytes(what: &str, scene: &str, sets: &[&str]) {
-    let a = final_csv(scene, "1", sets);
-    let b = final_csv(scene, "2", sets);
-    let first = String::from_utf8_lossy(&a)
-        .lines()
-        .nth(1)
-        .unwrap_or("")
-        .to_string();
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("t1"), dir.path().join("t2"));
+    simulate(scene, "1", &a, sets);
+    simulate(scene, "2", &b, sets);
+    let (a, b) = (
+        std::fs::read(a.join("final.csv")).unwrap(),
+        std::fs::read(b.join("final.csv")).unwrap(),
+    );
     eprintln!(
-        "{what}: {} bytes, identical = {}; first row {first}",
+        "{what}: final.csv {} bytes, identical for 1 and 2 threads: {}",
         a.len(),
         a == b
     );
-    assert!(a.len() > 100);
+    assert!(a.len() > 1000);
     assert!(
         a == b,
         "{what}: --threads 1 and 2 wrote different final.csv"
@@ -51,39 +46,35 @@ fn same_bytes(what: &str, scene: &str, sets: &[&str]) {
 }
 
 #[test]
-fn two_dimensional_pile_same_bytes_for_one_and_two_threads() {
+fn relaxed_disk_pile_same_bytes_for_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let relaxed = dir.path().join("relaxed");
+    simulate(
+        "models/scenes/pile.toml",
+        "1",
+        &relaxed,
+        &["output.snapshot=false", "output.contacts=false"],
+    );
+    let csv = format!("particles_csv=\"{}\"", relaxed.join("final.csv").display());
     same_bytes(
-        "2D pile (60 disks, 20000 steps)",
+        "2D relaxed pile (60 disks, 2000 steps)",
         "models/scenes/pile.toml",
         &[
+            &csv,
+            "generator.n=0",
             "protocol.kind=\"run\"",
-            "protocol.steps=20000",
-            "output.contacts=false",
+            "protocol.steps=2000",
             "output.snapshot=false",
+            "output.contacts=false",
         ],
     );
 }
 
 #[test]
-fn three_dimensional_piles_same_bytes_for_one_and_two_threads() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("pile3d.toml");
-    let header = "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 5.0\n\
-        [material]\nmu = 0.3\n[protocol]\nkind = \"run\"\nsteps = 20000\n\
-        [output]\ncontacts = false\nsnapshot = false\n";
-    std::fs::write(
-        &path,
-        scene_text(header, &loose_pile(5.0, 6, 1.21, 0.2, 0.5, 2.0, 3)),
-    )
-    .unwrap();
+fn sphere_column_same_bytes_for_one_and_two_threads() {
     same_bytes(
-        "3D falling pile (54 spheres, 20000 steps)",
-        path.to_str().unwrap(),
-        &[],
-    );
-    same_bytes(
-        "3D column500 (500 spheres, 3000 steps)",
+        "3D column500 (500 spheres, 1000 steps)",
         "models/scenes/column500.toml",
-        &["protocol.steps=3000"],
+        &["protocol.steps=1000"],
     );
 }

@@ -74,15 +74,21 @@ pub struct DeckArgs {
     /// Cap on steps per insertion (protocol: 100000).
     #[arg(long, default_value_t = 100_000)]
     pub max_steps: u64,
-    /// 2D deck from a DEM scene file: the scene's initial state run for `protocol.steps` steps
-    /// with the same law, walls, gravity, dt and fix order as `janssen simulate`. `--out` is then
-    /// a folder (in.deck + scene.data).
+    /// Deck from a DEM scene file (2D slot or 3D cylinder): a run scene's initial state run for
+    /// `protocol.steps` steps with the same law, walls, gravity, dt and fix order as `janssen
+    /// simulate` (in.deck + scene.data); a deposit scene's sequential deposition with the
+    /// engine's insertions (in.deposit). `--out` is then a folder.
     #[arg(long)]
     pub scene: Option<PathBuf>,
+    /// With --scene, 3D: cut the domain along z only and balance it (`processors 1 1 *`,
+    /// `balance`/`fix balance ... shift z 20 1.0`), LAMMPS's best set-up for a narrow column
+    /// under `mpirun` (harmless serially).
+    #[arg(long)]
+    pub column_decomposition: bool,
     /// Scene overrides for --scene: section.key=value (TOML syntax), repeatable.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
-    /// Output deck (3D) or folder (2D, --scene).
+    /// Output deck (stand-alone 3D deck) or folder (--scene; default lammps-scene).
     #[arg(long, default_value = "in.deposit")]
     pub out: PathBuf,
 }
@@ -119,53 +125,38 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
 }
 
 fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
-    // ---- 2D decks from a DEM scene ----
+    // ---- decks from a DEM scene (2D or 3D, run or deposit) ----
     if let Some(scene_path) = &a.scene {
         if a.diameter.is_some() || a.height.is_some() {
             return Err(Error::input(
                 "--scene",
-                "--scene writes a 2D deck from the scene; --diameter/--height are for 3D decks",
+                "--scene writes the deck of the scene; --diameter/--height are for the stand-alone cylinder deposition deck",
                 "give either --scene SCENE or --diameter D --height H",
             ));
         }
         let scene = crate::dem::Scene::load(scene_path, &a.set)?;
         let dir = if a.out.as_os_str() == "in.deposit" {
-            PathBuf::from("lammps-2d")
+            PathBuf::from("lammps-scene")
         } else {
             a.out.clone()
         };
-        let deck = if scene.protocol.kind == "deposit" {
-            let cmd = format!(
-                "janssen lammps deck --scene {} --out {}{}",
-                scene_path.display(),
-                dir.display(),
-                a.set
-                    .iter()
-                    .map(|s| format!(" --set {s}"))
-                    .collect::<String>()
-            );
-            crate::lammps::deposit2d::write(&scene, &dir, &cmd)?
-        } else {
-            crate::lammps::deck2d::write_scene_deck(&scene, &dir)?
-        };
-        if !quiet {
-            if scene.protocol.kind == "deposit" {
-                println!(
-                    "wrote {} (2D deposition of {} disks, scene '{}'); run: cd {} && lmp -in in.deposit; read back with janssen lammps ingest log.lammps",
-                    deck.display(),
-                    scene.protocol.n_insert,
-                    scene.name,
-                    dir.display()
-                );
+        let cmd = format!(
+            "janssen lammps deck --scene {} --out {}{}{}",
+            scene_path.display(),
+            dir.display(),
+            a.set
+                .iter()
+                .map(|s| format!(" --set {s}"))
+                .collect::<String>(),
+            if a.column_decomposition {
+                " --column-decomposition"
             } else {
-                println!(
-                    "wrote {} ({} steps of scene '{}' from its initial state; run: cd {} && lmp -in in.deck)",
-                    deck.display(),
-                    scene.protocol.steps,
-                    scene.name,
-                    dir.display()
-                );
+                ""
             }
+        );
+        let deck = crate::lammps::deck_for_scene(&scene, &dir, &cmd, a.column_decomposition)?;
+        if !quiet {
+            println!("wrote {} ({})", deck.path.display(), deck.summary);
         }
         return Ok(());
     }

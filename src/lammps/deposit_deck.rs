@@ -3,7 +3,7 @@
 //! insertions* (horizontal position, diameter, mass of every grain, in order). The DEM
 //! deposit scenes fill that list from the engine's own insertion RNG
 //! ([`crate::dem::protocols::deposit::insertion`]), so LAMMPS inserts the same grains at the
-//! same horizontal positions as `janssen simulate` ([`super::deposit2d`], [`super::deposit3d`]).
+//! same horizontal positions as `janssen simulate` ([`DepositDeck::from_scene`], [`write`]).
 //!
 //! Loop: insert the next grain at rest (or at the insertion speed, downwards) with its bottom
 //! `drop_height` above the pile top (highest centre + largest radius; the engine uses
@@ -28,7 +28,15 @@
 //! LAMMPS's best set-up under `mpirun`.
 
 use super::rundeck::{Geometry, Law};
+use crate::dem::dim::{Three, Two};
+use crate::dem::engine::EngineN;
+use crate::dem::protocols::deposit::{insertion, DepositParams};
+use crate::dem::scene::ProtocolKind;
+use crate::dem::walls::WallGeometry;
+use crate::dem::{Dimension, Scene};
+use crate::error::{Error, Result};
 use crate::lammps::deck3d::fmt_num;
+use std::path::{Path, PathBuf};
 
 /// One inserted grain.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,6 +91,119 @@ pub struct DepositDeck {
 }
 
 impl DepositDeck {
+    /// The deck of a `deposit` scene in dimension `D`: the engine's law (absent terms zeroed),
+    /// container, time step and equilibrium rule, and the grains the engine would insert, in
+    /// its order ([`insertion`]; masses as the engine computes them). `command` goes into the
+    /// header. A scene the deck cannot reproduce is an input error naming the key.
+    pub fn from_scene<D: WallGeometry>(
+        scene: &Scene,
+        command: &str,
+        column_decomposition: bool,
+    ) -> Result<DepositDeck> {
+        let loc = |k: &str| format!("scene {}: {k}", scene.name);
+        if scene.protocol.kind != ProtocolKind::Deposit {
+            return Err(Error::input(
+                loc("protocol.kind"),
+                format!("'{}' is not a deposit protocol", scene.protocol.kind.name()),
+                "deposition decks need protocol.kind = \"deposit\"; other scenes get a plain run deck",
+            ));
+        }
+        if !scene.container.side_walls || !scene.container.bottom {
+            return Err(Error::input(
+                loc("container"),
+                "a deposition deck needs side walls and a bottom",
+                "set container.side_walls = true and container.bottom = true",
+            ));
+        }
+        if !scene.effects.rotation || !scene.effects.gravity {
+            return Err(Error::input(
+                loc("effects"),
+                "LAMMPS' nve/sphere always integrates rotation, and deposition needs gravity",
+                "set effects.rotation = true and effects.gravity = true for a deposition deck",
+            ));
+        }
+        let e = EngineN::<D>::from_scene(scene)?;
+        if e.n() > 0 {
+            return Err(Error::input(
+                loc("particles"),
+                format!(
+                    "the scene starts with {} grains; deposition decks start from an empty container",
+                    e.n()
+                ),
+                "remove [[particles]] / particles_csv / the generator, or use `janssen lammps deck --scene` on a run scene",
+            ));
+        }
+        let p = DepositParams::from_scene(scene);
+        let size = scene.container.size();
+        let r_max = 0.5 * p.diameter * (1.0 + p.polydispersity);
+        let area = if D::N == 3 {
+            std::f64::consts::PI * 0.25 * size * size
+        } else {
+            size
+        };
+        // A target height bounds the grains a deck can need: a column of height target + 2
+        // at the densest packing (0.74 in 3D, 0.91 in 2D) of the smallest grains, plus 10.
+        let mut n = p.n_insert;
+        if p.target_height > 0.0 {
+            let d_min = p.diameter * (1.0 - p.polydispersity);
+            let (phi, v) = if D::N == 3 {
+                (0.74, std::f64::consts::PI / 6.0 * d_min.powi(3))
+            } else {
+                (0.91, std::f64::consts::PI / 4.0 * d_min * d_min)
+            };
+            let cap = (phi * area * (p.target_height + 2.0) / v).ceil() as usize + 10;
+            n = n.min(cap);
+        }
+        let insertions = (0..n)
+            .map(|k| {
+                let (d, xy) = insertion::<D>(&p, size, k);
+                Insertion {
+                    xy,
+                    diameter: d,
+                    mass: D::mass(d, e.density),
+                }
+            })
+            .collect();
+        let height = if p.target_height > 0.0 {
+            p.target_height
+        } else {
+            1.3 * n as f64 * p.diameter.powi(D::N as i32) / area + 4.0
+        };
+        let geometry = if D::N == 3 {
+            Geometry::Cylinder {
+                diameter: size,
+                side_walls: true,
+                bottom: true,
+            }
+        } else {
+            Geometry::Slot {
+                width: size,
+                side_walls: true,
+                bottom: true,
+            }
+        };
+        Ok(DepositDeck {
+            name: scene.name.clone(),
+            seed: scene.seed,
+            command: command.to_string(),
+            geometry,
+            law: Law::of(&e),
+            dt: e.dt,
+            skin: scene.integrator.skin,
+            gravity: e.g,
+            insertions,
+            drop_height: p.drop_height,
+            speed: p.speed,
+            r_max,
+            ke_threshold: p.relax.ke_per_disk,
+            check_every: p.relax.check_every,
+            max_steps: p.relax.max_steps,
+            target_height: p.target_height,
+            height,
+            column_decomposition: column_decomposition && D::N == 3,
+        })
+    }
+
     /// The deck text (deterministic: same description, same bytes).
     pub fn render(&self) -> String {
         let three = self.geometry.dimension() == 3;
@@ -173,7 +294,11 @@ impl DepositDeck {
             .fold(0.0, f64::max)
             .max(1.0);
         let dim_f = if three { 3 } else { 2 };
-        let fill = 1.3 * n as f64 * d_mean.powi(dim_f) / area;
+        let mut fill = 1.3 * n as f64 * d_mean.powi(dim_f) / area;
+        if self.target_height > 0.0 {
+            // the pile stops near the target (it may overshoot while records stay unsettled)
+            fill = fill.min(1.5 * self.target_height + 4.0);
+        }
         let hi = fmt_num((fill.max(self.height) + self.drop_height + 4.0).ceil());
         if three {
             let h = fmt_num(0.5 * size + 1.0);
@@ -316,6 +441,23 @@ impl DepositDeck {
         ));
         s
     }
+}
+
+/// Writes `dir/in.deposit` for a deposit scene of either dimension; returns its path.
+pub fn write(
+    scene: &Scene,
+    dir: &Path,
+    command: &str,
+    column_decomposition: bool,
+) -> Result<PathBuf> {
+    let deck = match scene.dimension {
+        Dimension::Two => DepositDeck::from_scene::<Two>(scene, command, false)?,
+        Dimension::Three => DepositDeck::from_scene::<Three>(scene, command, column_decomposition)?,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let path = dir.join("in.deposit");
+    crate::io::write_atomic(&path, deck.render().as_bytes())?;
+    Ok(path)
 }
 
 #[cfg(test)]

@@ -11,6 +11,9 @@
 //! `boundary m m m`, `zcylinder R` (axis z through x = y = 0), `zplane 0 NULL`, dump
 //! `id x y z vx vy vz omegax omegay omegaz`.
 
+use crate::dem::engine::EngineN;
+use crate::dem::walls::WallGeometry;
+use crate::dem::Scene;
 use crate::error::{Error, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -84,6 +87,23 @@ impl Law {
             kt_wall: kn * 2.0 / 7.0,
             gamma_t_wall: 25.0,
             mu_wall: mu,
+        }
+    }
+
+    /// The law of an engine: its parameters, with μ = 0 for an absent friction term (the
+    /// engine already holds γ = 0 without damping).
+    pub fn of<D: WallGeometry>(e: &EngineN<D>) -> Law {
+        let fl = e.flags;
+        let (np, tp, tw) = (e.normal, e.tangential, e.tangential_wall);
+        Law {
+            kn: np.kn,
+            kt: tp.kt,
+            gamma_n: np.gamma_n,
+            gamma_t: tp.gamma_t,
+            mu: if fl.friction { tp.mu } else { 0.0 },
+            kt_wall: tw.kt,
+            gamma_t_wall: tw.gamma_t,
+            mu_wall: if fl.wall_friction { tw.mu } else { 0.0 },
         }
     }
 
@@ -172,6 +192,80 @@ pub struct RunState {
     pub dt: f64,
 }
 
+/// The plain run state of an engine (2D disks in a slot or 3D spheres in a cylinder).
+pub fn run_state<D: WallGeometry>(e: &EngineN<D>) -> RunState {
+    let mut grains = Grains::default();
+    for i in 0..e.n() {
+        let z = |v: &[f64]| if D::N == 3 { v[i] } else { 0.0 };
+        let om = if e.flags.rotation {
+            D::w3(e.omega[i])
+        } else {
+            [0.0; 3]
+        };
+        grains.push(
+            [e.x[i], e.y[i], z(&e.z)],
+            [e.vx[i], e.vy[i], z(&e.vz)],
+            om,
+            e.radius[i],
+            e.mass[i],
+        );
+    }
+    let w = e.walls;
+    let geometry = if D::N == 3 {
+        Geometry::Cylinder {
+            diameter: w.width,
+            side_walls: w.side,
+            bottom: w.bottom,
+        }
+    } else {
+        Geometry::Slot {
+            width: w.width,
+            side_walls: w.side,
+            bottom: w.bottom,
+        }
+    };
+    RunState {
+        grains,
+        law: Law::of(e),
+        geometry,
+        gravity: e.flags.gravity.then_some(e.g),
+        rotation: e.flags.rotation,
+        dt: e.dt,
+    }
+}
+
+/// Writes `dir/in.deck` and its data file for an engine's current state; returns the deck path.
+pub fn write_engine_deck<D: WallGeometry>(
+    e: &EngineN<D>,
+    dir: &Path,
+    opts: &DeckOptions,
+) -> Result<PathBuf> {
+    let header = if D::N == 3 {
+        "3D DEM scene (spheres in a cylinder) written by janssen: same law, fixes and order as the Rust engine"
+    } else {
+        "2D DEM scene written by janssen: same law, fixes and order as the Rust engine"
+    };
+    write_run_deck(&run_state(e), dir, opts, header)
+}
+
+/// Writes the deck of a run scene's initial state (explicit, CSV and generated grains) in
+/// dimension `D`, running `protocol.steps` steps with the scene's skin; returns the deck path.
+pub fn write_scene_deck<D: WallGeometry>(
+    scene: &Scene,
+    dir: &Path,
+    column_decomposition: bool,
+) -> Result<PathBuf> {
+    let e = EngineN::<D>::from_scene(scene)?;
+    let opts = DeckOptions {
+        steps: scene.protocol.steps,
+        dump_every: scene.protocol.steps.max(1),
+        skin: scene.integrator.skin,
+        column_decomposition,
+        ..Default::default()
+    };
+    write_engine_deck(&e, dir, &opts)
+}
+
 /// What to write into a deck besides the state.
 #[derive(Debug, Clone)]
 pub struct DeckOptions {
@@ -201,6 +295,18 @@ impl Default for DeckOptions {
             skin: 0.1,
             column_decomposition: false,
         }
+    }
+}
+
+/// Shortest round-trip decimal of `x`: plain (`0.25`, as Rust `{}`) when that is short,
+/// else in exponent form (`6.2e-34`): LAMMPS reads data-file lines into a 256-character
+/// buffer, and `{}` writes tiny numbers with all their leading zeros.
+pub fn rt(x: f64) -> String {
+    let s = format!("{x}");
+    if s.len() <= 24 {
+        s
+    } else {
+        format!("{x:e}")
     }
 }
 
@@ -247,7 +353,12 @@ pub fn data_text(s: &RunState) -> String {
     let _ = writeln!(
         d,
         "{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n",
-        lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]
+        rt(lo[0]),
+        rt(hi[0]),
+        rt(lo[1]),
+        rt(hi[1]),
+        rt(lo[2]),
+        rt(hi[2])
     );
     let _ = writeln!(d, "Atoms # sphere\n");
     for i in 0..n {
@@ -255,14 +366,10 @@ pub fn data_text(s: &RunState) -> String {
             d,
             "{} 1 {} 1.0 {} {} {}",
             i + 1,
-            2.0 * g.radius[i],
-            g.x[i],
-            g.y[i],
-            if three {
-                z(i).to_string()
-            } else {
-                "0.0".into()
-            }
+            rt(2.0 * g.radius[i]),
+            rt(g.x[i]),
+            rt(g.y[i]),
+            if three { rt(z(i)) } else { "0.0".into() }
         );
     }
     let _ = writeln!(d, "\nVelocities\n");
@@ -273,15 +380,22 @@ pub fn data_text(s: &RunState) -> String {
                 d,
                 "{} {} {} {} {} {} {}",
                 i + 1,
-                g.vx[i],
-                g.vy[i],
-                g.vz[i],
-                om[0],
-                om[1],
-                om[2]
+                rt(g.vx[i]),
+                rt(g.vy[i]),
+                rt(g.vz[i]),
+                rt(om[0]),
+                rt(om[1]),
+                rt(om[2])
             );
         } else {
-            let _ = writeln!(d, "{} {} {} 0.0 0.0 0.0 {}", i + 1, g.vx[i], g.vy[i], om[2]);
+            let _ = writeln!(
+                d,
+                "{} {} {} 0.0 0.0 0.0 {}",
+                i + 1,
+                rt(g.vx[i]),
+                rt(g.vy[i]),
+                rt(om[2])
+            );
         }
     }
     d
@@ -308,7 +422,7 @@ pub fn deck_text(s: &RunState, opts: &DeckOptions, header: &str) -> String {
     }
     let _ = writeln!(d, "read_data {}", opts.data_file);
     for (i, m) in s.grains.mass.iter().enumerate() {
-        let _ = writeln!(d, "set atom {} mass {}", i + 1, m);
+        let _ = writeln!(d, "set atom {} mass {}", i + 1, rt(*m));
     }
     let _ = writeln!(
         d,
@@ -538,6 +652,25 @@ mod tests {
         let t = deck_text(&s, &opts, "test");
         assert!(t.find("processors 1 1 *").unwrap() < t.find("read_data").unwrap());
         assert!(t.contains("balance 1.0 shift z 20 1.0"));
+    }
+
+    #[test]
+    fn data_lines_stay_short_and_round_trip() {
+        for x in [
+            0.25,
+            -1.0217854179078716,
+            6.212554820292564e-34,
+            -3.0765002646440237e-12,
+            1e300,
+        ] {
+            let s = rt(x);
+            assert!(s.len() <= 24, "{s}");
+            assert_eq!(s.parse::<f64>().unwrap(), x);
+        }
+        assert_eq!(rt(0.5), "0.5");
+        let mut s = two_spheres();
+        s.grains.omega[0] = [-6.2e-34, 4.1e-36, -9.1e-14];
+        assert!(data_text(&s).lines().all(|l| l.len() < 200));
     }
 
     #[test]

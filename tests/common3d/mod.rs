@@ -163,7 +163,7 @@ pub fn compare_with_lmp(s: &Scene, steps: u64) -> Comparison {
         skin: s.integrator.skin,
         ..Default::default()
     };
-    janssen::lammps::scene3d::write_deck(&e, dir.path(), &opts).unwrap();
+    janssen::lammps::rundeck::write_engine_deck(&e, dir.path(), &opts).unwrap();
     run_lmp(dir.path()).unwrap();
     let f = read_last_frame_3d(&dir.path().join(&opts.dump_file)).unwrap();
     assert_eq!(f.step, steps);
@@ -188,7 +188,7 @@ pub fn lmp_only(s: &Scene, steps: u64) -> Vec<Vec<f64>> {
         skin: s.integrator.skin,
         ..Default::default()
     };
-    janssen::lammps::scene3d::write_deck(&e, dir.path(), &opts).unwrap();
+    janssen::lammps::rundeck::write_engine_deck(&e, dir.path(), &opts).unwrap();
     run_lmp(dir.path()).unwrap();
     read_last_frame_3d(&dir.path().join(&opts.dump_file))
         .unwrap()
