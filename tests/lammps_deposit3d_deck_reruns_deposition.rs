@@ -10,7 +10,7 @@
 mod common;
 #[path = "common3d/mod.rs"]
 mod common3d;
-use common::janssen;
+use common::{janssen, janssen_sets};
 use common3d::lmp_or_skip;
 use janssen::dem::dim::Three;
 use janssen::dem::protocols::deposit::{insertion, DepositParams};
@@ -34,18 +34,17 @@ fn index_list(deck: &str, name: &str) -> Vec<f64> {
 fn deposition_deck_matches_the_engine_insertions() {
     let dir = tempfile::tempdir().unwrap();
     let deck_dir = dir.path().join("deck");
-    let mut args = vec![
-        "lammps",
-        "deck",
-        "--scene",
-        SCENE,
-        "--out",
-        deck_dir.to_str().unwrap(),
-    ];
-    for s in SETS {
-        args.extend(["--set", s]);
-    }
-    let o = janssen(&args);
+    let o = janssen_sets(
+        &[
+            "lammps",
+            "deck",
+            "--scene",
+            SCENE,
+            "--out",
+            deck_dir.to_str().unwrap(),
+        ],
+        &SETS,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(deck_dir.join("in.deposit")).unwrap();
     for must in [
@@ -77,19 +76,18 @@ fn deposition_deck_matches_the_engine_insertions() {
     }
     // The engine's own run of the same scene.
     let sim = dir.path().join("sim");
-    let mut args = vec![
-        "--quiet",
-        "simulate",
-        SCENE,
-        "--threads",
-        "1",
-        "--out",
-        sim.to_str().unwrap(),
-    ];
-    for s in SETS {
-        args.extend(["--set", s]);
-    }
-    let o = janssen(&args);
+    let o = janssen_sets(
+        &[
+            "--quiet",
+            "simulate",
+            SCENE,
+            "--threads",
+            "1",
+            "--out",
+            sim.to_str().unwrap(),
+        ],
+        &SETS,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let dem: Vec<Vec<f64>> = std::fs::read_to_string(sim.join("deposit.csv"))
         .unwrap()
@@ -101,12 +99,7 @@ fn deposition_deck_matches_the_engine_insertions() {
     if !lmp_or_skip("lammps_deposit3d_deck_reruns_deposition") {
         return;
     }
-    let st = std::process::Command::new("lmp")
-        .args(["-in", "in.deposit", "-log", "log.lammps", "-screen", "none"])
-        .current_dir(&deck_dir)
-        .status()
-        .unwrap();
-    assert!(st.success());
+    janssen::lammps::rundeck::run_lmp_deck(&deck_dir, "in.deposit").unwrap();
     let log = deck_dir.join("log.lammps");
     let records: Vec<String> = std::fs::read_to_string(&log)
         .unwrap()

@@ -7,25 +7,24 @@
 mod common;
 #[path = "common3d/mod.rs"]
 mod common3d;
-use common::janssen;
+use common::janssen_sets;
 use common3d::*;
 
 fn deck_then_simulate(scene: &str, sets: &[&str]) -> (f64, f64, f64, usize) {
     let dir = tempfile::tempdir().unwrap();
     let deck_dir = dir.path().join("deck");
-    let mut args = vec![
-        "--quiet",
-        "lammps",
-        "deck",
-        "--scene",
-        scene,
-        "--out",
-        deck_dir.to_str().unwrap(),
-    ];
-    for s in sets {
-        args.extend(["--set", s]);
-    }
-    let o = janssen(&args);
+    let o = janssen_sets(
+        &[
+            "--quiet",
+            "lammps",
+            "deck",
+            "--scene",
+            scene,
+            "--out",
+            deck_dir.to_str().unwrap(),
+        ],
+        sets,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let deck = std::fs::read_to_string(deck_dir.join("in.deck")).unwrap();
     for must in [
@@ -47,19 +46,18 @@ fn deck_then_simulate(scene: &str, sets: &[&str]) -> (f64, f64, f64, usize) {
     let frame =
         janssen::lammps::rundeck::read_last_frame_3d(&deck_dir.join("dump.lammpstrj")).unwrap();
     let sim = dir.path().join("sim");
-    let mut args = vec![
-        "--quiet",
-        "simulate",
-        scene,
-        "--threads",
-        "1",
-        "--out",
-        sim.to_str().unwrap(),
-    ];
-    for s in sets {
-        args.extend(["--set", s]);
-    }
-    let o = janssen(&args);
+    let o = janssen_sets(
+        &[
+            "--quiet",
+            "simulate",
+            scene,
+            "--threads",
+            "1",
+            "--out",
+            sim.to_str().unwrap(),
+        ],
+        sets,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(sim.join("final.csv")).unwrap();
     let mut lines = text.lines();

@@ -5,22 +5,21 @@
 //! shipped settled column of 500 spheres in a cylinder (about 1200 contacts).
 
 mod common;
-use common::janssen;
+use common::janssen_sets;
 
 fn simulate(scene: &str, threads: &str, out: &std::path::Path, sets: &[&str]) {
-    let mut args = vec![
-        "--quiet",
-        "simulate",
-        scene,
-        "--out",
-        out.to_str().unwrap(),
-        "--threads",
-        threads,
-    ];
-    for s in sets {
-        args.extend(["--set", s]);
-    }
-    let o = janssen(&args);
+    let o = janssen_sets(
+        &[
+            "--quiet",
+            "simulate",
+            scene,
+            "--out",
+            out.to_str().unwrap(),
+            "--threads",
+            threads,
+        ],
+        sets,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 

@@ -12,6 +12,15 @@ pub fn janssen(args: &[&str]) -> Output {
         .expect("run janssen")
 }
 
+/// Runs `janssen ARGS --set S1 --set S2 ...` from the repository root.
+pub fn janssen_sets(args: &[&str], sets: &[&str]) -> Output {
+    let mut all = args.to_vec();
+    for s in sets {
+        all.extend(["--set", s]);
+    }
+    janssen(&all)
+}
+
 /// Reads a numeric CSV (header + rows); "none" cells become NaN.
 pub fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).expect("csv");

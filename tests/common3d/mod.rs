@@ -152,47 +152,42 @@ pub fn max_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> (f64, f64, f64) {
     (dx, dv, dw)
 }
 
-/// Runs `steps` steps of the scene in the engine and, from the engine's initial state, in
-/// lmp (the shared 3D run deck); returns both ends and their largest differences.
-pub fn compare_with_lmp(s: &Scene, steps: u64) -> Comparison {
+/// Runs `steps` steps of the engine's current state in lmp (the shared 3D run deck, the
+/// scene's skin); returns lmp's final rows.
+pub fn lmp_rows(e: &Engine3, skin: f64, steps: u64) -> Vec<Vec<f64>> {
     let dir = tempfile::tempdir().unwrap();
-    let mut e = Engine3::from_scene(s).unwrap();
     let opts = DeckOptions {
         steps,
         dump_every: steps,
-        skin: s.integrator.skin,
+        skin,
         ..Default::default()
     };
-    janssen::lammps::rundeck::write_engine_deck(&e, dir.path(), &opts).unwrap();
+    janssen::lammps::rundeck::write_engine_deck(e, dir.path(), &opts).unwrap();
     run_lmp(dir.path()).unwrap();
     let f = read_last_frame_3d(&dir.path().join(&opts.dump_file)).unwrap();
     assert_eq!(f.step, steps);
+    f.rows
+}
+
+/// Runs `steps` steps of the scene in the engine and, from the engine's initial state, in
+/// lmp; returns both ends and their largest differences.
+pub fn compare_with_lmp(s: &Scene, steps: u64) -> Comparison {
+    let mut e = Engine3::from_scene(s).unwrap();
+    let lmp = lmp_rows(&e, s.integrator.skin, steps);
     e.run(steps);
-    let (dx, dv, dw) = max_diff(&f.rows, &rows(&e));
+    let (dx, dv, dw) = max_diff(&lmp, &rows(&e));
     Comparison {
         dx,
         dv,
         dw,
-        lmp: f.rows,
+        lmp,
         engine: e,
     }
 }
 
 /// Runs the scene's initial state for `steps` steps in lmp only; returns the final rows.
 pub fn lmp_only(s: &Scene, steps: u64) -> Vec<Vec<f64>> {
-    let dir = tempfile::tempdir().unwrap();
-    let e = Engine3::from_scene(s).unwrap();
-    let opts = DeckOptions {
-        steps,
-        dump_every: steps,
-        skin: s.integrator.skin,
-        ..Default::default()
-    };
-    janssen::lammps::rundeck::write_engine_deck(&e, dir.path(), &opts).unwrap();
-    run_lmp(dir.path()).unwrap();
-    read_last_frame_3d(&dir.path().join(&opts.dump_file))
-        .unwrap()
-        .rows
+    lmp_rows(&Engine3::from_scene(s).unwrap(), s.integrator.skin, steps)
 }
 
 /// Spheres from dump rows and the diameters they had.
