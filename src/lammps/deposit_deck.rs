@@ -443,13 +443,14 @@ impl DepositDeck {
     }
 }
 
-/// Writes `dir/in.deposit` for a deposit scene of either dimension; returns its path.
+/// Writes `dir/in.deposit` for a deposit scene of either dimension; returns its path and the
+/// number of grains it lists.
 pub fn write(
     scene: &Scene,
     dir: &Path,
     command: &str,
     column_decomposition: bool,
-) -> Result<PathBuf> {
+) -> Result<(PathBuf, usize)> {
     let deck = match scene.dimension {
         Dimension::Two => DepositDeck::from_scene::<Two>(scene, command, false)?,
         Dimension::Three => DepositDeck::from_scene::<Three>(scene, command, column_decomposition)?,
@@ -457,7 +458,7 @@ pub fn write(
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let path = dir.join("in.deposit");
     crate::io::write_atomic(&path, deck.render().as_bytes())?;
-    Ok(path)
+    Ok((path, deck.insertions.len()))
 }
 
 #[cfg(test)]

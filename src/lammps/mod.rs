@@ -64,13 +64,18 @@ pub fn deck_for_scene(
         ""
     };
     if scene.protocol.kind == crate::dem::scene::ProtocolKind::Deposit {
-        let path = deposit_deck::write(scene, dir, command, column_decomposition)?;
+        let (path, n) = deposit_deck::write(scene, dir, command, column_decomposition)?;
+        let target = scene.protocol.target_height;
+        let stop = if target > 0.0 {
+            format!(", until the first settled pile top >= {target}")
+        } else {
+            String::new()
+        };
         Ok(SceneDeck {
             path,
             summary: format!(
-                "{}D deposition of up to {} {grains}, scene '{}'; run: cd {} && lmp -in in.deposit{mpi}; read back with janssen lammps ingest log.lammps",
+                "{}D deposition of up to {n} {grains}{stop}, scene '{}'; run: cd {} && lmp -in in.deposit{mpi}; read back with janssen lammps ingest log.lammps",
                 scene.dimension.n(),
-                scene.protocol.n_insert,
                 scene.name,
                 dir.display()
             ),
