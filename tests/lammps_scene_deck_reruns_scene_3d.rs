@@ -2,7 +2,9 @@
 //! law, walls, dt and fix order as the engine) that ends where `janssen simulate` ends, to
 //! round-off (< 1e-10 in every position, velocity and spin), here on the shipped oblique
 //! spinning collision (models/scenes/collision3d.toml) and on 10 000 steps of the shipped
-//! 500-sphere column restarted from its CSV (shear histories re-mobilised from zero).
+//! 500-sphere column restarted from its CSV (shear histories re-mobilised from zero). The
+//! column's `--column-decomposition` deck (`processors 1 1 *`, `balance … shift z`) run by
+//! `mpirun -np 2 lmp` ends there too: the decomposition changes only the order of the sums.
 
 mod common;
 #[path = "common3d/mod.rs"]
@@ -10,21 +12,67 @@ mod common3d;
 use common::janssen_sets;
 use common3d::*;
 
-fn deck_then_simulate(scene: &str, sets: &[&str]) -> (f64, f64, f64, usize) {
+/// Whether `mpirun` is on PATH.
+fn mpirun_available() -> bool {
+    std::process::Command::new("mpirun")
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+/// Runs the deck in `dir` with `mpirun -np 2 lmp`.
+fn run_mpirun(dir: &std::path::Path) {
+    let mut cmd = std::process::Command::new("mpirun");
+    // Open MPI refuses to run as root unless told to.
+    let root = std::fs::read_to_string("/proc/self/status")
+        .map(|t| {
+            t.lines()
+                .any(|l| l.starts_with("Uid:") && l.split_whitespace().nth(1) == Some("0"))
+        })
+        .unwrap_or(false);
+    if root {
+        cmd.arg("--allow-run-as-root");
+    }
+    let o = cmd
+        .args([
+            "-np",
+            "2",
+            "lmp",
+            "-in",
+            "in.deck",
+            "-log",
+            "log.lammps",
+            "-screen",
+            "none",
+        ])
+        .current_dir(dir)
+        .env("OMP_NUM_THREADS", "1")
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "mpirun: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn deck_then_simulate(scene: &str, sets: &[&str], mpi: bool) -> (f64, f64, f64, usize) {
     let dir = tempfile::tempdir().unwrap();
     let deck_dir = dir.path().join("deck");
-    let o = janssen_sets(
-        &[
-            "--quiet",
-            "lammps",
-            "deck",
-            "--scene",
-            scene,
-            "--out",
-            deck_dir.to_str().unwrap(),
-        ],
-        sets,
-    );
+    let mut args = vec![
+        "--quiet",
+        "lammps",
+        "deck",
+        "--scene",
+        scene,
+        "--out",
+        deck_dir.to_str().unwrap(),
+    ];
+    if mpi {
+        args.push("--column-decomposition");
+    }
+    let o = janssen_sets(&args, sets);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let deck = std::fs::read_to_string(deck_dir.join("in.deck")).unwrap();
     for must in [
@@ -39,10 +87,18 @@ fn deck_then_simulate(scene: &str, sets: &[&str]) -> (f64, f64, f64, usize) {
         );
     }
     assert!(!deck.contains("enforce2d") && !deck.contains("disc"));
+    assert_eq!(
+        mpi,
+        deck.contains("processors 1 1 *\n") && deck.contains("balance 1.0 shift z 20 1.0\n")
+    );
     if !lmp_or_skip("lammps_scene_deck_reruns_scene_3d") {
         return (0.0, 0.0, 0.0, 0);
     }
-    janssen::lammps::rundeck::run_lmp(&deck_dir).unwrap();
+    if mpi {
+        run_mpirun(&deck_dir);
+    } else {
+        janssen::lammps::rundeck::run_lmp(&deck_dir).unwrap();
+    }
     let frame =
         janssen::lammps::rundeck::read_last_frame_3d(&deck_dir.join("dump.lammpstrj")).unwrap();
     let sim = dir.path().join("sim");
@@ -84,11 +140,31 @@ fn scene_deck_of_a_3d_run_scene_ends_where_simulate_ends() {
         ("models/scenes/collision3d.toml", vec![]),
         ("models/scenes/column500.toml", vec!["protocol.steps=10000"]),
     ] {
-        let (dx, dv, dw, n) = deck_then_simulate(scene, &sets);
+        let (dx, dv, dw, n) = deck_then_simulate(scene, &sets, false);
         eprintln!("{scene} {sets:?}: {n} spheres, max |Δx| = {dx:e}, |Δv| = {dv:e}, |Δω| = {dw:e}");
         assert!(
             dx < 1e-10 && dv < 1e-10 && dw < 1e-10,
             "{scene}: {dx:e} {dv:e} {dw:e}"
         );
     }
+}
+
+#[test]
+fn column_deck_under_mpirun_ends_where_simulate_ends() {
+    if !mpirun_available() {
+        eprintln!(
+            "SKIPPED column_deck_under_mpirun_ends_where_simulate_ends: `mpirun` is not on PATH"
+        );
+        return;
+    }
+    let (dx, dv, dw, n) = deck_then_simulate(
+        "models/scenes/column500.toml",
+        &["protocol.steps=2000"],
+        true,
+    );
+    eprintln!("column500, mpirun -np 2, 2000 steps: {n} spheres, max |Δx| = {dx:e}, |Δv| = {dv:e}, |Δω| = {dw:e}");
+    assert!(
+        dx < 1e-10 && dv < 1e-10 && dw < 1e-10,
+        "{dx:e} {dv:e} {dw:e}"
+    );
 }
