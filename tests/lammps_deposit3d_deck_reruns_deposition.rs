@@ -99,7 +99,7 @@ fn deposition_deck_matches_the_engine_insertions() {
     if !lmp_or_skip("lammps_deposit3d_deck_reruns_deposition") {
         return;
     }
-    janssen::lammps::rundeck::run_lmp_deck(&deck_dir, "in.deposit").unwrap();
+    janssen::lammps::lmp::run_lmp_deck(&deck_dir, "in.deposit").unwrap();
     let log = deck_dir.join("log.lammps");
     let records: Vec<String> = std::fs::read_to_string(&log)
         .unwrap()

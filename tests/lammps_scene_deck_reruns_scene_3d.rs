@@ -97,10 +97,9 @@ fn deck_then_simulate(scene: &str, sets: &[&str], mpi: bool) -> (f64, f64, f64, 
     if mpi {
         run_mpirun(&deck_dir);
     } else {
-        janssen::lammps::rundeck::run_lmp(&deck_dir).unwrap();
+        janssen::lammps::lmp::run_lmp(&deck_dir).unwrap();
     }
-    let frame =
-        janssen::lammps::rundeck::read_last_frame_3d(&deck_dir.join("dump.lammpstrj")).unwrap();
+    let frame = janssen::lammps::lmp::read_last_frame_3d(&deck_dir.join("dump.lammpstrj")).unwrap();
     let sim = dir.path().join("sim");
     let o = janssen_sets(
         &[

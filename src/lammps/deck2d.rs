@@ -5,8 +5,10 @@
 //! Masses are set per atom (`set atom ID mass`) with round-trip decimal output, so both codes
 //! start from bit-identical states. The deck is [`super::rundeck`]'s, shared with 3D.
 
-pub use super::rundeck::{lmp_available, run_lmp, DeckOptions};
-use super::rundeck::{read_last_frame_columns, write_engine_deck};
+use super::lmp::read_last_frame_columns;
+pub use super::lmp::{lmp_available, run_lmp};
+use super::rundeck::write_engine_deck;
+pub use super::rundeck::DeckOptions;
 use crate::dem::dim::Two;
 use crate::dem::Engine;
 use crate::error::Result;

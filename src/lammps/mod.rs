@@ -5,12 +5,14 @@
 //! - [`deposit_deck`]: sequential deposition of a DEM `deposit` scene (2D or 3D) with the
 //!   engine's own insertions;
 //! - [`deck3d`]: the stand-alone 3D cylinder deposition deck (`--diameter`, LAMMPS's RNG);
-//! - [`deck2d`]: the 2D names of the run deck; [`ingest`]: logs and dumps back into readings.
+//! - [`lmp`]: running `lmp`, reading dumps; [`deck2d`]: the 2D names of the run deck;
+//!   [`ingest`]: logs and dumps back into readings.
 
 pub mod deck2d;
 pub mod deck3d;
 pub mod deposit_deck;
 pub mod ingest;
+pub mod lmp;
 pub mod rundeck;
 
 /// Writes a LAMMPS deck that runs a scene's `protocol.steps` steps from its initial state, in

@@ -21,7 +21,7 @@ pub struct Sphere {
 /// Whether the test may use `lmp`: true when it is on PATH; otherwise prints why the test is
 /// skipped, or panics when `CI=true` (the validation must run in CI).
 pub fn lmp_or_skip(test: &str) -> bool {
-    if janssen::lammps::rundeck::lmp_available() {
+    if janssen::lammps::lmp::lmp_available() {
         return true;
     }
     if std::env::var("CI").map(|v| v == "true").unwrap_or(false) {
@@ -97,7 +97,8 @@ pub fn loose_pile(
 }
 
 use janssen::dem::{Engine3, Scene};
-use janssen::lammps::rundeck::{read_last_frame_3d, run_lmp, DeckOptions};
+use janssen::lammps::lmp::{read_last_frame_3d, run_lmp};
+use janssen::lammps::rundeck::DeckOptions;
 
 /// Parses an inline 3D scene (panics on error: test scenes are fixed).
 pub fn scene(text: &str) -> Scene {
