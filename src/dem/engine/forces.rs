@@ -40,9 +40,24 @@ pub(crate) fn pair_geometry<D: Dim>(
     i: usize,
     j: usize,
 ) -> (D::V, f64, f64) {
-    let (pi, pj) = (pos_of::<D>(x, y, z, i), pos_of::<D>(x, y, z, j));
+    assert!(i < rad.len() && j < rad.len());
+    // SAFETY: i, j < n checked above; x, y (and z in 3D) have n entries (engine invariant).
+    let (pi, pj) = unsafe { (pos_at::<D>(x, y, z, i), pos_at::<D>(x, y, z, j)) };
     let del = D::vec(|k| pi[k] - pj[k]);
     (del, dot::<D>(&del, &del), rad[i] + rad[j])
+}
+
+/// Component vector of grain i without bounds checks (the hot loops).
+///
+/// # Safety
+/// `i` must be below the length of `x`, `y` and, in 3D, `z`.
+#[inline(always)]
+pub(crate) unsafe fn pos_at<D: Dim>(x: &[f64], y: &[f64], z: &[f64], i: usize) -> D::V {
+    D::vec(|k| match k {
+        0 => *x.get_unchecked(i),
+        1 => *y.get_unchecked(i),
+        _ => *z.get_unchecked(i),
+    })
 }
 
 /// The kernel with its switches taken from runtime flags (observers; not the hot loop).
@@ -153,6 +168,7 @@ impl<D: WallGeometry> EngineN<D> {
         let (om, tq) = (&self.omega[..], &mut self.torque[..]);
         assert!(!R || (om.len() == n && tq.len() == n));
         assert!(x.len() == n && y.len() == n && (D::N == 2 || z.len() == n));
+        assert!(vx.len() == n && vy.len() == n && (D::N == 2 || vz.len() == n));
         for i in 0..n {
             let radi = rad[i];
             let omi = if R { om[i] } else { D::W::default() };
@@ -170,7 +186,8 @@ impl<D: WallGeometry> EngineN<D> {
                     }
                     continue;
                 }
-                let vj = pos_of::<D>(vx, vy, vz, j);
+                // SAFETY: j < n (checked in pair_geometry); the velocity arrays have n entries.
+                let vj = unsafe { pos_at::<D>(vx, vy, vz, j) };
                 let vr = D::vec(|c| vi[c] - vj[c]);
                 let wsum = if R {
                     D::wsum(radi, omi, rad[j], om[j])
