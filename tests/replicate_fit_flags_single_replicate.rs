@@ -22,6 +22,7 @@ fn cfg(n: usize, per_series: &[&str]) -> FitConfig {
             z0: p.h_star,
         },
         loss: Loss::default(),
+        weights: Some(janssen::fit::problem::Weights::Absolute),
         solver: SolverSettings {
             starts: 2,
             ..SolverSettings::default()

@@ -42,6 +42,7 @@ fn joint_fit_shares_parameters_and_keeps_k_per_diameter() {
             z0: p.h_star,
         },
         loss: Loss::default(),
+        weights: Some(janssen::fit::problem::Weights::Absolute),
         solver: SolverSettings {
             starts: 4,
             ..SolverSettings::default()

@@ -950,7 +950,10 @@ mod tests {
         assert!(e.to_string().contains("expected one of `run`"), "{e}");
         assert_eq!(e.exit_code(), 2);
         let e = Scene::parse("[generator]\nkind = \"grid\"\nn = 3\n", "t.toml", &[]).unwrap_err();
-        assert!(e.to_string().contains("`lattice`, `random`"), "{e}");
+        assert!(
+            e.to_string().contains("`lattice`") && e.to_string().contains("`random`"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -100,12 +100,11 @@ pub fn excess_vs_diameter(
     p.save(path)
 }
 
+/// One diameter's depth profile: (D, [(depth, mean, se)]).
+pub type DepthProfile = (f64, Vec<(f64, f64, f64)>);
+
 /// Fig. 3a analogue: ⟨F_w⟩ against depth, one series per diameter: (depth, mean, se).
-pub fn fw_vs_depth(
-    profiles: &[(f64, Vec<(f64, f64, f64)>)],
-    fill_height: f64,
-    path: &Path,
-) -> Result<()> {
+pub fn fw_vs_depth(profiles: &[DepthProfile], fill_height: f64, path: &Path) -> Result<()> {
     let mut p = XyPlot::new(
         &format!("Simulated (3D DEM): wall friction ⟨F_w⟩ by depth at fill height {fill_height}σ, mean ± s.e. over seeds"),
         "depth below the pile top [σ]",

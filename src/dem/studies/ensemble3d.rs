@@ -152,7 +152,7 @@ pub fn figures(
             col(&h, "fw_mean", fw)?,
             col(&h, "fw_se", fw)?,
         );
-        let mut profiles: Vec<(f64, Vec<(f64, f64, f64)>)> = vec![];
+        let mut profiles: Vec<dem3d::DepthProfile> = vec![];
         for r in rows.iter().filter(|r| num(&r[ch]) == 10.0) {
             let d = num(&r[cd]);
             let p = (
