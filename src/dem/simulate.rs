@@ -280,7 +280,6 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
 struct RunState {
     reports: Vec<RelaxReport>,
     insertions: usize,
-    settled_steps: u64,
 }
 
 fn run_protocol<D: WallGeometry>(
@@ -472,7 +471,6 @@ fn deposit_protocol<D: WallGeometry>(
     })?;
     pb.finish_and_clear();
     st.insertions = done;
-    st.settled_steps = 0;
     Ok(())
 }
 
@@ -488,7 +486,6 @@ fn summary_json<D: WallGeometry>(
     let t = eng.timers;
     let steps_total: u64 = eng.step;
     let settled = st.reports.iter().filter(|r| r.converged).count();
-    let _ = st.settled_steps;
     serde_json::json!({
         "name": scene.name,
         "dimension": D::N,
