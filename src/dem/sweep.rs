@@ -51,7 +51,12 @@ impl RunSpec {
 }
 
 fn fmt_value(v: f64) -> String {
-    format!("{v}")
+    // Small values (thresholds) as `1e-8` rather than `0.00000001`.
+    if v != 0.0 && v.abs() < 1e-3 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 fn toml_float(v: f64) -> String {
