@@ -46,6 +46,28 @@ pub enum Sub {
     Mechanism(MechanismArgs),
     /// The 3D ensemble figures (Figs. 2a, 3a, 4 analogues) and the slope of ln(excess) vs ln D.
     Figures(FiguresArgs),
+    /// The equilibrium threshold study: cost against the change of the binned curve, from
+    /// DIR/ke{KE}/seed{S}/ (threshold.csv, threshold_bins.csv).
+    Threshold(ThresholdArgs),
+    /// The friction sweep: binned curves and maxima per μ from DIR/mu{μ}/seed{S}/
+    /// (summary.csv, summary_bins.csv).
+    Friction(ThresholdArgs),
+}
+
+/// Arguments of `janssen ensemble threshold` and `janssen ensemble friction`.
+#[derive(Debug, clap::Args)]
+pub struct ThresholdArgs {
+    /// Folder with ke{KE}/seed{S}/ (threshold) or mu{μ}/seed{S}/ (friction) runs.
+    pub dir: PathBuf,
+    /// Bins START:STOP:WIDTH in σ.
+    #[arg(long, default_value = "4:16:2")]
+    pub bins: String,
+    /// Fewest records a seed needs in a bin.
+    #[arg(long, default_value_t = 2)]
+    pub min_records: usize,
+    /// Output folder (default DIR).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// Arguments of `janssen ensemble figures`.
@@ -59,6 +81,15 @@ pub struct FiguresArgs {
     /// fw_profile.csv (janssen ensemble mechanism) for the wall-friction figure.
     #[arg(long)]
     pub fw: Option<PathBuf>,
+    /// The joint fit's JSON report (janssen ensemble fit --joint --out): model lines.
+    #[arg(long)]
+    pub fits: Option<PathBuf>,
+    /// Friction sweep folder with summary_bins.csv (janssen ensemble friction).
+    #[arg(long)]
+    pub friction: Option<PathBuf>,
+    /// threshold.csv (janssen ensemble threshold).
+    #[arg(long)]
+    pub threshold: Option<PathBuf>,
     /// Output folder for the SVGs.
     #[arg(long)]
     pub out: PathBuf,
@@ -78,6 +109,17 @@ pub struct MechanismArgs {
     /// Output folder (fw_profile.csv, rotation.csv, nc.csv).
     #[arg(long)]
     pub out: PathBuf,
+    /// Also a friction sweep folder with mu{μ}/seed{S}/ runs at one diameter
+    /// (→ fw_profile_mu.csv, mobilisation with each folder's μ).
+    #[arg(long)]
+    pub friction: Option<PathBuf>,
+    /// Column diameter of the friction sweep [σ].
+    #[arg(long, default_value_t = 4.0)]
+    pub friction_diameter: f64,
+    /// A replicate fit's JSON report (janssen ensemble fit --joint --out): compare its
+    /// piecewise ⟨F_w⟩ with the measured wall friction zone by zone (→ fw_band.csv).
+    #[arg(long)]
+    pub fits: Option<PathBuf>,
 }
 
 /// Options of the replicate-aware fits shared by `summary` and `fit`.
@@ -250,6 +292,8 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Nc(a) => run_nc(a, quiet),
         Sub::Mechanism(a) => run_mechanism(a),
         Sub::Figures(a) => run_figures(a),
+        Sub::Threshold(a) => run_threshold(a, quiet),
+        Sub::Friction(a) => run_friction(a, quiet),
     }
 }
 
@@ -660,6 +704,18 @@ fn run_mechanism(a: MechanismArgs) -> Result<()> {
     let hmax = heights.iter().cloned().fold(0.0, f64::max);
     let nc = mechanism::nc_points(&a.dir, hmax)?;
     write_atomic(a.out.join("nc.csv"), nc.as_bytes())?;
+    if let Some(f) = &a.fits {
+        let params = crate::dem::studies::ensemble3d::fitted_params(f)?;
+        let t = crate::dem::studies::band::fw_zones(&a.dir, &heights, &params, a.mu)?;
+        write_atomic(a.out.join("fw_band.csv"), t.as_bytes())?;
+        println!("wrote {}", a.out.join("fw_band.csv").display());
+        print!("{t}");
+    }
+    if let Some(f) = &a.friction {
+        let t = mechanism::fw_profile_mu(f, a.friction_diameter, &heights)?;
+        write_atomic(a.out.join("fw_profile_mu.csv"), t.as_bytes())?;
+        println!("wrote {}", a.out.join("fw_profile_mu.csv").display());
+    }
     println!(
         "wrote {} ({} rows), rotation.csv, nc.csv",
         a.out.join("fw_profile.csv").display(),
@@ -673,12 +729,15 @@ fn run_mechanism(a: MechanismArgs) -> Result<()> {
 }
 
 fn run_figures(a: FiguresArgs) -> Result<()> {
-    let fit = crate::dem::studies::ensemble3d::figures(
-        &a.dir,
-        a.lammps.as_deref(),
-        a.fw.as_deref(),
-        &a.out,
-    )?;
+    let inputs = crate::dem::studies::ensemble3d::Inputs {
+        dir: a.dir,
+        lammps: a.lammps,
+        fw: a.fw,
+        fits: a.fits,
+        friction: a.friction,
+        threshold: a.threshold,
+    };
+    let fit = crate::dem::studies::ensemble3d::figures(&inputs, &a.out)?;
     match fit {
         Some((c, s, se, n)) => println!(
             "ln(excess) vs ln D over {n} diameters: slope {s:.3} ± {se:.3} (c = {c:.4}); -1 is {} two standard errors",
@@ -687,5 +746,43 @@ fn run_figures(a: FiguresArgs) -> Result<()> {
         None => println!("fewer than two diameters with a positive excess: no slope"),
     }
     println!("wrote figures into {}", a.out.display());
+    Ok(())
+}
+
+fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
+    use crate::dem::studies::threshold;
+    let bins = parse_bins(&a.bins, a.min_records)?;
+    let ts = threshold::load(&a.dir, &bins)?;
+    let (table, per_bin) = threshold::tables(&ts);
+    let out = a.out.unwrap_or_else(|| a.dir.clone());
+    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    write_atomic(out.join("threshold.csv"), table.as_bytes())?;
+    write_atomic(out.join("threshold_bins.csv"), per_bin.as_bytes())?;
+    print!("{table}");
+    if !quiet {
+        println!(
+            "wrote {}, threshold_bins.csv",
+            out.join("threshold.csv").display()
+        );
+    }
+    Ok(())
+}
+
+fn run_friction(a: ThresholdArgs, quiet: bool) -> Result<()> {
+    use crate::dem::studies::friction;
+    let bins = parse_bins(&a.bins, a.min_records)?;
+    let curves = friction::load(&a.dir, &bins)?;
+    let (table, per_bin) = friction::tables(&curves);
+    let out = a.out.unwrap_or_else(|| a.dir.clone());
+    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    write_atomic(out.join("summary.csv"), table.as_bytes())?;
+    write_atomic(out.join("summary_bins.csv"), per_bin.as_bytes())?;
+    print!("{table}");
+    if !quiet {
+        println!(
+            "wrote {}, summary_bins.csv",
+            out.join("summary.csv").display()
+        );
+    }
     Ok(())
 }

@@ -21,13 +21,21 @@ pub struct BinnedCurve {
     pub source: String,
 }
 
-/// Fig. 2a analogue.
-pub fn ratio_vs_height(curves: &[BinnedCurve], path: &Path) -> Result<()> {
-    let mut p = XyPlot::new(
-        "Simulated (3D DEM): m_a/m vs fill height, mean ± s.e. over seeds",
-        "fill height h [σ]",
-        "m_a / m",
-    );
+/// A model line: legend, points, palette colour.
+pub type ModelLine = (String, Vec<(f64, f64)>, usize);
+
+/// Fig. 2a analogue: binned curves (colour = position in `curves`) and model lines.
+pub fn ratio_vs_height(
+    title: &str,
+    curves: &[BinnedCurve],
+    models: &[ModelLine],
+    path: &Path,
+) -> Result<()> {
+    let mut p = XyPlot::new(title, "fill height h [σ]", "m_a / m");
+    for (label, pts, k) in models {
+        p.series
+            .push(Series::new(label.clone(), pts.clone(), Mark::Dashed, *k));
+    }
     for (k, c) in curves.iter().enumerate() {
         let pts = c.bins.iter().map(|b| (b.0, b.1)).collect();
         let err = c.bins.iter().map(|b| b.2).collect();
@@ -45,11 +53,63 @@ pub fn ratio_vs_height(curves: &[BinnedCurve], path: &Path) -> Result<()> {
     p.save(path)
 }
 
-/// Fig. 4 analogue: (D, excess, se) points, the fitted power law c·D^s and the 1/D law
-/// through the points' weighted mean of excess·D.
+/// Fig. 2b analogue: h_a, h*, h_d per diameter (value, s.e.; NaN s.e. drawn without a bar)
+/// and the joint fit's shared h_a, h* as reference lines.
+pub fn heights_vs_diameter(
+    rows: &[(f64, [(f64, f64); 3])],
+    shared: &[(f64, String)],
+    path: &Path,
+) -> Result<()> {
+    let mut p = XyPlot::new(
+        "Simulated (3D DEM): fitted h_a, h*, h_d vs D, ± s.e. over seeds (cluster bootstrap)",
+        "cylinder diameter D [σ]",
+        "height [σ]",
+    );
+    for (k, name) in ["h_a", "h*", "h_d"].iter().enumerate() {
+        let pts: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.1[k].0.is_finite())
+            .map(|r| (r.0, r.1[k].0))
+            .collect();
+        let err: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.1[k].0.is_finite())
+            .map(|r| if r.1[k].1.is_finite() { r.1[k].1 } else { 0.0 })
+            .collect();
+        p.series.push(
+            Series::new(format!("{name} (fit per D)"), pts, Mark::LinePoints, k).with_errors(err),
+        );
+    }
+    p.h_lines.extend(shared.iter().cloned());
+    p.save(path)
+}
+
+/// Cost against accuracy of the deposition threshold: per threshold (label, steps per grain,
+/// largest change of the binned curve in between-seed s.d.), and the noise level of a change.
+pub fn threshold_cost(points: &[(String, f64, f64)], noise: f64, path: &Path) -> Result<()> {
+    let mut p = XyPlot::new(
+        "Simulated (3D DEM, D = 4σ): equilibrium threshold, change of m_a/m(h) vs cost",
+        "cost: integration steps per grain",
+        "largest change of a bin vs the tightest threshold [between-seed s.d.]",
+    );
+    p.x_log = true;
+    for (k, (label, x, y)) in points.iter().enumerate() {
+        p.series
+            .push(Series::new(label.clone(), vec![(*x, *y)], Mark::Points, k));
+    }
+    if noise.is_finite() {
+        p.h_lines
+            .push((noise, "s.e. of a difference of two ensemble means".into()));
+    }
+    p.save(path)
+}
+
+/// Fig. 4 analogue: (D, excess, se) points, the fitted power law c·D^s, the 1/D law
+/// through the points' weighted mean of excess·D, and model lines (e.g. Eq. maxan).
 pub fn excess_vs_diameter(
     points: &[(f64, f64, f64)],
     fit: Option<(f64, f64)>,
+    models: &[ModelLine],
     path: &Path,
 ) -> Result<()> {
     let mut p = XyPlot::new(
@@ -97,6 +157,10 @@ pub fn excess_vs_diameter(
             ));
         }
     }
+    for (label, pts, k) in models {
+        p.series
+            .push(Series::new(label.clone(), pts.clone(), Mark::Dashed, *k));
+    }
     p.save(path)
 }
 
@@ -104,7 +168,12 @@ pub fn excess_vs_diameter(
 pub type DepthProfile = (f64, Vec<(f64, f64, f64)>);
 
 /// Fig. 3a analogue: ⟨F_w⟩ against depth, one series per diameter: (depth, mean, se).
-pub fn fw_vs_depth(profiles: &[DepthProfile], fill_height: f64, path: &Path) -> Result<()> {
+pub fn fw_vs_depth(
+    profiles: &[DepthProfile],
+    models: &[ModelLine],
+    fill_height: f64,
+    path: &Path,
+) -> Result<()> {
     let mut p = XyPlot::new(
         &format!("Simulated (3D DEM): wall friction ⟨F_w⟩ by depth at fill height {fill_height}σ, mean ± s.e. over seeds"),
         "depth below the pile top [σ]",
@@ -120,6 +189,10 @@ pub fn fw_vs_depth(profiles: &[DepthProfile], fill_height: f64, path: &Path) -> 
             )
             .with_errors(rows.iter().map(|r| r.2).collect()),
         );
+    }
+    for (label, pts, k) in models {
+        p.series
+            .push(Series::new(label.clone(), pts.clone(), Mark::Dashed, *k));
     }
     p.h_lines.push((0.0, "".into()));
     p.save(path)

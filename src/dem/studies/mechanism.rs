@@ -138,13 +138,17 @@ pub fn seed_profile(s: &WallSnapshot, mu: f64, nbins: usize) -> Vec<(usize, f64,
         .collect()
 }
 
-/// The run folders `dir/D{D}/seed{S}` (with their D), sorted by D then seed.
-pub fn ensemble_runs(dir: &Path) -> Result<Vec<(f64, u64, PathBuf)>> {
+/// The run folders `dir/{prefix}{V}/seed{S}` with a run.json (with their V), sorted by V then
+/// seed; `prefix` is `D` for a diameter sweep, `mu` for a friction sweep.
+pub fn runs_by(dir: &Path, prefix: &str) -> Result<Vec<(f64, u64, PathBuf)>> {
     let mut out = vec![];
     let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
     for e in rd.flatten() {
         let name = e.file_name().to_string_lossy().to_string();
-        let Some(d) = name.strip_prefix('D').and_then(|v| v.parse::<f64>().ok()) else {
+        let Some(d) = name
+            .strip_prefix(prefix)
+            .and_then(|v| v.parse::<f64>().ok())
+        else {
             continue;
         };
         for s in std::fs::read_dir(e.path())
@@ -163,56 +167,82 @@ pub fn ensemble_runs(dir: &Path) -> Result<Vec<(f64, u64, PathBuf)>> {
     Ok(out)
 }
 
+/// The run folders `dir/D{D}/seed{S}` (with their D), sorted by D then seed.
+pub fn ensemble_runs(dir: &Path) -> Result<Vec<(f64, u64, PathBuf)>> {
+    runs_by(dir, "D")
+}
+
+const FW_COMMENT: &str = "# simulated (3D DEM ensembles): side-wall friction by depth; per seed the mean over the bin's wall contacts, then mean and standard error over seeds\n# fw = vertical wall friction on the grain [Mg] (+ = up, supportive); mobilisation = |f_t|/(mu |f_n|); depth = pile top - z [sigma]\n";
+const FW_COLUMNS: &str = "diameter_sigma,fill_height_sigma,depth_lo,depth_hi,seeds,contacts,fw_mean,fw_se,mobilisation_mean,mobilisation_se";
+
+/// Rows of one ensemble (runs of one column and friction) at fill height `h`, each starting
+/// with `lead` (the leading columns).
+fn profile_rows(t: &mut String, lead: &str, runs: &[&PathBuf], h: f64, mu: f64) -> Result<()> {
+    let nb = h.ceil() as usize + 1;
+    let mut per: Vec<Vec<(usize, f64, f64)>> = vec![];
+    for p in runs {
+        let f = p.join(format!("wall_contacts_h{h}.csv"));
+        if f.exists() {
+            per.push(seed_profile(&read_wall_snapshot(&f)?, mu, nb));
+        }
+    }
+    for b in 0..nb {
+        let seeds: Vec<&(usize, f64, f64)> =
+            per.iter().map(|p| &p[b]).filter(|c| c.0 > 0).collect();
+        if seeds.is_empty() {
+            continue;
+        }
+        let fw: Vec<f64> = seeds.iter().map(|c| c.1).collect();
+        let mo: Vec<f64> = seeds.iter().map(|c| c.2).collect();
+        let n = seeds.len() as f64;
+        let (fm, fs) = mean_std(&fw);
+        let (mm, ms) = mean_std(&mo);
+        let se = |s: f64| {
+            if seeds.len() > 1 {
+                s / n.sqrt()
+            } else {
+                f64::NAN
+            }
+        };
+        t.push_str(&format!(
+            "{lead}{h},{b},{},{},{},{fm:.6e},{:.6e},{mm:.6},{:.6}\n",
+            b + 1,
+            seeds.len(),
+            seeds.iter().map(|c| c.0).sum::<usize>(),
+            se(fs),
+            se(ms)
+        ));
+    }
+    Ok(())
+}
+
 /// `fw_profile.csv` of an ensemble folder: per D and fill height, 1σ depth bins with mean and
 /// standard error over seeds of ⟨F_w⟩ and of the mobilisation.
 pub fn fw_profile(dir: &Path, heights: &[f64], mu: f64) -> Result<String> {
     let runs = ensemble_runs(dir)?;
-    let mut t = String::from(
-        "# simulated (3D DEM ensembles): side-wall friction by depth; per seed the mean over the bin's wall contacts, then mean and standard error over seeds\n# fw = vertical wall friction on the grain [Mg] (+ = up, supportive); mobilisation = |f_t|/(mu |f_n|); depth = pile top - z [sigma]\n",
-    );
-    t.push_str("diameter_sigma,fill_height_sigma,depth_lo,depth_hi,seeds,contacts,fw_mean,fw_se,mobilisation_mean,mobilisation_se\n");
+    let mut t = format!("{FW_COMMENT}{FW_COLUMNS}\n");
     let mut ds: Vec<f64> = runs.iter().map(|r| r.0).collect();
     ds.dedup();
     for d in ds {
+        let of_d: Vec<&PathBuf> = runs.iter().filter(|r| r.0 == d).map(|r| &r.2).collect();
         for &h in heights {
-            let nb = h.ceil() as usize + 1;
-            let mut per: Vec<Vec<(usize, f64, f64)>> = vec![];
-            for (_, _, p) in runs.iter().filter(|r| r.0 == d) {
-                let f = p.join(format!("wall_contacts_h{h}.csv"));
-                if f.exists() {
-                    per.push(seed_profile(&read_wall_snapshot(&f)?, mu, nb));
-                }
-            }
-            if per.is_empty() {
-                continue;
-            }
-            for b in 0..nb {
-                let seeds: Vec<&(usize, f64, f64)> =
-                    per.iter().map(|p| &p[b]).filter(|c| c.0 > 0).collect();
-                if seeds.is_empty() {
-                    continue;
-                }
-                let fw: Vec<f64> = seeds.iter().map(|c| c.1).collect();
-                let mo: Vec<f64> = seeds.iter().map(|c| c.2).collect();
-                let n = seeds.len() as f64;
-                let (fm, fs) = mean_std(&fw);
-                let (mm, ms) = mean_std(&mo);
-                let se = |s: f64| {
-                    if seeds.len() > 1 {
-                        s / n.sqrt()
-                    } else {
-                        f64::NAN
-                    }
-                };
-                t.push_str(&format!(
-                    "{d},{h},{b},{},{},{},{fm:.6e},{:.6e},{mm:.6},{:.6}\n",
-                    b + 1,
-                    seeds.len(),
-                    seeds.iter().map(|c| c.0).sum::<usize>(),
-                    se(fs),
-                    se(ms)
-                ));
-            }
+            profile_rows(&mut t, &format!("{d},"), &of_d, h, mu)?;
+        }
+    }
+    Ok(t)
+}
+
+/// The same for a friction sweep `dir/mu{μ}/seed{S}` at one diameter: a leading `mu` column,
+/// mobilisation with each folder's own μ (grain–wall = grain–grain).
+pub fn fw_profile_mu(dir: &Path, diameter: f64, heights: &[f64]) -> Result<String> {
+    let runs = runs_by(dir, "mu")?;
+    let mut t = format!("{FW_COMMENT}mu,{FW_COLUMNS}\n");
+    let mut mus: Vec<f64> = runs.iter().map(|r| r.0).collect();
+    mus.dedup();
+    for mu in mus {
+        let of_mu: Vec<&PathBuf> = runs.iter().filter(|r| r.0 == mu).map(|r| &r.2).collect();
+        for &h in heights {
+            profile_rows(&mut t, &format!("{mu},{diameter},"), &of_mu, h, mu)?;
         }
     }
     Ok(t)

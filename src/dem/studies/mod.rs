@@ -1,19 +1,25 @@
 //! The 2D studies, built on the engine and its protocols:
 //!
 //! - [`profiles`]: reading deposition outputs, binning by depth or height, n_c;
+//! - [`band`]: the fitted piecewise ⟨F_w⟩ against the measured wall friction, zone by zone;
 //! - [`closing`]: readings for the continuum fit, φ and n_c(W) measured, n_c fitted;
 //! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and their figures;
+//! - [`friction`]: the friction sweep's binned curves and maxima per μ;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`metrics`]: per-run numbers of a deposition (for sweeps) and seed averages;
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
+//! - [`threshold`]: the deposition's equilibrium threshold: cost against the change of the curve;
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
+pub mod band;
 pub mod closing;
 pub mod ensemble3d;
+pub mod friction;
 pub mod mechanism;
 pub mod metrics;
 pub mod network;
 pub mod profiles;
 pub mod rotation;
+pub mod threshold;
 pub mod wedge;

@@ -1,0 +1,254 @@
+//! What accuracy costs in time for deposition (issue 10 item 6): the equilibrium threshold
+//! (kinetic energy per grain below which an insertion counts as relaxed) against the cost of
+//! the run and the change of the binned m_a/m curve.
+//!
+//! Input: one ensemble folder per threshold, `DIR/ke{KE}/seed{S}/` (readings.csv + run.json;
+//! a folder may be a link to another ensemble run with the same scene). The tightest
+//! threshold is the reference. Per bin (the issue-10 bins), the change is
+//! Δ = mean_KE − mean_ref, measured in units of the between-seed scatter s (the pooled
+//! single-seed standard deviation of the two ensembles in that bin), next to the standard
+//! error of Δ in the same units, √(1/n_KE + 1/n_ref): a change well below that is noise.
+
+use crate::error::{Error, Result};
+use crate::fit::ensemble::{self, BinnedCurve, Bins};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The cost and the curve of one threshold.
+#[derive(Debug, Clone)]
+pub struct Threshold {
+    /// Kinetic energy per grain threshold [Mgσ].
+    pub ke: f64,
+    /// Its folder.
+    pub dir: PathBuf,
+    /// The binned curve over seeds.
+    pub curve: BinnedCurve,
+    /// Per seed: (steps per grain, CPU seconds, settled fraction).
+    pub costs: Vec<(f64, f64, f64)>,
+}
+
+/// One threshold against the reference, bin by bin.
+#[derive(Debug, Clone)]
+pub struct Change {
+    /// Bin centre [σ].
+    pub centre: f64,
+    /// Δ / s.
+    pub delta_sd: f64,
+    /// s.e.(Δ) / s.
+    pub noise_sd: f64,
+}
+
+/// Mean and standard error.
+fn mean_se(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    if v.len() < 2 {
+        return (m, f64::NAN);
+    }
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+/// The `ke{KE}` folders of `dir`, loosest first.
+pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
+    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let mut out = Vec::new();
+    for e in rd {
+        let e = e.map_err(|e| Error::io(dir, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(ke) = name.strip_prefix("ke").and_then(|s| s.parse::<f64>().ok()) else {
+            continue;
+        };
+        let p = e.path();
+        let ens = ensemble::load_dir(&p)?;
+        if ens.len() != 1 {
+            return Err(Error::input(
+                p.display().to_string(),
+                format!("{} columns in one threshold folder", ens.len()),
+                "one ke{KE} folder holds seed{S} runs of one column",
+            ));
+        }
+        let curve = ensemble::binned_curve(&ens[0], bins);
+        let mut costs = Vec::new();
+        for r in &ens[0].replicates {
+            let run = p.join(&r.label).join("run.json");
+            let text = std::fs::read_to_string(&run).map_err(|e| Error::io(&run, e))?;
+            let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+                Error::input(
+                    run.display().to_string(),
+                    e.to_string(),
+                    "a sweep's run.json",
+                )
+            })?;
+            let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+            costs.push((
+                f("steps_per_grain"),
+                f("cpu_seconds"),
+                f("settled_fraction"),
+            ));
+        }
+        out.push(Threshold {
+            ke,
+            dir: p,
+            curve,
+            costs,
+        });
+    }
+    if out.len() < 2 {
+        return Err(Error::input(
+            dir.display().to_string(),
+            format!("{} threshold folders", out.len()),
+            "expected two or more DIR/ke{KE}/seed{S}/ ensembles",
+        ));
+    }
+    out.sort_by(|a, b| b.ke.total_cmp(&a.ke));
+    Ok(out)
+}
+
+/// The change of `t`'s curve against `reference`'s, bin by bin (bins both have in every seed,
+/// each with at least two seeds).
+pub fn changes(t: &BinnedCurve, reference: &BinnedCurve) -> Vec<Change> {
+    t.stats
+        .iter()
+        .zip(&reference.stats)
+        .filter(|(a, b)| a.in_every_seed && b.in_every_seed && a.seeds >= 2 && b.seeds >= 2)
+        .filter_map(|(a, b)| {
+            let (sa, sb) = (a.sd?, b.sd?);
+            let (na, nb) = (a.seeds as f64, b.seeds as f64);
+            let pooled = (((na - 1.0) * sa * sa + (nb - 1.0) * sb * sb) / (na + nb - 2.0)).sqrt();
+            (pooled > 0.0).then(|| Change {
+                centre: a.centre,
+                delta_sd: (a.mean - b.mean) / pooled,
+                noise_sd: (1.0 / na + 1.0 / nb).sqrt(),
+            })
+        })
+        .collect()
+}
+
+/// The study's tables: `threshold.csv` (one row per threshold) and `threshold_bins.csv`
+/// (one row per threshold and bin).
+pub fn tables(ts: &[Threshold]) -> (String, String) {
+    let reference = ts.last().expect("two or more thresholds");
+    let mut a = format!(
+        "# simulated (3D DEM, D = {}σ): cost of the equilibrium threshold and the change of the binned m_a/m curve against the tightest threshold ({:e}), in units of the between-seed standard deviation s; noise_sd = s.e. of the change in the same units\n",
+        reference.curve.diameter, reference.ke
+    );
+    a.push_str("ke_per_grain,seeds,steps_per_grain_mean,steps_per_grain_se,cpu_seconds_mean,cpu_seconds_se,settled_fraction_mean,cost_vs_reference,bins_compared,max_abs_change_sd,rms_change_sd,noise_sd,binned_max_mean,binned_max_se\n");
+    let mut b = String::from(
+        "# simulated (3D DEM): per-bin change against the tightest threshold in units of the between-seed s.d.\nke_per_grain,bin_centre_sigma,seeds,mean_ratio,se_ratio,change_sd,noise_sd\n",
+    );
+    let ref_steps = mean_se(&reference.costs.iter().map(|c| c.0).collect::<Vec<_>>()).0;
+    for t in ts {
+        let steps: Vec<f64> = t.costs.iter().map(|c| c.0).collect();
+        let cpu: Vec<f64> = t.costs.iter().map(|c| c.1).collect();
+        let settled: Vec<f64> = t.costs.iter().map(|c| c.2).collect();
+        let (sm, ss) = mean_se(&steps);
+        let (cm, cs) = mean_se(&cpu);
+        let ch = changes(&t.curve, &reference.curve);
+        let n = ch.len();
+        let max_abs = ch.iter().map(|c| c.delta_sd.abs()).fold(0.0, f64::max);
+        let rms = if n > 0 {
+            (ch.iter().map(|c| c.delta_sd.powi(2)).sum::<f64>() / n as f64).sqrt()
+        } else {
+            f64::NAN
+        };
+        let noise = ch.first().map(|c| c.noise_sd).unwrap_or(f64::NAN);
+        let mx = t.curve.max();
+        let _ = writeln!(
+            a,
+            "{:e},{},{:.1},{:.1},{:.2},{:.2},{:.4},{:.4},{},{:.4},{:.4},{:.4},{},{}",
+            t.ke,
+            t.curve.seeds,
+            sm,
+            ss,
+            cm,
+            cs,
+            mean_se(&settled).0,
+            sm / ref_steps,
+            n,
+            max_abs,
+            rms,
+            noise,
+            mx.as_ref()
+                .map(|m| format!("{:.6}", m.mean))
+                .unwrap_or_default(),
+            mx.as_ref()
+                .and_then(|m| m.se)
+                .map(|s| format!("{s:.6}"))
+                .unwrap_or_default(),
+        );
+        for s in &t.curve.stats {
+            let c = ch.iter().find(|c| c.centre == s.centre);
+            let _ = writeln!(
+                b,
+                "{:e},{},{},{:.6},{},{},{}",
+                t.ke,
+                s.centre,
+                s.seeds,
+                s.mean,
+                s.se.map(|x| format!("{x:.6}")).unwrap_or_default(),
+                c.map(|c| format!("{:.4}", c.delta_sd)).unwrap_or_default(),
+                c.map(|c| format!("{:.4}", c.noise_sd)).unwrap_or_default(),
+            );
+        }
+    }
+    (a, b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::continuum::Geometry;
+    use crate::fit::ensemble::{BinStat, SeedBins};
+
+    fn curve(means: &[f64], sd: f64, seeds: usize) -> BinnedCurve {
+        let bins = Bins {
+            start: 4.0,
+            width: 2.0,
+            stop: 4.0 + 2.0 * means.len() as f64,
+            min_records: 2,
+        };
+        BinnedCurve {
+            geometry: Geometry::Cylinder,
+            diameter: 4.0,
+            seeds,
+            bins,
+            stats: means
+                .iter()
+                .enumerate()
+                .map(|(i, &m)| BinStat {
+                    lo: bins.lo(i),
+                    hi: bins.hi(i),
+                    centre: bins.centre(i),
+                    seeds,
+                    records: 10 * seeds,
+                    mean: m,
+                    sd: Some(sd),
+                    se: Some(sd / (seeds as f64).sqrt()),
+                    in_every_seed: true,
+                })
+                .collect(),
+            per_seed: Vec::<SeedBins>::new(),
+        }
+    }
+
+    #[test]
+    fn change_is_in_units_of_the_between_seed_sd() {
+        let r = curve(&[1.0, 1.02, 1.04], 0.02, 4);
+        let t = curve(&[1.01, 1.02, 1.0], 0.02, 4);
+        let ch = changes(&t, &r);
+        assert_eq!(ch.len(), 3);
+        assert!((ch[0].delta_sd - 0.5).abs() < 1e-12);
+        assert!(ch[1].delta_sd.abs() < 1e-12);
+        assert!((ch[2].delta_sd + 2.0).abs() < 1e-12);
+        // four seeds each: s.e. of a difference of means is √(1/4 + 1/4) s
+        assert!((ch[0].noise_sd - 0.5f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_single_seed_bin_is_not_compared() {
+        let r = curve(&[1.0, 1.02], 0.02, 4);
+        let t = curve(&[1.0, 1.02], 0.02, 1);
+        assert!(changes(&t, &r).is_empty());
+    }
+}
