@@ -152,6 +152,28 @@ pub struct FitOpts {
     /// Skip the seed-by-seed fits (the between-seed / single-fit error ratio).
     #[arg(long)]
     pub no_single: bool,
+    /// Measured wall contacts (diameter_sigma,n_c_per_sigma,n_c_se): fit a, b of n_c(D) first
+    /// and hold them there.
+    #[arg(long)]
+    pub nc: Option<PathBuf>,
+}
+
+/// With `--nc`: fits a, b of n_c(D) to the measured points and holds them there.
+fn apply_nc(opts: &mut FitOpts, g: Geometry, quiet: bool) -> Result<()> {
+    let Some(path) = opts.nc.clone() else {
+        return Ok(());
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let pts = nc::parse_points(&text, &path.display().to_string())?;
+    let f = nc::fit_nc(g, &pts)?;
+    if !quiet {
+        print!("{}", nc::report(&f, &pts, g));
+    }
+    opts.fix
+        .retain(|x| !(x.starts_with("a=") || x.starts_with("b=")));
+    opts.fix.push(format!("a={}", f.a));
+    opts.fix.push(format!("b={}", f.b));
+    Ok(())
 }
 
 /// Arguments of `janssen ensemble summary`.
@@ -219,10 +241,6 @@ pub struct EnsembleFitArgs {
     /// Per-diameter parameters of the joint fit.
     #[arg(long, value_name = "NAME", default_value = "k")]
     pub per_series: Vec<String>,
-    /// Measured wall contacts (diameter_sigma,n_c_per_sigma,n_c_se): fit a, b of n_c(D) first
-    /// and hold them there.
-    #[arg(long)]
-    pub nc: Option<PathBuf>,
     /// Write the JSON report here.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -402,6 +420,12 @@ fn sibling(out: &Path, suffix: &str) -> PathBuf {
 fn summary(a: SummaryArgs, quiet: bool) -> Result<()> {
     let bins = parse_bins(&a.bins, a.min_records)?;
     let ens = ensemble::load_dir(&a.dir)?;
+    let mut a = a;
+    let g = ens
+        .first()
+        .map(|e| e.geometry)
+        .unwrap_or(Geometry::Cylinder);
+    apply_nc(&mut a.fit, g, quiet)?;
     let mut curves = Vec::new();
     let mut rows = Vec::new();
     let mut fits: Vec<ReplicateFit> = Vec::new();
@@ -561,22 +585,11 @@ fn compare(a: CompareArgs, quiet: bool) -> Result<()> {
 fn fit(a: EnsembleFitArgs, quiet: bool) -> Result<()> {
     let ens = ensemble::load_dir(&a.dir)?;
     let mut opts = a.fit.clone();
-    if let Some(path) = &a.nc {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        let pts = nc::parse_points(&text, &path.display().to_string())?;
-        let g = ens
-            .first()
-            .map(|e| e.geometry)
-            .unwrap_or(Geometry::Cylinder);
-        let f = nc::fit_nc(g, &pts)?;
-        if !quiet {
-            print!("{}", nc::report(&f, &pts, g));
-        }
-        opts.fix
-            .retain(|x| !(x.starts_with("a=") || x.starts_with("b=")));
-        opts.fix.push(format!("a={}", f.a));
-        opts.fix.push(format!("b={}", f.b));
-    }
+    let g = ens
+        .first()
+        .map(|e| e.geometry)
+        .unwrap_or(Geometry::Cylinder);
+    apply_nc(&mut opts, g, quiet)?;
     let mut reports = Vec::new();
     if a.joint {
         let s: Vec<Series> = ens.iter().flat_map(series_of).collect();

@@ -180,6 +180,23 @@ fn jobs() -> Vec<Job> {
             timing: false,
         },
         Job {
+            files: &[
+                "dem3d/dem3d-fig2a-ratio-vs-height.svg",
+                "dem3d/dem3d-fig2b-heights-vs-diameter.svg",
+                "dem3d/dem3d-fig4-excess-vs-diameter.svg",
+                "dem3d/dem3d-fig3a-fw-vs-depth-h10.svg",
+                "dem3d/dem3d-fig3a-fw-vs-depth-h16.svg",
+                "dem3d/dem3d-friction-ratio-vs-height.svg",
+                "dem3d/dem3d-threshold.svg",
+            ],
+            panel: "Figs. 2a, 2b, 3a, 4, SM friction (3D)",
+            what: "simulated 3D ensembles (native engine, seeds as error bars): m_a/m vs h per D with the joint fit, fitted heights vs D, binned excess vs D with the 1/D law and Eq. maxan, ⟨F_w⟩ by depth against the fitted piecewise profile, m_a/m per friction μ, the equilibrium-threshold cost",
+            make: Make::Command("ensemble figures data/dem3d/sweep-diameter --lammps data/dem3d/lammps-D4 --fw data/dem3d/mechanism/fw_profile.csv --fits data/dem3d/sweep-diameter/joint_fit.json --friction data/dem3d/sweep-mu --threshold data/dem3d/threshold/threshold.csv --out {out}/dem3d"),
+            quick: None,
+            needs: Some("data/dem3d/sweep-diameter/joint_fit.json"),
+            timing: false,
+        },
+        Job {
             files: &["dem-pile/snapshot.svg"],
             panel: "—",
             what: "DEM: a relaxed frictional pile (a short simulation, under a second)",

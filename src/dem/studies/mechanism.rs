@@ -284,12 +284,13 @@ pub fn reversals(a: &WallSnapshot, b: &WallSnapshot) -> (f64, usize, usize, usiz
 pub fn nc_points(dir: &Path, h: f64) -> Result<String> {
     let runs = ensemble_runs(dir)?;
     let mut t = String::from(
-        "# simulated (3D DEM ensembles): side-wall contacts per unit height, from wall_contacts_h*.csv, mean and s.e. over seeds\ndiameter_sigma,n_c_per_sigma,n_c_se,seeds\n",
+        "# simulated (3D DEM ensembles): side-wall contacts per unit height n_c (centres in [1, top - 2] sigma of the snapshot at the largest fill height) and the packing fraction phi (final.csv, centres in the same range, grain volume / column volume), mean and s.e. over seeds; columns with one seed are left out (no s.e.)\ndiameter_sigma,n_c_per_sigma,n_c_se,seeds,phi,phi_se\n",
     );
     let mut ds: Vec<f64> = runs.iter().map(|r| r.0).collect();
     ds.dedup();
     for d in ds {
         let mut per = vec![];
+        let mut phis = vec![];
         for (_, _, p) in runs.iter().filter(|r| r.0 == d) {
             let f = p.join(format!("wall_contacts_h{h}.csv"));
             if !f.exists() {
@@ -302,19 +303,59 @@ pub fn nc_points(dir: &Path, h: f64) -> Result<String> {
             }
             let n = s.rows.iter().filter(|r| r.z >= lo && r.z < hi).count();
             per.push(n as f64 / (hi - lo));
+            if let Some(phi) = packing_fraction(&p.join("final.csv"), d, lo, hi)? {
+                phis.push(phi);
+            }
         }
-        if per.is_empty() {
+        if per.len() < 2 {
+            t.push_str(&format!("# D = {d}: {} seed(s), left out\n", per.len()));
             continue;
         }
-        let (m, sd) = mean_std(&per);
-        let se = if per.len() > 1 {
-            sd / (per.len() as f64).sqrt()
-        } else {
-            f64::NAN
+        let se = |v: &[f64]| {
+            let (m, sd) = mean_std(v);
+            (m, sd / (v.len() as f64).sqrt())
         };
-        t.push_str(&format!("{d},{m:.6},{se:.6},{}\n", per.len()));
+        let (m, s) = se(&per);
+        let (pm, ps) = if phis.len() > 1 {
+            se(&phis)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        t.push_str(&format!(
+            "{d},{m:.6},{s:.6},{},{pm:.5},{ps:.5}\n",
+            per.len()
+        ));
     }
     Ok(t)
+}
+
+/// Packing fraction of the grains of a 3D `final.csv` with centres in [lo, hi) in a cylinder of
+/// diameter `d` (None without the file).
+pub fn packing_fraction(path: &Path, d: f64, lo: f64, hi: f64) -> Result<Option<f64>> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let (Some(cz), Some(cd)) = (
+        head.iter().position(|c| *c == "z"),
+        head.iter().position(|c| *c == "diameter"),
+    ) else {
+        return Err(bad(path, 1, "a 3D final.csv needs columns z and diameter"));
+    };
+    let mut vol = 0.0;
+    for (i, l) in lines.enumerate() {
+        let c: Vec<&str> = l.split(',').collect();
+        let num = |k: usize| c.get(k).and_then(|v| v.trim().parse::<f64>().ok());
+        let (Some(z), Some(dia)) = (num(cz), num(cd)) else {
+            return Err(bad(path, i + 2, "z or diameter is not a number"));
+        };
+        if z >= lo && z < hi {
+            vol += std::f64::consts::PI / 6.0 * dia.powi(3);
+        }
+    }
+    Ok(Some(vol / (std::f64::consts::PI * d * d / 4.0 * (hi - lo))))
 }
 
 /// The rotation study over an ensemble: per D and fill height, mean over seeds of the

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Rebuilds every derived table of the 3D ensembles from the shipped runs (simulated data):
+#   sweep-diameter/summary*.csv, fits_per_diameter.json, joint_fit.{json,txt},
+#   compare-native-lammps-D4.{csv,txt}, mechanism/{fw_profile,fw_profile_mu,fw_band,rotation,nc}.csv,
+#   sweep-mu/summary*.csv, threshold/threshold*.csv.
+# Takes a minute or two (the cluster bootstraps). Run from the repository root:
+#   data/dem3d/derive.sh            (uses `cargo run --release`)
+#   JANSSEN=/path/to/janssen data/dem3d/derive.sh
+# The runs themselves come from `janssen sweep` (commands in data/dem3d/README.md).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+J=${JANSSEN:-"cargo run --release --quiet --"}
+D=data/dem3d
+mkdir -p $D/mechanism
+
+# The μ = 0.2 column of the friction sweep and the 1e-8 column of the threshold study are the
+# D = 4σ runs of the diameter sweep (the same scene), linked rather than run twice.
+mkdir -p $D/sweep-mu $D/threshold
+[ -e $D/sweep-mu/mu0.2 ] || ln -s ../sweep-diameter/D4 $D/sweep-mu/mu0.2
+[ -e $D/threshold/ke1e-8 ] || ln -s ../sweep-diameter/D4 $D/threshold/ke1e-8
+
+# 1. measured wall contacts n_c(D) and packing fraction φ
+$J --quiet ensemble mechanism $D/sweep-diameter --out $D/mechanism > /dev/null
+# φ held at the measured mean over diameters (weighted by seeds)
+PHI=$(awk -F, '!/^#/ && NR>1 && $5 != "" && $5 != "NaN" && $1 != "diameter_sigma" {s+=$5*$4; n+=$4} END {printf "%.4f", s/n}' $D/mechanism/nc.csv)
+# ξ: columns filled to 16σ end a few σ below h*, where the Janssen branch is ≈ k u/ξ; only
+# k/ξ is determined (k and ξ run off together when both are free), so ξ is held at the
+# paper's 5.6σ (its Fig. 3d mobilisation length) and k is fitted.
+FIX="--fix xi=5.6 --fix phi=$PHI --nc $D/mechanism/nc.csv"
+
+# 2. per diameter: binned maxima and replicate-aware heights (a, b of n_c from the measured n_c)
+$J ensemble summary $D/sweep-diameter $FIX --json $D/sweep-diameter/fits_per_diameter.json \
+  > $D/sweep-diameter/summary.txt
+# 3. the joint fit across diameters: shared ξ, h_a, h*, F_c; k per D
+$J ensemble fit $D/sweep-diameter --joint --per-series k $FIX --out $D/sweep-diameter/joint_fit.json \
+  > $D/sweep-diameter/joint_fit.txt
+# 4. the fitted piecewise ⟨F_w⟩ against the measured wall friction; the friction sweep's profiles
+$J --quiet ensemble mechanism $D/sweep-diameter --out $D/mechanism \
+  --fits $D/sweep-diameter/joint_fit.json --friction $D/sweep-mu > /dev/null
+# 5. native against LAMMPS at D = 4σ, bin by bin
+$J ensemble compare $D/sweep-diameter $D/lammps-D4 --diameter 4 \
+  --out $D/compare-native-lammps-D4.csv > $D/compare-native-lammps-D4.txt
+# 6. friction sweep and threshold study
+$J --quiet ensemble friction $D/sweep-mu > /dev/null
+$J --quiet ensemble threshold $D/threshold > /dev/null
+echo "phi = $PHI; derived tables rebuilt under $D"
