@@ -50,6 +50,7 @@ fn quick_from_an_empty_folder_outside_the_checkout() {
         "fit-lammps3d.svg",
         "dem2d-fig3b-wedge.svg",
         "dem2d-fig4-excess-vs-width.svg",
+        "dem3d-fig4b-wedge.svg",
     ] {
         assert!(figs.join(f).is_file(), "{f} missing");
     }

@@ -180,6 +180,15 @@ fn jobs() -> Vec<Job> {
             timing: false,
         },
         Job {
+            files: &["dem3d-fig4b-wedge.svg"],
+            panel: "Fig. 4b (3D)",
+            what: "3D wedge test, drawn from the shipped data/dem3d/wedge (simulated): (ρ, z) view and unrolled wall of the packing with the largest elastic rise, displacement arrows, risen wall spheres and wedges",
+            make: Make::Command("study data/dem3d/wedge --figures --out {out}"),
+            quick: None,
+            needs: Some("data/dem3d/wedge/packings.csv"),
+            timing: false,
+        },
+        Job {
             files: &["dem-pile/snapshot.svg"],
             panel: "—",
             what: "DEM: a relaxed frictional pile (a short simulation, under a second)",
@@ -308,10 +317,13 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             _ => None,
         };
         // The files this run makes (a --quick redraw does not rewrite the shipped table).
+        // (A command that names none of its files, e.g. one writing into a folder, makes all.)
+        let named = |f: &&&str| command.map(|c| c.contains(**f)).unwrap_or(true);
+        let any_named = j.files.iter().any(|f| named(&f));
         let files = j
             .files
             .iter()
-            .filter(|f| command.map(|c| c.contains(*f)).unwrap_or(true))
+            .filter(|f| !any_named || named(f))
             .map(|f| format!("`{f}`"))
             .collect::<Vec<_>>()
             .join(", ");

@@ -40,6 +40,9 @@ pub struct Args {
     /// Override a scene value (as in `simulate --set`), repeatable.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
+    /// 3D wedge scenes: packings to test, seeds `seed`, `seed + 1`, … (one table each).
+    #[arg(long, default_value_t = 1)]
+    pub seeds: u64,
 }
 
 /// Smallest upward displacement that counts as a rise in the wedge finding [σ]; the FIRE
@@ -50,7 +53,11 @@ pub const RISE_THRESHOLD: f64 = 1e-8;
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     crate::io::output::check_dir_path("--out", &args.out)?;
     if args.figures {
-        let made = crate::plot::studies::study_figures(&args.scene, &args.out)?;
+        let made = if args.scene.join("packings.csv").exists() {
+            crate::plot::wedge3d::wedge3d_figures(&args.scene, &args.out)?
+        } else {
+            crate::plot::studies::study_figures(&args.scene, &args.out)?
+        };
         if !quiet {
             for p in made {
                 println!("wrote {}", p.display());
@@ -65,6 +72,13 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     use crate::dem::scene::ProtocolKind;
     match scene.protocol.kind {
+        ProtocolKind::AddOne
+            if !scene.effects.friction
+                && !scene.effects.wall_friction
+                && scene.dimension == crate::dem::Dimension::Three =>
+        {
+            run_wedge3d(&scene, &args, quiet)
+        }
         ProtocolKind::AddOne if !scene.effects.friction && !scene.effects.wall_friction => {
             run_wedge(&scene, &args)
         }
@@ -125,6 +139,47 @@ fn run_wedge(scene: &Scene, args: &Args) -> Result<()> {
         "  FIRE residual {:.1e} Mg → displacement error ≈ {:.0e} σ; wrote {}",
         f.residual_after.max(f.residual_before),
         f.residual_after.max(f.residual_before) / scene.material.kn,
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// The 3D wedge test over `--seeds` packings: `seedS.csv` per packing, `packings.csv`,
+/// `summary.json` and `wedge3d.svg` (the packing with the largest elastic rise).
+fn run_wedge3d(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
+    use crate::dem::studies::wedge3d;
+    let mut runs = vec![];
+    for s in scene.seed..scene.seed + args.seeds.max(1) {
+        let r = wedge3d::run_packing(scene, s, wedge3d::RISE_THRESHOLD)?;
+        if !quiet {
+            let top = r.finding.risen.first();
+            println!(
+                "seed {s}: {} of {} wall spheres rose (largest {:.3} ×1e-5 σ at {:.2} σ depth), max displacement {:.2e} σ{}, noise {:.1e} σ, {:.1} s",
+                r.finding.risen.len(),
+                r.finding.wall_grains,
+                top.map(|t| 1e5 * t.dy).unwrap_or(0.0),
+                top.map(|t| t.depth).unwrap_or(f64::NAN),
+                r.finding.max_displacement,
+                if r.finding.rearranged() { " (rearranged)" } else { "" },
+                r.finding.noise,
+                r.seconds
+            );
+        }
+        runs.push(r);
+    }
+    let sum = wedge3d::write_study(scene, &runs, &args.out)?;
+    crate::plot::wedge3d::wedge3d_figures(&args.out, &args.out)?;
+    let g = |k: &str, q: &str| sum[k][q].as_f64().unwrap_or(f64::NAN);
+    println!(
+        "wedge3d: {} packings ({} rearranged): a wall sphere rose in {:.0} % ({:.0} % of the elastic ones), {:.1} risen per addition, largest rise {:.3} ×1e-5 σ; wedge found in {:.0} %; {:.1} s per packing; wrote {}",
+        runs.len(),
+        sum["rearranged_packings"],
+        100.0 * g("all", "fraction_with_risen_wall_sphere"),
+        100.0 * g("elastic", "fraction_with_risen_wall_sphere"),
+        g("all", "mean_risen_per_addition"),
+        g("all", "largest_rise_e5"),
+        100.0 * g("all", "fraction_with_wedge"),
+        sum["seconds_per_packing_mean"].as_f64().unwrap_or(0.0),
         args.out.display()
     );
     Ok(())

@@ -7,4 +7,5 @@ pub mod fit;
 pub mod lammps;
 pub mod studies;
 pub mod style;
+pub mod wedge3d;
 pub mod xy;

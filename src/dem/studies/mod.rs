@@ -6,6 +6,7 @@
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`metrics`]: per-run numbers of a deposition (for sweeps) and seed averages;
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
+//! - [`wedge3d`]: the same test with spheres in a cylinder, over several packings;
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
@@ -17,3 +18,4 @@ pub mod network;
 pub mod profiles;
 pub mod rotation;
 pub mod wedge;
+pub mod wedge3d;

@@ -3,12 +3,16 @@
 //! finding names the wall-touching disks **b** that moved *up*, and for each the wedge **c**:
 //! a disk in contact with b, below it, that moved outward (towards b's wall) — pushed sideways by
 //! the load from above, c drives b up along the wall.
+//!
+//! The finding itself ([`find_rises`]) is shared with the 3D test (spheres in a cylinder,
+//! [`super::wedge3d`]): grains are given with 3-component vectors and the outward unit vector
+//! of their wall contact, and the vertical axis is the dimension's `UP`.
 
 use crate::dem::dim::Two;
-use crate::dem::engine::Engine;
+use crate::dem::engine::{ContactRecord, Engine};
 use crate::dem::protocols::add_one::{add_one, AddOne, AddOneResult};
 use crate::dem::protocols::{Guard, RelaxParams};
-use crate::dem::walls::{LEFT, RIGHT};
+use crate::dem::walls::WallGeometry;
 use crate::error::Result;
 
 /// One disk of the wedge test.
@@ -30,16 +34,16 @@ pub struct WedgeDisk {
     pub wall: &'static str,
 }
 
-/// A risen wall disk and its wedge.
-#[derive(Debug, Clone, serde::Serialize)]
+/// A risen wall grain (disk or sphere) and its wedge.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Rise {
-    /// The wall disk b that moved up.
+    /// The wall grain b that moved up.
     pub disk: usize,
-    /// Its wall.
+    /// Its wall (`"left"`, `"right"`; 3D: `"side"`).
     pub wall: &'static str,
-    /// Its upward displacement [σ].
+    /// Its upward displacement (y in 2D, z in 3D) [σ].
     pub dy: f64,
-    /// Height of b below the pile top [σ].
+    /// Height of b (before the addition) below the pile top after it [σ].
     pub depth: f64,
     /// The wedge c (None if no neighbour below moved outward).
     pub wedge: Option<usize>,
@@ -114,47 +118,21 @@ pub fn analyse(
     threshold: f64,
     res: &AddOneResult<Two>,
 ) -> WedgeFinding {
-    let contacts = eng.contacts();
-    let top = eng.top();
-    let mut risen = vec![];
-    for b in disks
+    let grains: Vec<Moved> = disks
         .iter()
-        .filter(|d| !d.wall.is_empty() && d.dy > threshold)
-    {
-        let outward = |c: &WedgeDisk| if b.wall == "left" { -c.dx } else { c.dx };
-        let mut best: Option<(usize, f64, f64)> = None;
-        for ct in &contacts {
-            let (other, sign) = match ct.j {
-                Some(j) if ct.i == b.id => (j, 1.0),
-                Some(j) if j == b.id => (ct.i, -1.0),
-                _ => continue,
-            };
-            if other >= disks.len() {
-                continue; // the added disk itself
-            }
-            let c = &disks[other];
-            // fn_v is the force on i; the push of c on b, vertical component:
-            let push_up = sign * ct.fn_v[1];
-            if c.y < b.y
-                && outward(c) > 0.0
-                && push_up > 0.0
-                && best.map(|bb| outward(c) > bb.1).unwrap_or(true)
-            {
-                best = Some((other, outward(c), push_up));
-            }
-        }
-        risen.push(Rise {
-            disk: b.id,
-            wall: b.wall,
-            dy: b.dy,
-            depth: top - b.y,
-            wedge: best.map(|b| b.0),
-            wedge_outward: best.map(|b| b.1).unwrap_or(0.0),
-            wedge_push_up: best.map(|b| b.2).unwrap_or(0.0),
-        });
-    }
-    risen.sort_by(|a, b| b.dy.total_cmp(&a.dy));
-    let _ = (LEFT, RIGHT);
+        .map(|d| Moved {
+            id: d.id,
+            pos: [d.x, d.y, 0.0],
+            disp: [d.dx, d.dy, 0.0],
+            outward: match d.wall {
+                "left" => Some([-1.0, 0.0, 0.0]),
+                "right" => Some([1.0, 0.0, 0.0]),
+                _ => None,
+            },
+            wall: d.wall,
+        })
+        .collect();
+    let risen = find_rises(&eng.contacts(), &grains, eng.top(), threshold);
     WedgeFinding {
         added: disks.len(),
         disks: disks.to_vec(),
@@ -165,6 +143,81 @@ pub fn analyse(
         residual_before: res.before.max_force,
         residual_after: res.after.max_force,
     }
+}
+
+/// One original grain as the shared analysis ([`find_rises`]) sees it, in either dimension:
+/// vectors have three components (2D: z = 0), the vertical one is `D::UP`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Moved {
+    /// Grain id.
+    pub id: usize,
+    /// Centre before the addition [σ].
+    pub pos: [f64; 3],
+    /// Equilibrium displacement [σ].
+    pub disp: [f64; 3],
+    /// Unit vector from the centre towards its side-wall contact before the addition (2D:
+    /// ∓x̂ for the left/right wall; 3D: the radial unit vector), `None` off the wall.
+    pub outward: Option<[f64; 3]>,
+    /// Name of that wall (`"left"`, `"right"`, `"side"` or `""`).
+    pub wall: &'static str,
+}
+
+/// Component of `d` along the unit vector `u` (only u's nonzero components enter, so that in
+/// 2D the projection on ∓x̂ is exactly ∓dx).
+fn along(d: &[f64; 3], u: &[f64; 3]) -> f64 {
+    (0..3).filter(|&k| u[k] != 0.0).map(|k| u[k] * d[k]).sum()
+}
+
+/// The shared core of the finding, for disks and spheres: every wall grain b whose vertical
+/// displacement exceeds `threshold` is a rise; its wedge c is, among the grains in contact with
+/// b after the addition, centred below b, that moved outward (component of c's displacement
+/// along b's outward unit vector > 0) and push b up (vertical component of the normal force of
+/// c on b > 0), the one that moved outward most. `top` is the pile top the depths are measured
+/// from; contacts with grains beyond `grains` (the added one) are skipped. Largest rise first.
+pub fn find_rises<D: WallGeometry>(
+    contacts: &[ContactRecord<D>],
+    grains: &[Moved],
+    top: f64,
+    threshold: f64,
+) -> Vec<Rise> {
+    let up = D::UP;
+    let mut risen = vec![];
+    for b in grains.iter().filter(|g| g.disp[up] > threshold) {
+        let Some(ob) = b.outward else { continue };
+        let outward = |c: &Moved| along(&c.disp, &ob);
+        let mut best: Option<(usize, f64, f64)> = None;
+        for ct in contacts {
+            let (other, sign) = match ct.j {
+                Some(j) if ct.i == b.id => (j, 1.0),
+                Some(j) if j == b.id => (ct.i, -1.0),
+                _ => continue,
+            };
+            if other >= grains.len() {
+                continue; // the added grain itself
+            }
+            let c = &grains[other];
+            // fn_v is the force on i; the push of c on b, vertical component:
+            let push_up = sign * ct.fn_v[up];
+            if c.pos[up] < b.pos[up]
+                && outward(c) > 0.0
+                && push_up > 0.0
+                && best.map(|bb| outward(c) > bb.1).unwrap_or(true)
+            {
+                best = Some((other, outward(c), push_up));
+            }
+        }
+        risen.push(Rise {
+            disk: b.id,
+            wall: b.wall,
+            dy: b.disp[up],
+            depth: top - b.pos[up],
+            wedge: best.map(|b| b.0),
+            wedge_outward: best.map(|b| b.1).unwrap_or(0.0),
+            wedge_push_up: best.map(|b| b.2).unwrap_or(0.0),
+        });
+    }
+    risen.sort_by(|a, b| b.dy.total_cmp(&a.dy));
+    risen
 }
 
 /// CSV of the displacements: `id,x,y,r,dx,dy,wall,role` (role: risen / wedge / added / "").
