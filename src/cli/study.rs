@@ -69,16 +69,21 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         return run_closing(&args, quiet);
     }
     let scene = Scene::load(&args.scene, &args.set)?;
-    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     use crate::dem::scene::ProtocolKind;
+    let wedge3d = scene.protocol.kind == ProtocolKind::AddOne
+        && !scene.effects.friction
+        && !scene.effects.wall_friction
+        && scene.dimension == crate::dem::Dimension::Three;
+    if args.seeds != 1 && !wedge3d {
+        return Err(Error::input(
+            "--seeds",
+            format!("--seeds {} applies to 3D wedge scenes only", args.seeds),
+            "use janssen sweep for several seeds of other scenes, or models/scenes/wedge3d.toml",
+        ));
+    }
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
     match scene.protocol.kind {
-        ProtocolKind::AddOne
-            if !scene.effects.friction
-                && !scene.effects.wall_friction
-                && scene.dimension == crate::dem::Dimension::Three =>
-        {
-            run_wedge3d(&scene, &args, quiet)
-        }
+        ProtocolKind::AddOne if wedge3d => run_wedge3d(&scene, &args, quiet),
         ProtocolKind::AddOne if !scene.effects.friction && !scene.effects.wall_friction => {
             run_wedge(&scene, &args)
         }

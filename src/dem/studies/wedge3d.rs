@@ -292,9 +292,10 @@ pub fn packing_row(seed: u64, f: &Wedge3Finding, seconds: f64) -> String {
 /// of 10⁻⁷ Mg, but soft modes (spheres near the top held mainly by gravity, stiffness ~ Mg/σ
 /// rather than k_n) turn that residual into displacement errors far above 10⁻⁷/k_n: the
 /// measured error (`noise`, the change when the last relaxation is tightened 100×) is
-/// 0.4–11·10⁻⁹ σ in the shipped packings (`data/dem3d/wedge/summary.json`, `max_noise_sigma`;
-/// a tighter tolerance is not reachable: the force round-off floor is ~5·10⁻¹⁰ Mg). So
-/// 5·10⁻⁷ σ: ≥ 45× the largest measured error, 10× below the elastic scale 1 Mg/k_n.
+/// 0.4–14·10⁻⁹ σ in the shipped packings (`data/dem3d/wedge/**/summary.json`,
+/// `max_noise_sigma`; a tighter tolerance is not reachable: the force round-off floor is
+/// ~5·10⁻¹⁰ Mg). So 5·10⁻⁷ σ: ≥ 35× the largest measured error, 10× below the elastic scale
+/// 1 Mg/k_n.
 pub const RISE_THRESHOLD: f64 = 5e-7;
 
 /// One packing of the ensemble.
