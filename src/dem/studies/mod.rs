@@ -8,6 +8,7 @@
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`metrics`]: per-run numbers of a deposition (for sweeps) and seed averages;
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
+//! - [`wedge3d`]: the same test with spheres in a cylinder, over several packings;
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
 //! - [`threshold`]: the deposition's equilibrium threshold: cost against the change of the curve;
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
@@ -23,3 +24,4 @@ pub mod profiles;
 pub mod rotation;
 pub mod threshold;
 pub mod wedge;
+pub mod wedge3d;
