@@ -42,5 +42,9 @@ $J ensemble compare $D/sweep-diameter $D/lammps-D4 --diameter 4 \
   --out $D/compare-native-lammps-D4.csv > $D/compare-native-lammps-D4.txt
 # 6. friction sweep and threshold study
 $J --quiet ensemble friction $D/sweep-mu > /dev/null
-$J --quiet ensemble threshold $D/threshold > /dev/null
+if [ "$(ls -d $D/threshold/ke* | wc -l)" -ge 2 ]; then
+  $J --quiet ensemble threshold $D/threshold > /dev/null
+else
+  echo "threshold study: fewer than two ke{KE} folders yet, skipped"
+fi
 echo "phi = $PHI; derived tables rebuilt under $D"

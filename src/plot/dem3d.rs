@@ -120,14 +120,42 @@ pub fn excess_vs_diameter(
     p.x_log = true;
     p.y_log = true;
     let pos: Vec<&(f64, f64, f64)> = points.iter().filter(|q| q.1 > 0.0).collect();
+    let (lo, hi) = pos
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |a, q| (a.0.min(q.1), a.1.max(q.1)));
+    if hi > 0.0 {
+        p.y_range = Some((lo / 4.0, hi * 4.0));
+    }
+    let (dlo, dhi) = pos
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |a, q| (a.0.min(q.0), a.1.max(q.0)));
+    if dhi > 0.0 {
+        p.x_range = Some((dlo / 1.15, dhi * 1.15));
+    }
+    p.legend_upper = false;
+    // plotters puts no ticks inside a decade of a log axis: mark each diameter instead
+    for q in &pos {
+        p.v_lines.push((q.0, format!("D = {}σ", q.0)));
+    }
     p.series.push(
         Series::new(
-            "DEM ensembles",
+            "DEM ensembles (no bar: one seed)",
             pos.iter().map(|q| (q.0, q.1)).collect(),
             Mark::Points,
             0,
         )
-        .with_errors(pos.iter().map(|q| q.2.min(0.999 * q.1)).collect()),
+        // a bar reaching below the axis is cut at a quarter of the lowest point; one seed: no bar
+        .with_errors(
+            pos.iter()
+                .map(|q| {
+                    if q.2.is_finite() {
+                        q.2.min(q.1 - lo / 4.0)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        ),
     );
     let (d0, d1) = points
         .iter()

@@ -245,7 +245,8 @@ pub struct Inputs {
     pub threshold: Option<PathBuf>,
 }
 
-/// Writes the 3D ensemble figures into `out`; returns the power-law fit of the binned excess
+/// Writes the 3D ensemble figures into `out` (a panel whose optional input table is absent is
+/// left out); returns the power-law fit of the binned excess
 /// against D (c, slope, s.e., points).
 pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)>> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
@@ -352,8 +353,12 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
             )?;
         }
     }
-    if let Some(fr) = &inp.friction {
-        let path = fr.join("summary_bins.csv");
+    if let Some(path) = inp
+        .friction
+        .as_ref()
+        .map(|f| f.join("summary_bins.csv"))
+        .filter(|p| p.exists())
+    {
         let (h, rows) = table(&path)?;
         let (cm, cc, cmean, cse, cn, ce) = (
             col(&h, "mu", &path)?,
@@ -388,7 +393,7 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
             &out.join("dem3d-friction-ratio-vs-height.svg"),
         )?;
     }
-    if let Some(th) = &inp.threshold {
+    if let Some(th) = inp.threshold.as_ref().filter(|p| p.exists()) {
         let (h, rows) = table(th)?;
         let (ck, cs, cx, cn) = (
             col(&h, "ke_per_grain", th)?,
