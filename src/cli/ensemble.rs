@@ -1,7 +1,8 @@
 //! `janssen ensemble`: ensembles of replicate runs (seeds). `summary` (the binned maximum and
 //! the replicate-aware heights per diameter → summary.csv), `compare` (two ensembles bin by
 //! bin), `fit` (replicate-aware fits per diameter or jointly across diameters), `twin` (the
-//! coverage twin experiment) and `nc` (a, b of n_c(D) from measured wall contacts). Also the
+//! coverage twin experiment), `nc` (a, b of n_c(D) from measured wall contacts), `mechanism`
+//! (the 3D wall tables) and `network` (the 3D force networks). Also the
 //! `janssen fit --replicates` mode ([`run_fit_replicates`]).
 
 use crate::cli::util::parse_assignment;
@@ -44,6 +45,9 @@ pub enum Sub {
     /// The 3D mechanism from the runs' snapshots: wall friction and mobilisation by depth
     /// (fw_profile.csv), rotation vs translation at the wall (rotation.csv), n_c per D (nc.csv).
     Mechanism(MechanismArgs),
+    /// 3D force networks at one D (paper Fig. 2c, d): the strongest 5 % of grain–grain forces
+    /// and the share of them leaving the wall downward, per seed and over seeds (network.csv).
+    Network(NetworkArgs),
     /// The 3D ensemble figures (Figs. 2a, 3a, 4 analogues) and the slope of ln(excess) vs ln D.
     Figures(FiguresArgs),
 }
@@ -60,6 +64,25 @@ pub struct FiguresArgs {
     #[arg(long)]
     pub fw: Option<PathBuf>,
     /// Output folder for the SVGs.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Arguments of `janssen ensemble network`.
+#[derive(Debug, clap::Args)]
+pub struct NetworkArgs {
+    /// Ensemble folder with D{D}/seed{S}/contacts_h{H}.csv and wall_contacts_h{H}.csv.
+    pub dir: PathBuf,
+    /// Column diameter [σ].
+    #[arg(long, default_value_t = 8.0)]
+    pub diameter: f64,
+    /// Fill heights of the snapshots [σ] (paper: the anomaly and the Janssen regime).
+    #[arg(long, default_value = "10,16")]
+    pub heights: String,
+    /// Also read the snapshots already written by runs still going (`.tmp-seed{S}` folders).
+    #[arg(long)]
+    pub unfinished: bool,
+    /// Output folder (network.csv, network_seeds.csv, network-D{D}.svg).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -249,6 +272,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Twin(a) => run_twin(a, quiet),
         Sub::Nc(a) => run_nc(a, quiet),
         Sub::Mechanism(a) => run_mechanism(a),
+        Sub::Network(a) => run_network(a, quiet),
         Sub::Figures(a) => run_figures(a),
     }
 }
@@ -655,20 +679,49 @@ fn run_mechanism(a: MechanismArgs) -> Result<()> {
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
     let fw = mechanism::fw_profile(&a.dir, &heights, a.mu)?;
     write_atomic(a.out.join("fw_profile.csv"), fw.as_bytes())?;
-    let rot = mechanism::rotation_table(&a.dir, &heights)?;
+    let adds = mechanism::seed_additions(&a.dir, &heights)?;
+    let rot = mechanism::rotation_table(&adds);
     write_atomic(a.out.join("rotation.csv"), rot.as_bytes())?;
+    let by_d = mechanism::rotation_by_diameter(&adds);
+    write_atomic(a.out.join("rotation_by_diameter.csv"), by_d.as_bytes())?;
+    write_atomic(
+        a.out.join("rotation_bins.csv"),
+        mechanism::rotation_bins(&adds).as_bytes(),
+    )?;
     let hmax = heights.iter().cloned().fold(0.0, f64::max);
     let nc = mechanism::nc_points(&a.dir, hmax)?;
     write_atomic(a.out.join("nc.csv"), nc.as_bytes())?;
     println!(
-        "wrote {} ({} rows), rotation.csv, nc.csv",
+        "wrote {} ({} rows), rotation.csv, rotation_by_diameter.csv, rotation_bins.csv, nc.csv",
         a.out.join("fw_profile.csv").display(),
         fw.lines()
             .filter(|l| !l.starts_with('#'))
             .count()
             .saturating_sub(1)
     );
-    print!("{rot}");
+    print!("{rot}{by_d}");
+    Ok(())
+}
+
+fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
+    let heights = crate::ranges::parse_list(&a.heights, "--heights", false)?;
+    let o = crate::dem::studies::network3d::write_network(
+        &a.dir,
+        a.diameter,
+        &heights,
+        a.unfinished,
+        &a.out,
+    )?;
+    if !quiet {
+        print!("{}", o.study.report());
+        match o.figure_seed {
+            Some(s) => println!("figure: seed {s}"),
+            None => println!("no figure: no seed has snapshots at every height"),
+        }
+        for f in &o.files {
+            println!("wrote {}", f.display());
+        }
+    }
     Ok(())
 }
 

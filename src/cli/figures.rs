@@ -460,6 +460,18 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         }
     }
     let _ = std::fs::remove_dir_all(&fresh);
+    // The 3D mechanism panels: drawn from the shipped snapshots and tables (never simulated);
+    // a missing input is a skipped row.
+    for m in crate::plot::mechanism3d::mechanism_figures(&root, &out) {
+        record(
+            format!("`{}`", m.file),
+            m.panel,
+            m.what,
+            m.source,
+            m.status,
+            &mut failed,
+        );
+    }
     let mut md = format!(
         "# Figures\n\nEvery figure here is rebuilt by `janssen figures` (add `--quick` to redraw the accuracy\n\
          studies from their shipped tables and skip the fresh simulations: seconds instead of about a\n\

@@ -5,6 +5,7 @@ pub mod dem;
 pub mod dem3d;
 pub mod fit;
 pub mod lammps;
+pub mod mechanism3d;
 pub mod studies;
 pub mod style;
 pub mod xy;

@@ -1,14 +1,16 @@
 //! The mechanism in 3D from the ensembles' snapshots (`wall_contacts_h{H}.csv`,
-//! `wall_contacts_h{H}_next.csv`, `contacts_h{H}.csv` in `D{D}/seed{S}/` run folders):
+//! `wall_contacts_h{H}_next.csv` in `D{D}/seed{S}/` run folders):
 //!
 //! - ⟨F_w⟩ and the mobilisation |f_t|/(μ|f_n|) of the side-wall contacts against depth
 //!   below the pile top, in 1σ bins, per seed, then mean and standard error over seeds
 //!   (`fw_profile.csv`, paper Figs. 3a, 3d);
 //! - the share of the wall contacts' slip due to rotation, and how often the vertical wall
 //!   friction on a grain changes sign between two consecutive additions, split by whether
-//!   rotation dominates its slip (paper SM);
-//! - the strongest 5 % of grain–grain contact forces and the fraction of them that touch the
-//!   wall and point down from it (paper Fig. 2c, d).
+//!   rotation dominates its slip (paper SM)
+//!   (`rotation.csv` per D and fill height, `rotation_by_diameter.csv` pooled over heights,
+//!   `rotation_bins.csv` reversals against the rotation share);
+//! - the run folders of an ensemble, finished or still going ([`ensemble_runs_with`]), which
+//!   [`crate::dem::studies::network3d`] (paper Fig. 2c, d) also reads.
 //!
 //! Signs: f_t,z > 0 is up on the grain (supportive), as in the continuum model's ⟨F_w⟩.
 
@@ -140,7 +142,30 @@ pub fn seed_profile(s: &WallSnapshot, mu: f64, nbins: usize) -> Vec<(usize, f64,
 
 /// The run folders `dir/D{D}/seed{S}` (with their D), sorted by D then seed.
 pub fn ensemble_runs(dir: &Path) -> Result<Vec<(f64, u64, PathBuf)>> {
-    let mut out = vec![];
+    Ok(ensemble_runs_with(dir, false)?
+        .into_iter()
+        .map(|r| (r.diameter, r.seed, r.path))
+        .collect())
+}
+
+/// A run folder of an ensemble.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunDir {
+    /// Diameter [σ].
+    pub diameter: f64,
+    /// Seed.
+    pub seed: u64,
+    /// The folder.
+    pub path: PathBuf,
+    /// Still running (`.tmp-seed{S}`, the sweep's working folder): its snapshots so far are
+    /// final (a snapshot on disk is never rewritten), later ones are missing.
+    pub unfinished: bool,
+}
+
+/// The finished runs `dir/D{D}/seed{S}` (with a run.json), and with `unfinished` also the
+/// working folders `dir/D{D}/.tmp-seed{S}` of runs not finished yet; sorted by D then seed.
+pub fn ensemble_runs_with(dir: &Path, unfinished: bool) -> Result<Vec<RunDir>> {
+    let mut out: Vec<RunDir> = vec![];
     let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
     for e in rd.flatten() {
         let name = e.file_name().to_string_lossy().to_string();
@@ -152,14 +177,34 @@ pub fn ensemble_runs(dir: &Path) -> Result<Vec<(f64, u64, PathBuf)>> {
             .flatten()
         {
             let sn = s.file_name().to_string_lossy().to_string();
-            if let Some(seed) = sn.strip_prefix("seed").and_then(|v| v.parse::<u64>().ok()) {
-                if s.path().join("run.json").exists() {
-                    out.push((d, seed, s.path()));
-                }
+            let (tmp, rest) = match sn.strip_prefix(".tmp-") {
+                Some(r) => (true, r),
+                None => (false, sn.as_str()),
+            };
+            let Some(seed) = rest
+                .strip_prefix("seed")
+                .and_then(|v| v.parse::<u64>().ok())
+            else {
+                continue;
+            };
+            if (tmp && unfinished) || (!tmp && s.path().join("run.json").exists()) {
+                out.push(RunDir {
+                    diameter: d,
+                    seed,
+                    path: s.path(),
+                    unfinished: tmp,
+                });
             }
         }
     }
-    out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    out.sort_by(|a, b| {
+        a.diameter
+            .total_cmp(&b.diameter)
+            .then(a.seed.cmp(&b.seed))
+            .then(a.unfinished.cmp(&b.unfinished))
+    });
+    // A finished run wins over a stale working folder of the same seed.
+    out.dedup_by(|b, a| a.diameter == b.diameter && a.seed == b.seed);
     Ok(out)
 }
 
@@ -218,33 +263,156 @@ pub fn fw_profile(dir: &Path, heights: &[f64], mu: f64) -> Result<String> {
     Ok(t)
 }
 
-/// Rotation against translation at the wall between a snapshot and the next addition: the
-/// mean share of slip due to rotation |slip_r|/(|slip_t| + |slip_r|), and the fractions of
-/// wall contacts (present in both) whose vertical friction changed sign, for rotation-
-/// dominated and translation-dominated slip. Returns (share, reversed_rot, n_rot,
-/// reversed_trans, n_trans).
-pub fn reversals(a: &WallSnapshot, b: &WallSnapshot) -> (f64, usize, usize, usize, usize) {
+/// The share of a wall contact's last-step slip due to rotation,
+/// |slip_r| / (|slip_t| + |slip_r|) (both tangential), or None when the contact did not slip.
+pub fn rotation_share(r: &WallRow) -> Option<f64> {
+    let tot = r.slip_t + r.slip_r;
+    (tot > 0.0).then(|| r.slip_r / tot)
+}
+
+/// Whether rotation dominates a contact's slip: share > 0.5 (None: no slip).
+pub fn rotation_dominated(r: &WallRow) -> Option<bool> {
+    rotation_share(r).map(|s| s > 0.5)
+}
+
+/// A wall contact present in a snapshot and in the next one (the same grain on the wall).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallChange {
+    /// Rotation share of the later snapshot's last-step slip (None: no slip).
+    pub share: Option<f64>,
+    /// Whether the vertical wall friction f_t,z changed sign between the two snapshots.
+    pub reversed: bool,
+}
+
+/// The wall contacts of `b` that were already on the wall in `a` (by grain id), with the
+/// rotation share of their slip in `b` (the slip that ends the addition between the two) and
+/// whether their vertical friction changed sign.
+pub fn wall_changes(a: &WallSnapshot, b: &WallSnapshot) -> Vec<WallChange> {
     let before: HashMap<usize, &WallRow> = a.rows.iter().map(|r| (r.id, r)).collect();
-    let (mut share, mut ns) = (0.0, 0usize);
-    let (mut rr, mut nr, mut rt, mut nt) = (0, 0, 0, 0);
-    for r in &b.rows {
-        let tot = r.slip_t + r.slip_r;
-        if tot > 0.0 {
-            share += r.slip_r / tot;
-            ns += 1;
-        }
-        if let Some(p) = before.get(&r.id) {
-            let flipped = p.ft_z * r.ft_z < 0.0;
-            if r.slip_r > r.slip_t {
-                nr += 1;
-                rr += flipped as usize;
-            } else {
-                nt += 1;
-                rt += flipped as usize;
+    b.rows
+        .iter()
+        .filter_map(|r| {
+            before.get(&r.id).map(|p| WallChange {
+                share: rotation_share(r),
+                reversed: p.ft_z * r.ft_z < 0.0,
+            })
+        })
+        .collect()
+}
+
+/// Rotation against translation at the wall over one addition (a snapshot and the next).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Reversals {
+    /// Sum of the rotation shares over the later snapshot's slipping contacts.
+    pub share_sum: f64,
+    /// Slipping contacts of the later snapshot (the shares' count).
+    pub slipping: usize,
+    /// Contacts present in both snapshots.
+    pub matched: usize,
+    /// Of those, with reversed vertical friction.
+    pub reversed: usize,
+    /// Matched contacts whose slip is rotation-dominated (share > 0.5).
+    pub rot: usize,
+    /// Of those, reversed.
+    pub reversed_rot: usize,
+    /// Matched contacts whose slip is translation-dominated (0 < slip, share ≤ 0.5).
+    pub trans: usize,
+    /// Of those, reversed.
+    pub reversed_trans: usize,
+}
+
+impl Reversals {
+    /// Adds another addition's counts (pooling over fill heights).
+    pub fn add(&mut self, o: &Reversals) {
+        self.share_sum += o.share_sum;
+        self.slipping += o.slipping;
+        self.matched += o.matched;
+        self.reversed += o.reversed;
+        self.rot += o.rot;
+        self.reversed_rot += o.reversed_rot;
+        self.trans += o.trans;
+        self.reversed_trans += o.reversed_trans;
+    }
+
+    /// Mean rotation share (NaN when nothing slipped).
+    pub fn share_mean(&self) -> f64 {
+        ratio(self.share_sum, self.slipping)
+    }
+
+    /// Fraction of matched slipping contacts that are rotation-dominated.
+    pub fn rotation_dominated_fraction(&self) -> f64 {
+        ratio(self.rot as f64, self.rot + self.trans)
+    }
+
+    /// Fraction of matched contacts whose friction reversed.
+    pub fn reversed_fraction(&self) -> f64 {
+        ratio(self.reversed as f64, self.matched)
+    }
+
+    /// Reversed fraction among rotation-dominated contacts.
+    pub fn reversed_rot_fraction(&self) -> f64 {
+        ratio(self.reversed_rot as f64, self.rot)
+    }
+
+    /// Reversed fraction among translation-dominated contacts.
+    pub fn reversed_trans_fraction(&self) -> f64 {
+        ratio(self.reversed_trans as f64, self.trans)
+    }
+}
+
+fn ratio(a: f64, n: usize) -> f64 {
+    if n == 0 {
+        f64::NAN
+    } else {
+        a / n as f64
+    }
+}
+
+/// Rotation against translation at the wall between a snapshot and the next addition: the
+/// rotation shares of the later snapshot's slipping contacts, and for the contacts present in
+/// both, how many reversed their vertical friction, split by whether rotation dominates their
+/// slip. Contacts that did not slip count in `matched`/`reversed` only.
+pub fn reversals(a: &WallSnapshot, b: &WallSnapshot) -> Reversals {
+    let mut out = Reversals::default();
+    for s in b.rows.iter().filter_map(rotation_share) {
+        out.share_sum += s;
+        out.slipping += 1;
+    }
+    for c in wall_changes(a, b) {
+        out.matched += 1;
+        out.reversed += c.reversed as usize;
+        match c.share {
+            Some(s) if s > 0.5 => {
+                out.rot += 1;
+                out.reversed_rot += c.reversed as usize;
             }
+            Some(_) => {
+                out.trans += 1;
+                out.reversed_trans += c.reversed as usize;
+            }
+            None => {}
         }
     }
-    (share / ns.max(1) as f64, rr, nr, rt, nt)
+    out
+}
+
+/// Bins of the rotation share for [`rotation_bins`]: [0, 0.2), …, [0.8, 1].
+pub const SHARE_BINS: usize = 5;
+
+/// Per rotation-share bin: (matched slipping contacts, of those reversed).
+pub type ShareBins = [(usize, usize); SHARE_BINS];
+
+/// Per share bin: (matched contacts, reversed) of one addition.
+pub fn reversals_by_share(a: &WallSnapshot, b: &WallSnapshot) -> ShareBins {
+    let mut out = [(0, 0); SHARE_BINS];
+    for c in wall_changes(a, b) {
+        if let Some(s) = c.share {
+            let k = ((s * SHARE_BINS as f64) as usize).min(SHARE_BINS - 1);
+            out[k].0 += 1;
+            out[k].1 += c.reversed as usize;
+        }
+    }
+    out
 }
 
 /// Wall contacts per unit height n_c [1/σ] of each run at fill height `h` (contacts with
@@ -287,64 +455,195 @@ pub fn nc_points(dir: &Path, h: f64) -> Result<String> {
     Ok(t)
 }
 
-/// The rotation study over an ensemble: per D and fill height, mean over seeds of the
-/// rotational share of wall slip and of the reversal fractions (rotation-dominated,
-/// translation-dominated), with standard errors. CSV.
-pub fn rotation_table(dir: &Path, heights: &[f64]) -> Result<String> {
-    let runs = ensemble_runs(dir)?;
-    let mut t = String::from(
-        "# simulated (3D DEM ensembles): wall contacts between the snapshot at fill height h and the next addition; share = |slip_r|/(|slip_t|+|slip_r|) of the last step; reversed = vertical wall friction changed sign\ndiameter_sigma,fill_height_sigma,seeds,rotation_share_mean,rotation_share_se,rotation_dominated_fraction,reversed_when_rotation_dominated,reversed_when_rotation_dominated_se,reversed_when_translation_dominated,reversed_when_translation_dominated_se\n",
-    );
-    let mut ds: Vec<f64> = runs.iter().map(|r| r.0).collect();
-    ds.dedup();
-    let se = |v: &[f64]| {
-        let (_, s) = mean_std(v);
-        if v.len() > 1 {
-            s / (v.len() as f64).sqrt()
-        } else {
-            f64::NAN
-        }
+/// Mean and standard error over seeds of the finite values of `v` (s.e. NaN for fewer than
+/// two), and how many there were.
+pub fn mean_se(v: &[f64]) -> (f64, f64, usize) {
+    let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    let (m, sd) = mean_std(&f);
+    let se = if f.len() > 1 {
+        sd / (f.len() as f64).sqrt()
+    } else {
+        f64::NAN
     };
-    for d in ds {
+    (m, se, f.len())
+}
+
+/// One run's additions at the wall: per fill height with both snapshots, the counts and the
+/// share-binned counts.
+#[derive(Debug, Clone)]
+pub struct SeedAdditions {
+    /// Diameter [σ].
+    pub diameter: f64,
+    /// Seed.
+    pub seed: u64,
+    /// (fill height, counts, per share bin (matched, reversed)).
+    pub per_height: Vec<(f64, Reversals, ShareBins)>,
+}
+
+impl SeedAdditions {
+    /// The counts pooled over the fill heights.
+    pub fn pooled(&self) -> Reversals {
+        let mut r = Reversals::default();
+        for (_, c, _) in &self.per_height {
+            r.add(c);
+        }
+        r
+    }
+}
+
+/// Every run's additions at the given fill heights (runs without any snapshot pair left out).
+pub fn seed_additions(dir: &Path, heights: &[f64]) -> Result<Vec<SeedAdditions>> {
+    let mut out = vec![];
+    for (d, seed, p) in ensemble_runs(dir)? {
+        let mut per_height = vec![];
         for &h in heights {
-            let (mut sh, mut rr, mut rt, mut dom) = (vec![], vec![], vec![], vec![]);
-            for (_, _, p) in runs.iter().filter(|r| r.0 == d) {
-                let (fa, fb) = (
-                    p.join(format!("wall_contacts_h{h}.csv")),
-                    p.join(format!("wall_contacts_h{h}_next.csv")),
-                );
-                if !(fa.exists() && fb.exists()) {
-                    continue;
-                }
-                let (s, a, na, b, nb) =
-                    reversals(&read_wall_snapshot(&fa)?, &read_wall_snapshot(&fb)?);
-                sh.push(s);
-                if na > 0 {
-                    rr.push(a as f64 / na as f64);
-                }
-                if nb > 0 {
-                    rt.push(b as f64 / nb as f64);
-                }
-                if na + nb > 0 {
-                    dom.push(na as f64 / (na + nb) as f64);
-                }
-            }
-            if sh.is_empty() {
+            let (fa, fb) = (
+                p.join(format!("wall_contacts_h{h}.csv")),
+                p.join(format!("wall_contacts_h{h}_next.csv")),
+            );
+            if !(fa.exists() && fb.exists()) {
                 continue;
             }
-            let m = |v: &[f64]| mean_std(v).0;
+            let (a, b) = (read_wall_snapshot(&fa)?, read_wall_snapshot(&fb)?);
+            per_height.push((h, reversals(&a, &b), reversals_by_share(&a, &b)));
+        }
+        if !per_height.is_empty() {
+            out.push(SeedAdditions {
+                diameter: d,
+                seed,
+                per_height,
+            });
+        }
+    }
+    Ok(out)
+}
+
+const ROTATION_NOTE: &str = "# simulated (3D DEM ensembles): side-wall contacts between the snapshot at fill height h (wall_contacts_h{h}.csv) and the next addition (_next.csv); share = |slip_r|/(|slip_t|+|slip_r|) of the tangential contact-point slip in the last step of that addition (the engine keeps no slip integrated over an addition); rotation-dominated = share > 0.5; reversed = vertical wall friction f_t,z changed sign (contacts on the wall in both snapshots); per seed a fraction over its contacts, then mean and standard error over the seeds where it is defined (se empty for one seed)\n";
+
+fn stats_cells(per: &[Reversals]) -> String {
+    let cols: [fn(&Reversals) -> f64; 5] = [
+        Reversals::share_mean,
+        Reversals::rotation_dominated_fraction,
+        Reversals::reversed_fraction,
+        Reversals::reversed_rot_fraction,
+        Reversals::reversed_trans_fraction,
+    ];
+    cols.iter()
+        .map(|f| {
+            let v: Vec<f64> = per.iter().map(f).collect();
+            let (m, se, _) = mean_se(&v);
+            format!("{},{}", cell(m), cell(se))
+        })
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn cell(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.4}")
+    } else {
+        String::new()
+    }
+}
+
+const STATS_HEADER: &str = "rotation_share_mean,rotation_share_se,rotation_dominated_fraction,rotation_dominated_fraction_se,reversed_fraction,reversed_fraction_se,reversed_when_rotation_dominated,reversed_when_rotation_dominated_se,reversed_when_translation_dominated,reversed_when_translation_dominated_se";
+
+fn diameters(runs: &[SeedAdditions]) -> Vec<f64> {
+    let mut ds: Vec<f64> = runs.iter().map(|r| r.diameter).collect();
+    ds.dedup();
+    ds
+}
+
+/// The rotation study per D and fill height (`rotation.csv`): rotation share of the wall
+/// slip and the reversal fractions (all, rotation-dominated, translation-dominated), mean and
+/// standard error over seeds.
+pub fn rotation_table(runs: &[SeedAdditions]) -> String {
+    let mut t = format!(
+        "{ROTATION_NOTE}diameter_sigma,fill_height_sigma,seeds,matched_contacts,{STATS_HEADER}\n"
+    );
+    for d in diameters(runs) {
+        let mut hs: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.diameter == d)
+            .flat_map(|r| r.per_height.iter().map(|x| x.0))
+            .collect();
+        hs.sort_by(f64::total_cmp);
+        hs.dedup();
+        for h in hs {
+            let per: Vec<Reversals> = runs
+                .iter()
+                .filter(|r| r.diameter == d)
+                .filter_map(|r| r.per_height.iter().find(|x| x.0 == h).map(|x| x.1))
+                .collect();
             t.push_str(&format!(
-                "{d},{h},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}\n",
-                sh.len(),
-                m(&sh),
-                se(&sh),
-                m(&dom),
-                m(&rr),
-                se(&rr),
-                m(&rt),
-                se(&rt)
+                "{d},{h},{},{},{}\n",
+                per.len(),
+                per.iter().map(|r| r.matched).sum::<usize>(),
+                stats_cells(&per)
             ));
         }
     }
-    Ok(t)
+    t
+}
+
+/// The rotation study per D, each seed's additions pooled over the fill heights
+/// (`rotation_by_diameter.csv`).
+pub fn rotation_by_diameter(runs: &[SeedAdditions]) -> String {
+    let mut t = format!("{ROTATION_NOTE}# each seed pools its additions over the fill heights listed (counts summed) before the mean over seeds\ndiameter_sigma,fill_heights_sigma,seeds,matched_contacts,{STATS_HEADER}\n");
+    for d in diameters(runs) {
+        let sel: Vec<&SeedAdditions> = runs.iter().filter(|r| r.diameter == d).collect();
+        let mut hs: Vec<f64> = sel
+            .iter()
+            .flat_map(|r| r.per_height.iter().map(|x| x.0))
+            .collect();
+        hs.sort_by(f64::total_cmp);
+        hs.dedup();
+        let per: Vec<Reversals> = sel.iter().map(|r| r.pooled()).collect();
+        t.push_str(&format!(
+            "{d},{},{},{},{}\n",
+            hs.iter()
+                .map(|h| h.to_string())
+                .collect::<Vec<_>>()
+                .join(" "),
+            per.len(),
+            per.iter().map(|r| r.matched).sum::<usize>(),
+            stats_cells(&per)
+        ));
+    }
+    t
+}
+
+/// Reversed fraction against the rotation share of the slip, per D, in [`SHARE_BINS`] bins
+/// (`rotation_bins.csv`): per seed pooled over the fill heights, then mean and standard error
+/// over the seeds with contacts in the bin.
+pub fn rotation_bins(runs: &[SeedAdditions]) -> String {
+    let mut t = format!("{ROTATION_NOTE}# per share bin; each seed pools its additions over the fill heights\ndiameter_sigma,share_lo,share_hi,seeds,contacts,reversed_mean,reversed_se\n");
+    for d in diameters(runs) {
+        let sel: Vec<&SeedAdditions> = runs.iter().filter(|r| r.diameter == d).collect();
+        for k in 0..SHARE_BINS {
+            let counts: Vec<(usize, usize)> = sel
+                .iter()
+                .map(|r| {
+                    r.per_height
+                        .iter()
+                        .fold((0, 0), |a, x| (a.0 + x.2[k].0, a.1 + x.2[k].1))
+                })
+                .collect();
+            let fr: Vec<f64> = counts.iter().map(|c| ratio(c.1 as f64, c.0)).collect();
+            let (m, se, n) = mean_se(&fr);
+            if n == 0 {
+                continue;
+            }
+            let w = 1.0 / SHARE_BINS as f64;
+            t.push_str(&format!(
+                "{d},{:.1},{:.1},{n},{},{},{}\n",
+                k as f64 * w,
+                (k + 1) as f64 * w,
+                counts.iter().map(|c| c.0).sum::<usize>(),
+                cell(m),
+                cell(se)
+            ));
+        }
+    }
+    t
 }

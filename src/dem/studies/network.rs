@@ -1,7 +1,8 @@
 //! Contact-force networks (paper Fig. 2c/d) from a run's `final.csv` and `contacts.csv`:
 //! disk–disk contacts as segments between centres with |F| = |F_n + F_t|, and the strongest 5 %.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::io::csv::{self, Layout};
 use std::path::Path;
 
 /// A disk of the final state.
@@ -26,41 +27,71 @@ pub struct Link {
     pub f: f64,
 }
 
-/// Disks (id order) and disk–disk links.
+/// Columns of a 2D `contacts.csv` that the network needs (j is a disk index or a wall name).
+pub const CONTACTS_2D: Layout = Layout {
+    name: "2D contacts",
+    required: &["i", "j", "fn_x", "fn_y", "ft_x", "ft_y"],
+    one_of: &[],
+    optional: &["shear_x", "shear_y", "overlap"],
+};
+
+/// Disks (indexed by their `id`, else in file order) and disk–disk links (wall contacts,
+/// whose j is a wall name, are left out), read through the crate's CSV reader.
 pub fn read(dir: &Path) -> Result<(Vec<Disk>, Vec<Link>)> {
-    let read = |name: &str| -> Result<Vec<Vec<String>>> {
-        let p = dir.join(name);
-        let t = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
-        Ok(t.lines()
-            .filter(|l| !l.starts_with('#'))
-            .skip(1)
-            .map(|l| l.split(',').map(String::from).collect())
-            .collect())
-    };
-    let f = |s: &str| s.trim().parse::<f64>().unwrap_or(f64::NAN);
-    let disks: Vec<Disk> = read("final.csv")?
-        .iter()
-        .filter(|r| r.len() >= 7)
-        .map(|r| Disk {
-            x: f(&r[1]),
-            y: f(&r[2]),
-            r: 0.5 * f(&r[6]),
-        })
-        .collect();
-    let links = read("contacts.csv")?
-        .iter()
-        .filter(|r| r.len() >= 6)
-        .filter_map(|r| {
-            let j: usize = r[1].trim().parse().ok()?;
-            let i: usize = r[0].trim().parse().ok()?;
-            let (fx, fy) = (f(&r[2]) + f(&r[4]), f(&r[3]) + f(&r[5]));
-            Some(Link {
-                i,
-                j,
-                f: fx.hypot(fy),
-            })
-        })
-        .collect();
+    let (_, rows) = csv::read_particles(&dir.join("final.csv"))?;
+    let mut disks = vec![
+        Disk {
+            x: f64::NAN,
+            y: f64::NAN,
+            r: 0.0,
+        };
+        rows.len()
+    ];
+    for (k, p) in rows.iter().enumerate() {
+        let at = p.id.map(|v| v as usize).unwrap_or(k);
+        if at >= disks.len() {
+            disks.resize(
+                at + 1,
+                Disk {
+                    x: f64::NAN,
+                    y: f64::NAN,
+                    r: 0.0,
+                },
+            );
+        }
+        disks[at] = Disk {
+            x: p.pos[0],
+            y: p.pos[1],
+            r: 0.5 * p.diameter,
+        };
+    }
+    let path = dir.join("contacts.csv");
+    let t = csv::read(&path)?;
+    let hint = "expected contacts.csv as `janssen simulate` writes it (i,j,fn_x,fn_y,ft_x,ft_y,…)";
+    t.require_header(hint)?;
+    let m = t.match_layout(&[CONTACTS_2D], hint)?;
+    t.check_field_counts()?;
+    let col = |n: &str| m.get(n).expect("required column");
+    let mut links = vec![];
+    for r in &t.rows {
+        // A wall contact names its wall in j.
+        let Ok(j) = r.fields[col("j")].parse::<usize>() else {
+            continue;
+        };
+        let num = |n: &str| {
+            csv::parse_number(
+                &r.fields[col(n)],
+                &format!("{}, column '{n}'", t.at(r.line)),
+            )
+        };
+        let i = num("i")? as usize;
+        let (fx, fy) = (num("fn_x")? + num("ft_x")?, num("fn_y")? + num("ft_y")?);
+        links.push(Link {
+            i,
+            j,
+            f: fx.hypot(fy),
+        });
+    }
     Ok((disks, links))
 }
 
@@ -68,6 +99,12 @@ pub fn read(dir: &Path) -> Result<(Vec<Disk>, Vec<Link>)> {
 pub fn threshold(links: &[Link], frac: f64) -> f64 {
     let mut f: Vec<f64> = links.iter().map(|l| l.f).collect();
     f.sort_by(|a, b| b.total_cmp(a));
-    let k = ((f.len() as f64 * frac).ceil() as usize).max(1);
+    let k = top_count(f.len(), frac).max(1);
     f.get(k - 1).copied().unwrap_or(0.0)
+}
+
+/// How many of `n` contacts are the strongest `frac`: ⌈frac·n⌉, computed so that a product
+/// that is an integer stays one (100 · 0.07 is 7.000000000000001 in floating point: 7, not 8).
+pub fn top_count(n: usize, frac: f64) -> usize {
+    (((n as f64 * frac) - 1e-9).ceil().max(0.0) as usize).min(n)
 }

@@ -1,0 +1,492 @@
+//! Figures of the 3D mechanism (simulated data, marked so in every title): the strongest 5 %
+//! of grain–grain forces in the (r, h) plane (paper Fig. 2c, d), the mobilisation
+//! f_t/(μ f_n) of the wall contacts against depth (Fig. 3d), and rotation against translation
+//! at the wall with the friction reversals (SM rotation figure). The numbers come from
+//! [`crate::dem::studies::network3d`] and the `janssen ensemble mechanism` tables; these
+//! functions only read those tables and draw. [`mechanism_figures`] is the `janssen figures`
+//! entry: it draws what the shipped data allow and says why it skips the rest.
+
+use crate::dem::studies::mechanism::RunDir;
+use crate::dem::studies::network3d::{self, Segment, SnapshotNetwork};
+use crate::error::{Error, Result};
+use crate::plot::style::{e2s, render_svg, svg_string, FONT, SIZE};
+use crate::plot::xy::{Mark, Series, XyPlot};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Viridis, sampled at 9 points (matplotlib's values), linearly interpolated: `t` in [0, 1].
+pub fn viridis(t: f64) -> RGBColor {
+    const V: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (71, 44, 122),
+        (59, 81, 139),
+        (44, 113, 142),
+        (33, 144, 141),
+        (39, 173, 129),
+        (92, 200, 99),
+        (170, 220, 50),
+        (253, 231, 37),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (V.len() - 1) as f64;
+    let k = (x.floor() as usize).min(V.len() - 2);
+    let u = x - k as f64;
+    let mix = |a: u8, b: u8| (a as f64 + u * (b as f64 - a as f64)).round() as u8;
+    let (a, b) = (V[k], V[k + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// One panel of the network figure: a snapshot's strongest contacts.
+#[derive(Debug, Clone)]
+pub struct NetworkPanel {
+    /// The segments.
+    pub segments: Vec<Segment>,
+    /// The snapshot's numbers (fill height, counts, fractions).
+    pub net: SnapshotNetwork,
+}
+
+/// Fig. 2c, d analogue: one panel per fill height, segments in the (r, h) plane coloured by
+/// |F| on one scale for all panels (colour bar in Mg), drawn thick when they touch the wall
+/// and point down from it; the wall at r = D/2.
+pub fn network_figure(
+    panels: &[NetworkPanel],
+    diameter: f64,
+    seed: u64,
+    path: &Path,
+) -> Result<()> {
+    let forces = panels
+        .iter()
+        .flat_map(|p| p.segments.iter().map(|s| s.force));
+    let (fmin, fmax) = forces.fold((f64::INFINITY, 0.0f64), |a, f| (a.0.min(f), a.1.max(f)));
+    let (fmin, fmax) = if fmin < fmax {
+        (fmin, fmax)
+    } else {
+        (0.0, fmax.max(1.0))
+    };
+    let h_max = panels.iter().map(|p| p.net.fill_height).fold(0.0, f64::max) + 1.5;
+    let r_wall = 0.5 * diameter;
+    let (x0, x1) = (0.0, r_wall + 0.4);
+    let plot_h = 820.0;
+    let panel_w = ((plot_h * (x1 - x0) / h_max) as u32 + 90).max(400);
+    let bar_w = 110;
+    let size = (panel_w * panels.len() as u32 + bar_w, plot_h as u32 + 150);
+    let title = format!(
+        "Simulated (3D DEM): strongest 5 % of grain–grain forces, D = {diameter}σ, seed {seed}"
+    );
+    render_svg(path, size, |root| {
+        let root = root.titled(&title, (FONT, 20)).map_err(e2s)?;
+        let (left, bar) = root.split_horizontally(size.0 - bar_w);
+        let areas = left.split_evenly((1, panels.len().max(1)));
+        for (p, area) in panels.iter().zip(&areas) {
+            let n = &p.net;
+            let caption = format!(
+                "h = {}σ: {} of {} ≥ {:.1} Mg, wall-down {:.0} % (all: {:.0} %)",
+                n.fill_height,
+                n.top,
+                n.contacts,
+                n.threshold,
+                100.0 * n.frac_top(),
+                100.0 * n.frac_all()
+            );
+            let mut c = ChartBuilder::on(area)
+                .caption(caption, (FONT, 12))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(44)
+                .build_cartesian_2d(x0..x1, 0.0..h_max)
+                .map_err(e2s)?;
+            c.configure_mesh()
+                .disable_mesh()
+                .x_desc("r = distance from the axis [σ]")
+                .y_desc("h [σ]")
+                .label_style((FONT, 12))
+                .axis_desc_style((FONT, 13))
+                .draw()
+                .map_err(e2s)?;
+            c.draw_series(LineSeries::new(
+                vec![(r_wall, 0.0), (r_wall, h_max)],
+                BLACK.stroke_width(3),
+            ))
+            .map_err(e2s)?
+            .label(format!("wall, r = D/2 = {r_wall}σ"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.stroke_width(3)));
+            let col = |f: f64| viridis((f - fmin) / (fmax - fmin));
+            let mut segs: Vec<&Segment> = p.segments.iter().collect();
+            segs.sort_by(|a, b| a.force.total_cmp(&b.force)); // strongest on top
+            c.draw_series(
+                segs.iter()
+                    .filter(|s| !s.wall_down)
+                    .map(|s| PathElement::new(vec![s.a, s.b], col(s.force).stroke_width(2))),
+            )
+            .map_err(e2s)?
+            .label("strongest 5 % (colour = |F|)")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], viridis(0.5).stroke_width(2))
+            });
+            c.draw_series(
+                segs.iter()
+                    .filter(|s| s.wall_down)
+                    .map(|s| PathElement::new(vec![s.a, s.b], col(s.force).stroke_width(5))),
+            )
+            .map_err(e2s)?
+            .label("… touching the wall, pointing down")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], viridis(0.5).stroke_width(5))
+            });
+            c.configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.9))
+                .border_style(RGBColor(180, 180, 180))
+                .label_font((FONT, 11))
+                .draw()
+                .map_err(e2s)?;
+        }
+        let mut c = ChartBuilder::on(&bar)
+            .margin_top(40)
+            .margin_bottom(50)
+            .margin_right(10)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..1.0, fmin..fmax)
+            .map_err(e2s)?;
+        c.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc("|F| [Mg]")
+            .label_style((FONT, 12))
+            .axis_desc_style((FONT, 13))
+            .draw()
+            .map_err(e2s)?;
+        let steps = 60;
+        c.draw_series((0..steps).map(|k| {
+            let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
+            Rectangle::new(
+                [
+                    (0.0, fmin + a * (fmax - fmin)),
+                    (1.0, fmin + b * (fmax - fmin)),
+                ],
+                viridis(0.5 * (a + b)).filled(),
+            )
+        }))
+        .map_err(e2s)?;
+        Ok(())
+    })
+}
+
+/// Reads a run's snapshots at `heights` and draws [`network_figure`].
+pub fn network_figure_of(run: &RunDir, diameter: f64, heights: &[f64], path: &Path) -> Result<()> {
+    let mut panels = vec![];
+    for &h in heights {
+        if let Some((segments, net)) = network3d::strongest_segments(run, h)? {
+            panels.push(NetworkPanel { segments, net });
+        }
+    }
+    network_figure(&panels, diameter, run.seed, path)
+}
+
+/// A study table: its header and rows as numbers (empty cells and NaN: NaN).
+struct Numbers {
+    head: Vec<String>,
+    rows: Vec<Vec<f64>>,
+    path: PathBuf,
+}
+
+impl Numbers {
+    fn read(path: &Path) -> Result<Numbers> {
+        let t = crate::io::csv::read(path)?;
+        t.check_field_counts()?;
+        Ok(Numbers {
+            head: t.header.clone(),
+            rows: t
+                .rows
+                .iter()
+                .map(|r| {
+                    r.fields
+                        .iter()
+                        .map(|f| f.trim().parse().unwrap_or(f64::NAN))
+                        .collect()
+                })
+                .collect(),
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn col(&self, name: &str) -> Result<usize> {
+        self.head.iter().position(|h| h == name).ok_or_else(|| {
+            Error::input(
+                self.path.display().to_string(),
+                format!("no column '{name}'"),
+                "regenerate it with `janssen ensemble mechanism`",
+            )
+        })
+    }
+
+    /// (x, y, y_err) of the rows that pass `keep`.
+    fn xye(
+        &self,
+        x: &str,
+        y: &str,
+        e: &str,
+        keep: impl Fn(&[f64]) -> bool,
+    ) -> Result<Vec<(f64, f64, f64)>> {
+        let (cx, cy, ce) = (self.col(x)?, self.col(y)?, self.col(e)?);
+        Ok(self
+            .rows
+            .iter()
+            .filter(|r| keep(r))
+            .map(|r| (r[cx], r[cy], r[ce]))
+            .collect())
+    }
+
+    fn distinct(&self, name: &str) -> Result<Vec<f64>> {
+        let c = self.col(name)?;
+        let mut v: Vec<f64> = self.rows.iter().map(|r| r[c]).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        Ok(v)
+    }
+}
+
+fn series(label: String, pts: &[(f64, f64, f64)], k: usize) -> Series {
+    Series::new(
+        label,
+        pts.iter().map(|p| (p.0, p.1)).collect(),
+        Mark::LinePoints,
+        k,
+    )
+    .with_errors(pts.iter().map(|p| p.2).collect())
+}
+
+fn panels(plots: &[XyPlot], path: &Path) -> Result<()> {
+    let size = (SIZE.0 * plots.len() as u32 * 3 / 4, SIZE.1);
+    let svg = svg_string(size, |root| {
+        for (p, a) in plots.iter().zip(root.split_evenly((1, plots.len()))) {
+            p.draw_into(&a)?;
+        }
+        Ok(())
+    })?;
+    crate::io::write_atomic(path, svg.as_bytes())
+}
+
+/// Fig. 3d analogue from `fw_profile.csv`: mobilisation f_t/(μ f_n) of the wall contacts
+/// against depth below the pile top (bin centres), one series per D with the s.e. over seeds,
+/// one panel per fill height in `heights` (heights absent from the table are left out).
+pub fn mobilisation_figure(fw_profile: &Path, heights: &[f64], path: &Path) -> Result<()> {
+    let t = Numbers::read(fw_profile)?;
+    let (cd, ch, cs) = (
+        t.col("diameter_sigma")?,
+        t.col("fill_height_sigma")?,
+        t.col("seeds")?,
+    );
+    let mut plots = vec![];
+    for &h in heights {
+        let mut p = XyPlot::new(
+            &format!("Simulated (3D DEM): wall mobilisation at fill height {h}σ"),
+            "depth below the pile top [σ]",
+            "|f_t| / (μ |f_n|), mean ± s.e. over seeds",
+        );
+        for (k, d) in t.distinct("diameter_sigma")?.into_iter().enumerate() {
+            let rows = t.xye("depth_lo", "mobilisation_mean", "mobilisation_se", |r| {
+                r[cd] == d && r[ch] == h
+            })?;
+            if rows.is_empty() {
+                continue;
+            }
+            let seeds = t
+                .rows
+                .iter()
+                .filter(|r| r[cd] == d && r[ch] == h)
+                .map(|r| r[cs])
+                .fold(0.0, f64::max);
+            let pts: Vec<(f64, f64, f64)> = rows.iter().map(|r| (r.0 + 0.5, r.1, r.2)).collect();
+            p.series
+                .push(series(format!("D = {d}σ ({seeds} seeds)"), &pts, k));
+        }
+        if p.series.is_empty() {
+            continue;
+        }
+        p.y_range = Some((0.0, 1.05));
+        p.legend_upper = false;
+        p.h_lines.push((1.0, "Coulomb threshold".into()));
+        plots.push(p);
+    }
+    if plots.is_empty() {
+        return Err(Error::input(
+            fw_profile.display().to_string(),
+            format!("no rows at the fill heights {heights:?}"),
+            "regenerate it with `janssen ensemble mechanism --heights …` including them",
+        ));
+    }
+    panels(&plots, path)
+}
+
+/// SM rotation figure, 3D analogue: left, the fraction of wall contacts whose vertical
+/// friction reverses over an addition against the rotation share of their slip
+/// (`rotation_bins.csv`), per D; right, per D, the rotation share and the reversed
+/// fractions of rotation- and translation-dominated contacts (`rotation_by_diameter.csv`),
+/// all with the s.e. over seeds.
+pub fn rotation_figure(bins: &Path, by_diameter: &Path, path: &Path) -> Result<()> {
+    let b = Numbers::read(bins)?;
+    let cd = b.col("diameter_sigma")?;
+    let mut left = XyPlot::new(
+        "Simulated (3D DEM): friction reversals vs rotation share",
+        "rotation share of the wall slip |s_r| / (|s_t| + |s_r|)",
+        "fraction of wall contacts with f_t,z reversed",
+    );
+    for (k, d) in b.distinct("diameter_sigma")?.into_iter().enumerate() {
+        let (lo, hi) = (b.col("share_lo")?, b.col("share_hi")?);
+        let (m, e) = (b.col("reversed_mean")?, b.col("reversed_se")?);
+        let pts: Vec<(f64, f64, f64)> = b
+            .rows
+            .iter()
+            .filter(|r| r[cd] == d)
+            .map(|r| (0.5 * (r[lo] + r[hi]), r[m], r[e]))
+            .collect();
+        let cs = b.col("seeds")?;
+        let seeds = b
+            .rows
+            .iter()
+            .filter(|r| r[cd] == d)
+            .map(|r| r[cs])
+            .fold(0.0, f64::max);
+        left.series
+            .push(series(format!("D = {d}σ ({seeds} seeds)"), &pts, k));
+    }
+    left.x_range = Some((0.0, 1.0));
+    left.y_range = Some((0.0, 1.0));
+    let t = Numbers::read(by_diameter)?;
+    let mut right = XyPlot::new(
+        "Simulated (3D DEM): per diameter, fill heights pooled",
+        "cylinder diameter D [σ]",
+        "fraction, mean ± s.e. over seeds",
+    );
+    for (k, (y, e, label)) in [
+        (
+            "rotation_share_mean",
+            "rotation_share_se",
+            "rotation share of the slip",
+        ),
+        (
+            "reversed_when_rotation_dominated",
+            "reversed_when_rotation_dominated_se",
+            "reversed | rotation dominates",
+        ),
+        (
+            "reversed_when_translation_dominated",
+            "reversed_when_translation_dominated_se",
+            "reversed | translation dominates",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let pts = t.xye("diameter_sigma", y, e, |_| true)?;
+        right.series.push(series(label.into(), &pts, k + 3));
+    }
+    right.y_range = Some((0.0, 1.0));
+    panels(&[left, right], path)
+}
+
+/// One figure made (or skipped) by [`mechanism_figures`].
+#[derive(Debug, Clone)]
+pub struct Made {
+    /// File name under the output folder.
+    pub file: String,
+    /// The paper panel it mirrors.
+    pub panel: &'static str,
+    /// What it shows.
+    pub what: String,
+    /// Where it came from (the library call and its inputs).
+    pub source: String,
+    /// Ok("made …" or "skipped (reason)"), or Err(what failed).
+    pub status: std::result::Result<String, String>,
+}
+
+/// Diameter and fill heights of the network figure (paper: the anomaly and the Janssen
+/// regime at D ≈ 8σ).
+pub const NETWORK_D: f64 = 8.0;
+/// Fill heights of the network and mobilisation panels [σ].
+pub const MECHANISM_HEIGHTS: [f64; 2] = [10.0, 16.0];
+
+/// The 3D mechanism figures for `janssen figures`, from the shipped data under `root`
+/// (`data/dem3d/sweep-diameter` snapshots, `data/dem3d/mechanism` tables), into `out`. A
+/// missing input skips its figure with the reason; nothing is simulated.
+pub fn mechanism_figures(root: &Path, out: &Path) -> Vec<Made> {
+    let sweep = root.join("data/dem3d/sweep-diameter");
+    let mech = root.join("data/dem3d/mechanism");
+    let rel = |p: &Path| p.strip_prefix(root).unwrap_or(p).display().to_string();
+    let mut v = vec![];
+    let t = std::time::Instant::now();
+    let file = format!("dem3d-fig2cd-network-D{NETWORK_D}.svg");
+    let status = (|| -> std::result::Result<String, String> {
+        if !sweep.is_dir() {
+            return Ok(format!("skipped ({} is not under the root)", rel(&sweep)));
+        }
+        let run = network3d::figure_run(&sweep, NETWORK_D, &MECHANISM_HEIGHTS, false)
+            .map_err(|e| e.to_string())?;
+        let Some(run) = run else {
+            return Ok(format!(
+                "skipped (no finished D{NETWORK_D} run under {} has contacts_h10.csv and contacts_h16.csv)",
+                rel(&sweep)
+            ));
+        };
+        network_figure_of(&run, NETWORK_D, &MECHANISM_HEIGHTS, &out.join(&file))
+            .map_err(|e| e.to_string())?;
+        Ok(format!(
+            "made in {:.1} s (seed {})",
+            t.elapsed().as_secs_f64(),
+            run.seed
+        ))
+    })();
+    v.push(Made {
+        file,
+        panel: "Fig. 2c/d (3D)",
+        what: format!("strongest 5 % of grain–grain forces in the (r, h) plane at h = 10σ and 16σ, D = {NETWORK_D}σ, one seed; wall-down share vs all contacts"),
+        source: format!("library: `janssen::plot::mechanism3d::network_figure_of({}/D{NETWORK_D}/seed…)`; numbers: `janssen ensemble network {} --diameter {NETWORK_D} --heights 10,16`", rel(&sweep), rel(&sweep)),
+        status,
+    });
+    let t = std::time::Instant::now();
+    let fw = mech.join("fw_profile.csv");
+    let file = "dem3d-fig3d-mobilisation.svg".to_string();
+    let status = if fw.exists() {
+        mobilisation_figure(&fw, &MECHANISM_HEIGHTS, &out.join(&file))
+            .map(|()| format!("made in {:.1} s", t.elapsed().as_secs_f64()))
+            .map_err(|e| e.to_string())
+    } else {
+        Ok(format!("skipped ({} is not under the root)", rel(&fw)))
+    };
+    v.push(Made {
+        file,
+        panel: "Fig. 3d (3D)",
+        what: "mobilisation f_t/(μ f_n) of the wall contacts vs depth per D at h = 10σ, 16σ, s.e. over seeds".into(),
+        source: format!("library: `janssen::plot::mechanism3d::mobilisation_figure({})`", rel(&fw)),
+        status,
+    });
+    let t = std::time::Instant::now();
+    let (bins, by_d) = (
+        mech.join("rotation_bins.csv"),
+        mech.join("rotation_by_diameter.csv"),
+    );
+    let file = "dem3d-sm-rotation.svg".to_string();
+    let status = match [&bins, &by_d].into_iter().find(|p| !p.exists()) {
+        Some(p) => Ok(format!("skipped ({} is not under the root)", rel(p))),
+        None => rotation_figure(&bins, &by_d, &out.join(&file))
+            .map(|()| format!("made in {:.1} s", t.elapsed().as_secs_f64()))
+            .map_err(|e| e.to_string()),
+    };
+    v.push(Made {
+        file,
+        panel: "SM rotation (3D)",
+        what: "friction reversals at the wall vs the rotation share of the slip, per D, s.e. over seeds".into(),
+        source: format!(
+            "library: `janssen::plot::mechanism3d::rotation_figure({}, {})`",
+            rel(&bins),
+            rel(&by_d)
+        ),
+        status,
+    });
+    v
+}
