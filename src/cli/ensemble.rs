@@ -714,9 +714,9 @@ fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
     )?;
     if !quiet {
         print!("{}", o.study.report());
-        match o.figure_seed {
-            Some(s) => println!("figure: seed {s}"),
-            None => println!("no figure: no seed has snapshots at every height"),
+        match &o.figure {
+            Some((s, hs)) => println!("figure: seed {s}, heights {hs:?}"),
+            None => println!("no figure: no seed has a snapshot at these heights"),
         }
         for f in &o.files {
             println!("wrote {}", f.display());

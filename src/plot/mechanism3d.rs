@@ -73,7 +73,10 @@ pub fn network_figure(
     let plot_h = 820.0;
     let panel_w = ((plot_h * (x1 - x0) / h_max) as u32 + 90).max(400);
     let bar_w = 110;
-    let size = (panel_w * panels.len() as u32 + bar_w, plot_h as u32 + 150);
+    let size = (
+        (panel_w * panels.len() as u32 + bar_w).max(780),
+        plot_h as u32 + 150,
+    );
     let title = format!(
         "Simulated (3D DEM): strongest 5 % of grain–grain forces, D = {diameter}σ, seed {seed}"
     );
@@ -427,16 +430,15 @@ pub fn mechanism_figures(root: &Path, out: &Path) -> Vec<Made> {
         }
         let run = network3d::figure_run(&sweep, NETWORK_D, &MECHANISM_HEIGHTS, false)
             .map_err(|e| e.to_string())?;
-        let Some(run) = run else {
+        let Some((run, hs)) = run else {
             return Ok(format!(
-                "skipped (no finished D{NETWORK_D} run under {} has contacts_h10.csv and contacts_h16.csv)",
+                "skipped (no finished D{NETWORK_D} run under {} has contacts_h10.csv or contacts_h16.csv)",
                 rel(&sweep)
             ));
         };
-        network_figure_of(&run, NETWORK_D, &MECHANISM_HEIGHTS, &out.join(&file))
-            .map_err(|e| e.to_string())?;
+        network_figure_of(&run, NETWORK_D, &hs, &out.join(&file)).map_err(|e| e.to_string())?;
         Ok(format!(
-            "made in {:.1} s (seed {})",
+            "made in {:.1} s (seed {}, h = {hs:?}σ)",
             t.elapsed().as_secs_f64(),
             run.seed
         ))

@@ -418,22 +418,32 @@ pub fn strongest_segments(run: &RunDir, h: f64) -> Result<Option<(Vec<Segment>, 
     Ok(Some((segs, net)))
 }
 
-/// The run shown in the network figure: the lowest seed of D with snapshots at every height.
+/// The run shown in the network figure and the heights it has: the seed of D with snapshots
+/// at the most of `heights` (the lowest such seed), None when no seed has any.
 pub fn figure_run(
     dir: &Path,
     diameter: f64,
     heights: &[f64],
     unfinished: bool,
-) -> Result<Option<RunDir>> {
-    Ok(ensemble_runs_with(dir, unfinished)?
+) -> Result<Option<(RunDir, Vec<f64>)>> {
+    let mut best: Option<(RunDir, Vec<f64>)> = None;
+    for r in ensemble_runs_with(dir, unfinished)?
         .into_iter()
         .filter(|r| (r.diameter - diameter).abs() < 1e-9)
-        .find(|r| {
-            heights.iter().all(|&h| {
+    {
+        let hs: Vec<f64> = heights
+            .iter()
+            .copied()
+            .filter(|&h| {
                 let (a, b) = snapshot_files(&r.path, h);
                 a.exists() && b.exists()
             })
-        }))
+            .collect();
+        if !hs.is_empty() && best.as_ref().map(|b| hs.len() > b.1.len()).unwrap_or(true) {
+            best = Some((r, hs));
+        }
+    }
+    Ok(best)
 }
 
 /// What [`write_network`] wrote.
@@ -443,13 +453,13 @@ pub struct NetworkOutput {
     pub study: NetworkStudy,
     /// Files written.
     pub files: Vec<PathBuf>,
-    /// The seed drawn in the figure (None: no seed has every height, no figure).
-    pub figure_seed: Option<u64>,
+    /// The seed drawn in the figure and its heights (None: no snapshot, no figure).
+    pub figure: Option<(u64, Vec<f64>)>,
 }
 
 /// `janssen ensemble network`: the study of D at the fill heights → `out/network.csv`,
 /// `out/network_seeds.csv`, and the figure `out/network-D{D}.svg` (one panel per height, one
-/// seed: the lowest with every height).
+/// seed: see [`figure_run`]).
 pub fn write_network(
     dir: &Path,
     diameter: f64,
@@ -463,15 +473,15 @@ pub fn write_network(
     write_atomic(&files[0], study.csv().as_bytes())?;
     write_atomic(&files[1], study.seeds_csv().as_bytes())?;
     let run = figure_run(dir, diameter, heights, unfinished)?;
-    if let Some(run) = &run {
+    if let Some((run, hs)) = &run {
         let svg = out.join(format!("network-D{diameter}.svg"));
-        crate::plot::mechanism3d::network_figure_of(run, diameter, heights, &svg)?;
+        crate::plot::mechanism3d::network_figure_of(run, diameter, hs, &svg)?;
         files.push(svg);
     }
     Ok(NetworkOutput {
         study,
         files,
-        figure_seed: run.map(|r| r.seed),
+        figure: run.map(|(r, hs)| (r.seed, hs)),
     })
 }
 
