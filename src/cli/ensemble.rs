@@ -42,12 +42,12 @@ pub enum Sub {
     Twin(TwinArgs),
     /// Fit a, b of n_c(D) (paper Eq. S-ncd) to measured wall contacts per unit height.
     Nc(NcArgs),
-    /// The 3D mechanism from the runs' snapshots: wall friction and mobilisation by depth
-    /// (fw_profile.csv), rotation vs translation at the wall (rotation.csv), n_c per D (nc.csv).
-    Mechanism(MechanismArgs),
     /// 3D force networks at one D (paper Fig. 2c, d): the strongest 5 % of grain–grain forces
     /// and the share of them leaving the wall downward, per seed and over seeds (network.csv).
     Network(NetworkArgs),
+    /// The 3D mechanism from the runs' snapshots: wall friction and mobilisation by depth
+    /// (fw_profile.csv), rotation vs translation at the wall (rotation.csv), n_c per D (nc.csv).
+    Mechanism(MechanismArgs),
     /// The 3D ensemble figures (Figs. 2a, 3a, 4 analogues) and the slope of ln(excess) vs ln D.
     Figures(FiguresArgs),
 }
@@ -271,8 +271,8 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Fit(a) => fit(a, quiet),
         Sub::Twin(a) => run_twin(a, quiet),
         Sub::Nc(a) => run_nc(a, quiet),
-        Sub::Mechanism(a) => run_mechanism(a),
         Sub::Network(a) => run_network(a, quiet),
+        Sub::Mechanism(a) => run_mechanism(a),
         Sub::Figures(a) => run_figures(a),
     }
 }
@@ -643,6 +643,28 @@ fn run_nc(a: NcArgs, quiet: bool) -> Result<()> {
     Ok(())
 }
 
+fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
+    let heights = crate::ranges::parse_list(&a.heights, "--heights", false)?;
+    let o = crate::dem::studies::network3d::write_network(
+        &a.dir,
+        a.diameter,
+        &heights,
+        a.unfinished,
+        &a.out,
+    )?;
+    if !quiet {
+        print!("{}", o.study.report());
+        match &o.figure {
+            Some((s, hs)) => println!("figure: seed {s}, heights {hs:?}"),
+            None => println!("no figure: no seed has a snapshot at these heights"),
+        }
+        for f in &o.files {
+            println!("wrote {}", f.display());
+        }
+    }
+    Ok(())
+}
+
 /// `janssen fit --replicates`: the replicate-aware fit of the readings `janssen fit` read, with
 /// its configuration (`bootstrap` cluster-bootstrap replicates; 0 means 200).
 pub fn run_fit_replicates(
@@ -679,49 +701,30 @@ fn run_mechanism(a: MechanismArgs) -> Result<()> {
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
     let fw = mechanism::fw_profile(&a.dir, &heights, a.mu)?;
     write_atomic(a.out.join("fw_profile.csv"), fw.as_bytes())?;
-    let adds = mechanism::seed_additions(&a.dir, &heights)?;
-    let rot = mechanism::rotation_table(&adds);
+    let rot = mechanism::rotation_table(&a.dir, &heights)?;
     write_atomic(a.out.join("rotation.csv"), rot.as_bytes())?;
-    let by_d = mechanism::rotation_by_diameter(&adds);
-    write_atomic(a.out.join("rotation_by_diameter.csv"), by_d.as_bytes())?;
+    let adds = mechanism::seed_additions(&a.dir, &heights)?;
+    write_atomic(
+        a.out.join("rotation_by_diameter.csv"),
+        mechanism::rotation_by_diameter_rows(&adds).as_bytes(),
+    )?;
     write_atomic(
         a.out.join("rotation_bins.csv"),
-        mechanism::rotation_bins(&adds).as_bytes(),
+        mechanism::rotation_bins_rows(&adds).as_bytes(),
     )?;
+    println!("wrote rotation_by_diameter.csv, rotation_bins.csv (rotation vs translation)");
     let hmax = heights.iter().cloned().fold(0.0, f64::max);
     let nc = mechanism::nc_points(&a.dir, hmax)?;
     write_atomic(a.out.join("nc.csv"), nc.as_bytes())?;
     println!(
-        "wrote {} ({} rows), rotation.csv, rotation_by_diameter.csv, rotation_bins.csv, nc.csv",
+        "wrote {} ({} rows), rotation.csv, nc.csv",
         a.out.join("fw_profile.csv").display(),
         fw.lines()
             .filter(|l| !l.starts_with('#'))
             .count()
             .saturating_sub(1)
     );
-    print!("{rot}{by_d}");
-    Ok(())
-}
-
-fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
-    let heights = crate::ranges::parse_list(&a.heights, "--heights", false)?;
-    let o = crate::dem::studies::network3d::write_network(
-        &a.dir,
-        a.diameter,
-        &heights,
-        a.unfinished,
-        &a.out,
-    )?;
-    if !quiet {
-        print!("{}", o.study.report());
-        match &o.figure {
-            Some((s, hs)) => println!("figure: seed {s}, heights {hs:?}"),
-            None => println!("no figure: no seed has a snapshot at these heights"),
-        }
-        for f in &o.files {
-            println!("wrote {}", f.display());
-        }
-    }
+    print!("{rot}");
     Ok(())
 }
 

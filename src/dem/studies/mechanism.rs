@@ -142,30 +142,7 @@ pub fn seed_profile(s: &WallSnapshot, mu: f64, nbins: usize) -> Vec<(usize, f64,
 
 /// The run folders `dir/D{D}/seed{S}` (with their D), sorted by D then seed.
 pub fn ensemble_runs(dir: &Path) -> Result<Vec<(f64, u64, PathBuf)>> {
-    Ok(ensemble_runs_with(dir, false)?
-        .into_iter()
-        .map(|r| (r.diameter, r.seed, r.path))
-        .collect())
-}
-
-/// A run folder of an ensemble.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunDir {
-    /// Diameter [σ].
-    pub diameter: f64,
-    /// Seed.
-    pub seed: u64,
-    /// The folder.
-    pub path: PathBuf,
-    /// Still running (`.tmp-seed{S}`, the sweep's working folder): its snapshots so far are
-    /// final (a snapshot on disk is never rewritten), later ones are missing.
-    pub unfinished: bool,
-}
-
-/// The finished runs `dir/D{D}/seed{S}` (with a run.json), and with `unfinished` also the
-/// working folders `dir/D{D}/.tmp-seed{S}` of runs not finished yet; sorted by D then seed.
-pub fn ensemble_runs_with(dir: &Path, unfinished: bool) -> Result<Vec<RunDir>> {
-    let mut out: Vec<RunDir> = vec![];
+    let mut out = vec![];
     let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
     for e in rd.flatten() {
         let name = e.file_name().to_string_lossy().to_string();
@@ -177,34 +154,14 @@ pub fn ensemble_runs_with(dir: &Path, unfinished: bool) -> Result<Vec<RunDir>> {
             .flatten()
         {
             let sn = s.file_name().to_string_lossy().to_string();
-            let (tmp, rest) = match sn.strip_prefix(".tmp-") {
-                Some(r) => (true, r),
-                None => (false, sn.as_str()),
-            };
-            let Some(seed) = rest
-                .strip_prefix("seed")
-                .and_then(|v| v.parse::<u64>().ok())
-            else {
-                continue;
-            };
-            if (tmp && unfinished) || (!tmp && s.path().join("run.json").exists()) {
-                out.push(RunDir {
-                    diameter: d,
-                    seed,
-                    path: s.path(),
-                    unfinished: tmp,
-                });
+            if let Some(seed) = sn.strip_prefix("seed").and_then(|v| v.parse::<u64>().ok()) {
+                if s.path().join("run.json").exists() {
+                    out.push((d, seed, s.path()));
+                }
             }
         }
     }
-    out.sort_by(|a, b| {
-        a.diameter
-            .total_cmp(&b.diameter)
-            .then(a.seed.cmp(&b.seed))
-            .then(a.unfinished.cmp(&b.unfinished))
-    });
-    // A finished run wins over a stale working folder of the same seed.
-    out.dedup_by(|b, a| a.diameter == b.diameter && a.seed == b.seed);
+    out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     Ok(out)
 }
 
@@ -455,6 +412,44 @@ pub fn nc_points(dir: &Path, h: f64) -> Result<String> {
     Ok(t)
 }
 
+/// The rotation study over an ensemble: per D and fill height, mean over seeds of the
+/// rotational share of wall slip and of the reversal fractions (rotation-dominated,
+/// translation-dominated), with standard errors. CSV.
+/// (`rotation.csv`; all reversed, and the share of rotation-dominated contacts too).
+pub fn rotation_table(dir: &Path, heights: &[f64]) -> Result<String> {
+    Ok(rotation_rows(&seed_additions(dir, heights)?))
+}
+
+/// [`rotation_table`] of already read additions.
+pub fn rotation_rows(runs: &[SeedAdditions]) -> String {
+    let mut t = format!(
+        "{ROTATION_NOTE}diameter_sigma,fill_height_sigma,seeds,matched_contacts,{STATS_HEADER}\n"
+    );
+    for d in diameters(runs) {
+        let mut hs: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.diameter == d)
+            .flat_map(|r| r.per_height.iter().map(|x| x.0))
+            .collect();
+        hs.sort_by(f64::total_cmp);
+        hs.dedup();
+        for h in hs {
+            let per: Vec<Reversals> = runs
+                .iter()
+                .filter(|r| r.diameter == d)
+                .filter_map(|r| r.per_height.iter().find(|x| x.0 == h).map(|x| x.1))
+                .collect();
+            t.push_str(&format!(
+                "{d},{h},{},{},{}\n",
+                per.len(),
+                per.iter().map(|r| r.matched).sum::<usize>(),
+                stats_cells(&per)
+            ));
+        }
+    }
+    t
+}
+
 /// Mean and standard error over seeds of the finite values of `v` (s.e. NaN for fewer than
 /// two), and how many there were.
 pub fn mean_se(v: &[f64]) -> (f64, f64, usize) {
@@ -554,41 +549,14 @@ fn diameters(runs: &[SeedAdditions]) -> Vec<f64> {
     ds
 }
 
-/// The rotation study per D and fill height (`rotation.csv`): rotation share of the wall
-/// slip and the reversal fractions (all, rotation-dominated, translation-dominated), mean and
-/// standard error over seeds.
-pub fn rotation_table(runs: &[SeedAdditions]) -> String {
-    let mut t = format!(
-        "{ROTATION_NOTE}diameter_sigma,fill_height_sigma,seeds,matched_contacts,{STATS_HEADER}\n"
-    );
-    for d in diameters(runs) {
-        let mut hs: Vec<f64> = runs
-            .iter()
-            .filter(|r| r.diameter == d)
-            .flat_map(|r| r.per_height.iter().map(|x| x.0))
-            .collect();
-        hs.sort_by(f64::total_cmp);
-        hs.dedup();
-        for h in hs {
-            let per: Vec<Reversals> = runs
-                .iter()
-                .filter(|r| r.diameter == d)
-                .filter_map(|r| r.per_height.iter().find(|x| x.0 == h).map(|x| x.1))
-                .collect();
-            t.push_str(&format!(
-                "{d},{h},{},{},{}\n",
-                per.len(),
-                per.iter().map(|r| r.matched).sum::<usize>(),
-                stats_cells(&per)
-            ));
-        }
-    }
-    t
-}
-
 /// The rotation study per D, each seed's additions pooled over the fill heights
 /// (`rotation_by_diameter.csv`).
-pub fn rotation_by_diameter(runs: &[SeedAdditions]) -> String {
+pub fn rotation_by_diameter(dir: &Path, heights: &[f64]) -> Result<String> {
+    Ok(rotation_by_diameter_rows(&seed_additions(dir, heights)?))
+}
+
+/// [`rotation_by_diameter`] of already read additions.
+pub fn rotation_by_diameter_rows(runs: &[SeedAdditions]) -> String {
     let mut t = format!("{ROTATION_NOTE}# each seed pools its additions over the fill heights listed (counts summed) before the mean over seeds\ndiameter_sigma,fill_heights_sigma,seeds,matched_contacts,{STATS_HEADER}\n");
     for d in diameters(runs) {
         let sel: Vec<&SeedAdditions> = runs.iter().filter(|r| r.diameter == d).collect();
@@ -616,7 +584,12 @@ pub fn rotation_by_diameter(runs: &[SeedAdditions]) -> String {
 /// Reversed fraction against the rotation share of the slip, per D, in [`SHARE_BINS`] bins
 /// (`rotation_bins.csv`): per seed pooled over the fill heights, then mean and standard error
 /// over the seeds with contacts in the bin.
-pub fn rotation_bins(runs: &[SeedAdditions]) -> String {
+pub fn rotation_bins(dir: &Path, heights: &[f64]) -> Result<String> {
+    Ok(rotation_bins_rows(&seed_additions(dir, heights)?))
+}
+
+/// [`rotation_bins`] of already read additions.
+pub fn rotation_bins_rows(runs: &[SeedAdditions]) -> String {
     let mut t = format!("{ROTATION_NOTE}# per share bin; each seed pools its additions over the fill heights\ndiameter_sigma,share_lo,share_hi,seeds,contacts,reversed_mean,reversed_se\n");
     for d in diameters(runs) {
         let sel: Vec<&SeedAdditions> = runs.iter().filter(|r| r.diameter == d).collect();
@@ -646,4 +619,64 @@ pub fn rotation_bins(runs: &[SeedAdditions]) -> String {
         }
     }
     t
+}
+
+/// A run folder of an ensemble.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunDir {
+    /// Diameter [σ].
+    pub diameter: f64,
+    /// Seed.
+    pub seed: u64,
+    /// The folder.
+    pub path: PathBuf,
+    /// Still running (`.tmp-seed{S}`, the sweep's working folder): its snapshots so far are
+    /// final (a snapshot on disk is never rewritten), later ones are missing.
+    pub unfinished: bool,
+}
+
+/// The finished runs `dir/D{D}/seed{S}` (with a run.json), and with `unfinished` also the
+/// working folders `dir/D{D}/.tmp-seed{S}` of runs not finished yet; sorted by D then seed.
+pub fn ensemble_runs_with(dir: &Path, unfinished: bool) -> Result<Vec<RunDir>> {
+    let mut out: Vec<RunDir> = vec![];
+    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    for e in rd.flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        let Some(d) = name.strip_prefix('D').and_then(|v| v.parse::<f64>().ok()) else {
+            continue;
+        };
+        for s in std::fs::read_dir(e.path())
+            .map_err(|er| Error::io(e.path(), er))?
+            .flatten()
+        {
+            let sn = s.file_name().to_string_lossy().to_string();
+            let (tmp, rest) = match sn.strip_prefix(".tmp-") {
+                Some(r) => (true, r),
+                None => (false, sn.as_str()),
+            };
+            let Some(seed) = rest
+                .strip_prefix("seed")
+                .and_then(|v| v.parse::<u64>().ok())
+            else {
+                continue;
+            };
+            if (tmp && unfinished) || (!tmp && s.path().join("run.json").exists()) {
+                out.push(RunDir {
+                    diameter: d,
+                    seed,
+                    path: s.path(),
+                    unfinished: tmp,
+                });
+            }
+        }
+    }
+    out.sort_by(|a, b| {
+        a.diameter
+            .total_cmp(&b.diameter)
+            .then(a.seed.cmp(&b.seed))
+            .then(a.unfinished.cmp(&b.unfinished))
+    });
+    // A finished run wins over a stale working folder of the same seed.
+    out.dedup_by(|b, a| a.diameter == b.diameter && a.seed == b.seed);
+    Ok(out)
 }

@@ -1,15 +1,15 @@
-//! The studies (2D, and 3D from ensemble snapshots), built on the engine and its protocols:
+//! The 2D studies, built on the engine and its protocols:
 //!
 //! - [`profiles`]: reading deposition outputs, binning by depth or height, n_c;
 //! - [`closing`]: readings for the continuum fit, φ and n_c(W) measured, n_c fitted;
 //! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and their figures;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`metrics`]: per-run numbers of a deposition (for sweeps) and seed averages;
+//! - [`network3d`]: 3D force networks from ensemble snapshots, the strongest 5 % and the share
+//!   of them leaving the wall downward (paper Fig. 2c/d);
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
-//! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d);
-//! - [`network3d`]: the same in 3D from ensemble snapshots, with the share of strong forces
-//!   that leave the wall downward.
+//! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
 pub mod closing;
 pub mod ensemble3d;
