@@ -3,7 +3,8 @@
 //! by f_n alone), a contact touches the wall when one of its grains is in the wall-contact file
 //! and points down when the other centre is below that wall grain's, and the per-seed
 //! fractions are averaged over seeds with their standard error. A run still going
-//! (`.tmp-seed3`) counts only when asked for; a run without the snapshot is listed as missing.
+//! (`.tmp-seed3`) counts only when asked for; a run without the snapshot, or whose two files
+//! were taken after different insertions, is left out and listed with the reason.
 //! `janssen ensemble network` writes the same numbers to network.csv.
 
 use janssen::dem::studies::network3d::{self, PairContact};
@@ -85,6 +86,12 @@ fn ensemble(dir: &Path) {
     write_run(dir, ".tmp-seed3", false, Some(contacts_file(&s3, 0)));
     // Finished, but started before the contacts option existed.
     write_run(dir, "seed4", true, None);
+    // Resumed with the option newly set: its contacts file is from a later insertion.
+    let late = contacts_file(&s3, 0).replace(
+        "grain-grain contacts",
+        "grain-grain contacts after insertion 12 (pile top 11 sigma)",
+    );
+    write_run(dir, "seed5", true, Some(late));
 }
 
 #[test]
@@ -98,7 +105,17 @@ fn wall_down_fractions_of_a_hand_built_ensemble() {
         .map(|n| (n.seed, n.top, n.top_wall_down, n.all_wall_down))
         .collect();
     assert_eq!(per, [(1, 3, 1, 10), (2, 3, 3, 6)]);
-    assert_eq!(s.missing, [(4, 10.0)]);
+    assert_eq!(
+        s.missing,
+        [
+            (4, 10.0, "no contacts_h10.csv".to_string()),
+            (
+                5,
+                10.0,
+                "contacts after insertion 12, wall contacts after insertion 9".into()
+            )
+        ]
+    );
     let r = &s.rows[0];
     assert_eq!(r.seeds, [1, 2]);
     // Mean of 1/3 and 1; s.e. = sample s.d. / √2 = |1 − 1/3| / 2.

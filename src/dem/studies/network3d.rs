@@ -142,12 +142,44 @@ pub fn analyse(
     (top.len(), threshold, top_down, all_down)
 }
 
-/// A snapshot's grain–grain contacts and wall grains (None: a file is missing).
-fn load(run: &Path, h: f64) -> Result<Option<(Vec<PairContact>, HashSet<usize>)>> {
+/// The insertion a snapshot was taken after, from its first comment line
+/// (`# simulated (3D DEM): … after insertion N (…`).
+pub fn insertion_of(path: &Path) -> Result<Option<usize>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    Ok(text
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .find_map(|l| l.split("after insertion ").nth(1))
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|n| n.parse().ok()))
+}
+
+/// Why a run's snapshot at a height is not used: a file is missing, or the two files were
+/// taken after different insertions (a run resumed with `output.contacts_at` newly set
+/// writes contacts_h{H}.csv at its first settled record, not at H).
+pub fn unusable(run: &Path, h: f64) -> Result<Option<String>> {
     let (pc, pw) = snapshot_files(run, h);
-    if !(pc.exists() && pw.exists()) {
+    for p in [&pc, &pw] {
+        if !p.exists() {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            return Ok(Some(format!("no {}", name.unwrap_or_default())));
+        }
+    }
+    let (a, b) = (insertion_of(&pc)?, insertion_of(&pw)?);
+    Ok(match (a, b) {
+        (Some(a), Some(b)) if a != b => Some(format!(
+            "contacts after insertion {a}, wall contacts after insertion {b}"
+        )),
+        _ => None,
+    })
+}
+
+/// A snapshot's grain–grain contacts and wall grains (None: not usable, see [`unusable`]).
+fn load(run: &Path, h: f64) -> Result<Option<(Vec<PairContact>, HashSet<usize>)>> {
+    if unusable(run, h)?.is_some() {
         return Ok(None);
     }
+    let (pc, pw) = snapshot_files(run, h);
     let wall = read_wall_snapshot(&pw)?.rows.iter().map(|r| r.id).collect();
     Ok(Some((read_pair_contacts(&pc)?, wall)))
 }
@@ -213,8 +245,8 @@ pub struct NetworkStudy {
     pub snapshots: Vec<SnapshotNetwork>,
     /// Per fill height over seeds.
     pub rows: Vec<NetworkRow>,
-    /// Runs of that D without the snapshot files at some H: (seed, H).
-    pub missing: Vec<(u64, f64)>,
+    /// Runs of that D left out at some H: (seed, H, why).
+    pub missing: Vec<(u64, f64, String)>,
 }
 
 /// The network study of `dir/D{diameter}/seed*` at the fill heights `heights` (with
@@ -243,7 +275,7 @@ pub fn network_study(
         for r in &runs {
             match snapshot_network(r, h)? {
                 Some(s) => at_h.push(s),
-                None => missing.push((r.seed, h)),
+                None => missing.push((r.seed, h, unusable(&r.path, h)?.unwrap_or_default())),
             }
         }
         if at_h.is_empty() {
@@ -299,12 +331,12 @@ impl NetworkStudy {
         } else {
             self.missing
                 .iter()
-                .map(|(s, h)| format!("seed{s} h{h}"))
+                .map(|(s, h, why)| format!("seed{s} h{h} ({why})"))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
         format!(
-            "# simulated (3D DEM, native engine): force networks at D = {}σ from {} ({}); snapshots missing: {missing}\n{DEFINITION}",
+            "# simulated (3D DEM, native engine): force networks at D = {}σ from {} ({}); left out: {missing}\n{DEFINITION}",
             self.diameter,
             self.dir.display(),
             seeds.join(", ")
@@ -434,10 +466,7 @@ pub fn figure_run(
         let hs: Vec<f64> = heights
             .iter()
             .copied()
-            .filter(|&h| {
-                let (a, b) = snapshot_files(&r.path, h);
-                a.exists() && b.exists()
-            })
+            .filter(|&h| matches!(unusable(&r.path, h), Ok(None)))
             .collect();
         if !hs.is_empty() && best.as_ref().map(|b| hs.len() > b.1.len()).unwrap_or(true) {
             best = Some((r, hs));
