@@ -105,6 +105,8 @@ fn wall_down_fractions_of_a_hand_built_ensemble() {
         .map(|n| (n.seed, n.top, n.top_wall_down, n.all_wall_down))
         .collect();
     assert_eq!(per, [(1, 3, 1, 10), (2, 3, 3, 6)]);
+    // Seed 1: (1/3 − 1/6) / √((1/6)(5/6)/3) = 0.7746.
+    assert!((s.snapshots[0].z_vs_baseline() - 0.774_596_669).abs() < 1e-6);
     assert_eq!(
         s.missing,
         [

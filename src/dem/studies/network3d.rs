@@ -127,6 +127,19 @@ impl SnapshotNetwork {
     pub fn frac_all(&self) -> f64 {
         self.all_wall_down as f64 / self.contacts.max(1) as f64
     }
+
+    /// Within one seed, how far the strongest contacts' fraction is from the baseline in
+    /// binomial standard errors of a draw of `top` contacts at the baseline rate,
+    /// (f_top − f_all)/√(f_all (1 − f_all)/top) (NaN when undefined).
+    pub fn z_vs_baseline(&self) -> f64 {
+        let p = self.frac_all();
+        let se = (p * (1.0 - p) / self.top as f64).sqrt();
+        if se > 0.0 {
+            (self.frac_top() - p) / se
+        } else {
+            f64::NAN
+        }
+    }
 }
 
 /// The network numbers of a contact set with the given wall grains.
@@ -364,13 +377,14 @@ impl NetworkStudy {
         t
     }
 
-    /// `network_seeds.csv`: the per-seed numbers behind `network.csv`.
+    /// `network_seeds.csv`: the per-seed numbers behind `network.csv`, with the within-seed
+    /// binomial z of the strongest contacts' fraction against the baseline.
     pub fn seeds_csv(&self) -> String {
         let mut t = self.provenance();
-        t.push_str("diameter_sigma,fill_height_sigma,seed,unfinished,contacts,wall_grains,top_contacts,top_threshold_Mg,top_wall_down,all_wall_down,frac_wall_down,baseline\n");
+        t.push_str("diameter_sigma,fill_height_sigma,seed,unfinished,contacts,wall_grains,top_contacts,top_threshold_Mg,top_wall_down,all_wall_down,frac_wall_down,baseline,z_vs_baseline\n");
         for s in &self.snapshots {
             t.push_str(&format!(
-                "{},{},{},{},{},{},{},{:.6},{},{},{},{}\n",
+                "{},{},{},{},{},{},{},{:.6},{},{},{},{},{}\n",
                 self.diameter,
                 s.fill_height,
                 s.seed,
@@ -382,7 +396,8 @@ impl NetworkStudy {
                 s.top_wall_down,
                 s.all_wall_down,
                 num(s.frac_top()),
-                num(s.frac_all())
+                num(s.frac_all()),
+                num(s.z_vs_baseline())
             ));
         }
         t
@@ -407,6 +422,18 @@ impl NetworkStudy {
                 r.top_contacts_mean,
                 pm(r.frac_wall_down),
                 pm(r.baseline)
+            ));
+        }
+        for n in &self.snapshots {
+            t.push_str(&format!(
+                "  seed {} h = {}σ: {} of {} strongest wall-down, {} of {} all; within-seed z vs baseline {:.2}\n",
+                n.seed,
+                n.fill_height,
+                n.top_wall_down,
+                n.top,
+                n.all_wall_down,
+                n.contacts,
+                n.z_vs_baseline()
             ));
         }
         t
