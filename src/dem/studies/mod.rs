@@ -7,6 +7,8 @@
 //! - [`friction`]: the friction sweep's binned curves and maxima per μ;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`metrics`]: per-run numbers of a deposition (for sweeps) and seed averages;
+//! - [`network3d`]: 3D force networks from ensemble snapshots, the strongest 5 % and the share
+//!   of them leaving the wall downward (paper Fig. 2c/d);
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
 //! - [`wedge3d`]: the same test with spheres in a cylinder, over several packings;
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
@@ -20,6 +22,7 @@ pub mod friction;
 pub mod mechanism;
 pub mod metrics;
 pub mod network;
+pub mod network3d;
 pub mod profiles;
 pub mod rotation;
 pub mod threshold;
