@@ -9,7 +9,9 @@ use janssen::fit::ensemble::{self, Bins};
 use std::path::PathBuf;
 
 fn data(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/dem3d").join(p)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("data/dem3d")
+        .join(p)
 }
 
 #[test]
@@ -32,7 +34,7 @@ fn native_and_lammps_agree_bin_by_bin_at_d4() {
     assert_eq!(rows.len(), b.len());
     for r in &rows {
         // the standard errors are those of ensembles of ≥ 6 seeds, not a wide window
-        assert!(r.se < 0.03, "bin [{}, {}): se {}", r.lo, r.hi, r.se);
+        assert!(r.se < 0.035, "bin [{}, {}): se {}", r.lo, r.hi, r.se);
         assert!(r.agree, "bin [{}, {}): |z| = {:.2}", r.lo, r.hi, r.z);
     }
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Rebuilds every derived table of the 3D ensembles from the shipped runs (simulated data):
 #   sweep-diameter/summary*.csv, fits_per_diameter.json, joint_fit.{json,txt},
-#   compare-native-lammps-D4.{csv,txt}, mechanism/{fw_profile,fw_profile_mu,fw_band,rotation,nc}.csv,
+#   compare-native-lammps-D4.{csv,txt}, mechanism/{fw_profile,fw_profile_mu,fw_band,rotation*,nc,network*}.csv,
 #   sweep-mu/summary*.csv, threshold/threshold*.csv.
 # Takes a minute or two (the cluster bootstraps). Run from the repository root:
 #   data/dem3d/derive.sh            (uses `cargo run --release`)
@@ -37,6 +37,8 @@ $J ensemble fit $D/sweep-diameter --joint --per-series k $FIX --out $D/sweep-dia
 # 4. the fitted piecewise ⟨F_w⟩ against the measured wall friction; the friction sweep's profiles
 $J --quiet ensemble mechanism $D/sweep-diameter --out $D/mechanism \
   --fits $D/sweep-diameter/joint_fit.json --friction $D/sweep-mu > /dev/null
+# the strongest contact forces at D = 8σ (runs with contacts_h{H}.csv)
+$J --quiet ensemble network $D/sweep-diameter --diameter 8 --heights 10,16 --out $D/mechanism > /dev/null
 # 5. native against LAMMPS at D = 4σ, bin by bin
 $J ensemble compare $D/sweep-diameter $D/lammps-D4 --diameter 4 \
   --out $D/compare-native-lammps-D4.csv > $D/compare-native-lammps-D4.txt

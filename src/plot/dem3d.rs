@@ -92,7 +92,6 @@ pub fn threshold_cost(points: &[(String, f64, f64)], noise: f64, path: &Path) ->
         "cost: integration steps per grain",
         "largest change of a bin vs the tightest threshold [between-seed s.d.]",
     );
-    p.x_log = true;
     for (k, (label, x, y)) in points.iter().enumerate() {
         p.series
             .push(Series::new(label.clone(), vec![(*x, *y)], Mark::Points, k));
