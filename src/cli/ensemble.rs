@@ -818,40 +818,34 @@ fn run_figures(a: FiguresArgs) -> Result<()> {
     Ok(())
 }
 
+/// Writes a study's two tables into `--out` (default DIR) and prints the first.
+fn write_tables(
+    a: &ThresholdArgs,
+    names: [&str; 2],
+    tables: (String, String),
+    quiet: bool,
+) -> Result<()> {
+    let out = a.out.clone().unwrap_or_else(|| a.dir.clone());
+    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+    write_atomic(out.join(names[0]), tables.0.as_bytes())?;
+    write_atomic(out.join(names[1]), tables.1.as_bytes())?;
+    print!("{}", tables.0);
+    if !quiet {
+        println!("wrote {}, {}", out.join(names[0]).display(), names[1]);
+    }
+    Ok(())
+}
+
 fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
     use crate::dem::studies::threshold;
     let bins = parse_bins(&a.bins, a.min_records)?;
-    let ts = threshold::load(&a.dir, &bins)?;
-    let (table, per_bin) = threshold::tables(&ts);
-    let out = a.out.unwrap_or_else(|| a.dir.clone());
-    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
-    write_atomic(out.join("threshold.csv"), table.as_bytes())?;
-    write_atomic(out.join("threshold_bins.csv"), per_bin.as_bytes())?;
-    print!("{table}");
-    if !quiet {
-        println!(
-            "wrote {}, threshold_bins.csv",
-            out.join("threshold.csv").display()
-        );
-    }
-    Ok(())
+    let tables = threshold::tables(&threshold::load(&a.dir, &bins)?);
+    write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
 }
 
 fn run_friction(a: ThresholdArgs, quiet: bool) -> Result<()> {
     use crate::dem::studies::friction;
     let bins = parse_bins(&a.bins, a.min_records)?;
-    let curves = friction::load(&a.dir, &bins)?;
-    let (table, per_bin) = friction::tables(&curves);
-    let out = a.out.unwrap_or_else(|| a.dir.clone());
-    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
-    write_atomic(out.join("summary.csv"), table.as_bytes())?;
-    write_atomic(out.join("summary_bins.csv"), per_bin.as_bytes())?;
-    print!("{table}");
-    if !quiet {
-        println!(
-            "wrote {}, summary_bins.csv",
-            out.join("summary.csv").display()
-        );
-    }
-    Ok(())
+    let tables = friction::tables(&friction::load(&a.dir, &bins)?);
+    write_tables(&a, ["summary.csv", "summary_bins.csv"], tables, quiet)
 }

@@ -151,6 +151,39 @@ pub fn load_dir(dir: &Path) -> Result<Vec<Ensemble>> {
     Ok(out)
 }
 
+/// The `{prefix}{value}` folders of `dir` (e.g. `mu0.05`, `ke1e-8`), each one ensemble of
+/// `seed{S}` runs of one column: (value, folder, ensemble), in directory order. `what` names
+/// the study in the error of a folder holding several columns.
+pub fn load_by_prefix(
+    dir: &Path,
+    prefix: &str,
+    what: &str,
+) -> Result<Vec<(f64, PathBuf, Ensemble)>> {
+    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let mut out = Vec::new();
+    for e in rd {
+        let e = e.map_err(|e| Error::io(dir, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(v) = name
+            .strip_prefix(prefix)
+            .and_then(|s| s.parse::<f64>().ok())
+        else {
+            continue;
+        };
+        let p = e.path();
+        let mut ens = load_dir(&p)?;
+        if ens.len() != 1 {
+            return Err(Error::input(
+                p.display().to_string(),
+                format!("{} columns in one {what} folder", ens.len()),
+                format!("one {prefix}{{value}} folder holds seed{{S}} runs of one column"),
+            ));
+        }
+        out.push((v, p, ens.remove(0)));
+    }
+    Ok(out)
+}
+
 fn name_of(p: &Path) -> Option<String> {
     Some(p.file_name()?.to_string_lossy().into_owned())
 }

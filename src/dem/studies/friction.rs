@@ -9,24 +9,10 @@ use std::path::Path;
 
 /// The binned curve of every `mu{μ}` folder of `dir`, by increasing μ.
 pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<(f64, BinnedCurve)>> {
-    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
-    let mut out = Vec::new();
-    for e in rd {
-        let e = e.map_err(|e| Error::io(dir, e))?;
-        let name = e.file_name().to_string_lossy().into_owned();
-        let Some(mu) = name.strip_prefix("mu").and_then(|s| s.parse::<f64>().ok()) else {
-            continue;
-        };
-        let ens = ensemble::load_dir(&e.path())?;
-        if ens.len() != 1 {
-            return Err(Error::input(
-                e.path().display().to_string(),
-                format!("{} columns in one friction folder", ens.len()),
-                "one mu{μ} folder holds seed{S} runs of one column",
-            ));
-        }
-        out.push((mu, ensemble::binned_curve(&ens[0], bins)));
-    }
+    let mut out: Vec<(f64, BinnedCurve)> = ensemble::load_by_prefix(dir, "mu", "friction")?
+        .into_iter()
+        .map(|(mu, _, e)| (mu, ensemble::binned_curve(&e, bins)))
+        .collect();
     if out.is_empty() {
         return Err(Error::input(
             dir.display().to_string(),

@@ -51,26 +51,11 @@ fn mean_se(v: &[f64]) -> (f64, f64) {
 
 /// The `ke{KE}` folders of `dir`, loosest first.
 pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
-    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
     let mut out = Vec::new();
-    for e in rd {
-        let e = e.map_err(|e| Error::io(dir, e))?;
-        let name = e.file_name().to_string_lossy().into_owned();
-        let Some(ke) = name.strip_prefix("ke").and_then(|s| s.parse::<f64>().ok()) else {
-            continue;
-        };
-        let p = e.path();
-        let ens = ensemble::load_dir(&p)?;
-        if ens.len() != 1 {
-            return Err(Error::input(
-                p.display().to_string(),
-                format!("{} columns in one threshold folder", ens.len()),
-                "one ke{KE} folder holds seed{S} runs of one column",
-            ));
-        }
-        let curve = ensemble::binned_curve(&ens[0], bins);
+    for (ke, p, ens) in ensemble::load_by_prefix(dir, "ke", "threshold")? {
+        let curve = ensemble::binned_curve(&ens, bins);
         let mut costs = Vec::new();
-        for r in &ens[0].replicates {
+        for r in &ens.replicates {
             let run = p.join(&r.label).join("run.json");
             let text = std::fs::read_to_string(&run).map_err(|e| Error::io(&run, e))?;
             let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
