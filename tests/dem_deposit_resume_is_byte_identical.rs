@@ -77,6 +77,23 @@ fn killed_and_resumed_deposit_matches_uninterrupted() {
             "{f} differs after kill at {done} insertions + resume"
         );
     }
+    // the run's accounting covers the whole run, not only the resuming process: every
+    // relaxation is counted once, so the settled fraction equals the uninterrupted run's
+    let json = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap()).unwrap()
+    };
+    let (a, b) = (json(&full), json(&cut));
+    for key in [
+        "relaxations",
+        "settled_fraction",
+        "steps",
+        "steps_per_grain",
+        "insertions",
+    ] {
+        assert_eq!(a[key], b[key], "summary.json {key} after kill + resume");
+    }
+    assert_eq!(b["relaxations"], 30);
+    assert!(b["cpu_seconds"].as_f64().unwrap() > 0.0);
     let csv = std::fs::read_to_string(full.join("deposit.csv")).unwrap();
     assert!(csv.starts_with("# janssen deposit: scene=deposit-small seed=11 (simulated, 2D DEM)\n# geometry=slot diameter_sigma=5\nn,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps\n"));
 }

@@ -143,15 +143,18 @@ fn binned_maximum_matches_the_hand_computation() {
 
     // The command writes the same numbers into summary.csv (no fits: heights empty).
     let out = tmp.path().join("summary.csv");
-    let st = Command::new(env!("CARGO_BIN_EXE_janssen"))
+    let o = Command::new(env!("CARGO_BIN_EXE_janssen"))
         .args(["--quiet", "ensemble", "summary"])
         .arg(tmp.path())
         .args(["--no-fit", "--out"])
         .arg(&out)
-        .status()
+        .output()
         .unwrap();
-    assert!(st.success());
+    assert!(o.status.success());
     let text = std::fs::read_to_string(&out).unwrap();
+    // --quiet hides the chatter, never the result: the table is printed as written
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(printed, text);
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),

@@ -8,15 +8,13 @@
 use crate::cli::util::parse_assignment;
 use crate::continuum::{Geometry, Params};
 use crate::error::{Error, Result};
-use crate::fit::ensemble::{self, Bins, Ensemble};
-use crate::fit::fitter::{self, FitConfig, StartValues};
-use crate::fit::loss::Loss;
+use crate::fit::ensemble::Bins;
+use crate::fit::ensemble_job::{self, EnsembleFitSpec, Split};
+use crate::fit::fitter::FitConfig;
 use crate::fit::models::LawKind;
 use crate::fit::nc;
-use crate::fit::problem::Choices;
-use crate::fit::readings::{fmt_size, Readings, Series};
-use crate::fit::replicates::{self, ReplicateFit, ReplicateSettings};
-use crate::fit::solvers::SolverSettings;
+use crate::fit::readings::Readings;
+use crate::fit::replicates::{self, ReplicateSettings};
 use crate::fit::twin::{self, TwinSpec};
 use crate::io::write_atomic;
 use std::path::{Path, PathBuf};
@@ -181,22 +179,37 @@ pub struct FitOpts {
     pub nc: Option<PathBuf>,
 }
 
-/// With `--nc`: fits a, b of n_c(D) to the measured points and holds them there.
-fn apply_nc(opts: &mut FitOpts, g: Geometry, quiet: bool) -> Result<()> {
-    let Some(path) = opts.nc.clone() else {
-        return Ok(());
-    };
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-    let pts = nc::parse_points(&text, &path.display().to_string())?;
-    let f = nc::fit_nc(g, &pts)?;
-    if !quiet {
-        print!("{}", nc::report(&f, &pts, g));
+impl FitOpts {
+    /// The library's fit specification (NAME=VALUE flags parsed).
+    fn spec(&self) -> Result<EnsembleFitSpec> {
+        let mut start = Params::default();
+        for s in &self.set {
+            let (n, v) = parse_assignment(s, "--set")?;
+            start.set(&n, v)?;
+        }
+        let mut fix = Vec::new();
+        for f in &self.fix {
+            if f.contains('=') {
+                let (n, v) = parse_assignment(f, "--fix")?;
+                start.set(&n, v)?;
+                fix.push((n, Some(v)));
+            } else {
+                fix.push((f.trim().to_string(), None));
+            }
+        }
+        Ok(EnsembleFitSpec {
+            start,
+            fix,
+            free: split_names(&self.free),
+            starts: self.starts,
+            nm_iters: self.nm_iters,
+            bootstrap: self.bootstrap,
+            seed: self.seed,
+            rtol: self.rtol,
+            single_fits: !self.no_single,
+            nc: self.nc.clone(),
+        })
     }
-    opts.fix
-        .retain(|x| !(x.starts_with("a=") || x.starts_with("b=")));
-    opts.fix.push(format!("a={}", f.a));
-    opts.fix.push(format!("b={}", f.b));
-    Ok(())
 }
 
 /// Arguments of `janssen ensemble summary`.
@@ -234,7 +247,7 @@ pub struct CompareArgs {
     pub b: Option<PathBuf>,
     /// Compare two halves of A instead: odd-even (seeds 1,3,5,… against 2,4,6,…).
     #[arg(long)]
-    pub split: Option<String>,
+    pub split: Option<Split>,
     /// Only this diameter (σ) when the folders hold several.
     #[arg(long)]
     pub diameter: Option<f64>,
@@ -318,9 +331,9 @@ pub struct TwinArgs {
 pub struct NcArgs {
     /// CSV with diameter_sigma,n_c_per_sigma,n_c_se.
     pub file: PathBuf,
-    /// Geometry (sets the perimeter P in σ n_c = a P/(1 + b/D)).
+    /// Geometry (sets the perimeter P in σ n_c = a P/(1 + b/D)): cylinder, slot, square.
     #[arg(long, default_value = "cylinder")]
-    pub geometry: String,
+    pub geometry: Geometry,
 }
 
 /// Runs `janssen ensemble`.
@@ -330,7 +343,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Compare(a) => compare(a, quiet),
         Sub::Fit(a) => fit(a, quiet),
         Sub::Twin(a) => run_twin(a, quiet),
-        Sub::Nc(a) => run_nc(a, quiet),
+        Sub::Nc(a) => run_nc(a),
         Sub::Network(a) => run_network(a, quiet),
         Sub::Mechanism(a) => run_mechanism(a),
         Sub::Figures(a) => run_figures(a),
@@ -370,276 +383,61 @@ fn split_names(v: &[String]) -> Vec<String> {
         .collect()
 }
 
-/// A fit configuration from the ensemble options (start values: the paper's simulation set,
-/// then `--set` and `--fix NAME=VALUE`).
-fn fit_config(o: &FitOpts, per_series: &[String], n_series: usize) -> Result<FitConfig> {
-    let mut p = Params::default();
-    for s in &o.set {
-        let (n, v) = parse_assignment(s, "--set")?;
-        p.set(&n, v)?;
-    }
-    let mut fix = Vec::new();
-    for f in &o.fix {
-        if f.contains('=') {
-            let (n, v) = parse_assignment(f, "--fix")?;
-            p.set(&n, v)?;
-            fix.push((n, Some(v)));
-        } else {
-            fix.push((f.trim().to_string(), None));
-        }
-    }
-    let choices = Choices {
-        free: split_names(&o.free),
-        fix,
-        per_series: split_names(per_series),
-    };
-    fitter::check_names(&choices)?;
-    if !(o.rtol > 0.0 && o.rtol < 1e-2) {
-        return Err(Error::input("--rtol", "must be in (0, 1e-2)", "e.g. 1e-8"));
-    }
-    Ok(FitConfig {
-        choices,
-        starts: StartValues {
-            per_series: vec![p; n_series],
-            z0: p.h_star,
-        },
-        loss: Loss::default(),
-        // the twin experiment validated these intervals with absolute weights
-        weights: Some(crate::fit::problem::Weights::Absolute),
-        solver: SolverSettings {
-            starts: o.starts,
-            seed: o.seed,
-            nm_iters: o.nm_iters,
-            refine: 2,
-            tol: 1e-10,
-            lm_iters: 200,
-        },
-        rtol: o.rtol,
-        bootstrap: 0,
-        bootstrap_seed: o.seed,
-        predict_diameters: vec![],
-    })
-}
-
-fn settings(o: &FitOpts) -> ReplicateSettings {
-    ReplicateSettings {
-        bootstrap: o.bootstrap,
-        seed: o.seed,
-        single_fits: !o.no_single,
-    }
-}
-
-fn series_of(e: &Ensemble) -> Vec<Series> {
-    e.replicates.iter().map(|r| r.series.clone()).collect()
-}
-
-fn sibling(out: &Path, suffix: &str) -> PathBuf {
-    let stem = out
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "summary".into());
-    out.with_file_name(format!("{stem}_{suffix}.csv"))
-}
-
 fn summary(a: SummaryArgs, quiet: bool) -> Result<()> {
     let bins = parse_bins(&a.bins, a.min_records)?;
-    let ens = ensemble::load_dir(&a.dir)?;
-    let mut a = a;
-    let g = ens
-        .first()
-        .map(|e| e.geometry)
-        .unwrap_or(Geometry::Cylinder);
-    apply_nc(&mut a.fit, g, quiet)?;
-    let mut curves = Vec::new();
-    let mut rows = Vec::new();
-    let mut fits: Vec<ReplicateFit> = Vec::new();
-    for e in &ens {
-        let c = ensemble::binned_curve(e, &bins);
-        if !quiet {
-            print!("{}", ensemble::curve_table(&c));
-        }
-        let f = if a.no_fit {
-            None
-        } else {
-            let s = series_of(e);
-            let cfg = fit_config(&a.fit, &[], s.len())?;
-            let f = replicates::fit_replicates(LawKind::Reverse, &s, &cfg, &settings(&a.fit))?;
-            if !quiet {
-                print!("{}", replicates::report(&f));
-            }
-            Some(f)
-        };
-        rows.push(ensemble::summary_row(&c, f.as_ref()));
-        if let Some(f) = f {
-            fits.push(f);
-        }
-        curves.push(c);
-        if !quiet {
-            println!();
-        }
-    }
-    let out = a.out.unwrap_or_else(|| a.dir.join("summary.csv"));
-    write_atomic(&out, ensemble::summary_csv(&rows).as_bytes())?;
-    let bins_out = sibling(&out, "bins");
-    write_atomic(&bins_out, ensemble::bins_csv(&curves).as_bytes())?;
-    let seeds_out = sibling(&out, "seeds");
-    write_atomic(&seeds_out, ensemble::seed_bins_csv(&curves).as_bytes())?;
-    if let Some(j) = &a.json {
-        write_json(j, &fits)?;
-    }
+    let spec = if a.no_fit { None } else { Some(a.fit.spec()?) };
+    let out = a.out.clone().unwrap_or_else(|| a.dir.join("summary.csv"));
+    let s = ensemble_job::summarise(&a.dir, &bins, spec.as_ref(), &out, a.json.as_deref())?;
     if !quiet {
-        print!("{}", ensemble::summary_csv(&rows));
-        println!(
-            "wrote {}, {}, {}",
-            out.display(),
-            bins_out.display(),
-            seeds_out.display()
-        );
+        print!("{}", s.nc_report.as_deref().unwrap_or(""));
+        print!("{}", s.details());
+    }
+    print!("{}", s.table());
+    if !quiet {
+        let names: Vec<String> = s.files.iter().map(|f| f.display().to_string()).collect();
+        println!("wrote {}", names.join(", "));
     }
     Ok(())
 }
 
-fn write_json<T: serde::Serialize>(path: &Path, v: &T) -> Result<()> {
-    let json = serde_json::to_string_pretty(v)
-        .map_err(|e| Error::runtime(format!("cannot serialize the report: {e}")))?;
-    write_atomic(path, json.as_bytes())
-}
-
-fn pick(ens: Vec<Ensemble>, d: Option<f64>, what: &str) -> Result<Ensemble> {
-    let n = ens.len();
-    let mut it = ens
-        .into_iter()
-        .filter(|e| d.map(|d| (e.diameter - d).abs() < 1e-9).unwrap_or(true));
-    let first = it.next();
-    if it.next().is_some() || (first.is_none() && d.is_none() && n > 1) {
-        return Err(Error::input(
-            "--diameter",
-            format!("{what} holds several diameters"),
-            "choose one with --diameter D",
-        ));
-    }
-    first.ok_or_else(|| {
-        Error::input(
-            "--diameter",
-            format!("{what} has no ensemble at that diameter"),
-            "check --diameter",
-        )
-    })
-}
-
 fn compare(a: CompareArgs, quiet: bool) -> Result<()> {
     let bins = parse_bins(&a.bins, a.min_records)?;
-    let ea = pick(
-        ensemble::load_dir(&a.a)?,
+    let c = ensemble_job::compare_dirs(
+        &a.a,
+        a.b.as_deref(),
+        a.split,
         a.diameter,
-        &a.a.display().to_string(),
+        &bins,
+        a.z_max,
+        a.out.as_deref(),
     )?;
-    let (x, y, na, nb) = match (&a.b, a.split.as_deref()) {
-        (Some(b), None) => {
-            let eb = pick(ensemble::load_dir(b)?, a.diameter, &b.display().to_string())?;
-            (ea, eb, a.a.display().to_string(), b.display().to_string())
-        }
-        (None, Some("odd-even")) => {
-            let odd = ea.subset(|s| s % 2 == 1);
-            let even = ea.subset(|s| s % 2 == 0);
-            (
-                odd,
-                even,
-                format!("{} odd seeds", a.a.display()),
-                format!("{} even seeds", a.a.display()),
-            )
-        }
-        (None, Some(other)) => {
-            return Err(Error::input(
-                "--split",
-                format!("unknown split '{other}'"),
-                "allowed: odd-even",
-            ))
-        }
-        _ => {
-            return Err(Error::input(
-                "compare",
-                "give two ensembles, or one with --split odd-even",
-                "e.g. janssen ensemble compare data/dem3d/lammps-D4 --split odd-even",
-            ))
-        }
-    };
-    if (x.diameter - y.diameter).abs() > 1e-9 {
-        return Err(Error::input(
-            "compare",
-            format!(
-                "A is D = {}σ but B is D = {}σ",
-                fmt_size(x.diameter),
-                fmt_size(y.diameter)
-            ),
-            "compare ensembles of the same column (--diameter D)",
-        ));
-    }
-    let ca = ensemble::binned_curve(&x, &bins);
-    let cb = ensemble::binned_curve(&y, &bins);
-    let rows = ensemble::compare_curves(&ca, &cb, a.z_max)?;
-    if !quiet {
-        let seeds = |e: &Ensemble| {
-            e.replicates
-                .iter()
-                .map(|r| r.label.clone())
-                .collect::<Vec<_>>()
-                .join(",")
-        };
-        println!(
-            "A: {} ({} seeds: {}); B: {} ({} seeds: {})",
-            na,
-            x.replicates.len(),
-            seeds(&x),
-            nb,
-            y.replicates.len(),
-            seeds(&y)
-        );
-        print!("{}", ensemble::comparison_table(&rows, &na, &nb, a.z_max));
-    }
-    if let Some(out) = &a.out {
-        write_atomic(out, ensemble::comparison_csv(&rows).as_bytes())?;
-        if !quiet {
-            println!("wrote {}", out.display());
-        }
+    print!("{}", c.report());
+    if let (Some(out), false) = (&a.out, quiet) {
+        println!("wrote {}", out.display());
     }
     Ok(())
 }
 
 fn fit(a: EnsembleFitArgs, quiet: bool) -> Result<()> {
-    let ens = ensemble::load_dir(&a.dir)?;
-    let mut opts = a.fit.clone();
-    let g = ens
-        .first()
-        .map(|e| e.geometry)
-        .unwrap_or(Geometry::Cylinder);
-    apply_nc(&mut opts, g, quiet)?;
-    let mut reports = Vec::new();
-    if a.joint {
-        let s: Vec<Series> = ens.iter().flat_map(series_of).collect();
-        let cfg = fit_config(&opts, &a.per_series, s.len())?;
-        let f = replicates::fit_replicates(LawKind::Reverse, &s, &cfg, &settings(&opts))?;
-        if !quiet {
-            print!("{}", replicates::report(&f));
-        }
-        reports.push(f);
+    let spec = a.fit.spec()?;
+    let per_series = if a.joint {
+        split_names(&a.per_series)
     } else {
-        for e in &ens {
-            let s = series_of(e);
-            let cfg = fit_config(&opts, &[], s.len())?;
-            let f = replicates::fit_replicates(LawKind::Reverse, &s, &cfg, &settings(&opts))?;
-            if !quiet {
-                print!("{}", replicates::report(&f));
-                println!();
-            }
-            reports.push(f);
+        vec![]
+    };
+    let (nc_report, fits) =
+        ensemble_job::fit_dir(&a.dir, a.joint, &per_series, &spec, a.out.as_deref())?;
+    if !quiet {
+        print!("{}", nc_report.as_deref().unwrap_or(""));
+    }
+    for f in &fits {
+        print!("{}", replicates::report(f));
+        if !a.joint {
+            println!();
         }
     }
-    if let Some(out) = &a.out {
-        write_json(out, &reports)?;
-        if !quiet {
-            println!("wrote {}", out.display());
-        }
+    if let (Some(out), false) = (&a.out, quiet) {
+        println!("wrote {}", out.display());
     }
     Ok(())
 }
@@ -671,11 +469,9 @@ fn run_twin(a: TwinArgs, quiet: bool) -> Result<()> {
         ..TwinSpec::default()
     };
     let r = twin::run_twin(&spec)?;
-    if !quiet {
-        print!("{}", twin::report(&r));
-    }
+    print!("{}", twin::report(&r));
     if let Some(out) = &a.out {
-        write_json(out, &r)?;
+        ensemble_job::write_json(out, &r)?;
         if !quiet {
             println!("wrote {}", out.display());
         }
@@ -683,20 +479,12 @@ fn run_twin(a: TwinArgs, quiet: bool) -> Result<()> {
     Ok(())
 }
 
-fn run_nc(a: NcArgs, quiet: bool) -> Result<()> {
-    let g: Geometry = a.geometry.parse().map_err(|_| {
-        Error::input(
-            "--geometry",
-            format!("unknown geometry '{}'", a.geometry),
-            "allowed: cylinder, slot, square",
-        )
-    })?;
+fn run_nc(a: NcArgs) -> Result<()> {
+    let g = a.geometry;
     let text = std::fs::read_to_string(&a.file).map_err(|e| Error::io(&a.file, e))?;
     let pts = nc::parse_points(&text, &a.file.display().to_string())?;
     let f = nc::fit_nc(g, &pts)?;
-    if !quiet {
-        print!("{}", nc::report(&f, &pts, g));
-    }
+    print!("{}", nc::report(&f, &pts, g));
     Ok(())
 }
 
@@ -709,8 +497,8 @@ fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
         a.unfinished,
         &a.out,
     )?;
+    print!("{}", o.study.report());
     if !quiet {
-        print!("{}", o.study.report());
         match &o.figure {
             Some((s, hs)) => println!("figure: seed {s}, heights {hs:?}"),
             None => println!("no figure: no seed has a snapshot at these heights"),
@@ -741,10 +529,10 @@ pub fn run_fit_replicates(
     let f = replicates::fit_replicates(law, &readings.series, cfg, &rs)?;
     if !quiet {
         print!("{}", crate::fit::report::data_header(readings));
-        print!("{}", replicates::report(&f));
     }
+    print!("{}", replicates::report(&f));
     if let Some(p) = out {
-        write_json(p, &f)?;
+        ensemble_job::write_json(p, &f)?;
         if !quiet {
             println!("wrote {}", p.display());
         }

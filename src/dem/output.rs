@@ -178,6 +178,21 @@ pub struct Checkpoint<D: WallGeometry> {
     pub wall_rows: Vec<String>,
     /// `readings.csv` rows (settled records).
     pub readings: Vec<String>,
+    /// What the run has cost so far, carried across resumes.
+    pub totals: RunTotals,
+}
+
+/// Cost and relaxation outcomes accumulated by a deposition up to a checkpoint, so that a
+/// resumed run reports the whole run's CPU time, wall time and settled fraction, not only
+/// the last process's. Checkpoints written before this field existed read as zero.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunTotals {
+    /// CPU seconds spent before this checkpoint (all processes).
+    pub cpu_seconds: f64,
+    /// Wall seconds spent before this checkpoint (all processes).
+    pub wall_seconds: f64,
+    /// One report per relaxation so far.
+    pub reports: Vec<crate::dem::protocols::RelaxReport>,
 }
 
 const MAGIC: &[u8; 7] = b"JNSDEM2";
@@ -295,6 +310,17 @@ impl<D: WallGeometry> Checkpoint<D> {
             b.u64(rows.len() as u64);
             rows.iter().for_each(|r| b.s(r));
         }
+        // trailer (absent in older checkpoints): run totals
+        let t = &self.totals;
+        b.f64(t.cpu_seconds);
+        b.f64(t.wall_seconds);
+        b.u64(t.reports.len() as u64);
+        for r in &t.reports {
+            b.u64(r.steps);
+            b.u64(r.converged as u64);
+            b.f64(r.ke_per_disk);
+            b.f64(r.max_force);
+        }
         b.0
     }
 
@@ -355,8 +381,26 @@ impl<D: WallGeometry> Checkpoint<D> {
                 rr.push(r.s()?);
             }
         }
+        let mut totals = RunTotals::default();
         if r.1 != bytes.len() {
-            return Err(corrupt("corrupt (trailing bytes)"));
+            totals.cpu_seconds = r.f64()?;
+            totals.wall_seconds = r.f64()?;
+            let n = r.len()?;
+            for _ in 0..n {
+                totals.reports.push(crate::dem::protocols::RelaxReport {
+                    steps: r.u64()?,
+                    converged: match r.u64()? {
+                        0 => false,
+                        1 => true,
+                        _ => return Err(corrupt("corrupt (relaxation flag)")),
+                    },
+                    ke_per_disk: r.f64()?,
+                    max_force: r.f64()?,
+                });
+            }
+            if r.1 != bytes.len() {
+                return Err(corrupt("corrupt (trailing bytes)"));
+            }
         }
         let [rows, wall_rows, readings] = rows;
         let mut it = v.into_iter();
@@ -394,6 +438,7 @@ impl<D: WallGeometry> Checkpoint<D> {
             rows,
             wall_rows,
             readings,
+            totals,
         })
     }
 
@@ -449,6 +494,16 @@ mod tests {
             rows: vec!["1,2".into(), "é,ü".into()],
             wall_rows: vec![],
             readings: vec!["a,b".into()],
+            totals: RunTotals {
+                cpu_seconds: 12.5,
+                wall_seconds: 20.25,
+                reports: vec![crate::dem::protocols::RelaxReport {
+                    steps: 900,
+                    converged: true,
+                    ke_per_disk: 1e-9,
+                    max_force: 0.5,
+                }],
+            },
         };
         assert!(
             !ck.state.pair_history.is_empty(),
@@ -457,6 +512,12 @@ mod tests {
         let bytes = ck.to_bytes();
         let back = Checkpoint::from_bytes(&bytes).unwrap();
         assert_eq!(back, ck);
+        // a checkpoint from before the run-totals trailer (2 f64, a count, 4 words per
+        // report) still resumes, with zero totals
+        let old = &bytes[..bytes.len() - 8 * (3 + 4)];
+        let back_old = Checkpoint::<crate::dem::dim::Two>::from_bytes(old).unwrap();
+        assert_eq!(back_old.totals, RunTotals::default());
+        assert_eq!(back_old.readings, ck.readings);
         // an engine restored from it continues exactly like the original
         let mut f = e.clone();
         f.restore(&back.state).unwrap();

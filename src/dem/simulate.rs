@@ -8,7 +8,7 @@
 
 use super::dim::{Three, Two};
 use super::engine::EngineN;
-use super::output::{self, Checkpoint, DumpWriter};
+use super::output::{self, Checkpoint, DumpWriter, RunTotals};
 use super::protocols::RelaxReport;
 use super::protocols::{self, add_one, deposit, fire, relax, run as runp, Guard, RelaxParams};
 use super::scene::{Dimension, ProtocolKind, Scene};
@@ -190,9 +190,7 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
     let mut eng = EngineN::<D>::from_scene(scene)?;
     eng.set_threads(opts.threads);
     let mut guard = Guard::from_scene(scene);
-    let t0 = Instant::now();
-    let cpu0 = cpu_seconds(opts.threads);
-    let mut st = RunState::default();
+    let mut st = RunState::start(opts.threads);
     let result = run_protocol(scene, opts, &out, &mut eng, &mut guard, &mut st);
     if let Err(e) = result {
         if matches!(e, Error::Input { .. }) {
@@ -211,8 +209,7 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
         }
         return Err(e);
     }
-    let wall = t0.elapsed().as_secs_f64();
-    let cpu = cpu_seconds(opts.threads) - cpu0;
+    let (cpu, wall) = st.spent();
     output::write_final(&eng, &out.join("final.csv"))?;
     let t = Instant::now();
     if scene.output.contacts {
@@ -276,10 +273,45 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
 }
 
 /// Protocol bookkeeping for the summary.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 struct RunState {
     reports: Vec<RelaxReport>,
     insertions: usize,
+    threads: usize,
+    t0: Instant,
+    cpu0: f64,
+    /// CPU and wall seconds of earlier processes (a resumed deposition).
+    prior: (f64, f64),
+}
+
+impl RunState {
+    fn start(threads: usize) -> RunState {
+        RunState {
+            reports: vec![],
+            insertions: 0,
+            threads,
+            t0: Instant::now(),
+            cpu0: cpu_seconds(threads),
+            prior: (0.0, 0.0),
+        }
+    }
+
+    /// CPU and wall seconds of the whole run so far, earlier processes included.
+    fn spent(&self) -> (f64, f64) {
+        (
+            self.prior.0 + cpu_seconds(self.threads) - self.cpu0,
+            self.prior.1 + self.t0.elapsed().as_secs_f64(),
+        )
+    }
+
+    fn totals(&self) -> RunTotals {
+        let (cpu_seconds, wall_seconds) = self.spent();
+        RunTotals {
+            cpu_seconds,
+            wall_seconds,
+            reports: self.reports.clone(),
+        }
+    }
 }
 
 fn run_protocol<D: WallGeometry>(
@@ -392,6 +424,8 @@ fn deposit_protocol<D: WallGeometry>(
         rows = ck.rows;
         wall_rows = ck.wall_rows;
         *readings.borrow_mut() = ck.readings;
+        st.prior = (ck.totals.cpu_seconds, ck.totals.wall_seconds);
+        st.reports = ck.totals.reports;
         if !quiet {
             eprintln!("resuming after insertion {start} (step {})", eng.step);
         }
@@ -455,6 +489,8 @@ fn deposit_protocol<D: WallGeometry>(
         }
         write_csvs(&rows, &wall_rows)?;
         snaps.after_record(e, rec)?;
+        st.reports.push(rec.relax);
+        st.insertions = rec.n;
         Checkpoint {
             scene_hash: hash,
             done: rec.n,
@@ -462,10 +498,9 @@ fn deposit_protocol<D: WallGeometry>(
             rows: rows.clone(),
             wall_rows: wall_rows.clone(),
             readings: readings.borrow().clone(),
+            totals: st.totals(),
         }
         .write(&ck_path)?;
-        st.reports.push(rec.relax);
-        st.insertions = rec.n;
         pb.set_position(rec.n as u64);
         Ok(())
     })?;

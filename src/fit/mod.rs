@@ -11,12 +11,14 @@
 //! - [`job`]: a whole fit from a configuration struct (what the CLI and the studies call);
 //! - [`synth`]: synthetic readings from a law;
 //! - [`ensemble`]: replicate runs (seeds), the binned seed-mean curve, its maximum, comparisons;
+//! - [`ensemble_job`]: whole ensemble jobs (summary, fits, comparison) from run folders;
 //! - [`replicates`]: replicate-aware fits (cluster bootstrap over seeds);
 //! - [`twin`]: the twin experiment that checks their coverage;
 //! - [`nc`]: the n_c(D) fit (Eq. S-ncd); [`stats`]: small-sample statistics.
 
 pub mod compare;
 pub mod ensemble;
+pub mod ensemble_job;
 pub mod fitter;
 pub mod job;
 pub mod loss;

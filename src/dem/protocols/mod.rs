@@ -107,7 +107,7 @@ impl RelaxParams {
 }
 
 /// Outcome of a relaxation.
-#[derive(Debug, Clone, Copy, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RelaxReport {
     /// Steps taken.
     pub steps: u64,
