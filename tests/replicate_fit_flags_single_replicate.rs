@@ -86,3 +86,37 @@ fn single_replicate_reports_unknown_between_seed_error() {
     assert!(f.get("excess", "D=4").unwrap().between.is_some());
     assert!(f.get("excess", "D=6").unwrap().between.is_none());
 }
+
+#[test]
+fn cluster_bootstrap_is_the_same_on_any_thread_count() {
+    let spec = TwinSpec {
+        seeds: 4,
+        ..TwinSpec::default()
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let s = synth_replicates(&spec, &mut rng).unwrap();
+    let fit = |threads| {
+        let rs = ReplicateSettings {
+            bootstrap: 24,
+            single_fits: false,
+            threads,
+            ..ReplicateSettings::default()
+        };
+        fit_replicates(LawKind::Reverse, &s, &cfg(4, &[]), &rs).unwrap()
+    };
+    let (one, three) = (fit(1), fit(3));
+    let between = |f: &janssen::fit::replicates::ReplicateFit| {
+        f.quantities
+            .iter()
+            .map(|q| {
+                let b = q.between.as_ref().expect("4 seeds: a between-seed error");
+                (q.name.clone(), q.value.to_bits(), b.se.to_bits(), b.boot_n)
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(between(&one), between(&three));
+    assert!(
+        between(&one).iter().all(|q| q.3 >= 20),
+        "most refits succeed"
+    );
+}

@@ -56,6 +56,7 @@ fn joint_fit_shares_parameters_and_keeps_k_per_diameter() {
         bootstrap: 60,
         seed: 2,
         single_fits: false,
+        ..ReplicateSettings::default()
     };
     let f = fit_replicates(LawKind::Reverse, &series, &cfg, &rs).unwrap();
     println!("{}", report(&f));

@@ -181,7 +181,7 @@ pub struct FitOpts {
 
 impl FitOpts {
     /// The library's fit specification (NAME=VALUE flags parsed).
-    fn spec(&self) -> Result<EnsembleFitSpec> {
+    fn spec(&self, quiet: bool) -> Result<EnsembleFitSpec> {
         let mut start = Params::default();
         for s in &self.set {
             let (n, v) = parse_assignment(s, "--set")?;
@@ -208,6 +208,7 @@ impl FitOpts {
             rtol: self.rtol,
             single_fits: !self.no_single,
             nc: self.nc.clone(),
+            progress: !quiet,
         })
     }
 }
@@ -345,8 +346,8 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Twin(a) => run_twin(a, quiet),
         Sub::Nc(a) => run_nc(a),
         Sub::Network(a) => run_network(a, quiet),
-        Sub::Mechanism(a) => run_mechanism(a),
-        Sub::Figures(a) => run_figures(a),
+        Sub::Mechanism(a) => run_mechanism(a, quiet),
+        Sub::Figures(a) => run_figures(a, quiet),
         Sub::Threshold(a) => run_threshold(a, quiet),
         Sub::Friction(a) => run_friction(a, quiet),
     }
@@ -385,7 +386,11 @@ fn split_names(v: &[String]) -> Vec<String> {
 
 fn summary(a: SummaryArgs, quiet: bool) -> Result<()> {
     let bins = parse_bins(&a.bins, a.min_records)?;
-    let spec = if a.no_fit { None } else { Some(a.fit.spec()?) };
+    let spec = if a.no_fit {
+        None
+    } else {
+        Some(a.fit.spec(quiet)?)
+    };
     let out = a.out.clone().unwrap_or_else(|| a.dir.join("summary.csv"));
     let s = ensemble_job::summarise(&a.dir, &bins, spec.as_ref(), &out, a.json.as_deref())?;
     if !quiet {
@@ -419,7 +424,7 @@ fn compare(a: CompareArgs, quiet: bool) -> Result<()> {
 }
 
 fn fit(a: EnsembleFitArgs, quiet: bool) -> Result<()> {
-    let spec = a.fit.spec()?;
+    let spec = a.fit.spec(quiet)?;
     let per_series = if a.joint {
         split_names(&a.per_series)
     } else {
@@ -525,6 +530,8 @@ pub fn run_fit_replicates(
         bootstrap: if bootstrap == 0 { 200 } else { bootstrap },
         seed,
         single_fits: true,
+        threads: 0,
+        progress: !quiet,
     };
     let f = replicates::fit_replicates(law, &readings.series, cfg, &rs)?;
     if !quiet {
@@ -540,7 +547,12 @@ pub fn run_fit_replicates(
     Ok(())
 }
 
-fn run_mechanism(a: MechanismArgs) -> Result<()> {
+fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
+    let say = |t: String| {
+        if !quiet {
+            println!("{t}");
+        }
+    };
     use crate::dem::studies::mechanism;
     let heights = crate::ranges::parse_list(&a.heights, "--heights", false)?;
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
@@ -557,7 +569,7 @@ fn run_mechanism(a: MechanismArgs) -> Result<()> {
         a.out.join("rotation_bins.csv"),
         mechanism::rotation_bins_rows(&adds).as_bytes(),
     )?;
-    println!("wrote rotation_by_diameter.csv, rotation_bins.csv (rotation vs translation)");
+    say("wrote rotation_by_diameter.csv, rotation_bins.csv (rotation vs translation)".into());
     let hmax = heights.iter().cloned().fold(0.0, f64::max);
     let nc = mechanism::nc_points(&a.dir, hmax)?;
     write_atomic(a.out.join("nc.csv"), nc.as_bytes())?;
@@ -565,27 +577,30 @@ fn run_mechanism(a: MechanismArgs) -> Result<()> {
         let params = crate::dem::studies::ensemble3d::fitted_params(f)?;
         let t = crate::dem::studies::band::fw_zones(&a.dir, &heights, &params, a.mu)?;
         write_atomic(a.out.join("fw_band.csv"), t.as_bytes())?;
-        println!("wrote {}", a.out.join("fw_band.csv").display());
+        say(format!("wrote {}", a.out.join("fw_band.csv").display()));
         print!("{t}");
     }
     if let Some(f) = &a.friction {
         let t = mechanism::fw_profile_mu(f, a.friction_diameter, &heights)?;
         write_atomic(a.out.join("fw_profile_mu.csv"), t.as_bytes())?;
-        println!("wrote {}", a.out.join("fw_profile_mu.csv").display());
+        say(format!(
+            "wrote {}",
+            a.out.join("fw_profile_mu.csv").display()
+        ));
     }
-    println!(
+    say(format!(
         "wrote {} ({} rows), rotation.csv, nc.csv",
         a.out.join("fw_profile.csv").display(),
         fw.lines()
             .filter(|l| !l.starts_with('#'))
             .count()
             .saturating_sub(1)
-    );
+    ));
     print!("{rot}");
     Ok(())
 }
 
-fn run_figures(a: FiguresArgs) -> Result<()> {
+fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
     let inputs = crate::dem::studies::ensemble3d::Inputs {
         dir: a.dir,
         lammps: a.lammps,
@@ -602,7 +617,9 @@ fn run_figures(a: FiguresArgs) -> Result<()> {
         ),
         None => println!("fewer than two diameters with a positive excess: no slope"),
     }
-    println!("wrote figures into {}", a.out.display());
+    if !quiet {
+        println!("wrote figures into {}", a.out.display());
+    }
     Ok(())
 }
 

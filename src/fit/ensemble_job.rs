@@ -42,6 +42,8 @@ pub struct EnsembleFitSpec {
     /// Measured wall contacts (diameter_sigma,n_c_per_sigma,n_c_se): fit a, b of n_c(D) to
     /// them first and hold them there.
     pub nc: Option<PathBuf>,
+    /// Show progress bars over the bootstrap refits (stderr).
+    pub progress: bool,
 }
 
 impl Default for EnsembleFitSpec {
@@ -57,6 +59,7 @@ impl Default for EnsembleFitSpec {
             rtol: 1e-8,
             single_fits: true,
             nc: None,
+            progress: false,
         }
     }
 }
@@ -110,6 +113,8 @@ impl EnsembleFitSpec {
             bootstrap: self.bootstrap,
             seed: self.seed,
             single_fits: self.single_fits,
+            threads: 0,
+            progress: self.progress,
         }
     }
 

@@ -50,6 +50,14 @@ pub struct ReplicateSettings {
     pub seed: u64,
     /// Also fit every seed alone (for the between-seed / single-fit error ratio).
     pub single_fits: bool,
+    /// Threads for the bootstrap refits (0: all cores). The draws come from one RNG in
+    /// order and the refits are collected in order, so the result is the same bytes
+    /// whatever the thread count.
+    #[serde(skip)]
+    pub threads: usize,
+    /// Show a progress bar over the bootstrap refits (stderr).
+    #[serde(skip)]
+    pub progress: bool,
 }
 
 impl Default for ReplicateSettings {
@@ -58,8 +66,37 @@ impl Default for ReplicateSettings {
             bootstrap: 200,
             seed: 1,
             single_fits: true,
+            threads: 0,
+            progress: false,
         }
     }
+}
+
+/// `f` over `items` on up to `threads` threads (0: all cores), results in input order.
+fn map_ordered<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(&T) -> R + Sync,
+) -> Vec<R> {
+    let threads = match threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    }
+    .clamp(1, items.len().max(1));
+    if threads == 1 {
+        return items.iter().map(&f).collect();
+    }
+    let chunk = items.len().div_ceil(threads);
+    std::thread::scope(|sc| {
+        let handles: Vec<_> = items
+            .chunks(chunk)
+            .map(|c| sc.spawn(|| c.iter().map(&f).collect::<Vec<R>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    })
 }
 
 /// A column and its replicates.
@@ -356,33 +393,63 @@ pub fn fit_replicates(
     let resample = sizes.iter().any(|&g| g >= 2) && rs.bootstrap > 0 && !theta.is_empty();
     if resample {
         let mut rng = ChaCha8Rng::seed_from_u64(rs.seed);
-        for _ in 0..rs.bootstrap {
+        // every draw first, from the one RNG in order; then the refits, in parallel
+        let draws: Vec<Vec<usize>> = (0..rs.bootstrap)
+            .map(|_| {
+                members
+                    .iter()
+                    .flat_map(|m| {
+                        (0..m.len())
+                            .map(|_| m[rng.gen_range(0..m.len())])
+                            .collect::<Vec<_>>()
+                    })
+                    .collect()
+            })
+            .collect();
+        let pb = if rs.progress {
+            indicatif::ProgressBar::new(draws.len() as u64).with_message("cluster bootstrap")
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        let refit = |flat: &Vec<usize>| -> Option<Vec<Option<f64>>> {
+            let mut at = 0;
             let drawn: Vec<Series> = members
                 .iter()
                 .map(|m| {
-                    let pick: Vec<usize> =
-                        (0..m.len()).map(|_| m[rng.gen_range(0..m.len())]).collect();
-                    pool(series, &pick)
+                    let pick = &flat[at..at + m.len()];
+                    at += m.len();
+                    pool(series, pick)
                 })
                 .collect();
             let prob = FitProblem::new(law.as_ref(), drawn, layout.clone(), cfg.loss, cfg.rtol);
-            match solvers::refine(&prob, &theta, cfg.solver.tol, cfg.solver.lm_iters) {
+            let out = match solvers::refine(&prob, &theta, cfg.solver.tol, cfg.solver.lm_iters) {
                 Ok((t, c, _, _)) if c.is_finite() => {
                     let mut t = t;
                     layout.project(&mut t);
-                    let vals: Vec<Option<f64>> = defs
-                        .iter()
-                        .map(|q| evaluate(q, &t, &layout, &pooled, cfg.rtol))
-                        .collect();
+                    Some(
+                        defs.iter()
+                            .map(|q| evaluate(q, &t, &layout, &pooled, cfg.rtol))
+                            .collect(),
+                    )
+                }
+                _ => None,
+            };
+            pb.inc(1);
+            out
+        };
+        for r in map_ordered(&draws, rs.threads, refit) {
+            match r {
+                Some(vals) => {
                     for (s, v) in samples.iter_mut().zip(vals) {
                         if let Some(v) = v.filter(|v| v.is_finite()) {
                             s.push(v);
                         }
                     }
                 }
-                _ => failed += 1,
+                None => failed += 1,
             }
         }
+        pb.finish_and_clear();
     }
 
     let total: usize = sizes.iter().sum();

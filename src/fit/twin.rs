@@ -375,6 +375,7 @@ pub fn run_twin(spec: &TwinSpec) -> Result<TwinResult> {
             bootstrap: spec.bootstrap,
             seed: spec.seed.wrapping_mul(1_000_003).wrapping_add(trial as u64),
             single_fits: false,
+            ..ReplicateSettings::default()
         };
         let Ok(fit) = fit_replicates(LawKind::Reverse, &series, &cfg, &rs) else {
             failed += 1;
