@@ -3,7 +3,7 @@
 
 use crate::continuum::{load_and_build, ModelSpec, Solver};
 use crate::error::Result;
-use crate::plot::xy::{Mark, Series, XyPlot};
+use crate::plot::xy::{Corner, Mark, Series, XyPlot};
 use std::path::Path;
 
 /// m_a/m vs h for each diameter of `diameters`, from the model file at `model`.
@@ -77,7 +77,7 @@ pub fn characteristic_heights(model: &Path, diameters: &[f64], out: &Path) -> Re
         Mark::LinePoints,
         2,
     ));
-    p.legend_upper = false;
+    p.legend = Corner::LowerRight;
     p.save(out)
 }
 

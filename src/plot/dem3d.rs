@@ -5,7 +5,7 @@
 //! `janssen ensemble summary` and `janssen ensemble mechanism` tables.
 
 use crate::error::Result;
-use crate::plot::xy::{Mark, Series, XyPlot};
+use crate::plot::xy::{Corner, Mark, Series, XyPlot};
 use std::path::Path;
 
 /// One diameter's binned curve: (bin centre, seed-mean m_a/m, s.e. over seeds), and seeds.
@@ -50,6 +50,8 @@ pub fn ratio_vs_height(
         );
     }
     p.h_lines.push((1.0, "m_a = m".into()));
+    // the curves fall steeply on the right and start near 1 on the left: the lower left is free
+    p.legend = Corner::LowerLeft;
     p.save(path)
 }
 
@@ -131,7 +133,7 @@ pub fn excess_vs_diameter(
     if dhi > 0.0 {
         p.x_range = Some((dlo / 1.15, dhi * 1.15));
     }
-    p.legend_upper = false;
+    p.legend = Corner::LowerRight;
     // plotters puts no ticks inside a decade of a log axis: mark each diameter instead
     for q in &pos {
         p.v_lines.push((q.0, format!("D = {}σ", q.0)));

@@ -2,7 +2,7 @@
 //! m_a = m line, and a residual panel (weighted residuals vs h).
 
 use super::style::{svg_string, SIZE};
-use super::xy::{Mark, Series, XyPlot};
+use super::xy::{Corner, Mark, Series, XyPlot};
 use crate::error::Result;
 use std::path::Path;
 
@@ -42,7 +42,7 @@ pub fn fit_figure_svg(
     let mut bottom = XyPlot::new("", x_label, residual_label);
     top.h_lines.push((1.0, "m_a = m".into()));
     bottom.h_lines.push((0.0, String::new()));
-    bottom.legend_upper = true;
+    bottom.legend = Corner::UpperRight;
     for (i, s) in series.iter().enumerate() {
         let pts: Vec<(f64, f64)> = s.data.iter().map(|d| (d.0, d.1)).collect();
         let err: Vec<f64> = s.data.iter().map(|d| d.2).collect();

@@ -10,7 +10,7 @@ use crate::dem::studies::mechanism::RunDir;
 use crate::dem::studies::network3d::{self, Segment, SnapshotNetwork};
 use crate::error::{Error, Result};
 use crate::plot::style::{e2s, render_svg, svg_string, FONT, SIZE};
-use crate::plot::xy::{Mark, Series, XyPlot};
+use crate::plot::xy::{Corner, Mark, Series, XyPlot};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -312,7 +312,7 @@ pub fn mobilisation_figure(fw_profile: &Path, heights: &[f64], path: &Path) -> R
             continue;
         }
         p.y_range = Some((0.0, 1.05));
-        p.legend_upper = false;
+        p.legend = Corner::LowerRight;
         p.h_lines.push((1.0, "Coulomb threshold".into()));
         plots.push(p);
     }

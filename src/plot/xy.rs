@@ -82,8 +82,33 @@ pub struct XyPlot {
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range (else from data).
     pub y_range: Option<(f64, f64)>,
-    /// Legend position: true = upper right, false = lower right.
-    pub legend_upper: bool,
+    /// Legend corner.
+    pub legend: Corner,
+}
+
+/// Where a legend sits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Corner {
+    /// Upper right (the default).
+    #[default]
+    UpperRight,
+    /// Lower right.
+    LowerRight,
+    /// Lower left.
+    LowerLeft,
+    /// Upper left.
+    UpperLeft,
+}
+
+impl Corner {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+        }
+    }
 }
 
 impl XyPlot {
@@ -93,7 +118,6 @@ impl XyPlot {
             title: title.into(),
             x_label: x_label.into(),
             y_label: y_label.into(),
-            legend_upper: true,
             ..Default::default()
         }
     }
@@ -302,16 +326,25 @@ impl XyPlot {
                     .map_err(e2s)?,
             };
             if !s.label.is_empty() {
-                let mark = s.mark;
-                anno.label(s.label.clone()).legend(
-                    move |(x, y)| -> DynElement<'static, SVGBackend, (i32, i32)> {
-                        match mark {
-                            Mark::Points => Circle::new((x + 10, y), 4, c.filled()).into_dyn(),
-                            _ => PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                                .into_dyn(),
-                        }
-                    },
-                );
+                let a = anno.label(s.label.clone());
+                match s.mark {
+                    Mark::Points => {
+                        a.legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+                    }
+                    // a dashed line in the plot is a dashed sample in the legend
+                    Mark::Dashed => {
+                        a.legend(move |(x, y)| {
+                            EmptyElement::at((x, y))
+                                + PathElement::new(vec![(0, 0), (8, 0)], c.stroke_width(2))
+                                + PathElement::new(vec![(12, 0), (20, 0)], c.stroke_width(2))
+                        });
+                    }
+                    Mark::Line | Mark::LinePoints => {
+                        a.legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
+                    }
+                }
             }
         }
         if self.series.iter().any(|s| !s.label.is_empty())
@@ -319,11 +352,7 @@ impl XyPlot {
         {
             chart
                 .configure_series_labels()
-                .position(if self.legend_upper {
-                    SeriesLabelPosition::UpperRight
-                } else {
-                    SeriesLabelPosition::LowerRight
-                })
+                .position(self.legend.position())
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(180, 180, 180))
                 .label_font((FONT, 15))
