@@ -259,7 +259,10 @@ impl XyPlot {
                 .map_err(e2s)?;
             if !label.is_empty() {
                 s.label(label.clone()).legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(90, 90, 90))
+                    let grey = RGBColor(90, 90, 90);
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (6, 0)], grey)
+                        + PathElement::new(vec![(10, 0), (16, 0)], grey)
                 });
             }
         }

@@ -387,7 +387,7 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
         }
         let c: Vec<BinnedCurve> = curves.into_iter().map(|c| c.1).collect();
         dem3d::ratio_vs_height(
-            "Simulated (3D DEM, D = 4σ): m_a/m vs fill height per friction μ (grain–grain = grain–wall), ± s.e. over seeds",
+            "Simulated (3D DEM, D = 4σ): m_a/m vs h per friction μ (grain–grain = wall), ± s.e. over seeds",
             &c,
             &[],
             &out.join("dem3d-friction-ratio-vs-height.svg"),
@@ -403,7 +403,12 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
         );
         let pts: Vec<(String, f64, f64)> = rows
             .iter()
-            .map(|r| (format!("KE/grain < {}", r[ck]), num(&r[cs]), num(&r[cx])))
+            .map(|r| {
+                let change = num(&r[cx]);
+                // the tightest threshold is the reference: its change is 0 by definition
+                let tag = if change == 0.0 { " (reference)" } else { "" };
+                (format!("KE/grain < {}{tag}", r[ck]), num(&r[cs]), change)
+            })
             .collect();
         let noise = rows
             .iter()
