@@ -50,8 +50,6 @@ pub fn ratio_vs_height(
         );
     }
     p.h_lines.push((1.0, "m_a = m".into()));
-    // the curves fall steeply on the right and start near 1 on the left: the lower left is free
-    p.legend = Corner::LowerLeft;
     p.save(path)
 }
 

@@ -89,8 +89,12 @@ pub struct XyPlot {
 /// Where a legend sits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Corner {
-    /// Upper right (the default).
+    /// The corner whose legend box covers the fewest data (points, line samples and error
+    /// bars), as matplotlib's `loc="best"`; ties go to upper right, upper left, lower right,
+    /// lower left in that order.
     #[default]
+    Best,
+    /// Upper right.
     UpperRight,
     /// Lower right.
     LowerRight,
@@ -103,7 +107,7 @@ pub enum Corner {
 impl Corner {
     fn position(self) -> SeriesLabelPosition {
         match self {
-            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::Best | Corner::UpperRight => SeriesLabelPosition::UpperRight,
             Corner::LowerRight => SeriesLabelPosition::LowerRight,
             Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
             Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
@@ -157,6 +161,76 @@ impl XyPlot {
             let pad = ((hi - lo) * 0.05).max(1e-12 * hi.abs().max(1.0));
             (lo - pad, hi + pad)
         }
+    }
+
+    /// The legend's corner: [`XyPlot::legend`], with [`Corner::Best`] resolved against the data
+    /// as drawn in `chart`.
+    fn legend_corner<X, Y>(&self, chart: &ChartContext<SVGBackend, Cartesian2d<X, Y>>) -> Corner
+    where
+        X: Ranged<ValueType = f64>,
+        Y: Ranged<ValueType = f64>,
+    {
+        if self.legend != Corner::Best {
+            return self.legend;
+        }
+        let rows = self.series.iter().filter(|s| !s.label.is_empty()).count()
+            + self.h_lines.iter().filter(|h| !h.1.is_empty()).count();
+        let chars = self
+            .series
+            .iter()
+            .map(|s| s.label.chars().count())
+            .chain(self.h_lines.iter().map(|h| h.1.chars().count()))
+            .max()
+            .unwrap_or(0);
+        // the legend's size in pixels at the 15 px label font (plotters' layout, roughly)
+        let (w, h) = (40 + 8 * chars as i32, 12 + 19 * rows as i32);
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        // every place a datum is drawn: points, error-bar ends, and samples along lines
+        let mut marks: Vec<(i32, i32)> = Vec::new();
+        for s in &self.series {
+            for (i, &(x, y)) in s.points.iter().enumerate() {
+                marks.push(chart.backend_coord(&(x, y)));
+                if let Some(e) = s
+                    .y_err
+                    .as_ref()
+                    .and_then(|e| e.get(i))
+                    .filter(|e| e.is_finite())
+                {
+                    marks.push(chart.backend_coord(&(x, y - e)));
+                    marks.push(chart.backend_coord(&(x, y + e)));
+                }
+            }
+            if s.mark != Mark::Points {
+                for w2 in s.points.windows(2) {
+                    let (a, b) = (chart.backend_coord(&w2[0]), chart.backend_coord(&w2[1]));
+                    for k in 1..10 {
+                        let t = k as f64 / 10.0;
+                        marks.push((
+                            a.0 + (t * (b.0 - a.0) as f64) as i32,
+                            a.1 + (t * (b.1 - a.1) as f64) as i32,
+                        ));
+                    }
+                }
+            }
+        }
+        let m = 10; // plotters' legend margin
+        let boxes = [
+            (Corner::UpperRight, px.end - m - w, py.start + m),
+            (Corner::UpperLeft, px.start + m, py.start + m),
+            (Corner::LowerRight, px.end - m - w, py.end - m - h),
+            (Corner::LowerLeft, px.start + m, py.end - m - h),
+        ];
+        let covered = |&(_, x0, y0): &(Corner, i32, i32)| {
+            marks
+                .iter()
+                .filter(|&&(x, y)| x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h)
+                .count()
+        };
+        boxes
+            .iter()
+            .min_by_key(|b| covered(b))
+            .map(|b| b.0)
+            .unwrap_or(Corner::UpperRight)
     }
 
     /// Renders to an SVG file (atomically).
@@ -350,12 +424,13 @@ impl XyPlot {
                 }
             }
         }
+        let corner = self.legend_corner(&chart);
         if self.series.iter().any(|s| !s.label.is_empty())
             || self.h_lines.iter().any(|h| !h.1.is_empty())
         {
             chart
                 .configure_series_labels()
-                .position(self.legend.position())
+                .position(corner.position())
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(180, 180, 180))
                 .label_font((FONT, 15))
