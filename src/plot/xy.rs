@@ -213,24 +213,7 @@ impl XyPlot {
                 }
             }
         }
-        let m = 10; // plotters' legend margin
-        let boxes = [
-            (Corner::UpperRight, px.end - m - w, py.start + m),
-            (Corner::UpperLeft, px.start + m, py.start + m),
-            (Corner::LowerRight, px.end - m - w, py.end - m - h),
-            (Corner::LowerLeft, px.start + m, py.end - m - h),
-        ];
-        let covered = |&(_, x0, y0): &(Corner, i32, i32)| {
-            marks
-                .iter()
-                .filter(|&&(x, y)| x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h)
-                .count()
-        };
-        boxes
-            .iter()
-            .min_by_key(|b| covered(b))
-            .map(|b| b.0)
-            .unwrap_or(Corner::UpperRight)
+        best_corner(&marks, (px, py), (w, h))
     }
 
     /// Renders to an SVG file (atomically).
@@ -441,6 +424,35 @@ impl XyPlot {
     }
 }
 
+/// The corner where a legend box of `size` (pixels) inside the plot area covers the fewest
+/// `marks` (pixel positions of drawn data); ties go to upper right, upper left, lower right,
+/// lower left.
+fn best_corner(
+    marks: &[(i32, i32)],
+    area: (std::ops::Range<i32>, std::ops::Range<i32>),
+    size: (i32, i32),
+) -> Corner {
+    let ((px, py), (w, h)) = (area, size);
+    let m = 10; // plotters' legend margin
+    let boxes = [
+        (Corner::UpperRight, px.end - m - w, py.start + m),
+        (Corner::UpperLeft, px.start + m, py.start + m),
+        (Corner::LowerRight, px.end - m - w, py.end - m - h),
+        (Corner::LowerLeft, px.start + m, py.end - m - h),
+    ];
+    let covered = |&(_, x0, y0): &(Corner, i32, i32)| {
+        marks
+            .iter()
+            .filter(|&&(x, y)| x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h)
+            .count()
+    };
+    boxes
+        .iter()
+        .min_by_key(|b| covered(b))
+        .map(|b| b.0)
+        .unwrap_or(Corner::UpperRight)
+}
+
 /// Tick label: powers of ten only on log axes ("1e-6", "100"), compact numbers on linear ones.
 pub fn tick(v: f64, log: bool) -> String {
     if log {
@@ -470,3 +482,25 @@ pub fn tick(v: f64, log: bool) -> String {
 
 /// Linear coordinate alias, for callers that build their own charts.
 pub type Lin = RangedCoordf64;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn best_corner_avoids_the_data() {
+        // a 400 × 300 px area from (100, 50); the legend box is 120 × 60 px
+        let area = (100..500, 50..350);
+        let size = (120, 60);
+        // nothing drawn: the first corner (upper right)
+        assert_eq!(best_corner(&[], area.clone(), size), Corner::UpperRight);
+        // a curve that falls from the upper left to the lower right, as Fig. 2a's drop:
+        // the upper right and lower left are free; the upper right wins the tie
+        let diag: Vec<(i32, i32)> = (0..=40).map(|k| (100 + 10 * k, 50 + 7 * k + 3)).collect();
+        assert_eq!(best_corner(&diag, area.clone(), size), Corner::UpperRight);
+        // data along the top and down the right edge: the lower left is the only free corner
+        let mut edge: Vec<(i32, i32)> = (0..=40).map(|k| (100 + 10 * k, 70)).collect();
+        edge.extend((0..=30).map(|k| (470, 50 + 10 * k)));
+        assert_eq!(best_corner(&edge, area, size), Corner::LowerLeft);
+    }
+}
