@@ -264,28 +264,19 @@ pub fn fit_dir(
     let ens = ensemble::load_dir(dir)?;
     let mut spec = spec.clone();
     let nc_report = spec.apply_nc(geometry_of(&ens))?;
-    let mut fits = Vec::new();
-    if joint {
-        let s: Vec<Series> = ens.iter().flat_map(series_of).collect();
-        let cfg = spec.config(per_series, s.len())?;
-        fits.push(replicates::fit_replicates(
-            LawKind::Reverse,
-            &s,
-            &cfg,
-            &spec.settings(),
-        )?);
+    // one fit of every diameter together, or one fit per diameter
+    let groups: Vec<(Vec<Series>, &[String])> = if joint {
+        vec![(ens.iter().flat_map(series_of).collect(), per_series)]
     } else {
-        for e in &ens {
-            let s = series_of(e);
-            let cfg = spec.config(&[], s.len())?;
-            fits.push(replicates::fit_replicates(
-                LawKind::Reverse,
-                &s,
-                &cfg,
-                &spec.settings(),
-            )?);
-        }
-    }
+        ens.iter().map(|e| (series_of(e), &[][..])).collect()
+    };
+    let fits = groups
+        .iter()
+        .map(|(s, per)| {
+            let cfg = spec.config(per, s.len())?;
+            replicates::fit_replicates(LawKind::Reverse, s, &cfg, &spec.settings())
+        })
+        .collect::<Result<Vec<_>>>()?;
     if let Some(p) = out {
         write_json(p, &fits)?;
     }
