@@ -61,12 +61,9 @@ pub enum Sub {
 pub struct ThresholdArgs {
     /// Folder with ke{KE}/seed{S}/ (threshold) or mu{μ}/seed{S}/ (friction) runs.
     pub dir: PathBuf,
-    /// Bins START:STOP:WIDTH in σ.
-    #[arg(long, default_value = "4:16:2")]
-    pub bins: String,
-    /// Fewest records a seed needs in a bin.
-    #[arg(long, default_value_t = 2)]
-    pub min_records: usize,
+    /// Height bins.
+    #[command(flatten)]
+    pub bins: BinArgs,
     /// Output folder (default DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -222,12 +219,9 @@ pub struct SummaryArgs {
     /// NAME_bins.csv and NAME_seeds.csv.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Bins START:STOP:WIDTH in σ (issue 10: 4:16:2).
-    #[arg(long, default_value = "4:16:2")]
-    pub bins: String,
-    /// Fewest records a seed needs in a bin.
-    #[arg(long, default_value_t = 2)]
-    pub min_records: usize,
+    /// Height bins.
+    #[command(flatten)]
+    pub bins: BinArgs,
     /// Binned maxima only: no fits (the height columns stay empty).
     #[arg(long)]
     pub no_fit: bool,
@@ -255,12 +249,9 @@ pub struct CompareArgs {
     /// Agreement threshold in combined standard errors.
     #[arg(long, default_value_t = 2.0)]
     pub z_max: f64,
-    /// Bins START:STOP:WIDTH in σ.
-    #[arg(long, default_value = "4:16:2")]
-    pub bins: String,
-    /// Fewest records a seed needs in a bin.
-    #[arg(long, default_value_t = 2)]
-    pub min_records: usize,
+    /// Height bins.
+    #[command(flatten)]
+    pub bins: BinArgs,
     /// Write the comparison CSV here.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -353,27 +344,48 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     }
 }
 
-fn parse_bins(text: &str, min_records: usize) -> Result<Bins> {
-    let v: Vec<f64> = text
-        .split(':')
-        .map(|p| p.trim().parse::<f64>())
-        .collect::<std::result::Result<_, _>>()
-        .map_err(|_| Error::input("--bins", format!("bad bins '{text}'"), "e.g. --bins 4:16:2"))?;
-    if v.len() != 3 {
-        return Err(Error::input(
-            "--bins",
-            format!("bad bins '{text}'"),
-            "START:STOP:WIDTH, e.g. --bins 4:16:2",
-        ));
+/// The height bins of the ensemble subcommands.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BinArgs {
+    /// Bins START:STOP:WIDTH in σ (issue 10: 4:16:2).
+    #[arg(
+        long = "bins",
+        value_name = "START:STOP:WIDTH",
+        default_value = "4:16:2"
+    )]
+    pub spec: String,
+    /// Fewest records a seed needs in a bin.
+    #[arg(long, default_value_t = 2)]
+    pub min_records: usize,
+}
+
+impl BinArgs {
+    /// The bins, validated.
+    fn bins(&self) -> Result<Bins> {
+        let text = &self.spec;
+        let v: Vec<f64> = text
+            .split(':')
+            .map(|p| p.trim().parse::<f64>())
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| {
+                Error::input("--bins", format!("bad bins '{text}'"), "e.g. --bins 4:16:2")
+            })?;
+        if v.len() != 3 {
+            return Err(Error::input(
+                "--bins",
+                format!("bad bins '{text}'"),
+                "START:STOP:WIDTH, e.g. --bins 4:16:2",
+            ));
+        }
+        let b = Bins {
+            start: v[0],
+            stop: v[1],
+            width: v[2],
+            min_records: self.min_records,
+        };
+        b.validate()?;
+        Ok(b)
     }
-    let b = Bins {
-        start: v[0],
-        stop: v[1],
-        width: v[2],
-        min_records,
-    };
-    b.validate()?;
-    Ok(b)
 }
 
 fn split_names(v: &[String]) -> Vec<String> {
@@ -385,7 +397,7 @@ fn split_names(v: &[String]) -> Vec<String> {
 }
 
 fn summary(a: SummaryArgs, quiet: bool) -> Result<()> {
-    let bins = parse_bins(&a.bins, a.min_records)?;
+    let bins = a.bins.bins()?;
     let spec = if a.no_fit {
         None
     } else {
@@ -406,7 +418,7 @@ fn summary(a: SummaryArgs, quiet: bool) -> Result<()> {
 }
 
 fn compare(a: CompareArgs, quiet: bool) -> Result<()> {
-    let bins = parse_bins(&a.bins, a.min_records)?;
+    let bins = a.bins.bins()?;
     let c = ensemble_job::compare_dirs(
         &a.a,
         a.b.as_deref(),
@@ -643,14 +655,14 @@ fn write_tables(
 
 fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
     use crate::dem::studies::threshold;
-    let bins = parse_bins(&a.bins, a.min_records)?;
+    let bins = a.bins.bins()?;
     let tables = threshold::tables(&threshold::load(&a.dir, &bins)?);
     write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
 }
 
 fn run_friction(a: ThresholdArgs, quiet: bool) -> Result<()> {
     use crate::dem::studies::friction;
-    let bins = parse_bins(&a.bins, a.min_records)?;
+    let bins = a.bins.bins()?;
     let tables = friction::tables(&friction::load(&a.dir, &bins)?);
     write_tables(&a, ["summary.csv", "summary_bins.csv"], tables, quiet)
 }
