@@ -75,6 +75,13 @@ pub struct DeckArgs {
     /// Cap on steps per insertion (protocol: 100000).
     #[arg(long, default_value_t = 100_000)]
     pub max_steps: u64,
+    /// Rolling resistance with this rolling friction coefficient μ_r (`pair_style granular`
+    /// … `rolling sds k_t γ_t/2 μ_r`; off by default, the paper's law has none).
+    #[arg(long)]
+    pub mu_r: Option<f64>,
+    /// Twisting resistance (`twisting marshall`; off by default).
+    #[arg(long)]
+    pub twisting: bool,
     /// Deck from a DEM scene file (2D slot or 3D cylinder): a run scene's initial state run for
     /// `protocol.steps` steps with the same law, walls, gravity, dt and fix order as `janssen
     /// simulate` (in.deck + scene.data); a deposit scene's sequential deposition with the
@@ -207,6 +214,8 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
         check_every: a.check_every,
         max_steps: a.max_steps,
         command,
+        mu_r: a.mu_r,
+        twisting: a.twisting,
     };
     let text = deck.render()?;
     out.write(text.as_bytes())?;

@@ -50,6 +50,18 @@ pub trait Dim: Copy + Clone + Debug + Default + Send + Sync + PartialEq + 'stati
     fn torque(del: Self::V, fs: Self::V, rinv: f64) -> Self::W;
     /// `t -= r · tor`.
     fn sub_torque(t: &mut Self::W, r: f64, tor: Self::W);
+    /// `t += w`.
+    fn add_w(t: &mut Self::W, w: Self::W);
+    /// `t -= w`.
+    fn sub_w(t: &mut Self::W, w: Self::W);
+    /// `ω_i − ω_j`.
+    fn wdiff(a: Self::W, b: Self::W) -> Self::W;
+    /// `w × v` (LAMMPS `pair granular` rolling velocity before the R_eff factor).
+    fn cross_wv(w: Self::W, v: Self::V) -> Self::V;
+    /// `w · v` (the twisting rate (ω_i − ω_j)·n).
+    fn w_dot_v(w: Self::W, v: Self::V) -> f64;
+    /// `m v` as an angular quantity (the twisting torque M n).
+    fn w_along(m: f64, v: Self::V) -> Self::W;
     /// `ω += c · τ` (half kick of the angular velocity).
     fn kick(w: &mut Self::W, c: f64, t: Self::W);
     /// |ω|².
@@ -115,6 +127,31 @@ impl Dim for Two {
     #[inline(always)]
     fn sub_torque(t: &mut f64, r: f64, tor: f64) {
         *t -= r * tor;
+    }
+    #[inline(always)]
+    fn add_w(t: &mut f64, w: f64) {
+        *t += w;
+    }
+    #[inline(always)]
+    fn sub_w(t: &mut f64, w: f64) {
+        *t -= w;
+    }
+    #[inline(always)]
+    fn wdiff(a: f64, b: f64) -> f64 {
+        a - b
+    }
+    #[inline(always)]
+    fn cross_wv(w: f64, v: [f64; 2]) -> [f64; 2] {
+        // the 3D form with ω = (0, 0, w), v_z = 0
+        [0.0 - w * v[1], w * v[0] - 0.0]
+    }
+    #[inline(always)]
+    fn w_dot_v(w: f64, v: [f64; 2]) -> f64 {
+        0.0 * v[0] + 0.0 * v[1] + w * 0.0
+    }
+    #[inline(always)]
+    fn w_along(m: f64, _v: [f64; 2]) -> f64 {
+        m * 0.0
     }
     #[inline(always)]
     fn kick(w: &mut f64, c: f64, t: f64) {
@@ -187,6 +224,38 @@ impl Dim for Three {
         t[0] -= r * tor[0];
         t[1] -= r * tor[1];
         t[2] -= r * tor[2];
+    }
+    #[inline(always)]
+    fn add_w(t: &mut [f64; 3], w: [f64; 3]) {
+        t[0] += w[0];
+        t[1] += w[1];
+        t[2] += w[2];
+    }
+    #[inline(always)]
+    fn sub_w(t: &mut [f64; 3], w: [f64; 3]) {
+        t[0] -= w[0];
+        t[1] -= w[1];
+        t[2] -= w[2];
+    }
+    #[inline(always)]
+    fn wdiff(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    }
+    #[inline(always)]
+    fn cross_wv(w: [f64; 3], v: [f64; 3]) -> [f64; 3] {
+        [
+            w[1] * v[2] - w[2] * v[1],
+            w[2] * v[0] - w[0] * v[2],
+            w[0] * v[1] - w[1] * v[0],
+        ]
+    }
+    #[inline(always)]
+    fn w_dot_v(w: [f64; 3], v: [f64; 3]) -> f64 {
+        w[0] * v[0] + w[1] * v[1] + w[2] * v[2]
+    }
+    #[inline(always)]
+    fn w_along(m: f64, v: [f64; 3]) -> [f64; 3] {
+        [m * v[0], m * v[1], m * v[2]]
     }
     #[inline(always)]
     fn kick(w: &mut [f64; 3], c: f64, t: [f64; 3]) {

@@ -14,6 +14,7 @@ pub mod accuracy;
 pub mod contact;
 pub mod dim;
 pub mod engine;
+pub mod granular;
 pub mod integrator;
 pub mod neighbours;
 pub mod normal;

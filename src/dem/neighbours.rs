@@ -32,6 +32,14 @@ pub struct NeighbourList<D: Dim> {
     pub touch: Vec<bool>,
     /// Whether the list carries history (friction on).
     pub history: bool,
+    /// Rolling history per entry (empty without rolling resistance).
+    pub roll: Vec<D::V>,
+    /// Twisting history per entry (empty without twisting resistance).
+    pub twist: Vec<f64>,
+    /// Whether the list carries rolling history.
+    pub rolling: bool,
+    /// Whether the list carries twisting history.
+    pub twisting: bool,
     /// Transposed rows: for grain p, the entries (i, p) with i < p, in increasing i (built only
     /// for the multi-threaded force sum).
     pub tstart: Vec<u32>,
@@ -59,6 +67,10 @@ impl<D: Dim> NeighbourList<D> {
             shear: vec![],
             touch: vec![],
             history,
+            roll: vec![],
+            twist: vec![],
+            rolling: false,
+            twisting: false,
             tstart: vec![],
             tentry: vec![],
             transpose: false,
@@ -113,6 +125,8 @@ impl<D: Dim> NeighbourList<D> {
         let old_nbr = std::mem::take(&mut self.nbr);
         let old_shear = std::mem::take(&mut self.shear);
         let old_touch = std::mem::take(&mut self.touch);
+        let old_roll = std::mem::take(&mut self.roll);
+        let old_twist = std::mem::take(&mut self.twist);
         let mut start = Vec::with_capacity(n + 1);
         let mut nbr: Vec<u32> = Vec::with_capacity(old_nbr.len().max(4 * n));
         start.push(0u32);
@@ -131,6 +145,8 @@ impl<D: Dim> NeighbourList<D> {
         if self.history {
             let mut shear = vec![D::V::default(); nbr.len()];
             let mut touch = vec![false; nbr.len()];
+            let mut roll = vec![D::V::default(); if self.rolling { nbr.len() } else { 0 }];
+            let mut twist = vec![0.0; if self.twisting { nbr.len() } else { 0 }];
             let old_rows = old_start.len().saturating_sub(1);
             for i in 0..n.min(old_rows) {
                 let (mut a, ae) = (old_start[i] as usize, old_start[i + 1] as usize);
@@ -143,6 +159,12 @@ impl<D: Dim> NeighbourList<D> {
                             if old_touch[a] {
                                 shear[b] = old_shear[a];
                                 touch[b] = true;
+                                if self.rolling {
+                                    roll[b] = old_roll[a];
+                                }
+                                if self.twisting {
+                                    twist[b] = old_twist[a];
+                                }
                             }
                             a += 1;
                             b += 1;
@@ -152,6 +174,8 @@ impl<D: Dim> NeighbourList<D> {
             }
             self.shear = shear;
             self.touch = touch;
+            self.roll = roll;
+            self.twist = twist;
         }
         let mut meff = Vec::with_capacity(nbr.len());
         for i in 0..n {
@@ -298,14 +322,50 @@ impl<D: Dim> NeighbourList<D> {
         out
     }
 
+    /// The rolling and twisting history of touching pairs, in the order of
+    /// [`NeighbourList::history_entries`] (each empty when that history is absent).
+    pub fn resistance_entries(&self) -> (Vec<D::V>, Vec<f64>) {
+        let (mut roll, mut twist) = (vec![], vec![]);
+        if !self.history {
+            return (roll, twist);
+        }
+        for (k, &t) in self.touch.iter().enumerate() {
+            if t {
+                if self.rolling {
+                    roll.push(self.roll[k]);
+                }
+                if self.twisting {
+                    twist.push(self.twist[k]);
+                }
+            }
+        }
+        (roll, twist)
+    }
+
     /// Restores history entries (after a build for the same positions). Entries whose pair
     /// is not in the list are an error (a checkpoint that does not belong to this state).
-    pub fn restore_history(&mut self, entries: &[(u32, u32, D::V)]) -> Result<(), String> {
+    /// `roll` and `twist` are aligned with `entries` (used when the list carries them).
+    pub fn restore_history(
+        &mut self,
+        entries: &[(u32, u32, D::V)],
+        roll: &[D::V],
+        twist: &[f64],
+    ) -> Result<(), String> {
         if !self.history {
             return Ok(());
         }
+        if (self.rolling && roll.len() != entries.len())
+            || (self.twisting && twist.len() != entries.len())
+        {
+            return Err(format!(
+                "{} pair histories but {} rolling and {} twisting ones",
+                entries.len(),
+                roll.len(),
+                twist.len()
+            ));
+        }
         let rows = self.start.len().saturating_sub(1);
-        for &(i, j, s) in entries {
+        for (e, &(i, j, s)) in entries.iter().enumerate() {
             if i as usize >= rows {
                 return Err(format!("history entry for grain {i} of {rows}"));
             }
@@ -317,6 +377,12 @@ impl<D: Dim> NeighbourList<D> {
                 Ok(k) => {
                     self.shear[a + k] = s;
                     self.touch[a + k] = true;
+                    if self.rolling {
+                        self.roll[a + k] = roll[e];
+                    }
+                    if self.twisting {
+                        self.twist[a + k] = twist[e];
+                    }
                 }
                 Err(_) => return Err(format!("history entry for pair ({i}, {j}) not in range")),
             }

@@ -196,6 +196,8 @@ pub struct RunTotals {
 }
 
 const MAGIC: &[u8; 7] = b"JNSDEM2";
+/// Marks the rolling/twisting history section after the run totals.
+const RESISTANCE_TAG: u64 = u64::from_le_bytes(*b"ROLLTWST");
 
 struct Buf(Vec<u8>);
 impl Buf {
@@ -321,6 +323,25 @@ impl<D: WallGeometry> Checkpoint<D> {
             b.f64(r.ke_per_disk);
             b.f64(r.max_force);
         }
+        // second trailer (only with rolling or twisting resistance): their histories
+        let vs = |b: &mut Buf, v: &[D::V]| {
+            b.u64(v.len() as u64);
+            v.iter()
+                .for_each(|h| h.as_ref().iter().for_each(|x| b.f64(*x)));
+        };
+        if !s.pair_roll.is_empty()
+            || !s.pair_twist.is_empty()
+            || s.wall_roll.iter().any(|h| !h.is_empty())
+            || s.wall_twist.iter().any(|h| !h.is_empty())
+        {
+            b.u64(RESISTANCE_TAG);
+            vs(&mut b, &s.pair_roll);
+            b.fs(&s.pair_twist);
+            vs(&mut b, &s.wall_roll[0]);
+            vs(&mut b, &s.wall_roll[1]);
+            b.fs(&s.wall_twist[0]);
+            b.fs(&s.wall_twist[1]);
+        }
         b.0
     }
 
@@ -398,6 +419,21 @@ impl<D: WallGeometry> Checkpoint<D> {
                     max_force: r.f64()?,
                 });
             }
+        }
+        let (mut pair_roll, mut pair_twist) = (vec![], vec![]);
+        let (mut wall_roll, mut wall_twist): ([Vec<D::V>; 2], [Vec<f64>; 2]) = Default::default();
+        if r.1 != bytes.len() {
+            if r.u64()? != RESISTANCE_TAG {
+                return Err(corrupt("corrupt (trailing bytes)"));
+            }
+            let vs = |r: &mut Rd| -> Result<Vec<D::V>> {
+                let n = r.len()?;
+                (0..n).map(|_| r.v::<D>()).collect()
+            };
+            pair_roll = vs(&mut r)?;
+            pair_twist = r.fs()?;
+            wall_roll = [vs(&mut r)?, vs(&mut r)?];
+            wall_twist = [r.fs()?, r.fs()?];
             if r.1 != bytes.len() {
                 return Err(corrupt("corrupt (trailing bytes)"));
             }
@@ -429,6 +465,10 @@ impl<D: WallGeometry> Checkpoint<D> {
             pair_history,
             side_history,
             floor_history,
+            pair_roll,
+            pair_twist,
+            wall_roll,
+            wall_twist,
         };
         state.validate()?;
         Ok(Checkpoint {

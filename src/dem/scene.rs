@@ -173,6 +173,41 @@ pub struct Material {
     /// Density [M/σ²] in 2D (areal), [M/σ³] in 3D; default 4/π in 2D and 6/π in 3D (a grain
     /// of diameter 1 has mass 1).
     pub density: f64,
+    /// Rolling stiffness k_r [Mg/σ] (`effects.rolling`); default k_t.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kr: Option<f64>,
+    /// Rolling damping γ_r [M√(g/σ)], a force per rolling speed (not scaled by the mass);
+    /// default γ_t/2, the tangential dashpot m_eff γ_t of two unit-mass grains.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma_r: Option<f64>,
+    /// Rolling friction coefficient μ_r: the rolling force is at most μ_r |F_n| (torque
+    /// R_eff μ_r |F_n|). Required with `effects.rolling`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mu_r: Option<f64>,
+    /// Twisting model (`effects.twisting`): `marshall` (default; from k_t, γ_t, μ and the
+    /// contact radius) or `sds` (k_tw, gamma_tw, mu_tw).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub twist_model: Option<TwistModel>,
+    /// `sds` twisting stiffness [Mgσ].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k_tw: Option<f64>,
+    /// `sds` twisting damping [Mσ²√(g/σ)].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma_tw: Option<f64>,
+    /// `sds` twisting friction coefficient [σ] (torque at most μ_tw |F_n|).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mu_tw: Option<f64>,
+}
+
+/// The twisting sub-model of LAMMPS `pair granular`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TwistModel {
+    /// `twisting marshall` (Marshall 2009): k = k_t a²/2, γ = γ_t m_eff a²/2, μ = 2/3 a μ.
+    #[default]
+    Marshall,
+    /// `twisting sds k_tw γ_tw μ_tw`.
+    Sds,
 }
 
 impl Default for Material {
@@ -185,6 +220,13 @@ impl Default for Material {
             mu: 0.2,
             mu_wall: None,
             density: 4.0 / std::f64::consts::PI,
+            kr: None,
+            gamma_r: None,
+            mu_r: None,
+            twist_model: None,
+            k_tw: None,
+            gamma_tw: None,
+            mu_tw: None,
         }
     }
 }
@@ -201,6 +243,14 @@ impl Material {
     /// μ_wall with its default.
     pub fn mu_wall(&self) -> f64 {
         self.mu_wall.unwrap_or(self.mu)
+    }
+    /// k_r with its default (k_t).
+    pub fn kr(&self) -> f64 {
+        self.kr.unwrap_or(self.kt())
+    }
+    /// γ_r with its default (γ_t/2).
+    pub fn gamma_r(&self) -> f64 {
+        self.gamma_r.unwrap_or(0.5 * self.gamma_t())
     }
     /// Mass of a disk of diameter `d`.
     pub fn mass(&self, d: f64) -> f64 {
@@ -232,6 +282,26 @@ pub struct Effects {
     pub rotation: bool,
     /// Velocity damping γ_n, γ_t (off: elastic contacts).
     pub damping: bool,
+    /// Rolling resistance (LAMMPS `pair granular … rolling sds k_r γ_r μ_r`, grains and
+    /// walls; 3D). Off by default: the paper's law has none. Switches the whole contact law to
+    /// LAMMPS's `pair_style granular` form (see [`crate::dem::granular`]).
+    #[serde(skip_serializing_if = "is_false")]
+    pub rolling: bool,
+    /// Twisting resistance (`twisting marshall`, or `sds` with `material.twist_model`; 3D).
+    /// Off by default; switches the law as `rolling` does.
+    #[serde(skip_serializing_if = "is_false")]
+    pub twisting: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+
+impl Effects {
+    /// Whether the contact law is LAMMPS's `pair_style granular` (rolling or twisting asked).
+    pub fn granular(&self) -> bool {
+        self.rolling || self.twisting
+    }
 }
 
 impl Default for Effects {
@@ -242,6 +312,8 @@ impl Default for Effects {
             wall_friction: true,
             rotation: true,
             damping: true,
+            rolling: false,
+            twisting: false,
         }
     }
 }
@@ -675,6 +747,7 @@ impl Scene {
             m.density,
             "default 4/π (2D, areal) or 6/π (3D): unit-diameter grains of mass 1",
         )?;
+        self.validate_resistance(&loc)?;
         let it = &self.integrator;
         pos("integrator.dt", it.dt, "default 1e-4")?;
         nonneg("integrator.skin", it.skin, "default 0.1 σ")?;
@@ -827,6 +900,130 @@ impl Scene {
                     it.dt, it.max_dt_fraction
                 ),
                 format!("use dt <= {limit:.4e}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Rolling and twisting resistance: 3D only, with friction and rotation, and their
+    /// parameters.
+    fn validate_resistance(&self, loc: &dyn Fn(&str) -> String) -> Result<()> {
+        let (e, m) = (&self.effects, &self.material);
+        let stray = [
+            ("material.kr", m.kr.is_some(), e.rolling),
+            ("material.gamma_r", m.gamma_r.is_some(), e.rolling),
+            ("material.mu_r", m.mu_r.is_some(), e.rolling),
+            ("material.twist_model", m.twist_model.is_some(), e.twisting),
+            ("material.k_tw", m.k_tw.is_some(), e.twisting),
+            ("material.gamma_tw", m.gamma_tw.is_some(), e.twisting),
+            ("material.mu_tw", m.mu_tw.is_some(), e.twisting),
+        ];
+        if let Some((key, _, _)) = stray.iter().find(|(_, set, on)| *set && !*on) {
+            let eff = if key.contains("_tw") || key.contains("twist") {
+                "effects.twisting"
+            } else {
+                "effects.rolling"
+            };
+            return Err(Error::input(
+                loc(key),
+                format!("{key} is set but {eff} is off"),
+                format!("set {eff} = true, or drop {key}"),
+            ));
+        }
+        if !e.granular() {
+            return Ok(());
+        }
+        let which = if e.rolling {
+            "effects.rolling"
+        } else {
+            "effects.twisting"
+        };
+        if self.dimension != Dimension::Three {
+            return Err(Error::input(
+                loc(which),
+                "rolling and twisting resistance exist only in 3D scenes",
+                "set dimension = 3 (spheres in a cylinder), or drop the key",
+            ));
+        }
+        if !(e.rotation && e.friction && e.wall_friction) {
+            return Err(Error::input(
+                loc(which),
+                "rolling and twisting resistance need effects.rotation, effects.friction and effects.wall_friction",
+                "switch those on (use material.mu_wall = 0 for frictionless walls)",
+            ));
+        }
+        let num = |key: &str, v: Option<f64>, strict: bool, hint: &str| -> Result<()> {
+            match v {
+                Some(x) if x.is_finite() && (x > 0.0 || (!strict && x == 0.0)) => Ok(()),
+                Some(x) => Err(Error::input(
+                    loc(key),
+                    format!(
+                        "{key} = {x} must be a finite number {}",
+                        if strict { "> 0" } else { ">= 0" }
+                    ),
+                    hint,
+                )),
+                None => Err(Error::input(
+                    loc(key),
+                    format!("{key} is required with {which}"),
+                    hint,
+                )),
+            }
+        };
+        if e.rolling {
+            num(
+                "material.mu_r",
+                m.mu_r,
+                false,
+                "rolling friction coefficient, e.g. 0.1",
+            )?;
+            num("material.kr", Some(m.kr()), true, "default k_t")?;
+            num(
+                "material.gamma_r",
+                Some(m.gamma_r()),
+                false,
+                "default gamma_t/2",
+            )?;
+        }
+        if e.twisting && m.twist_model == Some(TwistModel::Sds) {
+            num(
+                "material.k_tw",
+                m.k_tw,
+                true,
+                "twisting stiffness in Mgσ, e.g. 100",
+            )?;
+            num(
+                "material.gamma_tw",
+                m.gamma_tw,
+                false,
+                "twisting damping, e.g. 1",
+            )?;
+            num(
+                "material.mu_tw",
+                m.mu_tw,
+                false,
+                "twisting friction in σ, e.g. 0.05",
+            )?;
+        } else if e.twisting {
+            for (key, v) in [
+                ("material.k_tw", m.k_tw),
+                ("material.gamma_tw", m.gamma_tw),
+                ("material.mu_tw", m.mu_tw),
+            ] {
+                if v.is_some() {
+                    return Err(Error::input(
+                        loc(key),
+                        format!("{key} is used only by twist_model = \"sds\""),
+                        "set material.twist_model = \"sds\", or drop the key (marshall takes its values from the tangential law)",
+                    ));
+                }
+            }
+        }
+        if e.damping && self.material.gamma_n == 0.0 && self.material.gamma_t() != 0.0 {
+            return Err(Error::input(
+                loc("material.gamma_t"),
+                "pair granular scales the tangential dashpot by gamma_n: gamma_t > 0 needs gamma_n > 0",
+                "set gamma_n > 0, or gamma_t = 0",
             ));
         }
         Ok(())

@@ -79,6 +79,10 @@ pub trait WallGeometry: Dim {
     const WALL_NAMES: [&'static str; 3];
     /// Separation from the side wall(s) of a container of width (2D) or diameter (3D) `width`.
     fn side_del(p: &Self::V, width: f64, radius: f64) -> (Self::V, usize);
+    /// R_eff of a grain touching the side wall(s), as `fix wall/gran granular` takes it: the
+    /// grain radius for a plane; R r_w/(R + r_w) for the cylinder, r_w = −2 R_c inside
+    /// (+2 R_c outside).
+    fn side_reff(p: &Self::V, width: f64, radius: f64) -> f64;
     /// Separation from the floor at up = 0.
     fn floor_del(p: &Self::V) -> Self::V;
     /// Whether a grain within `reach` of a wall could touch it before the next list build.
@@ -93,6 +97,10 @@ impl WallGeometry for Two {
     fn side_del(p: &[f64; 2], width: f64, _radius: f64) -> ([f64; 2], usize) {
         let (dx, which) = side_gap(p[0], width);
         ([dx, 0.0], which)
+    }
+    #[inline(always)]
+    fn side_reff(_p: &[f64; 2], _width: f64, radius: f64) -> f64 {
+        radius
     }
     #[inline(always)]
     fn floor_del(p: &[f64; 2]) -> [f64; 2] {
@@ -111,6 +119,17 @@ impl WallGeometry for Three {
     #[inline(always)]
     fn side_del(p: &[f64; 3], width: f64, radius: f64) -> ([f64; 3], usize) {
         (cylinder_del(p[0], p[1], 0.5 * width, radius), SIDE)
+    }
+    #[inline(always)]
+    fn side_reff(p: &[f64; 3], width: f64, radius: f64) -> f64 {
+        let cylradius = 0.5 * width;
+        let delxy = (p[0] * p[0] + p[1] * p[1]).sqrt();
+        let rwall = if delxy < cylradius {
+            -2.0 * cylradius
+        } else {
+            2.0 * cylradius
+        };
+        radius * rwall / (radius + rwall)
     }
     #[inline(always)]
     fn floor_del(p: &[f64; 3]) -> [f64; 3] {

@@ -74,6 +74,11 @@ pub struct Deck3d {
     pub max_steps: u64,
     /// The command line that made the deck, written into its header.
     pub command: String,
+    /// Rolling friction coefficient μ_r (`--mu-r`): adds `rolling sds k_t γ_t/2 μ_r` (the
+    /// scene defaults of `effects.rolling`) and writes the law as `pair_style granular`.
+    pub mu_r: Option<f64>,
+    /// Twisting resistance `twisting marshall` (`--twisting`), also with `pair_style granular`.
+    pub twisting: bool,
 }
 
 impl Default for Deck3d {
@@ -90,6 +95,8 @@ impl Default for Deck3d {
             check_every: 1000,
             max_steps: 100_000,
             command: String::new(),
+            mu_r: None,
+            twisting: false,
         }
     }
 }
@@ -157,6 +164,15 @@ impl Deck3d {
                 "e.g. 1e-8 (the paper's protocol)",
             );
         }
+        if let Some(m) = self.mu_r {
+            if !(m.is_finite() && (0.0..=10.0).contains(&m)) {
+                return bad(
+                    "--mu-r",
+                    format!("rolling friction coefficient {m} is out of range"),
+                    "give 0 <= mu_r <= 10, e.g. --mu-r 0.1",
+                );
+            }
+        }
         if self.check_every == 0
             || self.max_steps == 0
             || !self.max_steps.is_multiple_of(self.check_every)
@@ -171,6 +187,20 @@ impl Deck3d {
             );
         }
         Ok(())
+    }
+
+    /// The contact law of the deck (grains and walls): PHYSICS.md §4 with μ, plus the rolling
+    /// and twisting resistance asked for.
+    pub fn law(&self) -> crate::lammps::rundeck::Law {
+        use crate::dem::granular::{RollParams, TwistParams};
+        let mut law = crate::lammps::rundeck::Law::silbert(self.mu);
+        law.rolling = self.mu_r.map(|mu| RollParams {
+            k: law.kt,
+            gamma: 0.5 * law.gamma_t,
+            mu,
+        });
+        law.twisting = self.twisting.then_some(TwistParams::Marshall);
+        law
     }
 
     /// Radius of the disc in which grain centres are inserted: D/2 − 1/2.
@@ -200,7 +230,7 @@ impl Deck3d {
         let gn = fmt_num(GAMMA_N);
         let gt = fmt_num(GAMMA_N / 2.0);
         let mu = fmt_num(self.mu);
-        let law = format!("{kn} {kt} {gn} {gt} {mu} 1");
+        let full = self.law();
         let half = fmt_num(r + 1.0);
         let zhi = fmt_num(self.height + 3.0 + self.drop_height + self.chunk as f64);
         let seed = self.seed;
@@ -227,9 +257,16 @@ impl Deck3d {
             fmt_num(r),
             fmt_num(self.height)
         ));
-        w(&format!(
-            "# contact law (grain-grain and grain-wall): gran/hooke/history kn={kn} kt={kt} (2/7 kn) gamma_n={gn} gamma_t={gt} mu={mu} dampflag=1"
-        ));
+        if full.granular() {
+            w(&format!(
+                "# contact law (grain-grain and grain-wall): {}",
+                full.pair_lines().replace('\n', "; ")
+            ));
+        } else {
+            w(&format!(
+                "# contact law (grain-grain and grain-wall): gran/hooke/history kn={kn} kt={kt} (2/7 kn) gamma_n={gn} gamma_t={gt} mu={mu} dampflag=1"
+            ));
+        }
         w(&format!(
             "# protocol: insert {} grain(s) at rest, centre uniform in the disc r <= {rins}, bottom at pile top + {}; run until KE per grain (trans + rot) < {} (checked every {} steps), at most {} steps; one record per insertion",
             self.chunk,
@@ -260,20 +297,14 @@ impl Deck3d {
             "region box block -{half} {half} -{half} {half} -1 {zhi} units box"
         ));
         w("create_box 1 box");
-        w(&format!("pair_style gran/hooke/history {law}"));
-        w("pair_coeff * *");
+        w(&full.pair_lines());
         w("neighbor 0.2 bin");
         w("neigh_modify delay 0 every 1 check yes");
         w(&format!("timestep {}", fmt_num(DT)));
         w("fix integ all nve/sphere");
         w("fix grav all gravity 1.0 vector 0 0 -1");
-        w(&format!(
-            "fix side all wall/gran hooke/history {law} zcylinder {} contacts",
-            fmt_num(r)
-        ));
-        w(&format!(
-            "fix floor all wall/gran hooke/history {law} zplane 0.0 NULL contacts"
-        ));
+        w(&full.wall_fix("side", &format!("zcylinder {} contacts", fmt_num(r))));
+        w(&full.wall_fix("floor", "zplane 0.0 NULL contacts"));
         w("compute base all reduce sum f_floor[4]");
         w("compute wallz all reduce sum f_side[4]");
         w("compute ket all ke");
@@ -425,5 +456,19 @@ mod tests {
         let t = d.render().unwrap();
         assert_eq!(t.matches("create_atoms 1 single").count(), 3);
         assert!(t.contains("$(v_top+2.5:%.12f)"));
+    }
+
+    #[test]
+    fn rolling_and_twisting_write_pair_granular() {
+        let t = Deck3d {
+            mu_r: Some(0.1),
+            twisting: true,
+            ..Deck3d::default()
+        }
+        .render()
+        .unwrap();
+        assert!(t.contains("pair_style granular\npair_coeff * * hooke 200000 50 damping mass_velocity tangential linear_history 57142.857142857145 0.5 0.2 rolling sds 57142.857142857145 12.5 0.1 twisting marshall\n"));
+        assert!(t.contains("fix side all wall/gran granular hooke 200000 50"));
+        assert!(!t.contains("gran/hooke/history"));
     }
 }

@@ -245,10 +245,19 @@ impl DepositDeck {
                 fmt_num(size)
             ));
         }
-        l(&format!(
-            "# law: gran/hooke/history {law_p} (grain-grain), {law_w} (walls); dt = {}",
-            fmt_num(self.dt)
-        ));
+        if self.law.granular() {
+            l(&format!(
+                "# law: {} (grain-grain); walls: the same with mu_wall = {}; dt = {}",
+                self.law.pair_lines().replace('\n', "; "),
+                self.law.mu_wall,
+                fmt_num(self.dt)
+            ));
+        } else {
+            l(&format!(
+                "# law: gran/hooke/history {law_p} (grain-grain), {law_w} (walls); dt = {}",
+                fmt_num(self.dt)
+            ));
+        }
         l(&format!(
             "# protocol: insert {grains} at the engine's insertion positions, bottom {} above the pile top (max centre + {}), speed {} down; run until KE per grain (trans + rot) < {:e} (checked every {} steps, at most {}){}",
             fmt_num(self.drop_height),
@@ -312,8 +321,7 @@ impl DepositDeck {
             ));
         }
         l("create_box 1 box");
-        l(&format!("pair_style gran/hooke/history {law_p}"));
-        l("pair_coeff * *");
+        l(&self.law.pair_lines());
         l(&format!("neighbor {} bin", fmt_num(self.skin)));
         l("neigh_modify delay 0 every 1 check yes");
         l(&format!("timestep {}", fmt_num(self.dt)));
@@ -323,13 +331,11 @@ impl DepositDeck {
                 "fix grav all gravity {} vector 0 0 -1",
                 fmt_num(self.gravity)
             ));
-            l(&format!(
-                "fix side all wall/gran hooke/history {law_w} zcylinder {} contacts",
-                fmt_num(0.5 * size)
+            l(&self.law.wall_fix(
+                "side",
+                &format!("zcylinder {} contacts", fmt_num(0.5 * size)),
             ));
-            l(&format!(
-                "fix floor all wall/gran hooke/history {law_w} zplane 0.0 NULL contacts"
-            ));
+            l(&self.law.wall_fix("floor", "zplane 0.0 NULL contacts"));
             if self.column_decomposition {
                 l(&format!(
                     "fix bal all balance {} 1.0 shift z 20 1.0",
@@ -344,13 +350,10 @@ impl DepositDeck {
                 "fix grav all gravity {} vector 0 -1 0",
                 fmt_num(self.gravity)
             ));
-            l(&format!(
-                "fix side all wall/gran hooke/history {law_w} xplane 0.0 {} contacts",
-                fmt_num(size)
-            ));
-            l(&format!(
-                "fix floor all wall/gran hooke/history {law_w} yplane 0.0 NULL contacts"
-            ));
+            l(&self
+                .law
+                .wall_fix("side", &format!("xplane 0.0 {} contacts", fmt_num(size))));
+            l(&self.law.wall_fix("floor", "yplane 0.0 NULL contacts"));
             l("fix 2d all enforce2d");
             l("compute base all reduce sum f_floor[3]");
             l("compute wallz all reduce sum f_side[3]");

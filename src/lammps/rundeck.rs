@@ -12,6 +12,7 @@
 //! `id x y z vx vy vz omegax omegay omegaz`.
 
 use crate::dem::engine::EngineN;
+use crate::dem::granular::{RollParams, TwistParams};
 use crate::dem::walls::WallGeometry;
 use crate::dem::Scene;
 use crate::error::{Error, Result};
@@ -71,6 +72,11 @@ pub struct Law {
     pub gamma_t_wall: f64,
     /// Grain–wall friction coefficient.
     pub mu_wall: f64,
+    /// Rolling resistance (`rolling sds k_r γ_r μ_r`); with it, or twisting, the law is
+    /// written as `pair_style granular`.
+    pub rolling: Option<RollParams>,
+    /// Twisting resistance (`twisting marshall` or `twisting sds …`).
+    pub twisting: Option<TwistParams>,
 }
 
 impl Law {
@@ -87,6 +93,8 @@ impl Law {
             kt_wall: kn * 2.0 / 7.0,
             gamma_t_wall: 25.0,
             mu_wall: mu,
+            rolling: None,
+            twisting: None,
         }
     }
 
@@ -104,6 +112,73 @@ impl Law {
             kt_wall: tw.kt,
             gamma_t_wall: tw.gamma_t,
             mu_wall: if fl.wall_friction { tw.mu } else { 0.0 },
+            rolling: e.granular.filter(|_| fl.rolling).map(|g| g.pair.roll),
+            twisting: e.granular.filter(|_| fl.twisting).map(|g| g.pair.twist),
+        }
+    }
+
+    /// Whether the law is written as `pair_style granular` (rolling or twisting on).
+    pub fn granular(&self) -> bool {
+        self.rolling.is_some() || self.twisting.is_some()
+    }
+
+    /// The `pair granular` sub-models of one contact type: `hooke k_n γ_n damping
+    /// mass_velocity tangential linear_history k_t x_γt μ [rolling sds …] [twisting …]`, with
+    /// x_γt = γ_t/γ_n (the engine computes the same quotient).
+    fn granular_args(&self, kt: f64, gamma_t: f64, mu: f64) -> String {
+        let xgt = if self.gamma_n > 0.0 {
+            gamma_t / self.gamma_n
+        } else {
+            0.0
+        };
+        let mut a = format!(
+            "hooke {} {} damping mass_velocity tangential linear_history {} {} {}",
+            self.kn, self.gamma_n, kt, xgt, mu
+        );
+        if let Some(r) = self.rolling {
+            let _ = write!(a, " rolling sds {} {} {}", r.k, r.gamma, r.mu);
+        }
+        match self.twisting {
+            Some(TwistParams::Marshall) => a.push_str(" twisting marshall"),
+            Some(TwistParams::Sds { k, gamma, mu }) => {
+                let _ = write!(a, " twisting sds {k} {gamma} {mu}");
+            }
+            None => {}
+        }
+        a
+    }
+
+    /// The `pair_style` and `pair_coeff` lines of this law (every deck writes them through
+    /// here): `gran/hooke/history kn kt γn γt μ 1` + `pair_coeff * *`, or, with rolling or
+    /// twisting resistance, `pair_style granular` + `pair_coeff * * hooke …`.
+    pub fn pair_lines(&self) -> String {
+        if self.granular() {
+            format!(
+                "pair_style granular\npair_coeff * * {}",
+                self.granular_args(self.kt, self.gamma_t, self.mu)
+            )
+        } else {
+            format!(
+                "pair_style gran/hooke/history {}\npair_coeff * *",
+                self.pair_args()
+            )
+        }
+    }
+
+    /// One wall fix of this law: `fix {id} all wall/gran hooke/history … {wall}` or `fix {id}
+    /// all wall/gran granular … {wall}` (`wall` = `zcylinder R`, `zplane 0.0 NULL`, … with any
+    /// trailing keywords such as `contacts`).
+    pub fn wall_fix(&self, id: &str, wall: &str) -> String {
+        if self.granular() {
+            format!(
+                "fix {id} all wall/gran granular {} {wall}",
+                self.granular_args(self.kt_wall, self.gamma_t_wall, self.mu_wall)
+            )
+        } else {
+            format!(
+                "fix {id} all wall/gran hooke/history {} {wall}",
+                self.wall_args()
+            )
         }
     }
 
@@ -429,11 +504,7 @@ pub fn deck_text(s: &RunState, opts: &DeckOptions, header: &str) -> String {
         "neighbor {} bin\nneigh_modify delay 0 every 1 check yes",
         opts.skin
     );
-    let _ = writeln!(
-        d,
-        "pair_style gran/hooke/history {}\npair_coeff * *",
-        s.law.pair_args()
-    );
+    let _ = writeln!(d, "{}", s.law.pair_lines());
     if three && opts.column_decomposition {
         // after the pair style, so that the balancer knows the ghost cutoff
         let _ = writeln!(d, "balance 1.0 shift z 20 1.0");
@@ -449,11 +520,7 @@ pub fn deck_text(s: &RunState, opts: &DeckOptions, header: &str) -> String {
         let _ = writeln!(d, "fix grav all gravity {g} vector {v}");
     }
     let wall = |d: &mut String, id: &str, style: &str| {
-        let _ = writeln!(
-            d,
-            "fix {id} all wall/gran hooke/history {} {style}",
-            s.law.wall_args()
-        );
+        let _ = writeln!(d, "{}", s.law.wall_fix(id, style));
     };
     match s.geometry {
         Geometry::Slot {

@@ -321,6 +321,9 @@ impl<D: WallGeometry> EngineN<D> {
     /// Every contact of the current state with its forces and history, from the same geometry
     /// and kernel as the force loop (history not updated).
     pub fn contacts(&self) -> Vec<ContactRecord<D>> {
+        if self.flags.granular() {
+            return self.granular_contacts();
+        }
         let mut out = vec![];
         let fl = self.flags;
         let n = self.n();
@@ -383,6 +386,9 @@ impl<D: WallGeometry> EngineN<D> {
 
     /// The wall contacts of grain i (as [`EngineN::contacts`]).
     pub fn wall_contacts_of(&self, i: usize) -> Vec<ContactRecord<D>> {
+        if self.flags.granular() {
+            return self.granular_wall_contacts_of(i);
+        }
         let fl = self.flags;
         let w = self.walls;
         let radi = self.radius[i];

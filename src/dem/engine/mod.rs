@@ -11,6 +11,7 @@
 //! - [`packing`]: generated packings and particle files.
 
 mod forces;
+mod granular;
 mod packing;
 mod parallel;
 mod snapshot;
@@ -20,6 +21,7 @@ pub use snapshot::Snapshot;
 
 use super::contact::NormalParams;
 use super::dim::{Dim, Three, Two};
+use super::granular::{GranularParams, RollParams, TwistParams};
 use super::integrator;
 use super::neighbours::{Mode, NeighbourList};
 use super::scene::Scene;
@@ -59,6 +61,10 @@ pub enum Term {
     SideWalls,
     /// Floor at up = 0.
     Floor,
+    /// Rolling resistance (`pair granular … rolling sds`), grains and walls.
+    RollingResistance,
+    /// Twisting resistance (`twisting marshall` or `sds`), grains and walls.
+    TwistingResistance,
 }
 
 /// Which terms exist (from `[effects]` and `[container]`).
@@ -74,6 +80,27 @@ pub struct Flags {
     pub rotation: bool,
     /// Damping.
     pub damping: bool,
+    /// Rolling resistance (the `pair granular` law).
+    pub rolling: bool,
+    /// Twisting resistance (the `pair granular` law).
+    pub twisting: bool,
+}
+
+impl Flags {
+    /// Whether the contact law is LAMMPS's `pair granular` ([`crate::dem::granular`]).
+    pub fn granular(&self) -> bool {
+        self.rolling || self.twisting
+    }
+}
+
+/// The `pair granular` law of an engine with rolling or twisting resistance: grain–grain and
+/// grain–wall parameters (they differ in μ only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GranularLaw {
+    /// `pair_coeff * * …`.
+    pub pair: GranularParams,
+    /// `fix wall/gran granular …`.
+    pub wall: GranularParams,
 }
 
 /// Wall-clock seconds spent per stage.
@@ -143,6 +170,12 @@ pub struct EngineN<D: WallGeometry> {
     pub list: NeighbourList<D>,
     pub(crate) side_hist: Vec<D::V>,
     pub(crate) floor_hist: Vec<D::V>,
+    /// The `pair granular` law (only with rolling or twisting resistance).
+    pub granular: Option<GranularLaw>,
+    /// Side-wall and floor rolling history per grain (empty without rolling resistance).
+    pub wall_roll: [Vec<D::V>; 2],
+    /// Side-wall and floor twisting history per grain (empty without twisting resistance).
+    pub wall_twist: [Vec<f64>; 2],
     /// Grains within R + skin of a wall at the last list build (the only ones that can touch
     /// one before the next build), in increasing order.
     wall_cand: Vec<u32>,
@@ -208,9 +241,42 @@ impl<D: WallGeometry> EngineN<D> {
             wall_friction: e.wall_friction,
             rotation: e.rotation,
             damping: e.damping,
+            rolling: e.rolling,
+            twisting: e.twisting,
         };
         let damp = |g: f64| if e.damping { g } else { 0.0 };
         let dt = scene.integrator.dt;
+        let granular = e.granular().then(|| {
+            let (gn, gt) = (damp(m.gamma_n), damp(m.gamma_t()));
+            let pair = GranularParams {
+                kn: m.kn,
+                gamma_n: gn,
+                kt: m.kt(),
+                xgt: if gn > 0.0 { gt / gn } else { 0.0 },
+                mu: m.mu,
+                dt,
+                roll: RollParams {
+                    k: m.kr(),
+                    gamma: m.gamma_r(),
+                    mu: m.mu_r.unwrap_or(0.0),
+                },
+                twist: match m.twist_model.unwrap_or_default() {
+                    super::scene::TwistModel::Marshall => TwistParams::Marshall,
+                    super::scene::TwistModel::Sds => TwistParams::Sds {
+                        k: m.k_tw.unwrap_or(0.0),
+                        gamma: m.gamma_tw.unwrap_or(0.0),
+                        mu: m.mu_tw.unwrap_or(0.0),
+                    },
+                },
+            };
+            GranularLaw {
+                pair,
+                wall: GranularParams {
+                    mu: m.mu_wall(),
+                    ..pair
+                },
+            }
+        });
         let mut eng = EngineN {
             x: vec![],
             y: vec![],
@@ -252,9 +318,17 @@ impl<D: WallGeometry> EngineN<D> {
                 width: scene.container.size(),
                 bottom: scene.container.bottom,
             },
-            list: NeighbourList::new(mode, e.friction),
+            list: {
+                let mut l = NeighbourList::new(mode, e.friction);
+                l.rolling = e.rolling;
+                l.twisting = e.twisting;
+                l
+            },
             side_hist: vec![],
             floor_hist: vec![],
+            granular,
+            wall_roll: [vec![], vec![]],
+            wall_twist: [vec![], vec![]],
             wall_cand: vec![],
             wall_totals: Default::default(),
             wall_parts: vec![],
@@ -302,7 +376,18 @@ impl<D: WallGeometry> EngineN<D> {
         if self.walls.bottom {
             t.push(Term::Floor);
         }
+        if self.flags.rolling {
+            t.push(Term::RollingResistance);
+        }
+        if self.flags.twisting {
+            t.push(Term::TwistingResistance);
+        }
         t
+    }
+
+    /// Whether rolling and twisting histories exist (pairs and walls).
+    pub fn has_resistance_history(&self) -> (bool, bool) {
+        (self.list.rolling, self.list.twisting)
     }
 
     /// Whether a pair shear-history store exists.
@@ -409,6 +494,14 @@ impl<D: WallGeometry> EngineN<D> {
             self.side_hist.push(D::V::default());
             self.floor_hist.push(D::V::default());
         }
+        if self.flags.rolling {
+            self.wall_roll
+                .iter_mut()
+                .for_each(|h| h.push(D::V::default()));
+        }
+        if self.flags.twisting {
+            self.wall_twist.iter_mut().for_each(|h| h.push(0.0));
+        }
         self.list.invalidate();
         self.forces_ready = false;
     }
@@ -418,6 +511,10 @@ impl<D: WallGeometry> EngineN<D> {
         self.dt = dt;
         self.tangential.dt = dt;
         self.tangential_wall.dt = dt;
+        if let Some(g) = &mut self.granular {
+            g.pair.dt = dt;
+            g.wall.dt = dt;
+        }
         for i in 0..self.n() {
             self.cfm[i] = integrator::dtfm(dt, self.mass[i]);
             if self.flags.rotation {
@@ -455,6 +552,14 @@ impl<D: WallGeometry> EngineN<D> {
                 // cannot touch a wall before the next build; its history is already zero
                 self.side_hist[i] = D::V::default();
                 self.floor_hist[i] = D::V::default();
+                if self.flags.rolling {
+                    self.wall_roll
+                        .iter_mut()
+                        .for_each(|h| h[i] = D::V::default());
+                }
+                if self.flags.twisting {
+                    self.wall_twist.iter_mut().for_each(|h| h[i] = 0.0);
+                }
             }
         }
     }
@@ -559,7 +664,12 @@ impl<D: WallGeometry> EngineN<D> {
 
     /// Runs `n` steps without checks (on [`EngineN::threads`] threads).
     pub fn run(&mut self, n: u64) {
-        if self.threads > 1 && n > 1 && self.n() >= MIN_GRAINS_PER_THREAD * self.threads {
+        // the pair-granular law (rolling/twisting resistance) runs serially for now
+        if self.threads > 1
+            && n > 1
+            && self.n() >= MIN_GRAINS_PER_THREAD * self.threads
+            && !self.flags.granular()
+        {
             if !self.forces_ready {
                 self.setup();
             }
@@ -574,6 +684,14 @@ impl<D: WallGeometry> EngineN<D> {
     /// Evaluates all forces and torques (pair, gravity, walls) at the current state.
     /// `update` = false leaves every shear history unchanged (LAMMPS setup).
     pub fn compute_forces(&mut self, update: bool) {
+        if self.flags.granular() {
+            match (self.flags.rolling, self.flags.twisting) {
+                (true, true) => self.forces_granular::<true, true>(update),
+                (true, false) => self.forces_granular::<true, false>(update),
+                _ => self.forces_granular::<false, true>(update),
+            }
+            return;
+        }
         dispatch!(self, forces_impl, update)
     }
 

@@ -42,6 +42,16 @@ pub struct Snapshot<D: WallGeometry> {
     pub side_history: Vec<D::V>,
     /// Floor shear history per grain.
     pub floor_history: Vec<D::V>,
+    /// Rolling history of the touching pairs, aligned with `pair_history` (empty without
+    /// rolling resistance).
+    pub pair_roll: Vec<D::V>,
+    /// Twisting history of the touching pairs, aligned with `pair_history` (empty without
+    /// twisting resistance).
+    pub pair_twist: Vec<f64>,
+    /// Side-wall and floor rolling history per grain (empty without rolling resistance).
+    pub wall_roll: [Vec<D::V>; 2],
+    /// Side-wall and floor twisting history per grain (empty without twisting resistance).
+    pub wall_twist: [Vec<f64>; 2],
 }
 
 impl<D: WallGeometry> Snapshot<D> {
@@ -70,7 +80,18 @@ impl<D: WallGeometry> Snapshot<D> {
             ("side_history", self.side_history.len(), n),
             ("floor_history", self.floor_history.len(), n),
         ];
-        for (name, len, want) in lens {
+        let np = self.pair_history.len();
+        let optional = [
+            ("pair_roll", self.pair_roll.len(), np),
+            ("pair_twist", self.pair_twist.len(), np),
+            ("side_roll", self.wall_roll[0].len(), n),
+            ("floor_roll", self.wall_roll[1].len(), n),
+            ("side_twist", self.wall_twist[0].len(), n),
+            ("floor_twist", self.wall_twist[1].len(), n),
+        ];
+        let absent_ok =
+            optional.map(|(name, len, want)| (name, len, if len == 0 { 0 } else { want }));
+        for (name, len, want) in lens.into_iter().chain(absent_ok) {
             if len != want {
                 return Err(Error::input(
                     "checkpoint",
@@ -98,6 +119,7 @@ impl<D: WallGeometry> EngineN<D> {
     /// A copy of the full dynamic state (including contact history).
     pub fn snapshot(&self) -> Snapshot<D> {
         let n = self.n();
+        let (roll, twist) = self.list.resistance_entries();
         let (side, floor) = if self.flags.wall_friction {
             (self.side_hist.clone(), self.floor_hist.clone())
         } else {
@@ -128,6 +150,33 @@ impl<D: WallGeometry> EngineN<D> {
             pair_history: self.list.history_entries(),
             side_history: side,
             floor_history: floor,
+            pair_roll: roll,
+            pair_twist: twist,
+            wall_roll: self.wall_roll.clone(),
+            wall_twist: self.wall_twist.clone(),
+        }
+    }
+
+    /// Whether a snapshot carries the rolling and twisting history this engine needs.
+    fn resistance_matches(&self, s: &Snapshot<D>) -> Result<()> {
+        let n = s.n();
+        let want = |on: bool, len: usize, full: usize| !on || len == full;
+        let (ro, tw) = (self.flags.rolling, self.flags.twisting);
+        let np = s.pair_history.len();
+        if want(ro, s.pair_roll.len(), np)
+            && want(tw, s.pair_twist.len(), np)
+            && s.wall_roll.iter().all(|h| want(ro, h.len(), n))
+            && s.wall_twist.iter().all(|h| want(tw, h.len(), n))
+            && (ro || s.pair_roll.is_empty() && s.wall_roll.iter().all(Vec::is_empty))
+            && (tw || s.pair_twist.is_empty() && s.wall_twist.iter().all(Vec::is_empty))
+        {
+            Ok(())
+        } else {
+            Err(Error::input(
+                "checkpoint",
+                "its rolling/twisting history does not match the scene's effects.rolling and effects.twisting",
+                "the checkpoint is from a scene with other effects: delete it and start again",
+            ))
         }
     }
 
@@ -136,6 +185,7 @@ impl<D: WallGeometry> EngineN<D> {
     /// error and leaves the engine unchanged.
     pub fn restore(&mut self, s: &Snapshot<D>) -> Result<()> {
         s.validate()?;
+        self.resistance_matches(s)?;
         let mut e = self.clone();
         for v in [
             &mut e.x,
@@ -158,8 +208,12 @@ impl<D: WallGeometry> EngineN<D> {
         e.torque.clear();
         e.side_hist.clear();
         e.floor_hist.clear();
+        e.wall_roll.iter_mut().for_each(Vec::clear);
+        e.wall_twist.iter_mut().for_each(Vec::clear);
         e.list = NeighbourList::new(self.list.mode, self.list.history);
         e.list.transpose = self.list.transpose;
+        e.list.rolling = self.list.rolling;
+        e.list.twisting = self.list.twisting;
         for i in 0..s.n() {
             e.add_grain(
                 super::pos_of::<D>(&s.x, &s.y, &s.z, i),
@@ -178,14 +232,22 @@ impl<D: WallGeometry> EngineN<D> {
             e.side_hist.clone_from(&s.side_history);
             e.floor_hist.clone_from(&s.floor_history);
         }
+        if e.flags.rolling {
+            e.wall_roll.clone_from(&s.wall_roll);
+        }
+        if e.flags.twisting {
+            e.wall_twist.clone_from(&s.wall_twist);
+        }
         e.rebuild();
-        e.list.restore_history(&s.pair_history).map_err(|m| {
-            Error::input(
-                "checkpoint",
-                m,
-                "the checkpoint does not belong to this scene: delete it and start again",
-            )
-        })?;
+        e.list
+            .restore_history(&s.pair_history, &s.pair_roll, &s.pair_twist)
+            .map_err(|m| {
+                Error::input(
+                    "checkpoint",
+                    m,
+                    "the checkpoint does not belong to this scene: delete it and start again",
+                )
+            })?;
         e.step = s.step;
         e.forces_ready = true;
         e.timers = self.timers;
