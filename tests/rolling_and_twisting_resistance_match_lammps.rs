@@ -14,10 +14,15 @@
 //! - a settling pile of 40 polydisperse spheres (3000 steps, |Δx| ≤ 1e-10 as for the base law,
 //!   tests/settling_pile_3d_matches_lammps.rs);
 //!
+//! - a small deposition written by `janssen lammps deck --scene` (`pair_style granular`, `fix
+//!   wall/gran granular … contacts`) settles each grain after the same number of steps as
+//!   `janssen simulate`, with the same floor force;
+//!
 //! and, engine only, the physics the terms exist for: a sphere rolling without slip on the
 //! floor rolls on for ever under the paper's law, and stops under rolling resistance, within
 //! the distance its kinetic energy pays for against the rolling torque R μ_r F_n.
 
+mod common;
 #[path = "common3d/mod.rs"]
 mod common3d;
 use common3d::*;
@@ -274,4 +279,80 @@ fn paper_law_in_pair_granular_form_is_close_to_but_not_gran_hooke_history() {
     );
     assert!(dx > 1e-9, "the two forms agree to round-off ({dx:e})");
     assert!(dx < 1e-3, "the two forms give different packings ({dx:e})");
+}
+
+#[test]
+fn deposition_deck_with_rolling_and_twisting_reruns_the_engine_deposition() {
+    const SCENE: &str = "models/scenes/deposit3d-small.toml";
+    const SETS: [&str; 6] = [
+        "protocol.n_insert=4",
+        "protocol.max_steps=30000",
+        "effects.rolling=true",
+        "effects.twisting=true",
+        "material.mu_r=0.1",
+        "output.snapshot=false",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let deck_dir = dir.path().join("deck");
+    let o = common::janssen_sets(
+        &[
+            "lammps",
+            "deck",
+            "--scene",
+            SCENE,
+            "--out",
+            deck_dir.to_str().unwrap(),
+        ],
+        &SETS,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(deck_dir.join("in.deposit")).unwrap();
+    for must in [
+        "pair_style granular\npair_coeff * * hooke 200000 50 damping mass_velocity tangential linear_history 57142.857142857145 0.5 0.2 rolling sds 57142.857142857145 12.5 0.1 twisting marshall\n",
+        "fix side all wall/gran granular hooke 200000 50 damping mass_velocity tangential linear_history 57142.857142857145 0.5 0.2 rolling sds 57142.857142857145 12.5 0.1 twisting marshall zcylinder 2 contacts\n",
+        "fix floor all wall/gran granular hooke",
+    ] {
+        assert!(text.contains(must), "deck lacks {must}");
+    }
+    let sim = dir.path().join("sim");
+    let o = common::janssen_sets(
+        &["--quiet", "simulate", SCENE, "--out", sim.to_str().unwrap()],
+        &SETS,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (head, dem) = common::read_csv(&sim.join("deposit.csv"));
+    let col = |k: &str| head.iter().position(|h| h == k).unwrap();
+    assert_eq!(dem.len(), 4);
+    if !lmp_or_skip("rolling_and_twisting_resistance_match_lammps") {
+        return;
+    }
+    janssen::lammps::lmp::run_lmp_deck(&deck_dir, "in.deposit").unwrap();
+    let records: Vec<String> = std::fs::read_to_string(deck_dir.join("log.lammps"))
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("JANSSEN_RECORD"))
+        .map(String::from)
+        .collect();
+    assert_eq!(records.len(), dem.len());
+    let field = |r: &str, k: &str| -> f64 {
+        r.split_whitespace()
+            .find_map(|t| t.strip_prefix(&format!("{k}=")))
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    for (k, (r, d)) in records.iter().zip(&dem).enumerate() {
+        let (steps_l, steps_e) = (field(r, "steps"), d[col("steps")]);
+        let (base_l, base_e) = (field(r, "base_fz"), d[col("apparent_mass_M")]);
+        eprintln!(
+            "insertion {}: lmp steps {steps_l}, base {base_l}; engine steps {steps_e}, apparent mass {base_e}",
+            k + 1
+        );
+        assert_eq!(steps_l, steps_e, "insertion {}: steps differ", k + 1);
+        assert!(
+            (base_l - base_e).abs() < 1e-6,
+            "insertion {}: base force {base_l} vs {base_e}",
+            k + 1
+        );
+    }
 }

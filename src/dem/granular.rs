@@ -312,7 +312,8 @@ mod tests {
         for k in 0..3 {
             assert_eq!(a.f[k], -b.f[k]);
             assert_eq!(sa[k], -sb[k]);
-            assert_eq!(ra[k], -rb[k]);
+            // the rolling velocity (ω_i − ω_j) × n and its history are the same from both sides
+            assert_eq!(ra[k], rb[k]);
             // both grains get the same tangential torque factor; twisting and rolling flip
             assert_eq!(a.tor[k], b.tor[k]);
             assert_eq!(a.twist[k], -b.twist[k]);
