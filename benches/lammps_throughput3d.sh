@@ -11,7 +11,9 @@
 #   3. janssen simulate --threads 1
 #   4. janssen simulate --threads 2
 # Each configuration runs REPEAT times, round-robin (so a change in the machine's load hits all
-# alike), and the best is kept. Wall clock is the whole process, start-up included (as in
+# alike); the best of each is kept, and for each round the ratios janssen/lmp-serial of that
+# round are taken, whose medians over the rounds are printed last (on a loaded machine the
+# medians of same-round ratios are the numbers to quote). Wall clock is the whole process, start-up included (as in
 # docs/physics.md §4b); CPU is user + system of the process and its children (/usr/bin/time).
 # Printed: M particle-steps/s (wall and CPU), the ratios janssen/lmp-serial for 1 and 2
 # threads and janssen-2-threads/mpirun-np-2, LAMMPS's own "Loop time", janssen's per-stage
@@ -43,6 +45,7 @@ timed() {
 keep_best() { # name wall cpu: keeps the smallest wall clock (and its CPU) per name
   local f="$T/best_$1"
   if [ ! -f "$f" ] || awk -v w="$2" '{exit !(w < $1)}' "$f"; then echo "$2 $3" > "$f"; fi
+  echo "$2 $3" > "$T/last_$1"
 }
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for r in $(seq "$REPEAT"); do
@@ -54,6 +57,9 @@ for r in $(seq "$REPEAT"); do
     t=$(timed "$B" --quiet simulate "$SCENE" --set "protocol.steps=$STEPS" --threads "$th" --out "$T/j$th")
     keep_best "j$th" $t
   done
+  read -r a _ < "$T/last_lmp1"; read -r b _ < "$T/last_j1"; read -r c _ < "$T/last_j2"
+  echo "$a $b $c" | awk '{printf "%.4f %.4f\n", $1/$2, $1/$3}' >> "$T/ratios"
+  echo "round $r: wall s lmp serial $a, janssen 1 thread $b, 2 threads $c; load $(cut -d' ' -f1 /proc/loadavg)"
 done
 echo "load average after:  $(cut -d' ' -f1-3 /proc/loadavg)"
 loop() { grep -m1 '^Loop time of' "$1" | awk '{print $4}'; }
@@ -82,3 +88,6 @@ awk -v n="$N" -v s="$STEPS" -v r="$REPEAT" \
   printf "ratio janssen 1 thread  / lmp serial      = %.2f (wall), %.2f (CPU)   target >= 1.5\n", wl1/wj1, cl1/cj1;
   printf "ratio janssen 2 threads / lmp serial      = %.2f (wall)                target >= 2.5\n", wl1/wj2;
   printf "ratio janssen 2 threads / mpirun -np 2    = %.2f (wall), %.2f (CPU)\n", wl2/wj2, cl2/cj2 }'
+median() { sort -g | awk '{a[NR]=$1} END{if (NR%2) print a[(NR+1)/2]; else printf "%.4f\n", (a[NR/2]+a[NR/2+1])/2}'; }
+m1=$(cut -d' ' -f1 "$T/ratios" | median); m2=$(cut -d' ' -f2 "$T/ratios" | median)
+echo "median over $REPEAT rounds of the same-round wall ratios: janssen 1 thread / lmp serial = $m1 (target >= 1.5), janssen 2 threads / lmp serial = $m2 (target >= 2.5)"
