@@ -198,6 +198,8 @@ pub struct RunTotals {
 const MAGIC: &[u8; 7] = b"JNSDEM2";
 /// Marks the rolling/twisting history section after the run totals.
 const RESISTANCE_TAG: u64 = u64::from_le_bytes(*b"ROLLTWST");
+/// Marks the particle-steps counter (last).
+const PARTICLE_STEPS_TAG: u64 = u64::from_le_bytes(*b"PARTSTEP");
 
 struct Buf(Vec<u8>);
 impl Buf {
@@ -342,6 +344,8 @@ impl<D: WallGeometry> Checkpoint<D> {
             b.fs(&s.wall_twist[0]);
             b.fs(&s.wall_twist[1]);
         }
+        b.u64(PARTICLE_STEPS_TAG);
+        b.u64(s.particle_steps);
         b.0
     }
 
@@ -422,20 +426,31 @@ impl<D: WallGeometry> Checkpoint<D> {
         }
         let (mut pair_roll, mut pair_twist) = (vec![], vec![]);
         let (mut wall_roll, mut wall_twist): ([Vec<D::V>; 2], [Vec<f64>; 2]) = Default::default();
-        if r.1 != bytes.len() {
-            if r.u64()? != RESISTANCE_TAG {
+        let mut particle_steps = None;
+        // tagged trailers, each at most once, in this order
+        let mut last_tag = 0;
+        while r.1 != bytes.len() {
+            let tag = r.u64()?;
+            let order = match tag {
+                RESISTANCE_TAG => 1,
+                PARTICLE_STEPS_TAG => 2,
+                _ => 0,
+            };
+            if order <= last_tag {
                 return Err(corrupt("corrupt (trailing bytes)"));
             }
-            let vs = |r: &mut Rd| -> Result<Vec<D::V>> {
-                let n = r.len()?;
-                (0..n).map(|_| r.v::<D>()).collect()
-            };
-            pair_roll = vs(&mut r)?;
-            pair_twist = r.fs()?;
-            wall_roll = [vs(&mut r)?, vs(&mut r)?];
-            wall_twist = [r.fs()?, r.fs()?];
-            if r.1 != bytes.len() {
-                return Err(corrupt("corrupt (trailing bytes)"));
+            last_tag = order;
+            if tag == RESISTANCE_TAG {
+                let vs = |r: &mut Rd| -> Result<Vec<D::V>> {
+                    let n = r.len()?;
+                    (0..n).map(|_| r.v::<D>()).collect()
+                };
+                pair_roll = vs(&mut r)?;
+                pair_twist = r.fs()?;
+                wall_roll = [vs(&mut r)?, vs(&mut r)?];
+                wall_twist = [r.fs()?, r.fs()?];
+            } else {
+                particle_steps = Some(r.u64()?);
             }
         }
         let [rows, wall_rows, readings] = rows;
@@ -448,8 +463,11 @@ impl<D: WallGeometry> Checkpoint<D> {
         let mut hi = hist.into_iter();
         let (side_history, floor_history) =
             (hi.next().unwrap_or_default(), hi.next().unwrap_or_default());
+        // checkpoints from before the counter: the old estimate, steps × final N
+        let particle_steps = particle_steps.unwrap_or(step * x.len() as u64);
         let state = Snapshot {
             step,
+            particle_steps,
             x,
             y,
             z,
@@ -554,7 +572,7 @@ mod tests {
         assert_eq!(back, ck);
         // a checkpoint from before the run-totals trailer (2 f64, a count, 4 words per
         // report) still resumes, with zero totals
-        let old = &bytes[..bytes.len() - 8 * (3 + 4)];
+        let old = &bytes[..bytes.len() - 8 * (3 + 4 + 2)];
         let back_old = Checkpoint::<crate::dem::dim::Two>::from_bytes(old).unwrap();
         assert_eq!(back_old.totals, RunTotals::default());
         assert_eq!(back_old.readings, ck.readings);

@@ -236,7 +236,7 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             eng.n(),
             eng.step,
             wall,
-            eng.step as f64 * eng.n() as f64 / wall.max(1e-9) / 1e6,
+            eng.particle_steps as f64 / wall.max(1e-9) / 1e6,
             opts.threads,
             if opts.threads == 1 { "" } else { "s" }
         ),
@@ -556,7 +556,7 @@ fn summary_json<D: WallGeometry>(
             "observe": t.observe,
             "total": wall,
         },
-        "particle_steps_per_second": if wall > 0.0 { steps_total as f64 * eng.n() as f64 / wall } else { 0.0 },
+        "particle_steps_per_second": if wall > 0.0 { eng.particle_steps as f64 / wall } else { 0.0 },
     })
 }
 

@@ -188,6 +188,9 @@ pub struct EngineN<D: WallGeometry> {
     wall_parts: Vec<[WallTotal<D>; 2]>,
     /// Steps done.
     pub step: u64,
+    /// Particle-steps done: the sum over steps of the grain count of that step (a deposition's
+    /// N grows, so this is not `step · n()`).
+    pub particle_steps: u64,
     /// Stage timers.
     pub timers: Timers,
     threads: usize,
@@ -334,6 +337,7 @@ impl<D: WallGeometry> EngineN<D> {
             wall_totals: Default::default(),
             wall_parts: vec![],
             step: 0,
+            particle_steps: 0,
             timers: Timers::default(),
             threads: 1,
             forces_ready: false,
@@ -602,6 +606,7 @@ impl<D: WallGeometry> EngineN<D> {
         self.final_integrate(0..n);
         let t4 = TIMED.then(Instant::now);
         self.step += 1;
+        self.particle_steps += n as u64;
         if let (Some(t0), Some(t1), Some(t2), Some(t3), Some(t4)) = (t0, t1, t2, t3, t4) {
             let k = TIMER_EVERY as f64;
             self.timers.integrate += k * ((t1 - t0).as_secs_f64() + (t4 - t3).as_secs_f64());

@@ -179,6 +179,7 @@ impl<D: WallGeometry> EngineN<D> {
         }
         self.wall_totals = totals;
         self.step += steps;
+        self.particle_steps += steps * n as u64;
         let [integrate, sync, neighbours, forces] = shared.timers.into_inner();
         self.timers.integrate += integrate;
         self.timers.sync += sync;

@@ -12,6 +12,8 @@ use crate::error::{Error, Result};
 pub struct Snapshot<D: WallGeometry> {
     /// Step counter.
     pub step: u64,
+    /// Particle-steps done ([`EngineN::particle_steps`]).
+    pub particle_steps: u64,
     /// Positions.
     pub x: Vec<f64>,
     /// y.
@@ -127,6 +129,7 @@ impl<D: WallGeometry> EngineN<D> {
         };
         Snapshot {
             step: self.step,
+            particle_steps: self.particle_steps,
             x: self.x.clone(),
             y: self.y.clone(),
             z: self.z.clone(),
@@ -249,6 +252,7 @@ impl<D: WallGeometry> EngineN<D> {
                 )
             })?;
         e.step = s.step;
+        e.particle_steps = s.particle_steps;
         e.forces_ready = true;
         e.timers = self.timers;
         *self = e;
