@@ -1,7 +1,10 @@
 //! A `deposit` run killed with SIGKILL mid-run and continued with `--resume` must end with a
 //! per-insertion CSV (and final state) byte-identical to an uninterrupted run: the checkpoint
 //! stores the exact state (floats as bits, forces, pair and wall shear history) and insertion n
-//! draws from an RNG derived from (seed, n) only.
+//! draws from an RNG derived from (seed, n) only. The per-insertion files are appended, and
+//! checkpoints are written every K relaxations: a kill between checkpoints leaves rows the
+//! checkpoint does not know, which the resumed run cuts away and writes again. The same holds
+//! for chunked deposition (several grains per relaxation).
 
 use std::path::Path;
 use std::process::Command;
@@ -16,6 +19,10 @@ const SETS: [&str; 4] = [
 ];
 
 fn simulate(out: &Path, resume: bool) -> Command {
+    simulate_with(out, resume, &[])
+}
+
+fn simulate_with(out: &Path, resume: bool, extra: &[&str]) -> Command {
     let mut c = Command::new(BIN);
     c.args([
         "--quiet",
@@ -24,7 +31,8 @@ fn simulate(out: &Path, resume: bool) -> Command {
         "--out",
     ])
     .arg(out)
-    .args(SETS);
+    .args(SETS)
+    .args(extra);
     if resume {
         c.arg("--resume");
     }
@@ -42,17 +50,18 @@ fn rows(p: &Path) -> usize {
         .unwrap_or(0)
 }
 
-#[test]
-fn killed_and_resumed_deposit_matches_uninterrupted() {
+/// Runs the scene to the end, and again killed after `kill_at` records and resumed; returns
+/// the two folders' summaries after checking that `files` are byte-identical.
+fn kill_and_resume(extra: &[&str], records: usize, kill_at: usize) -> [serde_json::Value; 2] {
     let dir = tempfile::tempdir().unwrap();
     let (full, cut) = (dir.path().join("full"), dir.path().join("cut"));
-    let st = simulate(&full, false).status().unwrap();
+    let st = simulate_with(&full, false, extra).status().unwrap();
     assert!(st.success());
-    assert_eq!(rows(&full.join("deposit.csv")), 30);
+    assert_eq!(rows(&full.join("deposit.csv")), records);
 
-    let mut child = simulate(&cut, false).spawn().unwrap();
+    let mut child = simulate_with(&cut, false, extra).spawn().unwrap();
     let t0 = Instant::now();
-    while rows(&cut.join("deposit.csv")) < 5 {
+    while rows(&cut.join("deposit.csv")) < kill_at {
         assert!(
             t0.elapsed() < Duration::from_secs(60),
             "run did not progress"
@@ -63,18 +72,23 @@ fn killed_and_resumed_deposit_matches_uninterrupted() {
     child.wait().unwrap();
     let done = rows(&cut.join("deposit.csv"));
     assert!(
-        done < 30,
+        done < records,
         "the run finished before it was killed ({done} rows)"
     );
 
-    let st = simulate(&cut, true).status().unwrap();
+    let st = simulate_with(&cut, true, extra).status().unwrap();
     assert!(st.success());
-    for f in ["deposit.csv", "deposit_wall_contacts.csv", "final.csv"] {
+    for f in [
+        "deposit.csv",
+        "readings.csv",
+        "deposit_wall_contacts.csv",
+        "final.csv",
+    ] {
         let a = std::fs::read(full.join(f)).unwrap();
         let b = std::fs::read(cut.join(f)).unwrap();
         assert!(
             a == b,
-            "{f} differs after kill at {done} insertions + resume"
+            "{f} differs after kill at {done} records + resume ({extra:?})"
         );
     }
     // the run's accounting covers the whole run, not only the resuming process: every
@@ -89,13 +103,36 @@ fn killed_and_resumed_deposit_matches_uninterrupted() {
         "steps",
         "steps_per_grain",
         "insertions",
+        "capped",
     ] {
         assert_eq!(a[key], b[key], "summary.json {key} after kill + resume");
     }
-    assert_eq!(b["relaxations"], 30);
     assert!(b["cpu_seconds"].as_f64().unwrap() > 0.0);
     let csv = std::fs::read_to_string(full.join("deposit.csv")).unwrap();
     assert!(csv.starts_with("# janssen deposit: scene=deposit-small seed=11 (simulated, 2D DEM)\n# geometry=slot diameter_sigma=5\nn,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps\n"));
+    [a, b]
+}
+
+#[test]
+fn killed_and_resumed_deposit_matches_uninterrupted() {
+    // a checkpoint after every relaxation: the kill loses at most the running one
+    let [_, b] = kill_and_resume(&["--checkpoint-every=1"], 30, 5);
+    assert_eq!(b["relaxations"], 30);
+}
+
+#[test]
+fn kill_between_sparse_checkpoints_resumes_byte_identically() {
+    // checkpoints every 4 relaxations: rows after the last one are cut and redone
+    let [_, b] = kill_and_resume(&["--checkpoint-every=4"], 30, 7);
+    assert_eq!(b["relaxations"], 30);
+}
+
+#[test]
+fn killed_chunked_deposit_resumes_byte_identically() {
+    // 3 grains per relaxation: 30 grains in 10 records
+    let [a, b] = kill_and_resume(&["--set=protocol.chunk=3", "--checkpoint-every=2"], 10, 3);
+    assert_eq!(b["relaxations"], 10);
+    assert_eq!(a["insertions"], 30);
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! displacement field is written by `janssen simulate` as `displacement.csv`.
 
 use janssen::dem::protocols::{add_one, fire, Guard, RelaxParams};
+use janssen::dem::scene::Equilibrium;
 use janssen::dem::walls::BOTTOM;
 use janssen::dem::{Engine, Scene};
 
@@ -17,6 +18,8 @@ fn fire_relaxes_a_frictionless_pile_exactly() {
         max_force: 1e-9,
         check_every: 100,
         max_steps: 1_000_000,
+        rule: Equilibrium::MeanKe,
+        force_tol: 0.0,
     };
     let r = fire::fire(&mut e, &mut g, &p, &fire::FireParams::default()).unwrap();
     assert!(r.converged, "{r:?}");
@@ -50,6 +53,8 @@ fn adding_a_disk_is_carried_by_the_floor_elastically() {
         max_force: 1e-7,
         check_every: 100,
         max_steps: 1_000_000,
+        rule: Equilibrium::MeanKe,
+        force_tol: 0.0,
     };
     let a = add_one::AddOne {
         x: 3.1,

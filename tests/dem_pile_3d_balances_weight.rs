@@ -9,6 +9,7 @@
 mod common3d;
 use common3d::*;
 use janssen::dem::protocols::{relax::relax, Guard, RelaxParams};
+use janssen::dem::scene::Equilibrium;
 use janssen::dem::Engine3;
 
 #[test]
@@ -29,6 +30,8 @@ fn base_plus_side_wall_equals_weight() {
         max_force: 1e-8,
         check_every: 1000,
         max_steps: 1_000_000,
+        rule: Equilibrium::MeanKe,
+        force_tol: 0.0,
     };
     let r = relax(&mut e, &mut g, &p).unwrap();
     assert!(r.converged, "{r:?}");

@@ -4,6 +4,7 @@
 //! missing wall term fails the test.
 
 use janssen::dem::protocols::{relax::relax, Guard, RelaxParams};
+use janssen::dem::scene::Equilibrium;
 use janssen::dem::walls::{BOTTOM, LEFT, RIGHT};
 use janssen::dem::{Engine, Scene};
 
@@ -17,6 +18,8 @@ fn base_plus_wall_friction_equals_weight() {
         max_force: 1e-8,
         check_every: 1000,
         max_steps: 2_000_000,
+        rule: Equilibrium::MeanKe,
+        force_tol: 0.0,
     };
     let r = relax(&mut e, &mut g, &p).unwrap();
     assert!(r.converged, "{r:?}");

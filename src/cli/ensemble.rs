@@ -54,6 +54,9 @@ pub enum Sub {
     /// The friction sweep: binned curves and maxima per μ from DIR/mu{μ}/seed{S}/
     /// (summary.csv, summary_bins.csv).
     Friction(ThresholdArgs),
+    /// Where the steps of depositions go (fall, bounces, tail; candidate equilibrium rules;
+    /// residual energy at the cap), from runs made with `--set output.anatomy=true`.
+    Anatomy(AnatomyArgs),
 }
 
 /// Arguments of `janssen ensemble threshold` and `janssen ensemble friction`.
@@ -65,6 +68,24 @@ pub struct ThresholdArgs {
     #[command(flatten)]
     pub bins: BinArgs,
     /// Output folder (default DIR).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// threshold: folder prefix of the levels (`ke` for ke{KE}/, `tol` for the force-balance
+    /// rules' tol{TOL}/).
+    #[arg(long, default_value = "ke")]
+    pub prefix: String,
+}
+
+/// Arguments of `janssen ensemble anatomy`.
+#[derive(Debug, clap::Args)]
+pub struct AnatomyArgs {
+    /// Run folders with anatomy.csv (a deposition with `--set output.anatomy=true`).
+    #[arg(required = true)]
+    pub runs: Vec<PathBuf>,
+    /// Steps between equilibrium checks of the runs (rounds each rule's first observation up).
+    #[arg(long, default_value_t = 1000)]
+    pub check_every: u64,
+    /// Write the Markdown report here too.
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -341,6 +362,15 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Figures(a) => run_figures(a, quiet),
         Sub::Threshold(a) => run_threshold(a, quiet),
         Sub::Friction(a) => run_friction(a, quiet),
+        Sub::Anatomy(a) => {
+            let t = crate::dem::studies::anatomy::anatomy_report(
+                &a.runs,
+                a.check_every,
+                a.out.as_deref(),
+            )?;
+            print!("{t}");
+            Ok(())
+        }
     }
 }
 
@@ -656,7 +686,7 @@ fn write_tables(
 fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
     use crate::dem::studies::threshold;
     let bins = a.bins.bins()?;
-    let tables = threshold::tables(&threshold::load(&a.dir, &bins)?);
+    let tables = threshold::tables(&threshold::load_prefix(&a.dir, &a.prefix, &bins)?);
     write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
 }
 

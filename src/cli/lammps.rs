@@ -59,7 +59,8 @@ pub struct DeckArgs {
     /// Gap between the pile top and an inserted grain's bottom, in grain diameters.
     #[arg(long, default_value_t = 0.0)]
     pub drop_height: f64,
-    /// Grains inserted per cycle.
+    /// Grains inserted per cycle (with --scene: the scene's protocol.chunk, the engine's
+    /// chunked insertions).
     #[arg(long, default_value_t = 1)]
     pub chunk: usize,
     /// Fill heights (σ) at which to dump per-grain wall forces: a list 5,10,20 or
@@ -145,13 +146,17 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
             .clone()
             .unwrap_or_else(|| PathBuf::from("lammps-scene"));
         check_dir_path("--out", &dir)?;
-        let scene = crate::dem::Scene::load(scene_path, &a.set)?;
+        // --chunk with --scene: the scene's protocol.chunk (the engine's chunk insertions)
+        let mut sets = a.set.clone();
+        if a.chunk != 1 {
+            sets.push(format!("protocol.chunk={}", a.chunk));
+        }
+        let scene = crate::dem::Scene::load(scene_path, &sets)?;
         let cmd = format!(
             "janssen lammps deck --scene {} --out {}{}{}",
             scene_path.display(),
             dir.display(),
-            a.set
-                .iter()
+            sets.iter()
                 .map(|s| format!(" --set {s}"))
                 .collect::<String>(),
             if a.column_decomposition {

@@ -24,6 +24,9 @@ pub struct Args {
     /// Engine threads (default: all cores; 1 = serial). Every count gives the same bytes.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// When a deposition writes its checkpoint.
+    #[command(flatten)]
+    pub checkpoint: CheckpointArgs,
     /// Print the run summary (summary.json) on stdout as JSON.
     #[arg(long)]
     pub json: bool,
@@ -64,6 +67,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             resume: args.resume,
             threads,
             quiet,
+            checkpoint: args.checkpoint.policy(),
         },
     )?;
     if args.json {
@@ -80,4 +84,26 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         eprintln!("{n}");
     }
     Ok(())
+}
+
+/// Checkpoint cadence of a deposition (`simulate`, `sweep`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct CheckpointArgs {
+    /// Write the checkpoint after every N relaxations (0 = by time only). A killed run resumes
+    /// from its last checkpoint with the same bytes as an uninterrupted one.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub checkpoint_every: usize,
+    /// Write the checkpoint at the first relaxation T seconds after the last one.
+    #[arg(long, value_name = "T", default_value_t = 30.0)]
+    pub checkpoint_seconds: f64,
+}
+
+impl CheckpointArgs {
+    /// The library's policy.
+    pub fn policy(&self) -> crate::dem::simulate::CheckpointPolicy {
+        crate::dem::simulate::CheckpointPolicy {
+            every_insertions: self.checkpoint_every,
+            every_seconds: self.checkpoint_seconds,
+        }
+    }
 }

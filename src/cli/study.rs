@@ -306,6 +306,7 @@ fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
             resume: args.out.join("checkpoint.bin").exists(),
             threads: 1,
             quiet,
+            checkpoint: Default::default(),
         },
     )?;
     for l in &rep.lines {

@@ -12,6 +12,7 @@ use super::engine::Engine;
 use super::protocols::{fire, relax, Guard, RelaxParams};
 use super::scene::Scene;
 use super::walls::{BOTTOM, LEFT, RIGHT};
+use crate::dem::scene::Equilibrium;
 use crate::error::Result;
 use std::time::Instant;
 
@@ -74,6 +75,8 @@ pub fn frictional_pile(dt: f64) -> Result<(f64, f64, f64)> {
         max_force: 1e-7,
         check_every: 1000,
         max_steps: (100.0 / dt) as u64,
+        rule: Equilibrium::MeanKe,
+        force_tol: 0.0,
     };
     relax::relax(&mut e, &mut g, &p)?;
     let wt = e.wall_totals;
@@ -153,6 +156,8 @@ pub fn threshold_study(max_forces: &[f64], mut progress: impl FnMut()) -> Result
                 max_force: mf,
                 check_every: 100,
                 max_steps: 3_000_000,
+                rule: Equilibrium::MeanKe,
+                force_tol: 0.0,
             };
             let t = Instant::now();
             if method == "fire" {

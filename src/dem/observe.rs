@@ -22,6 +22,55 @@ impl<D: WallGeometry> EngineN<D> {
         ke
     }
 
+    /// Translational kinetic energy ½mv² summed over grains [Mgσ] (LAMMPS `compute ke`).
+    pub fn translational_ke(&self) -> f64 {
+        (0..self.n())
+            .map(|i| {
+                let v = self.vel(i);
+                0.5 * self.mass[i] * dot::<D>(&v, &v)
+            })
+            .sum()
+    }
+
+    /// Rotational kinetic energy ½Iω² summed over grains (0 when rotation is off) [Mgσ].
+    pub fn rotational_ke(&self) -> f64 {
+        if !self.flags.rotation {
+            return 0.0;
+        }
+        (0..self.n()).map(|i| self.grain_rotational_ke(i)).sum()
+    }
+
+    /// ½Iω² of grain i [Mgσ].
+    pub fn grain_rotational_ke(&self, i: usize) -> f64 {
+        let inertia = D::INERTIA * self.mass[i] * self.radius[i] * self.radius[i];
+        D::rot_ke(inertia, self.omega[i])
+    }
+
+    /// Net-force and net-torque imbalance of grain i against its weight: |F_i|/(m_i g) and
+    /// |T_i|/(m_i g R_i), with F_i the total force (contacts, walls and gravity) and T_i the
+    /// total torque of the last evaluation. Both are 0 for a grain at rest in static
+    /// equilibrium; a grain in free fall has |F_i|/(m_i g) = 1.
+    pub fn imbalance(&self, i: usize) -> (f64, f64) {
+        let w = self.mass[i] * self.g;
+        let f = self.force(i);
+        let fr = dot::<D>(&f, &f).sqrt() / w;
+        let tr = if self.flags.rotation {
+            D::wsq(self.torque[i]).sqrt() / (w * self.radius[i])
+        } else {
+            0.0
+        };
+        (fr, tr)
+    }
+
+    /// Largest force and torque imbalance over the grains ([`EngineN::imbalance`]); (0, 0)
+    /// for an empty pile.
+    pub fn max_imbalance(&self) -> (f64, f64) {
+        (0..self.n()).fold((0.0, 0.0), |(a, b), i| {
+            let (f, t) = self.imbalance(i);
+            (f64::max(a, f), f64::max(b, t))
+        })
+    }
+
     /// Largest |net force| on a grain [Mg].
     pub fn max_net_force(&self) -> f64 {
         let mut m: f64 = 0.0;

@@ -180,6 +180,10 @@ pub struct Checkpoint<D: WallGeometry> {
     pub readings: Vec<String>,
     /// What the run has cost so far, carried across resumes.
     pub totals: RunTotals,
+    /// Byte lengths of the appended per-insertion files at this checkpoint (file name,
+    /// length): a resumed run cuts each file back to its length and appends from there.
+    /// Empty in checkpoints that carry their rows instead (written before 2026-12-18).
+    pub lengths: Vec<(String, u64)>,
 }
 
 /// Cost and relaxation outcomes accumulated by a deposition up to a checkpoint, so that a
@@ -321,6 +325,12 @@ impl<D: WallGeometry> Checkpoint<D> {
             b.f64(r.ke_per_disk);
             b.f64(r.max_force);
         }
+        // second trailer (absent in older checkpoints): appended files' lengths
+        b.u64(self.lengths.len() as u64);
+        for (name, len) in &self.lengths {
+            b.s(name);
+            b.u64(*len);
+        }
         b.0
     }
 
@@ -398,6 +408,14 @@ impl<D: WallGeometry> Checkpoint<D> {
                     max_force: r.f64()?,
                 });
             }
+        }
+        let mut lengths = vec![];
+        if r.1 != bytes.len() {
+            let n = r.len()?;
+            for _ in 0..n {
+                let name = r.s()?;
+                lengths.push((name, r.u64()?));
+            }
             if r.1 != bytes.len() {
                 return Err(corrupt("corrupt (trailing bytes)"));
             }
@@ -439,6 +457,7 @@ impl<D: WallGeometry> Checkpoint<D> {
             wall_rows,
             readings,
             totals,
+            lengths,
         })
     }
 
@@ -504,6 +523,7 @@ mod tests {
                     max_force: 0.5,
                 }],
             },
+            lengths: vec![("deposit.csv".into(), 1234), ("readings.csv".into(), 56)],
         };
         assert!(
             !ck.state.pair_history.is_empty(),
@@ -512,9 +532,16 @@ mod tests {
         let bytes = ck.to_bytes();
         let back = Checkpoint::from_bytes(&bytes).unwrap();
         assert_eq!(back, ck);
+        // a checkpoint from before the lengths trailer (a count; per file a length-prefixed
+        // name and a length) reads with no lengths
+        let lens_bytes = 8 + (8 + 11 + 8) + (8 + 12 + 8);
+        let no_lens = &bytes[..bytes.len() - lens_bytes];
+        let back_nl = Checkpoint::<crate::dem::dim::Two>::from_bytes(no_lens).unwrap();
+        assert!(back_nl.lengths.is_empty());
+        assert_eq!(back_nl.totals, ck.totals);
         // a checkpoint from before the run-totals trailer (2 f64, a count, 4 words per
         // report) still resumes, with zero totals
-        let old = &bytes[..bytes.len() - 8 * (3 + 4)];
+        let old = &no_lens[..no_lens.len() - 8 * (3 + 4)];
         let back_old = Checkpoint::<crate::dem::dim::Two>::from_bytes(old).unwrap();
         assert_eq!(back_old.totals, RunTotals::default());
         assert_eq!(back_old.readings, ck.readings);

@@ -436,6 +436,68 @@ pub struct Protocol {
     pub add_diameter: f64,
     /// add-one: drop it just above the pile top at add_x instead of at add_y.
     pub add_on_top: bool,
+    /// relax/deposit/add-one: what "mechanical equilibrium" means (`force_balance`,
+    /// `translational_ke` or `mean_ke`, the rule of runs made before 2026-12-18).
+    pub equilibrium: Equilibrium,
+    /// force_balance: every grain's |net force| below force_tol · m g and |net torque| below
+    /// force_tol · m g R (filled with the default when the rule is `force_balance`; absent
+    /// otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_tol: Option<f64>,
+    /// deposit: grains inserted together before each relaxation (1 = one grain at a time).
+    pub chunk: usize,
+}
+
+/// The equilibrium rule of a relaxation (see docs/equilibrium.md for how the default was
+/// chosen).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Equilibrium {
+    /// Every grain in force and torque balance against its own weight:
+    /// max_i |F_i|/(m_i g) < force_tol and max_i |T_i|/(m_i g R_i) < force_tol, with F_i, T_i
+    /// the total force and torque (contacts, walls, gravity). A grain spinning freely about a
+    /// contact normal, which exerts no force, is in equilibrium; a falling or bouncing one
+    /// is not.
+    #[default]
+    ForceBalance,
+    /// The load-bearing grains in force and torque balance: every grain touches something,
+    /// and every grain with at least as many contacts as the dimension (walls included) has
+    /// |F|/(m g) and |T|/(m g R) below force_tol. Rattlers (fewer contacts: a grain rocking
+    /// or rolling without slip on one or two others, which this law never damps) are left
+    /// out, as jamming studies leave them out of force balance.
+    BackboneBalance,
+    /// Translational kinetic energy per grain below `ke_per_disk` (LAMMPS `compute ke`).
+    TranslationalKe,
+    /// Kinetic energy per grain, translational + rotational, below `ke_per_disk`: the rule of
+    /// every run made before 2026-12-18. A grain spinning without slip is never damped by
+    /// this law, so the rule can be out of reach.
+    MeanKe,
+}
+
+impl Equilibrium {
+    /// Whether the rule is a force balance (threshold `force_tol`, not `ke_per_disk`).
+    pub fn uses_force_tol(self) -> bool {
+        matches!(
+            self,
+            Equilibrium::ForceBalance | Equilibrium::BackboneBalance
+        )
+    }
+
+    /// The name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Equilibrium::ForceBalance => "force_balance",
+            Equilibrium::BackboneBalance => "backbone_balance",
+            Equilibrium::TranslationalKe => "translational_ke",
+            Equilibrium::MeanKe => "mean_ke",
+        }
+    }
+}
+
+impl std::fmt::Display for Equilibrium {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 impl Default for Protocol {
@@ -459,9 +521,15 @@ impl Default for Protocol {
             add_y: 0.0,
             add_diameter: 1.0,
             add_on_top: true,
+            equilibrium: Equilibrium::default(),
+            force_tol: None,
+            chunk: 1,
         }
     }
 }
+
+/// Default `protocol.force_tol` (see docs/equilibrium.md).
+pub const DEFAULT_FORCE_TOL: f64 = 1e-2;
 
 /// Optional outputs.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -479,6 +547,11 @@ pub struct Output {
     /// deposit: fill heights H [σ] at which `contacts_h{H}.csv` (every grain–grain contact)
     /// is written.
     pub contacts_at: Vec<f64>,
+    /// deposit: write `anatomy.csv`, where each relaxation's steps go (fall, bounces, tail,
+    /// when each candidate equilibrium rule is met) and who holds the energy left at its end;
+    /// the trajectory is unchanged.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub anatomy: bool,
 }
 
 impl Default for Output {
@@ -489,6 +562,7 @@ impl Default for Output {
             snapshot: true,
             wall_contacts_at: vec![],
             contacts_at: vec![],
+            anatomy: false,
         }
     }
 }
@@ -577,6 +651,7 @@ impl Scene {
             }
         }
         if sets.is_empty() {
+            scene.resolve_defaults();
             scene.validate(origin, &[])?;
             return Ok(scene);
         }
@@ -587,15 +662,29 @@ impl Scene {
             let key = apply_set(&mut value, s)?;
             keys.push(key);
         }
-        let scene: Scene = value.try_into().map_err(|e: toml::de::Error| {
+        let mut scene: Scene = value.try_into().map_err(|e: toml::de::Error| {
             Error::input(
                 format!("--set {}", keys.join(",")),
                 e.message().trim().to_string(),
                 "check the key and value type (numbers, true/false, \"strings\")",
             )
         })?;
+        scene.resolve_defaults();
         scene.validate(origin, &keys)?;
         Ok(scene)
+    }
+
+    /// Writes defaults that depend on other keys into the scene, so that the resolved scene
+    /// (`scene.toml` of a run) states them: `protocol.force_tol` under `force_balance`,
+    /// absent under the energy rules.
+    pub fn resolve_defaults(&mut self) {
+        let p = &mut self.protocol;
+        p.force_tol = match p.equilibrium {
+            Equilibrium::ForceBalance | Equilibrium::BackboneBalance => {
+                Some(p.force_tol.unwrap_or(DEFAULT_FORCE_TOL))
+            }
+            _ => None,
+        };
     }
 
     /// Checks every value; the error location is `--set key` when the key was overridden.
@@ -780,6 +869,35 @@ impl Scene {
                 loc("protocol.insert_diameter"),
                 "inserted grains do not fit in the container",
                 format!("must be < {} = {}", c.size_key(), c.size()),
+            ));
+        }
+        if p.equilibrium.uses_force_tol()
+            && matches!(
+                p.kind,
+                ProtocolKind::Relax | ProtocolKind::Deposit | ProtocolKind::AddOne
+            )
+        {
+            let tol = p.force_tol.unwrap_or(DEFAULT_FORCE_TOL);
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(Error::input(
+                    loc("protocol.force_tol"),
+                    format!("force_tol = {tol} must be a finite number > 0"),
+                    format!("a fraction of each grain's weight, e.g. {DEFAULT_FORCE_TOL}"),
+                ));
+            }
+            if !self.effects.gravity {
+                return Err(Error::input(
+                    loc("protocol.equilibrium"),
+                    format!("equilibrium = \"{}\" measures each grain's net force against its weight, and this scene has no gravity", p.equilibrium),
+                    "use equilibrium = \"translational_ke\" or \"mean_ke\" with ke_per_disk, or turn gravity on",
+                ));
+            }
+        }
+        if p.chunk == 0 {
+            return Err(Error::input(
+                loc("protocol.chunk"),
+                "chunk must be >= 1",
+                "grains inserted together before each relaxation, e.g. 1 (one at a time) or 12",
             ));
         }
         nonneg(

@@ -31,6 +31,8 @@ pub struct SimOptions {
     pub threads: usize,
     /// Hide progress bars.
     pub quiet: bool,
+    /// When a deposition writes its checkpoint.
+    pub checkpoint: CheckpointPolicy,
 }
 
 /// What a run produced.
@@ -394,6 +396,90 @@ fn run_protocol<D: WallGeometry>(
     Ok(())
 }
 
+/// A per-insertion file that grows by appending: its header is written once (atomically) when
+/// the run starts, each record's rows are appended and flushed, and a resumed run cuts it
+/// back to the length its checkpoint recorded.
+struct Appended {
+    name: &'static str,
+    path: PathBuf,
+    file: std::fs::File,
+    len: u64,
+}
+
+impl Appended {
+    /// Starts the file with `head` (a fresh run), or cuts it back to `len` (a resume).
+    fn open(out: &Path, name: &'static str, head: &str, resume_len: Option<u64>) -> Result<Self> {
+        use std::io::Seek;
+        let path = out.join(name);
+        let len = match resume_len {
+            None => {
+                write_atomic(&path, head.as_bytes())?;
+                head.len() as u64
+            }
+            Some(l) => l,
+        };
+        let mut file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&path)
+            .map_err(|e| Error::io(&path, e))?;
+        let on_disk = file.metadata().map_err(|e| Error::io(&path, e))?.len();
+        if on_disk < len {
+            return Err(Error::input(
+                path.display().to_string(),
+                format!(
+                    "the file has {on_disk} bytes, fewer than the {len} its checkpoint recorded"
+                ),
+                "the run folder was changed after the checkpoint: start the run again with --force",
+            ));
+        }
+        file.set_len(len).map_err(|e| Error::io(&path, e))?;
+        file.seek(std::io::SeekFrom::End(0))
+            .map_err(|e| Error::io(&path, e))?;
+        Ok(Appended {
+            name,
+            path,
+            file,
+            len,
+        })
+    }
+
+    fn append(&mut self, rows: &[String]) -> Result<()> {
+        use std::io::Write;
+        if rows.is_empty() {
+            return Ok(());
+        }
+        let mut t = String::new();
+        for r in rows {
+            t.push_str(r);
+            t.push('\n');
+        }
+        self.file
+            .write_all(t.as_bytes())
+            .and_then(|_| self.file.flush())
+            .map_err(|e| Error::io(&self.path, e))?;
+        self.len += t.len() as u64;
+        Ok(())
+    }
+}
+
+/// When a deposition writes its checkpoint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckpointPolicy {
+    /// After every this many relaxations (0 = by time only).
+    pub every_insertions: usize,
+    /// At the first relaxation this many seconds after the last checkpoint.
+    pub every_seconds: f64,
+}
+
+impl Default for CheckpointPolicy {
+    fn default() -> Self {
+        CheckpointPolicy {
+            every_insertions: 0,
+            every_seconds: 30.0,
+        }
+    }
+}
+
 fn deposit_protocol<D: WallGeometry>(
     scene: &Scene,
     opts: &SimOptions,
@@ -406,10 +492,10 @@ fn deposit_protocol<D: WallGeometry>(
     let dp = deposit::DepositParams::from_scene(scene);
     let hash = output::scene_hash(scene)?;
     let ck_path = out.join("checkpoint.bin");
-    let mut rows: Vec<String> = vec![];
-    let mut wall_rows: Vec<String> = vec![];
-    let readings: std::cell::RefCell<Vec<String>> = Default::default();
     let mut start = 0;
+    // Old checkpoints carry their rows; new ones the appended files' lengths.
+    let mut old_rows: Option<[Vec<String>; 3]> = None;
+    let mut lengths: Vec<(String, u64)> = vec![];
     if opts.resume && ck_path.exists() {
         let ck = Checkpoint::<D>::read(&ck_path)?;
         if ck.scene_hash != hash {
@@ -421,9 +507,10 @@ fn deposit_protocol<D: WallGeometry>(
         }
         eng.restore(&ck.state)?;
         start = ck.done;
-        rows = ck.rows;
-        wall_rows = ck.wall_rows;
-        *readings.borrow_mut() = ck.readings;
+        if ck.lengths.is_empty() {
+            old_rows = Some([ck.rows, ck.wall_rows, ck.readings]);
+        }
+        lengths = ck.lengths;
         st.prior = (ck.totals.cpu_seconds, ck.totals.wall_seconds);
         st.reports = ck.totals.reports;
         if !quiet {
@@ -450,63 +537,153 @@ fn deposit_protocol<D: WallGeometry>(
     };
     let pb = bar(dp.n_insert as u64, quiet, "deposit");
     pb.set_position(start as u64);
-    let csv_path = out.join("deposit.csv");
-    let wall_path = out.join("deposit_wall_contacts.csv");
-    let write_csvs = |rows: &[String], wall_rows: &[String]| -> Result<()> {
-        let mut t = header.clone();
-        t.push_str(deposit::CSV_COLUMNS);
-        t.push('\n');
-        rows.iter().for_each(|r| {
-            t.push_str(r);
-            t.push('\n');
-        });
-        write_atomic(&csv_path, t.as_bytes())?;
-        write_atomic(
-            out.join("readings.csv"),
-            snapshots::readings_csv(scene, &readings.borrow()).as_bytes(),
-        )?;
-        if D::N == 2 {
-            let mut t = header.clone();
-            t.push_str(deposit::WALL_CSV_COLUMNS);
-            t.push('\n');
-            wall_rows.iter().for_each(|r| {
-                t.push_str(r);
-                t.push('\n');
-            });
-            write_atomic(&wall_path, t.as_bytes())?;
-        }
-        Ok(())
-    };
-    write_csvs(&rows, &wall_rows)?;
+    let mut heads: Vec<(&'static str, String)> = vec![
+        ("deposit.csv", format!("{header}{}\n", deposit::CSV_COLUMNS)),
+        ("readings.csv", snapshots::readings_csv(scene, &[])),
+    ];
+    if D::N == 2 {
+        heads.push((
+            "deposit_wall_contacts.csv",
+            format!("{header}{}\n", deposit::WALL_CSV_COLUMNS),
+        ));
+    }
+    if scene.output.anatomy {
+        heads.push(("anatomy.csv", anatomy_head(&header)));
+    }
+    let mut files = vec![];
+    for (k, (name, head)) in heads.iter().enumerate() {
+        let resume_len = if opts.resume && start > 0 {
+            match &old_rows {
+                Some(rows) => {
+                    // an old checkpoint: the files are rebuilt from its rows
+                    let mut t = head.clone();
+                    if let Some(rs) = [Some(&rows[0]), Some(&rows[2]), Some(&rows[1])]
+                        .get(k)
+                        .copied()
+                        .flatten()
+                    {
+                        rs.iter().for_each(|r| {
+                            t.push_str(r);
+                            t.push('\n');
+                        });
+                    }
+                    write_atomic(out.join(name), t.as_bytes())?;
+                    Some(t.len() as u64)
+                }
+                None => Some(
+                    lengths
+                        .iter()
+                        .find(|(n, _)| n == name)
+                        .map(|l| l.1)
+                        .ok_or_else(|| {
+                            Error::input(
+                                ck_path.display().to_string(),
+                                format!("the checkpoint records no length for {name}"),
+                                "the checkpoint is from another kind of run: start again with --force",
+                            )
+                        })?,
+                ),
+            }
+        } else {
+            None
+        };
+        files.push(Appended::open(out, name, head, resume_len)?);
+    }
     let mut snaps = snapshots::Snapshots::new(scene, out);
+    if start > 0 {
+        snaps.restore(&lengths);
+    }
+    let policy = opts.checkpoint;
+    let mut since = (0usize, Instant::now());
     let done = deposit::deposit(eng, guard, &dp, start, |e, rec| {
-        rows.push(rec.csv_row());
-        readings
-            .borrow_mut()
-            .extend(snapshots::readings_row(scene, rec));
-        if D::N == 2 {
-            wall_rows.extend(rec.wall_rows(mu_wall, &D::WALL_NAMES));
+        for f in files.iter_mut() {
+            match f.name {
+                "deposit.csv" => f.append(&[rec.csv_row()])?,
+                "readings.csv" => f.append(
+                    &snapshots::readings_row(scene, rec)
+                        .into_iter()
+                        .collect::<Vec<_>>(),
+                )?,
+                "deposit_wall_contacts.csv" => f.append(&rec.wall_rows(mu_wall, &D::WALL_NAMES))?,
+                _ => f.append(&anatomy_row(rec).into_iter().collect::<Vec<_>>())?,
+            }
         }
-        write_csvs(&rows, &wall_rows)?;
         snaps.after_record(e, rec)?;
         st.reports.push(rec.relax);
         st.insertions = rec.n;
-        Checkpoint {
-            scene_hash: hash,
-            done: rec.n,
-            state: e.snapshot(),
-            rows: rows.clone(),
-            wall_rows: wall_rows.clone(),
-            readings: readings.borrow().clone(),
-            totals: st.totals(),
+        since.0 += 1;
+        let due = (policy.every_insertions > 0 && since.0 >= policy.every_insertions)
+            || since.1.elapsed().as_secs_f64() >= policy.every_seconds;
+        if due {
+            Checkpoint {
+                scene_hash: hash,
+                done: rec.n,
+                state: e.snapshot(),
+                rows: vec![],
+                wall_rows: vec![],
+                readings: vec![],
+                totals: st.totals(),
+                lengths: files
+                    .iter()
+                    .map(|f| (f.name.to_string(), f.len))
+                    .chain(snaps.state())
+                    .collect(),
+            }
+            .write(&ck_path)?;
+            since = (0, Instant::now());
         }
-        .write(&ck_path)?;
         pb.set_position(rec.n as u64);
         Ok(())
     })?;
     pb.finish_and_clear();
     st.insertions = done;
     Ok(())
+}
+
+/// Header of `anatomy.csv`.
+fn anatomy_head(header: &str) -> String {
+    use protocols::relax::{CLASSES, PROBES};
+    let mut t = format!(
+        "{header}# anatomy of each relaxation (observed every check_every/10 steps): fall = steps until a new grain feels a contact; bounces = steps until translational KE per grain < {:e}; met_<rule> = steps until <rule> first held (empty: not within this relaxation); at the end: KE per grain (translational, rotational), shares of the KE held by the new grains, rattlers (fewer contacts than the dimension), floor grains and the rest (bulk), the largest force and torque imbalance |F|/(m g), |T|/(m g R) and the class of the grain with the largest force imbalance\n",
+        protocols::relax::BOUNCE_KE
+    );
+    t.push_str("n,steps,settled,fall,bounces");
+    for (name, _) in PROBES {
+        t.push_str(&format!(",met_{name}"));
+    }
+    t.push_str(",ke_trans,ke_rot");
+    for c in CLASSES {
+        t.push_str(&format!(",share_{c}_trans,share_{c}_rot"));
+    }
+    t.push_str(",max_force_ratio,max_torque_ratio,worst\n");
+    t
+}
+
+/// One `anatomy.csv` row of a record (none without a trace).
+fn anatomy_row<D: crate::dem::dim::Dim>(rec: &deposit::InsertionRecord<D>) -> Option<String> {
+    use protocols::relax::CLASSES;
+    let (t, r) = rec.anatomy.as_ref()?;
+    let opt = |v: Option<u64>| v.map(|v| v.to_string()).unwrap_or_default();
+    let mut s = format!(
+        "{},{},{},{},{}",
+        rec.n,
+        rec.steps,
+        rec.relax.converged as u8,
+        opt(t.fall),
+        opt(t.bounces)
+    );
+    for m in t.met {
+        s.push_str(&format!(",{}", opt(m)));
+    }
+    s.push_str(&format!(",{:.4e},{:.4e}", r.ke_trans, r.ke_rot));
+    for c in r.shares {
+        s.push_str(&format!(",{:.4},{:.4}", c[0], c[1]));
+    }
+    s.push_str(&format!(
+        ",{:.4e},{:.4e},{}",
+        r.imbalance.0, r.imbalance.1, CLASSES[r.worst]
+    ));
+    Some(s)
 }
 
 fn summary_json<D: WallGeometry>(
@@ -543,6 +720,9 @@ fn summary_json<D: WallGeometry>(
         "settled_fraction": if st.reports.is_empty() { 1.0 } else { settled as f64 / st.reports.len() as f64 },
         "relaxations": st.reports.len(),
         "relax_converged": st.reports.iter().all(|r| r.converged),
+        "capped": st.reports.iter().filter(|r| !r.converged).count(),
+        "equilibrium": scene.protocol.equilibrium.name(),
+        "chunk": scene.protocol.chunk,
         "last_relax": st.reports.last(),
         "terms": eng.terms(),
         "neighbour_builds": eng.list.builds,

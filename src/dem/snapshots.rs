@@ -81,6 +81,12 @@ pub struct Snapshots {
     wall_at: Vec<f64>,
     pairs_at: Vec<f64>,
     next_due: Vec<f64>,
+    /// Heights whose snapshot is written (`wall_contacts`, `contacts`): the state a checkpoint
+    /// carries, so that a resumed run writes exactly the snapshots an uninterrupted one would.
+    done: [Vec<f64>; 2],
+    /// Decide by the files on disk instead (a run resumed from a checkpoint that predates
+    /// this state).
+    by_files: bool,
 }
 
 impl Snapshots {
@@ -91,6 +97,45 @@ impl Snapshots {
             wall_at: scene.output.wall_contacts_at.clone(),
             pairs_at: scene.output.contacts_at.clone(),
             next_due: vec![],
+            done: [vec![], vec![]],
+            by_files: false,
+        }
+    }
+
+    /// The state to carry in a checkpoint, as (name, value) entries.
+    pub fn state(&self) -> Vec<(String, u64)> {
+        let mut v = vec![];
+        for (tag, hs) in [
+            ("wall", &self.done[0]),
+            ("pairs", &self.done[1]),
+            ("next", &self.next_due),
+        ] {
+            v.extend(hs.iter().map(|h| (format!("snapshot:{tag}"), h.to_bits())));
+        }
+        v
+    }
+
+    /// Restores [`Snapshots::state`] from a checkpoint's entries; with no entries at all (a
+    /// checkpoint from before appended files), snapshots already on disk count as written.
+    pub fn restore(&mut self, entries: &[(String, u64)]) {
+        for (name, bits) in entries {
+            let h = f64::from_bits(*bits);
+            match name.as_str() {
+                "snapshot:wall" => self.done[0].push(h),
+                "snapshot:pairs" => self.done[1].push(h),
+                "snapshot:next" => self.next_due.push(h),
+                _ => {}
+            }
+        }
+        // checkpoints with appended-file lengths always list deposit.csv
+        self.by_files = entries.is_empty();
+    }
+
+    fn due(&self, k: usize, h: f64, p: &Path) -> bool {
+        if self.by_files {
+            !p.exists()
+        } else {
+            !self.done[k].contains(&h)
         }
     }
 
@@ -115,15 +160,17 @@ impl Snapshots {
         }
         for h in self.wall_at.clone() {
             let p = self.path("wall_contacts", h, "");
-            if rec.height >= h && !p.exists() {
+            if rec.height >= h && self.due(0, h, &p) {
                 write_atomic(&p, wall_contacts_csv(eng, rec).as_bytes())?;
                 self.next_due.push(h);
+                self.done[0].push(h);
             }
         }
         for h in self.pairs_at.clone() {
             let p = self.path("contacts", h, "");
-            if rec.height >= h && !p.exists() {
+            if rec.height >= h && self.due(1, h, &p) {
                 write_atomic(&p, pair_contacts_csv(eng, rec).as_bytes())?;
+                self.done[1].push(h);
             }
         }
         Ok(())

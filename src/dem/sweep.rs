@@ -178,6 +178,7 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
             resume,
             threads: cfg.threads,
             quiet: true,
+            checkpoint: Default::default(),
         },
     )?;
     let _ = std::fs::remove_file(tmp.join("checkpoint.bin"));

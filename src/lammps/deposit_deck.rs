@@ -30,7 +30,8 @@
 use super::rundeck::{Geometry, Law};
 use crate::dem::dim::{Three, Two};
 use crate::dem::engine::EngineN;
-use crate::dem::protocols::deposit::{insertion, DepositParams};
+use crate::dem::protocols::deposit::{chunk_offsets, insertion, DepositParams};
+use crate::dem::scene::Equilibrium;
 use crate::dem::scene::ProtocolKind;
 use crate::dem::walls::WallGeometry;
 use crate::dem::{Dimension, Scene};
@@ -47,6 +48,9 @@ pub struct Insertion {
     pub diameter: f64,
     /// Mass [M], as the engine computes it.
     pub mass: f64,
+    /// Height of the centre above pile top + drop height [σ] (R for one grain at a time; in
+    /// a chunk, stacked without overlap: [`chunk_offsets`]).
+    pub offset: f64,
 }
 
 /// A deposition deck.
@@ -76,8 +80,15 @@ pub struct DepositDeck {
     pub speed: f64,
     /// Largest radius of an inserted grain (pile top = highest centre + this).
     pub r_max: f64,
-    /// Equilibrium threshold on KE per grain, translational + rotational [Mgσ].
+    /// Equilibrium threshold on KE per grain (`mean_ke`: translational + rotational,
+    /// `translational_ke`: translational) [Mgσ].
     pub ke_threshold: f64,
+    /// The equilibrium rule.
+    pub rule: Equilibrium,
+    /// `force_balance`: bound on max |F|/(m g) and max |T|/(m g R).
+    pub force_tol: f64,
+    /// Grains inserted before each relaxation.
+    pub chunk: usize,
     /// Steps between equilibrium checks.
     pub check_every: u64,
     /// Cap on steps per insertion.
@@ -154,16 +165,21 @@ impl DepositDeck {
             let cap = (phi * area * (p.target_height + 2.0) / v).ceil() as usize + 10;
             n = n.min(cap);
         }
-        let insertions = (0..n)
-            .map(|k| {
-                let (d, xy) = insertion::<D>(&p, size, k);
-                Insertion {
+        let chunk = p.chunk.max(1);
+        let mut insertions = Vec::with_capacity(n);
+        for c0 in (0..n).step_by(chunk) {
+            let grains: Vec<(f64, [f64; 2])> = (c0..(c0 + chunk).min(n))
+                .map(|k| insertion::<D>(&p, size, k))
+                .collect();
+            for (&(d, xy), offset) in grains.iter().zip(chunk_offsets::<D>(&grains)) {
+                insertions.push(Insertion {
                     xy,
                     diameter: d,
                     mass: D::mass(d, e.density),
-                }
-            })
-            .collect();
+                    offset,
+                });
+            }
+        }
         let height = if p.target_height > 0.0 {
             p.target_height
         } else {
@@ -196,12 +212,34 @@ impl DepositDeck {
             speed: p.speed,
             r_max,
             ke_threshold: p.relax.ke_per_disk,
+            rule: p.relax.rule,
+            force_tol: p.relax.force_tol,
+            chunk,
             check_every: p.relax.check_every,
             max_steps: p.relax.max_steps,
             target_height: p.target_height,
             height,
             column_decomposition: column_decomposition && D::N == 3,
         })
+    }
+
+    /// The equilibrium rule in words (deck header).
+    fn rule_text(&self) -> String {
+        match self.rule {
+            Equilibrium::MeanKe => format!("KE per grain (trans + rot) < {:e}", self.ke_threshold),
+            Equilibrium::TranslationalKe => {
+                format!("translational KE per grain < {:e}", self.ke_threshold)
+            }
+            Equilibrium::ForceBalance => format!(
+                "every grain's |F|/(m g) and |T|/(m g R) < {:e}",
+                self.force_tol
+            ),
+            Equilibrium::BackboneBalance => format!(
+                "every grain touches something and every grain with >= {} contacts has |F|/(m g) and |T|/(m g R) < {:e}",
+                if self.geometry.dimension() == 3 { 3 } else { 2 },
+                self.force_tol
+            ),
+        }
     }
 
     /// The deck text (deterministic: same description, same bytes).
@@ -250,15 +288,20 @@ impl DepositDeck {
             fmt_num(self.dt)
         ));
         l(&format!(
-            "# protocol: insert {grains} at the engine's insertion positions, bottom {} above the pile top (max centre + {}), speed {} down; run until KE per grain (trans + rot) < {:e} (checked every {} steps, at most {}){}",
+            "# protocol: insert {grains}{} at the engine's insertion positions, bottom {} above the pile top (max centre + {}), speed {} down; run until {} (checked every {} steps, at most {}){}",
+            if self.chunk > 1 {
+                format!(" {} at a time (stacked without overlap)", self.chunk)
+            } else {
+                String::new()
+            },
             fmt_num(self.drop_height),
             fmt_num(self.r_max),
             fmt_num(self.speed),
-            self.ke_threshold,
+            self.rule_text(),
             self.check_every,
             self.max_steps,
             if self.target_height > 0.0 {
-                format!("; stop at the first settled record with top >= {}", fmt_num(self.target_height))
+                format!("; stop at the first record with top >= {}", fmt_num(self.target_height))
             } else {
                 String::new()
             }
@@ -361,17 +404,67 @@ impl DepositDeck {
         l("thermo_style custom step atoms v_kepg c_base c_wallz");
         l("thermo_modify norm no");
         l(&format!("thermo {}", self.check_every));
+        let (eqv, eqt) = match self.rule {
+            Equilibrium::MeanKe => ("v_kepg", self.ke_threshold),
+            Equilibrium::TranslationalKe => {
+                l("variable ketpg equal c_ket/(count(all)+(count(all)<1))");
+                ("v_ketpg", self.ke_threshold)
+            }
+            Equilibrium::ForceBalance => {
+                // every grain's |F|/(m g) and |T|/(m g R), F and T the totals at the end of
+                // the step (pair, gravity, walls), as the engine's force_balance rule
+                let g = fmt_num(self.gravity);
+                l("compute tq all property/atom tqx tqy tqz radius");
+                l(&format!(
+                    "variable fr atom sqrt(fx*fx+fy*fy+fz*fz)/(mass*{g})"
+                ));
+                l(&format!(
+                    "variable tr atom sqrt(c_tq[1]*c_tq[1]+c_tq[2]*c_tq[2]+c_tq[3]*c_tq[3])/(mass*{g}*c_tq[4])"
+                ));
+                l("compute frmax all reduce max v_fr");
+                l("compute trmax all reduce max v_tr");
+                l("variable imb equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax");
+                ("v_imb", self.force_tol)
+            }
+            Equilibrium::BackboneBalance => {
+                // as force_balance over the grains with >= dimension contacts (grain-grain
+                // from contact/atom, walls from the wall fixes' contact flags); any grain
+                // touching nothing keeps the run going
+                let g = fmt_num(self.gravity);
+                let dim = if three { 3 } else { 2 };
+                l("compute tq all property/atom tqx tqy tqz radius");
+                l("compute cn all contact/atom");
+                l("variable nc atom c_cn+f_side[1]+f_floor[1]");
+                l(&format!(
+                    "variable fr atom (v_nc>={dim})*sqrt(fx*fx+fy*fy+fz*fz)/(mass*{g})"
+                ));
+                l(&format!(
+                    "variable tr atom (v_nc>={dim})*sqrt(c_tq[1]*c_tq[1]+c_tq[2]*c_tq[2]+c_tq[3]*c_tq[3])/(mass*{g}*c_tq[4])"
+                ));
+                l("variable free atom v_nc<1");
+                l("compute frmax all reduce max v_fr");
+                l("compute trmax all reduce max v_tr");
+                l("compute nfree all reduce sum v_free");
+                l("variable imb equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax+1e30*(c_nfree>0)");
+                ("v_imb", self.force_tol)
+            }
+        };
         l(&format!(
-            "fix eq all halt {} v_kepg < {:e} error continue message no",
-            self.check_every, self.ke_threshold
+            "fix eq all halt {} {eqv} < {:e} error continue message no",
+            self.check_every, eqt
         ));
+        let rule = match self.rule {
+            Equilibrium::MeanKe => String::new(),
+            r => format!(" equilibrium={r} threshold={eqt:e}"),
+        };
         l(&format!(
-            "print \"JANSSEN_DECK geometry={kind} diameter={} height={} mu={} seed={} drop_height={} chunk=1 ke_threshold={:e} check_every={} max_steps={}\"",
+            "print \"JANSSEN_DECK geometry={kind} diameter={} height={} mu={} seed={} drop_height={} chunk={} ke_threshold={:e} check_every={} max_steps={}{rule}\"",
             fmt_num(size),
             fmt_num(self.height),
             fmt_num(self.law.mu),
             self.seed,
             fmt_num(self.drop_height),
+            self.chunk,
             self.ke_threshold,
             self.check_every,
             self.max_steps
@@ -383,31 +476,65 @@ impl DepositDeck {
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        l(&format!("variable xs index {}", list(&|g| g.xy[0])));
+        // chunked decks: one unused value at the end of every list, so that no list runs out
+        // inside a chunk (an exhausted `next` skips the command after it)
+        let pad = if self.chunk > 1 { " 1" } else { "" };
+        l(&format!("variable xs index {}{pad}", list(&|g| g.xy[0])));
         if three {
-            l(&format!("variable ys index {}", list(&|g| g.xy[1])));
+            l(&format!("variable ys index {}{pad}", list(&|g| g.xy[1])));
         }
-        l(&format!("variable ds index {}", list(&|g| g.diameter)));
-        l(&format!("variable ms index {}", list(&|g| g.mass)));
-        l("label loop");
-        l(&format!("variable i loop {n}"));
-        l(&format!(
-            "  variable h equal $((count(all)>0)*(bound(all,{up}max)+{})+{}+0.5*v_ds:%.17g)",
-            fmt_num(self.r_max),
-            fmt_num(self.drop_height)
-        ));
-        if three {
-            l("  create_atoms 1 single ${xs} ${ys} ${h} units box");
-        } else {
-            l("  create_atoms 1 single ${xs} ${h} 0.0 units box");
-        }
-        l("  variable nid equal $(count(all))");
-        l("  set atom ${nid} diameter ${ds} mass ${ms}");
-        if self.speed != 0.0 {
+        l(&format!("variable ds index {}{pad}", list(&|g| g.diameter)));
+        l(&format!("variable ms index {}{pad}", list(&|g| g.mass)));
+        let create = |l: &mut dyn FnMut(&str)| {
+            if three {
+                l("  create_atoms 1 single ${xs} ${ys} ${h} units box");
+            } else {
+                l("  create_atoms 1 single ${xs} ${h} 0.0 units box");
+            }
+            l("  variable nid equal $(count(all))");
+            l("  set atom ${nid} diameter ${ds} mass ${ms}");
+            if self.speed != 0.0 {
+                l(&format!(
+                    "  set atom ${{nid}} v{up} {}",
+                    fmt_num(-self.speed)
+                ));
+            }
+        };
+        let chunks = n.div_ceil(self.chunk.max(1));
+        if self.chunk <= 1 {
+            l("label loop");
+            l(&format!("variable i loop {n}"));
             l(&format!(
-                "  set atom ${{nid}} v{up} {}",
-                fmt_num(-self.speed)
+                "  variable h equal $((count(all)>0)*(bound(all,{up}max)+{})+{}+0.5*v_ds:%.17g)",
+                fmt_num(self.r_max),
+                fmt_num(self.drop_height)
             ));
+            create(&mut l);
+        } else {
+            // per chunk: the base (pile top + drop height) once, then each grain at its
+            // offset above it (the engine's chunk_offsets), one `next` for all lists
+            l(&format!("variable os index {}{pad}", list(&|g| g.offset)));
+            let sizes: Vec<String> = (0..chunks)
+                .map(|c| (self.chunk.min(n - c * self.chunk)).to_string())
+                .collect();
+            l(&format!("variable ks index {}{pad}", sizes.join(" ")));
+            l("label loop");
+            l(&format!("variable i loop {chunks}"));
+            l(&format!(
+                "  variable base equal $((count(all)>0)*(bound(all,{up}max)+{})+{}:%.17g)",
+                fmt_num(self.r_max),
+                fmt_num(self.drop_height)
+            ));
+            l("  variable j loop ${ks}");
+            l("  label grain");
+            l("  variable h equal $(v_base+v_os:%.17g)");
+            create(&mut l);
+            l(&format!(
+                "  next xs{} ds ms os",
+                if three { " ys" } else { "" }
+            ));
+            l("  next j");
+            l("  jump SELF grain");
         }
         l("  variable t0 equal $(step)");
         l(&format!("  run {}", self.max_steps));
@@ -415,24 +542,25 @@ impl DepositDeck {
         l(&format!(
             "  variable top equal $(bound(all,{up}max)+0.5:%.10f)"
         ));
-        l(&format!(
-            "  variable settled equal $(v_kepg<{:e})",
-            self.ke_threshold
-        ));
+        l(&format!("  variable settled equal $({eqv}<{eqt:e})"));
         let y = if three { "${ys}" } else { "${h}" };
         l(&format!("  print \"JANSSEN_RECORD i=${{i}} n=$(count(all)) base_fz=$(c_base:%.12g) wall_fz=$(c_wallz:%.12g) top=${{top}} steps=${{steps}} settled=${{settled}} kepg=$(v_kepg:%.4e) x=${{xs}} y={y} mass=$(mass(all):%.12g)\""));
         if self.target_height > 0.0 {
             l(&format!(
-                "  if \"${{top}} >= {} && ${{settled}} == 1\" then \"jump SELF done\"",
+                "  if \"${{top}} >= {}\" then \"jump SELF done\"",
                 fmt_num(self.target_height)
             ));
         }
-        l("  next xs");
-        if three {
-            l("  next ys");
+        if self.chunk <= 1 {
+            l("  next xs");
+            if three {
+                l("  next ys");
+            }
+            l("  next ds");
+            l("  next ms");
+        } else {
+            l("  next ks");
         }
-        l("  next ds");
-        l("  next ms");
         l("next i");
         l("jump SELF loop");
         l("label done");
@@ -499,12 +627,16 @@ mod tests {
                     xy: if three { xy } else { [xy[0] + 2.5, 0.0] },
                     diameter: 1.0,
                     mass: m,
+                    offset: 0.5,
                 })
                 .collect(),
             drop_height: 0.0,
             speed: 0.0,
             r_max: 0.5,
             ke_threshold: 1e-8,
+            rule: Equilibrium::MeanKe,
+            force_tol: 0.0,
+            chunk: 1,
             check_every: 1000,
             max_steps: 30000,
             target_height: 0.0,

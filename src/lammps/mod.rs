@@ -69,7 +69,7 @@ pub fn deck_for_scene(
         let (path, n) = deposit_deck::write(scene, dir, command, column_decomposition)?;
         let target = scene.protocol.target_height;
         let stop = if target > 0.0 {
-            format!(", until the first settled pile top >= {target}")
+            format!(", until the first record with pile top >= {target}")
         } else {
             String::new()
         };

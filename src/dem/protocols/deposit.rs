@@ -6,7 +6,8 @@
 //! exactly the same choices as an uninterrupted one, and a LAMMPS deck can be given the same
 //! positions.
 
-use super::{relax::relax, Guard, RelaxParams, RelaxReport};
+use super::relax::{relax_traced, residual, Residual, Trace};
+use super::{Guard, RelaxParams, RelaxReport};
 use crate::dem::dim::Dim;
 use crate::dem::engine::EngineN;
 use crate::dem::scene::{InsertRule, Scene};
@@ -43,6 +44,10 @@ pub struct DepositParams {
     pub seed: u64,
     /// Equilibrium thresholds.
     pub relax: RelaxParams,
+    /// Grains inserted together before each relaxation.
+    pub chunk: usize,
+    /// Observe every relaxation every this many steps for its anatomy (0 = not traced).
+    pub trace_every: u64,
 }
 
 impl DepositParams {
@@ -59,6 +64,12 @@ impl DepositParams {
             center: p.insert_rule == InsertRule::Center,
             seed: scene.seed,
             relax: RelaxParams::from_scene(scene),
+            chunk: p.chunk.max(1),
+            trace_every: if scene.output.anatomy {
+                (p.check_every / 10).max(1)
+            } else {
+                0
+            },
         }
     }
 }
@@ -101,6 +112,8 @@ pub struct InsertionRecord<D: Dim> {
     pub relax: RelaxReport,
     /// Side-wall contacts.
     pub wall_contacts: Vec<WallContact<D>>,
+    /// Where the steps went and who holds the residual energy (`[output] anatomy`).
+    pub anatomy: Option<(Trace, Residual)>,
 }
 
 impl<D: Dim> InsertionRecord<D> {
@@ -169,13 +182,47 @@ pub fn insertion<D: Dim>(p: &DepositParams, size: f64, n: usize) -> (f64, [f64; 
     }
 }
 
+/// Heights of a chunk's grains above (pile top + drop height), from their diameters and
+/// horizontal positions only: each grain as low as it can be without overlapping an earlier
+/// grain of the chunk, its bottom no lower than the pile top + drop height. A chunk of one
+/// grain gets R, as in one-at-a-time deposition.
+pub fn chunk_offsets<D: Dim>(grains: &[(f64, [f64; 2])]) -> Vec<f64> {
+    let mut off: Vec<f64> = Vec::with_capacity(grains.len());
+    for (j, &(dj, xyj)) in grains.iter().enumerate() {
+        let rj = 0.5 * dj;
+        let mut h = rj;
+        for (i, &(di, xyi)) in grains[..j].iter().enumerate() {
+            let sum = 0.5 * di + rj;
+            let dx = xyj[0] - xyi[0];
+            let dy = if D::N == 3 { xyj[1] - xyi[1] } else { 0.0 };
+            let d2 = dx * dx + dy * dy;
+            if d2 < sum * sum {
+                h = h.max(off[i] + (sum * sum - d2).sqrt());
+            }
+        }
+        off.push(h);
+    }
+    off
+}
+
+/// Inserts grains `n..n + k` (0-based) above the pile, non-overlapping ([`chunk_offsets`]).
+pub fn insert_chunk<D: WallGeometry>(eng: &mut EngineN<D>, p: &DepositParams, n: usize, k: usize) {
+    let grains: Vec<(f64, [f64; 2])> = (n..n + k)
+        .map(|m| insertion::<D>(p, eng.walls.width, m))
+        .collect();
+    let off = chunk_offsets::<D>(&grains);
+    let base = eng.top() + p.drop_height;
+    for (&(d, xy), o) in grains.iter().zip(off) {
+        let up = base + o;
+        let pos = D::vec(|k| if k == D::UP { up } else { xy[k] });
+        let vel = D::vec(|k| if k == D::UP { -p.speed } else { 0.0 });
+        eng.add_grain(pos, d, vel, D::W::default());
+    }
+}
+
 /// Inserts grain number `n` (0-based) above the pile.
 pub fn insert<D: WallGeometry>(eng: &mut EngineN<D>, p: &DepositParams, n: usize) {
-    let (d, xy) = insertion::<D>(p, eng.walls.width, n);
-    let up = eng.top() + p.drop_height + 0.5 * d;
-    let pos = D::vec(|k| if k == D::UP { up } else { xy[k] });
-    let vel = D::vec(|k| if k == D::UP { -p.speed } else { 0.0 });
-    eng.add_grain(pos, d, vel, D::W::default());
+    insert_chunk(eng, p, n, 1)
 }
 
 /// Records the relaxed state.
@@ -214,12 +261,15 @@ pub fn record<D: WallGeometry>(
         steps,
         relax,
         wall_contacts,
+        anatomy: None,
     }
 }
 
-/// Runs insertions `start..p.n_insert` (0-based), stopping early at the target height;
-/// `on_insert` gets the engine and each record (the caller writes the CSVs and a checkpoint
-/// there). Returns the number of insertions done in total.
+/// Runs insertions `start..p.n_insert` (0-based), `p.chunk` grains per relaxation, stopping
+/// at the first record whose pile top reaches the target height (settled or not: a run whose
+/// relaxations hit the step cap still ends where it was asked to); `on_insert` gets the engine
+/// and each record (the caller writes the CSVs and a checkpoint there). Returns the number of
+/// grains inserted in total.
 pub fn deposit<D: WallGeometry>(
     eng: &mut EngineN<D>,
     guard: &mut Guard<D>,
@@ -227,19 +277,26 @@ pub fn deposit<D: WallGeometry>(
     start: usize,
     mut on_insert: impl FnMut(&EngineN<D>, &InsertionRecord<D>) -> Result<()>,
 ) -> Result<usize> {
-    for n in start..p.n_insert {
-        insert(eng, p, n);
-        let rep = relax(eng, guard, &p.relax)?;
-        let rec = record(eng, n + 1, rep.steps, rep);
+    let mut n = start;
+    while n < p.n_insert {
+        let k = p.chunk.min(p.n_insert - n);
+        let new_from = eng.n();
+        insert_chunk(eng, p, n, k);
+        let mut trace = (p.trace_every > 0).then(|| Trace::new(p.trace_every, new_from));
+        let rep = relax_traced(eng, guard, &p.relax, trace.as_mut())?;
+        n += k;
+        let mut rec = record(eng, n, rep.steps, rep);
+        rec.anatomy = trace.map(|t| (t, residual(eng, new_from)));
         on_insert(eng, &rec)?;
         if reached(p, &rec) {
-            return Ok(n + 1);
+            return Ok(n);
         }
     }
     Ok(p.n_insert)
 }
 
-/// Whether a record ends the deposition (settled and at the target height).
+/// Whether a record ends the deposition: its pile top is at the target height, settled or
+/// not.
 pub fn reached<D: Dim>(p: &DepositParams, rec: &InsertionRecord<D>) -> bool {
-    p.target_height > 0.0 && rec.relax.converged && rec.height >= p.target_height
+    p.target_height > 0.0 && rec.height >= p.target_height
 }

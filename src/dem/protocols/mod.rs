@@ -15,7 +15,7 @@ pub mod relax;
 pub mod run;
 
 use super::engine::{EngineN, Snapshot};
-use super::scene::Scene;
+use super::scene::{Equilibrium, Scene};
 use super::walls::WallGeometry;
 use crate::error::{Error, Result};
 
@@ -84,6 +84,10 @@ pub struct RelaxParams {
     pub check_every: u64,
     /// Give up after this many steps.
     pub max_steps: u64,
+    /// What counts as equilibrium.
+    pub rule: Equilibrium,
+    /// `force_balance`: largest allowed |F|/(m g) and |T|/(m g R).
+    pub force_tol: f64,
 }
 
 impl RelaxParams {
@@ -95,14 +99,27 @@ impl RelaxParams {
             max_force: p.max_force,
             check_every: p.check_every,
             max_steps: p.max_steps,
+            rule: p.equilibrium,
+            force_tol: p.force_tol.unwrap_or(crate::dem::scene::DEFAULT_FORCE_TOL),
         }
     }
 
     /// Whether the engine's current state meets the thresholds.
     pub fn met<D: WallGeometry>(&self, eng: &EngineN<D>) -> bool {
         let n = eng.n().max(1) as f64;
-        eng.kinetic_energy() / n < self.ke_per_disk
-            && (self.max_force <= 0.0 || eng.max_net_force() < self.max_force)
+        let rule = match self.rule {
+            Equilibrium::MeanKe => eng.kinetic_energy() / n < self.ke_per_disk,
+            Equilibrium::TranslationalKe => eng.translational_ke() / n < self.ke_per_disk,
+            Equilibrium::ForceBalance => {
+                let (f, t) = eng.max_imbalance();
+                f < self.force_tol && t < self.force_tol
+            }
+            Equilibrium::BackboneBalance => match relax::backbone_imbalance(eng) {
+                Some((f, t)) => f < self.force_tol && t < self.force_tol,
+                None => false,
+            },
+        };
+        rule && (self.max_force <= 0.0 || eng.max_net_force() < self.max_force)
     }
 }
 

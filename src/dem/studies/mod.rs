@@ -15,6 +15,7 @@
 //! - [`threshold`]: the deposition's equilibrium threshold: cost against the change of the curve;
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
+pub mod anatomy;
 pub mod band;
 pub mod closing;
 pub mod ensemble3d;

@@ -51,8 +51,14 @@ fn mean_se(v: &[f64]) -> (f64, f64) {
 
 /// The `ke{KE}` folders of `dir`, loosest first.
 pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
+    load_prefix(dir, "ke", bins)
+}
+
+/// The `{prefix}{value}` folders of `dir` (a larger value is a looser threshold: `ke` for
+/// the energy rules, `tol` for the force-balance rules), loosest first.
+pub fn load_prefix(dir: &Path, prefix: &str, bins: &Bins) -> Result<Vec<Threshold>> {
     let mut out = Vec::new();
-    for (ke, p, ens) in ensemble::load_by_prefix(dir, "ke", "threshold")? {
+    for (ke, p, ens) in ensemble::load_by_prefix(dir, prefix, "threshold")? {
         let curve = ensemble::binned_curve(&ens, bins);
         let mut costs = Vec::new();
         for r in &ens.replicates {
@@ -83,7 +89,7 @@ pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
         return Err(Error::input(
             dir.display().to_string(),
             format!("{} threshold folders", out.len()),
-            "expected two or more DIR/ke{KE}/seed{S}/ ensembles",
+            format!("expected two or more DIR/{prefix}{{value}}/seed{{S}}/ ensembles"),
         ));
     }
     out.sort_by(|a, b| b.ke.total_cmp(&a.ke));
