@@ -201,6 +201,7 @@ fn checkpoint_carries_rolling_and_twisting_history_bit_for_bit() {
         wall_rows: vec![],
         readings: vec![],
         totals: RunTotals::default(),
+        lengths: vec![],
     };
     let st = &ck.state;
     assert!(!st.pair_roll.is_empty() && st.pair_twist.len() == st.pair_roll.len());
