@@ -16,6 +16,8 @@ fn settled() -> Vec<Particle> {
         max_force: 0.0,
         check_every: 2000,
         max_steps: 80_000,
+        rule: janssen::dem::scene::Equilibrium::MeanKe,
+        force_tol: 0.0,
     };
     relax(&mut e, &mut g, &p).unwrap();
     (0..e.n())

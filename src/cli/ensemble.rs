@@ -686,7 +686,12 @@ fn write_tables(
 fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
     use crate::dem::studies::threshold;
     let bins = a.bins.bins()?;
-    let tables = threshold::tables(&threshold::load_prefix(&a.dir, &a.prefix, &bins)?);
+    let name = if a.prefix == "tol" {
+        "force_tol"
+    } else {
+        "ke_per_grain"
+    };
+    let tables = threshold::tables_named(&threshold::load_prefix(&a.dir, &a.prefix, &bins)?, name);
     write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
 }
 

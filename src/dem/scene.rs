@@ -436,8 +436,9 @@ pub struct Protocol {
     pub add_diameter: f64,
     /// add-one: drop it just above the pile top at add_x instead of at add_y.
     pub add_on_top: bool,
-    /// relax/deposit/add-one: what "mechanical equilibrium" means (`force_balance`,
-    /// `translational_ke` or `mean_ke`, the rule of runs made before 2026-12-18).
+    /// relax/deposit/add-one: what "mechanical equilibrium" means (`backbone_balance`, the
+    /// default, `force_balance`, `translational_ke` or `mean_ke`, the rule of runs made before
+    /// 2026-12-18).
     pub equilibrium: Equilibrium,
     /// force_balance: every grain's |net force| below force_tol · m g and |net torque| below
     /// force_tol · m g R (filled with the default when the rule is `force_balance`; absent
@@ -458,13 +459,13 @@ pub enum Equilibrium {
     /// the total force and torque (contacts, walls, gravity). A grain spinning freely about a
     /// contact normal, which exerts no force, is in equilibrium; a falling or bouncing one
     /// is not.
-    #[default]
     ForceBalance,
     /// The load-bearing grains in force and torque balance: every grain touches something,
     /// and every grain with at least as many contacts as the dimension (walls included) has
     /// |F|/(m g) and |T|/(m g R) below force_tol. Rattlers (fewer contacts: a grain rocking
     /// or rolling without slip on one or two others, which this law never damps) are left
-    /// out, as jamming studies leave them out of force balance.
+    /// out, as jamming studies leave them out of force balance. The default.
+    #[default]
     BackboneBalance,
     /// Translational kinetic energy per grain below `ke_per_disk` (LAMMPS `compute ke`).
     TranslationalKe,
@@ -529,7 +530,7 @@ impl Default for Protocol {
 }
 
 /// Default `protocol.force_tol` (see docs/equilibrium.md).
-pub const DEFAULT_FORCE_TOL: f64 = 1e-2;
+pub const DEFAULT_FORCE_TOL: f64 = 3e-2;
 
 /// Optional outputs.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]

@@ -65,7 +65,7 @@ pub fn contact_counts<D: WallGeometry>(eng: &EngineN<D>) -> Vec<usize> {
 /// `None` when some grain touches nothing (in flight).
 pub fn backbone_imbalance<D: WallGeometry>(eng: &EngineN<D>) -> Option<(f64, f64)> {
     let c = contact_counts(eng);
-    if c.iter().any(|&k| k == 0) {
+    if c.contains(&0) {
         return None;
     }
     Some(

@@ -119,14 +119,21 @@ pub fn changes(t: &BinnedCurve, reference: &BinnedCurve) -> Vec<Change> {
 /// The study's tables: `threshold.csv` (one row per threshold) and `threshold_bins.csv`
 /// (one row per threshold and bin).
 pub fn tables(ts: &[Threshold]) -> (String, String) {
+    tables_named(ts, "ke_per_grain")
+}
+
+/// [`tables`] with `name` for the threshold column (`ke_per_grain` for the energy rules,
+/// `force_tol` for the force-balance rules).
+pub fn tables_named(ts: &[Threshold], name: &str) -> (String, String) {
     let reference = ts.last().expect("two or more thresholds");
     let mut a = format!(
         "# simulated (3D DEM, D = {}σ): cost of the equilibrium threshold and the change of the binned m_a/m curve against the tightest threshold ({:e}), in units of the between-seed standard deviation s; noise_sd = s.e. of the change in the same units\n",
         reference.curve.diameter, reference.ke
     );
-    a.push_str("ke_per_grain,seeds,steps_per_grain_mean,steps_per_grain_se,cpu_seconds_mean,cpu_seconds_se,settled_fraction_mean,cost_vs_reference,bins_compared,max_abs_change_sd,rms_change_sd,noise_sd,binned_max_mean,binned_max_se\n");
-    let mut b = String::from(
-        "# simulated (3D DEM): per-bin change against the tightest threshold in units of the between-seed s.d.\nke_per_grain,bin_centre_sigma,seeds,mean_ratio,se_ratio,change_sd,noise_sd\n",
+    a.push_str(name);
+    a.push_str(",seeds,steps_per_grain_mean,steps_per_grain_se,cpu_seconds_mean,cpu_seconds_se,settled_fraction_mean,cost_vs_reference,bins_compared,max_abs_change_sd,rms_change_sd,noise_sd,binned_max_mean,binned_max_se\n");
+    let mut b = format!(
+        "# simulated (3D DEM): per-bin change against the tightest threshold in units of the between-seed s.d.\n{name},bin_centre_sigma,seeds,mean_ratio,se_ratio,change_sd,noise_sd\n",
     );
     let ref_steps = mean_se(&reference.costs.iter().map(|c| c.0).collect::<Vec<_>>()).0;
     for t in ts {
