@@ -15,18 +15,12 @@
 //! which spheres without rolling resistance do for a long time) are not at equilibrium: they
 //! are counted (at least a third of the records must settle) but not balance-checked.
 //!
-//! Skipped (passes, with a message) when `lmp` is not on PATH.
+//! Skipped with a printed reason when `lmp` is not on PATH, and a failure then under CI=true.
 
+use crate::common::lmp_or_skip;
 use janssen::lammps::ingest;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-fn find_on_path(exe: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|d| d.join(exe))
-        .find(|p| p.is_file())
-}
 
 fn janssen(args: &[&str], cwd: &Path) {
     let out = Command::new(env!("CARGO_BIN_EXE_janssen"))
@@ -43,12 +37,9 @@ fn janssen(args: &[&str], cwd: &Path) {
 
 #[test]
 fn deposit_records_balance_and_ingest_round_trips() {
-    let Some(lmp) = find_on_path("lmp") else {
-        eprintln!(
-            "skipped: `lmp` (LAMMPS) is not on PATH; install Debian's lammps to run this test"
-        );
+    if !lmp_or_skip("lammps_deposit_balances") {
         return;
-    };
+    }
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     janssen(
@@ -73,7 +64,7 @@ fn deposit_records_balance_and_ingest_round_trips() {
         ],
         d,
     );
-    let status = Command::new(&lmp)
+    let status = Command::new("lmp")
         .args(["-in", "in.deposit", "-log", "log.lammps", "-screen", "none"])
         .current_dir(d)
         .status()

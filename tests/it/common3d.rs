@@ -1,5 +1,5 @@
 //! Helpers of the 3D tests (spheres in a cylinder): scene text from a list of spheres, a
-//! loose random pile, and the lmp gate (skip with a reason, but fail under CI=true).
+//! loose random pile, and the engine-against-`lmp` comparison (gate: `common::lmp_or_skip`).
 #![allow(dead_code)]
 
 use rand::{Rng, SeedableRng};
@@ -16,19 +16,6 @@ pub struct Sphere {
     pub omega: [f64; 3],
     /// Diameter [σ].
     pub d: f64,
-}
-
-/// Whether the test may use `lmp`: true when it is on PATH; otherwise prints why the test is
-/// skipped, or panics when `CI=true` (the validation must run in CI).
-pub fn lmp_or_skip(test: &str) -> bool {
-    if janssen::lammps::lmp::lmp_available() {
-        return true;
-    }
-    if std::env::var("CI").map(|v| v == "true").unwrap_or(false) {
-        panic!("{test}: CI=true but `lmp` is not on PATH (install Debian's lammps)");
-    }
-    eprintln!("SKIPPED {test}: `lmp` is not on PATH (install Debian's lammps to run it)");
-    false
 }
 
 /// A 3D scene: `header` (TOML: dimension, container, material, effects, integrator, protocol)

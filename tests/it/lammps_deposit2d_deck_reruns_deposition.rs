@@ -1,10 +1,9 @@
 //! A 2D deposition scene written as a LAMMPS deck (`janssen lammps deck --scene`) inserts the
 //! same disks at the same x as `janssen simulate` (the insertion RNG is the engine's), so the
 //! total mass after every insertion agrees to print precision; the log ingests into slot
-//! readings that `janssen fit` accepts. The LAMMPS part is skipped with a reason without `lmp`.
+//! readings that `janssen fit` accepts. The LAMMPS part is skipped with a reason without `lmp` (and fails under CI=true).
 
-mod common;
-use common::janssen;
+use crate::common::{janssen, lmp_or_skip};
 
 #[test]
 fn deposition_deck_matches_the_engine_insertions() {
@@ -56,8 +55,7 @@ fn deposition_deck_matches_the_engine_insertions() {
         .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
         .collect();
     assert_eq!(dem.len(), 6);
-    if !janssen::lammps::deck2d::lmp_available() {
-        eprintln!("skipped the LAMMPS run: `lmp` is not on PATH (install Debian's lammps)");
+    if !lmp_or_skip("lammps_deposit2d_deck_reruns_deposition") {
         return;
     }
     let st = std::process::Command::new("lmp")

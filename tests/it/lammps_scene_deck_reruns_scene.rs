@@ -1,9 +1,8 @@
 //! `janssen lammps deck --scene` writes a 2D LAMMPS deck of a DEM scene; when `lmp` is on PATH the
 //! deck runs and ends where `janssen simulate` ends (same law, walls, dt and fix order), here on
-//! the shipped collision scene. Without `lmp` the run part is skipped with a printed reason.
+//! the shipped collision scene. Without `lmp` the run part is skipped with a printed reason (and fails under CI=true).
 
-mod common;
-use common::janssen;
+use crate::common::{janssen, lmp_or_skip};
 
 #[test]
 fn scene_deck_runs_and_matches_simulate() {
@@ -38,8 +37,7 @@ fn scene_deck_runs_and_matches_simulate() {
         "4",
     ]);
     assert_eq!(o.status.code(), Some(2));
-    if !janssen::lammps::deck2d::lmp_available() {
-        eprintln!("skipped the LAMMPS run: `lmp` is not on PATH (install Debian's lammps)");
+    if !lmp_or_skip("lammps_scene_deck_reruns_scene") {
         return;
     }
     janssen::lammps::deck2d::run_lmp(&deck_dir).unwrap();

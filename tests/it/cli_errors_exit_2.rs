@@ -1,8 +1,7 @@
 //! Bad input to the continuum commands exits with code 2 and a message that names the field and
 //! the allowed values; nothing panics.
 
-mod common;
-use common::janssen;
+use crate::common::janssen;
 
 fn fails_with(args: &[&str], must_contain: &[&str]) {
     let o = janssen(args);

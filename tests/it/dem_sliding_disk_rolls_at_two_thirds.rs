@@ -3,7 +3,6 @@
 //! inertia ½MR², momentum about the contact point gives v_final = v0 / (1 + I/(MR²)) = 2/3 v0
 //! (a sphere's 2/5 would give 5/7). LAMMPS `nve/sphere disc` gives 0.6667 (PHYSICS.md §4).
 
-mod common;
 use janssen::dem::Engine;
 
 #[test]

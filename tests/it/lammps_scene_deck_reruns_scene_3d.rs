@@ -6,21 +6,10 @@
 //! column's `--column-decomposition` deck (`processors 1 1 *`, `balance … shift z`) run by
 //! `mpirun -np 2 lmp` ends there too: the decomposition changes only the order of the sums.
 
-mod common;
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common::janssen_sets;
-use common3d::*;
+use crate::common::{janssen_sets, lmp_or_skip, mpirun_lmp_or_skip};
+use crate::common3d::*;
 
 /// Whether `mpirun` is on PATH.
-fn mpirun_available() -> bool {
-    std::process::Command::new("mpirun")
-        .arg("--version")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false)
-}
-
 /// Runs the deck in `dir` with `mpirun -np 2 lmp`.
 fn run_mpirun(dir: &std::path::Path) {
     let mut cmd = std::process::Command::new("mpirun");
@@ -150,10 +139,7 @@ fn scene_deck_of_a_3d_run_scene_ends_where_simulate_ends() {
 
 #[test]
 fn column_deck_under_mpirun_ends_where_simulate_ends() {
-    if !mpirun_available() {
-        eprintln!(
-            "SKIPPED column_deck_under_mpirun_ends_where_simulate_ends: `mpirun` is not on PATH"
-        );
+    if !mpirun_lmp_or_skip("column_deck_under_mpirun_ends_where_simulate_ends") {
         return;
     }
     let (dx, dv, dw, n) = deck_then_simulate(

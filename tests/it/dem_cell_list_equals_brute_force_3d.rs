@@ -4,9 +4,7 @@
 //! a polydisperse pile of spheres with friction and rotation poured into a cylinder (falling,
 //! colliding, then dense: about 90 pair contacts) — across many list rebuilds.
 
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common3d::*;
+use crate::common3d::*;
 use janssen::dem::neighbours::Mode;
 use janssen::dem::Engine3;
 

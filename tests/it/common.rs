@@ -1,4 +1,5 @@
-//! Helpers shared by the integration tests: run the binary, read CSVs, small DEM scenes.
+//! Helpers shared by the integration tests: run the binary, read CSVs, small DEM scenes, and the
+//! one gate of every test that needs `lmp` (or `mpirun`).
 #![allow(dead_code)]
 
 use std::process::{Command, Output};
@@ -73,4 +74,42 @@ pub fn disk_wall_restitution(dt: f64) -> f64 {
     e.run((0.12 / dt) as u64);
     assert!(e.y[0] > 0.5, "disk must have left the floor");
     e.vy[0]
+}
+
+/// Whether `CI=true` (then a missing reference tool is a failure, not a skip).
+fn in_ci() -> bool {
+    std::env::var("CI").map(|v| v == "true").unwrap_or(false)
+}
+
+/// The gate of a test that needs `tool`: true when `available`; otherwise panics under `CI=true`
+/// (the validation must run in CI) or prints why `test` is skipped and returns false.
+fn tool_or_skip(test: &str, tool: &str, available: bool) -> bool {
+    if available {
+        return true;
+    }
+    if in_ci() {
+        panic!("{test}: CI=true but `{tool}` is not on PATH (install Debian's lammps)");
+    }
+    eprintln!("SKIPPED {test}: `{tool}` is not on PATH (install Debian's lammps to run it)");
+    false
+}
+
+/// Whether the test may use `lmp` (Debian LAMMPS): true when `lmp -h` runs; otherwise prints why
+/// `test` is skipped and returns false, or panics when `CI=true`. Every test that runs `lmp`
+/// starts with `if !lmp_or_skip("name") { return; }`.
+pub fn lmp_or_skip(test: &str) -> bool {
+    tool_or_skip(test, "lmp", janssen::lammps::lmp::lmp_available())
+}
+
+/// As [`lmp_or_skip`], for a test that runs `mpirun -np 2 lmp` (Debian's lammps depends on an
+/// MPI, so CI has `mpirun` too).
+pub fn mpirun_lmp_or_skip(test: &str) -> bool {
+    let mpirun = std::process::Command::new("mpirun")
+        .arg("--version")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .map(|s| s.success())
+        .unwrap_or(false);
+    lmp_or_skip(test) && tool_or_skip(test, "mpirun", mpirun)
 }

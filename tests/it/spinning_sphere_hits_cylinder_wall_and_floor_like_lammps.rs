@@ -5,9 +5,8 @@
 //! `… zplane 0 NULL`, and the order in which gravity, side wall and floor add to the force,
 //! against lmp from the same state; one body, so agreement is to the last bits (< 1e-12).
 
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common3d::*;
+use crate::common::lmp_or_skip;
+use crate::common3d::*;
 
 #[test]
 fn spinning_sphere_in_cylinder_agrees_with_lmp() {

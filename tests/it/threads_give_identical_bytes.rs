@@ -4,8 +4,7 @@
 //! significant digits), for a relaxed pile of disks in a slot (about 100 contacts) and for the
 //! shipped settled column of 500 spheres in a cylinder (about 1200 contacts).
 
-mod common;
-use common::janssen_sets;
+use crate::common::janssen_sets;
 
 fn simulate(scene: &str, threads: &str, out: &std::path::Path, sets: &[&str]) {
     let o = janssen_sets(

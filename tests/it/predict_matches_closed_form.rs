@@ -3,8 +3,7 @@
 //! the integrating-factor solution Σ(u) = e^{−G(u)} [Σ* + ρ ∫₀ᵘ e^{G(s)} ds] by composite
 //! Simpson with 40 000 panels (error < 1e-13 here). Also max(m_a/m) − 1 = Eq. maxan.
 
-mod common;
-use common::{janssen, read_csv};
+use crate::common::{janssen, read_csv};
 use std::f64::consts::PI;
 
 const XI: f64 = 5.6;

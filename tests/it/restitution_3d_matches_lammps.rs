@@ -7,9 +7,8 @@
 //! e_n = exp(−γ_n t_c/2), t_c = π/√(k_n/m_eff − γ_n²/4) (0.88313 and 0.83871), as in 2D
 //! (PHYSICS.md §4): the dashpot sees the half-step velocity.
 
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common3d::*;
+use crate::common::lmp_or_skip;
+use crate::common3d::*;
 
 const BASE: &str = "dimension = 3\n\
     [material]\ngamma_t = 0.0\nmu = 0.0\n\

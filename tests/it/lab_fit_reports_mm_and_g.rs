@@ -7,8 +7,7 @@
 //! `relative` and said so, and every fitted parameter comes back within three standard errors
 //! of the truth.
 
-mod common;
-use common::janssen;
+use crate::common::janssen;
 use janssen::continuum::ModelFile;
 use janssen::units::Grain;
 

@@ -6,12 +6,12 @@
 //! time units, 2e-12 at 3, 3e-9 at 3.5, 2e-6 at 4 without rotation; faster with rotation, where
 //! a Coulomb-cap branch flip turns round-off into an O(dt) difference), so the runs stop at
 //! 2–2.5 time units, before the amplification.
-//! Skipped, with a printed reason, when `lmp` is not on PATH.
+//! Skipped, with a printed reason, when `lmp` is not on PATH (a failure under CI=true).
 
-mod common;
-use common::scene;
+use crate::common::lmp_or_skip;
+use crate::common::scene;
 use janssen::dem::Engine;
-use janssen::lammps::deck2d::{lmp_available, read_last_frame, run_lmp, write_deck, DeckOptions};
+use janssen::lammps::deck2d::{read_last_frame, run_lmp, write_deck, DeckOptions};
 
 fn compare(text: &str, steps: u64) -> (f64, f64, Vec<[f64; 5]>) {
     let dir = tempfile::tempdir().unwrap();
@@ -48,8 +48,7 @@ fn compare(text: &str, steps: u64) -> (f64, f64, Vec<[f64; 5]>) {
 
 #[test]
 fn settling_slot_agrees_with_lmp() {
-    if !lmp_available() {
-        eprintln!("SKIPPED: lmp is not on PATH (install Debian's lammps to run this comparison)");
+    if !lmp_or_skip("settling_slot_agrees_with_lmp") {
         return;
     }
     let text = "name = \"lmp-compare\"\nseed = 3\n[container]\nwidth = 5.0\n\
@@ -62,8 +61,7 @@ fn settling_slot_agrees_with_lmp() {
 
 #[test]
 fn collisions_agree_with_lmp_bitwise() {
-    if !lmp_available() {
-        eprintln!("SKIPPED: lmp is not on PATH");
+    if !lmp_or_skip("collisions_agree_with_lmp_bitwise") {
         return;
     }
     // The PHYSICS.md restitution protocols run in lmp itself (e_n from the dump must be the
@@ -92,8 +90,7 @@ fn collisions_agree_with_lmp_bitwise() {
 
 #[test]
 fn reduced_scenes_agree_with_lmp() {
-    if !lmp_available() {
-        eprintln!("SKIPPED: lmp is not on PATH");
+    if !lmp_or_skip("reduced_scenes_agree_with_lmp") {
         return;
     }
     // The deck's other branches: no rotation (`fix nve`), no friction (μ = 0 in LAMMPS, no

@@ -3,8 +3,7 @@
 //! PHYSICS.md §4 to all printed digits (same law, same integrator, same stage order), and at
 //! dt = 1e-6 approach the analytic e_n = exp(−γ_n t_c / 2), t_c = π/√(k_n/m_eff − γ_n²/4).
 
-mod common;
-use common::*;
+use crate::common::*;
 
 fn analytic(meff: f64) -> f64 {
     let (kn, gn) = (2.0e5_f64, 50.0_f64);

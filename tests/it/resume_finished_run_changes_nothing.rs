@@ -2,8 +2,7 @@
 //! bytes and the command says the run is already complete), and `--resume` into a folder made
 //! from a different scene is an input error (exit 2) that names the differing key.
 
-mod common;
-use common::janssen;
+use crate::common::janssen;
 use std::collections::BTreeMap;
 
 fn files(dir: &std::path::Path) -> BTreeMap<String, (Vec<u8>, std::time::SystemTime)> {

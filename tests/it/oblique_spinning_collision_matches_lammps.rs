@@ -6,9 +6,8 @@
 //! rescale, against lmp from the same bit-identical state. Two bodies, so agreement is to the
 //! last bits of the force sums (|Δx| < 1e-12).
 
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common3d::*;
+use crate::common::lmp_or_skip;
+use crate::common3d::*;
 
 #[test]
 fn oblique_spinning_collision_agrees_with_lmp() {

@@ -2,8 +2,7 @@
 //! max(m_a/m) − 1 against D printed by `janssen scaling` is within 0.01 of −1 (Eq. maxan:
 //! excess ∝ n_c(D)/D² with n_c ∝ D/(1 + b/D)), and every row's excess equals Eq. maxan.
 
-mod common;
-use common::{janssen, read_csv};
+use crate::common::{janssen, read_csv};
 
 #[test]
 fn slope_is_minus_one_and_rows_match_maxan() {

@@ -7,11 +7,7 @@
 //! the log ingests into cylinder readings that `janssen fit` accepts. Without `lmp` the LAMMPS
 //! part is skipped with a reason (and fails under CI=true).
 
-mod common;
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common::{janssen, janssen_sets};
-use common3d::lmp_or_skip;
+use crate::common::{janssen, janssen_sets, lmp_or_skip};
 use janssen::dem::dim::Three;
 use janssen::dem::protocols::deposit::{insertion, DepositParams};
 

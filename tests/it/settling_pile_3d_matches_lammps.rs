@@ -8,9 +8,8 @@
 //! kept short, as in 2D (tests/dem_matches_lammps_binary.rs). Measured max |Δx| after 1000,
 //! 2000, 3000, 5000, 10 000 steps: 6e-15, 4e-13, 2.5e-12, 7e-11, 1e-9.
 
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common3d::*;
+use crate::common::lmp_or_skip;
+use crate::common3d::*;
 
 const HEADER: &str = "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 3.5\n\
     [material]\nmu = 0.2\n[protocol]\nkind = \"run\"\nsteps = 3000\n";
