@@ -5,7 +5,9 @@
 //! threshold (40 · 1e-8 ≪ 1e-6 W). The wall carries a visible share here (Janssen), so a wrong
 //! sign, a missing wall term or a total that disagrees with the forces applied fails the test.
 
-use crate::common3d::*;
+#[path = "common3d/mod.rs"]
+mod common3d;
+use common3d::*;
 use janssen::dem::protocols::{relax::relax, Guard, RelaxParams};
 use janssen::dem::Engine3;
 
