@@ -7,9 +7,10 @@
 //! cylinder (D = 2σ, μ = 0.2 grain–grain and grain–wall, the paper's contact law and insertion
 //! rule: [`SCENE`]). The column is narrow so that it is cheap (about 5 s of CPU per seed and
 //! code) and the walls carry much of the weight (m_a/m ≈ 0.75 at h ≈ 10σ). `lmp` inserts at the
-//! engine's positions (the deck lists them) and applies the engine's equilibrium rule (KE per
-//! grain < 1e-6, checked every 1000 steps, at most 4·10⁴ steps per grain); only settled records
-//! count, as in the shipped ensembles (about 40% settle: spheres without rolling resistance keep
+//! engine's positions (the deck lists them) and applies the engine's equilibrium rule
+//! (`mean_ke`: KE per grain < 1e-6, checked every 1000 steps, at most 4·10⁴ steps per grain);
+//! only settled records count, as in the shipped ensembles (about 40% settle: spheres without
+//! rolling resistance keep
 //! spinning). Chaos decorrelates a seed's two trajectories after a few insertions, so each
 //! code's curve is an independent ensemble mean, and the two must agree in every 2σ bin of
 //! pile height within 3 combined standard errors.
@@ -26,7 +27,8 @@ use std::path::Path;
 const SCENE: &str = "name = \"deposit3d-check\"\ndimension = 3\nseed = 1\n\n\
 [container]\nkind = \"cylinder\"\ndiameter = 2.0\n\n[material]\nmu = 0.2\n\n\
 [protocol]\nkind = \"deposit\"\nn_insert = 30\ntarget_height = 0.0\ndrop_height = 0.0\n\
-ke_per_disk = 1e-6\nmax_force = 0.0\ncheck_every = 1000\nmax_steps = 40000\n\n\
+equilibrium = \"mean_ke\"\nke_per_disk = 1e-6\nmax_force = 0.0\ncheck_every = 1000\n\
+max_steps = 40000\n\n\
 [output]\ncontacts = false\nsnapshot = false\n";
 
 const SEEDS: [u64; 6] = [1, 2, 3, 4, 5, 6];

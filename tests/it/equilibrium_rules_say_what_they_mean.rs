@@ -7,8 +7,7 @@
 //! still stops at its target height, and its summary counts the capped relaxations. Bad
 //! values are input errors that name the key and the allowed values.
 
-mod common;
-use common::janssen;
+use crate::common::janssen;
 use janssen::dem::dim::Three;
 use janssen::dem::engine::EngineN;
 use janssen::dem::protocols::relax::{backbone_imbalance, relax};

@@ -5,9 +5,7 @@
 //! threshold (40 · 1e-8 ≪ 1e-6 W). The wall carries a visible share here (Janssen), so a wrong
 //! sign, a missing wall term or a total that disagrees with the forces applied fails the test.
 
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common3d::*;
+use crate::common3d::*;
 use janssen::dem::protocols::{relax::relax, Guard, RelaxParams};
 use janssen::dem::scene::Equilibrium;
 use janssen::dem::Engine3;

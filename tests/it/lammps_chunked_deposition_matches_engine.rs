@@ -7,11 +7,8 @@
 //! floor) ends in the same state to round-off: same steps, same base force, same top.
 //! Without `lmp` the LAMMPS part is skipped with a reason (and fails under CI=true).
 
-mod common;
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common::janssen_sets;
-use common3d::lmp_or_skip;
+use crate::common::janssen_sets;
+use crate::common::lmp_or_skip;
 use janssen::dem::dim::Three;
 use janssen::dem::protocols::deposit::{chunk_offsets, insertion, DepositParams};
 
