@@ -10,10 +10,9 @@
 //! engine's positions (the deck lists them) and applies the engine's equilibrium rule
 //! (`mean_ke`: KE per grain < 1e-6, checked every 1000 steps, at most 4·10⁴ steps per grain);
 //! only settled records count, as in the shipped ensembles (about 40% settle: spheres without
-//! rolling resistance keep
-//! spinning). Chaos decorrelates a seed's two trajectories after a few insertions, so each
-//! code's curve is an independent ensemble mean, and the two must agree in every 2σ bin of
-//! pile height within 3 combined standard errors.
+//! rolling resistance keep spinning). Chaos decorrelates a seed's two trajectories after a
+//! few insertions, so each code's curve is an independent ensemble mean, and the two must
+//! agree in every 2σ bin of pile height within 3 combined standard errors.
 //!
 //! The test can fail: the combined standard errors must stay small (< 0.06 above 3σ, where
 //! every seed has records; measured 0.02–0.04), so an engine whose m_a/m drifted by ~0.1
