@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # 3D throughput of this engine vs LAMMPS, side by side in ONE run of this script, on the
 # shipped settled 500-sphere column (models/scenes/column500.toml: D = 6σ cylinder, μ = 0.2,
-# the PHYSICS.md §4b law, gravity, dt = 1e-4): STEPS steps from the same initial state (the
+# the docs/physics.md §4b law, gravity, dt = 1e-4): STEPS steps from the same initial state (the
 # CSV, bit-identical through the deck's data file), same law, walls, gravity, dt and skin, in
 #   1. lmp serial                      (the deck of `janssen lammps deck --scene`)
 #   2. mpirun -np 2 lmp                (the same deck with --column-decomposition:
 #                                       `processors 1 1 *` + `balance 1.0 shift z 20 1.0`,
-#                                       LAMMPS's best set-up for a narrow column, PHYSICS.md §4b)
+#                                       LAMMPS's best set-up for a narrow column,
+#                                       docs/physics.md §4b)
 #   3. janssen simulate --threads 1
 #   4. janssen simulate --threads 2
 # Each configuration runs REPEAT times, round-robin (so a change in the machine's load hits all
 # alike), and the best is kept. Wall clock is the whole process, start-up included (as in
-# PHYSICS.md §4b); CPU is user + system of the process and its children (/usr/bin/time).
+# docs/physics.md §4b); CPU is user + system of the process and its children (/usr/bin/time).
 # Printed: M particle-steps/s (wall and CPU), the ratios janssen/lmp-serial for 1 and 2
 # threads and janssen-2-threads/mpirun-np-2, LAMMPS's own "Loop time", janssen's per-stage
 # times from summary.json, and the load average (the machine is shared: read ratios with it).

@@ -66,14 +66,14 @@ fn collisions_agree_with_lmp_bitwise() {
         eprintln!("SKIPPED: lmp is not on PATH");
         return;
     }
-    // The PHYSICS.md restitution protocols run in lmp itself (e_n from the dump must be the
-    // table's numbers) and in the engine: a single force per disk, so the sums cannot be
+    // The restitution protocols of docs/physics.md §4 run in lmp itself (e_n from the dump must
+    // be the table's numbers) and in the engine: a single force per disk, so the sums cannot be
     // reordered and agreement must be exact.
     let base = "[integrator]\ndt=1e-4\n[material]\ndensity=1.0\ngamma_t=0.0\nmu=0.0\n[effects]\ngravity=false\nfriction=false\nwall_friction=false\n";
     let pair = format!("{base}[container]\nside_walls=false\nbottom=false\n[[particles]]\nx=3.0\ny=5.0\nvx=0.5\n[[particles]]\nx=4.0\ny=5.0\nvx=-0.5\n");
     let (dx, dv, lmp) = compare(&pair, 200);
     let e_lmp = -(lmp[0][2] - lmp[1][2]);
-    eprintln!("lmp disk-disk e_n = {e_lmp:.8} (PHYSICS.md: 0.90008751)");
+    eprintln!("lmp disk-disk e_n = {e_lmp:.8} (docs/physics.md §4: 0.90008751)");
     assert!((e_lmp - 0.90008751).abs() < 5e-9);
     eprintln!("pair collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);
@@ -83,7 +83,7 @@ fn collisions_agree_with_lmp_bitwise() {
     );
     let (dx, dv, lmp) = compare(&wall, 1200);
     let e_lmp = lmp[0][3];
-    eprintln!("lmp disk-wall e_n = {e_lmp:.8} (PHYSICS.md: 0.85681827)");
+    eprintln!("lmp disk-wall e_n = {e_lmp:.8} (docs/physics.md §4: 0.85681827)");
     assert!((e_lmp - 0.85681827).abs() < 5e-9);
     eprintln!("wall collision: max |Δx| = {dx:e}, |Δv| = {dv:e}");
     assert_eq!(dx, 0.0);

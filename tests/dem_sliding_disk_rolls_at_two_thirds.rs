@@ -1,7 +1,7 @@
 //! A disk launched sliding (v0 = 1, ω = 0) on a frictional floor: Coulomb friction decelerates
 //! the centre and spins the disk up until the contact point stops slipping, v = R ω. With disk
 //! inertia ½MR², momentum about the contact point gives v_final = v0 / (1 + I/(MR²)) = 2/3 v0
-//! (a sphere's 2/5 would give 5/7). LAMMPS `nve/sphere disc` gives 0.6667 (PHYSICS.md §4).
+//! (a sphere's 2/5 would give 5/7). LAMMPS `nve/sphere disc` gives 0.6667 (docs/physics.md §4).
 
 mod common;
 use janssen::dem::Engine;

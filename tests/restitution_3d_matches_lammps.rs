@@ -5,7 +5,7 @@
 //! run bit for bit; e_n = −Δv_after/Δv_before is printed for both and pinned to the numbers
 //! Debian LAMMPS (20220106) prints. At this dt they sit above the analytic
 //! e_n = exp(−γ_n t_c/2), t_c = π/√(k_n/m_eff − γ_n²/4) (0.88313 and 0.83871), as in 2D
-//! (PHYSICS.md §4): the dashpot sees the half-step velocity.
+//! (docs/physics.md §4): the dashpot sees the half-step velocity.
 
 #[path = "common3d/mod.rs"]
 mod common3d;

@@ -1,6 +1,6 @@
 //! Head-on restitution of the linear spring–dashpot (gran/hooke/history, γ_t = 0, areal
 //! density 1): at dt = 1e-4 and 1e-5 the engine must reproduce Debian LAMMPS's numbers of
-//! PHYSICS.md §4 to all printed digits (same law, same integrator, same stage order), and at
+//! docs/physics.md §4 to all printed digits (same law, same integrator, same stage order), and at
 //! dt = 1e-6 approach the analytic e_n = exp(−γ_n t_c / 2), t_c = π/√(k_n/m_eff − γ_n²/4).
 
 mod common;

@@ -34,6 +34,20 @@ pub struct Built {
 }
 
 /// Loads the model file at `path` and builds `spec` from it.
+///
+/// ```
+/// use janssen::continuum::{load_and_build, ModelSpec, Solver};
+/// use std::path::Path;
+///
+/// // The paper's experimental set at the 49.1 mm cylinder (8.27σ): k from its table.
+/// let spec = ModelSpec { size: 8.27, ..ModelSpec::default() };
+/// let built = load_and_build(Path::new("models/paper-experiment.toml"), &spec)?;
+/// assert_eq!(built.model.params.k, 0.12);
+/// let s = built.model.summary(&Solver::default())?;
+/// assert!(s.max_ratio > 1.19 && s.max_ratio < 1.21, "{}", s.max_ratio);
+/// assert!(s.h_d.unwrap() > s.h_star);
+/// # Ok::<(), janssen::Error>(())
+/// ```
 pub fn load_and_build(path: &Path, spec: &ModelSpec) -> Result<Built> {
     let file = ModelFile::load(path)?;
     build(file, &path.display().to_string(), spec)

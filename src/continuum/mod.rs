@@ -1,5 +1,5 @@
 //! The continuum model: dΣ/dz = ρg − (P/A) τ(z) with the paper's piecewise wall-force profile
-//! (PHYSICS.md §3), its three solver paths, and derived quantities.
+//! (docs/physics.md §3), its three solver paths, and derived quantities.
 
 pub mod accuracy;
 pub mod build;

@@ -165,8 +165,8 @@ impl Params {
     }
 }
 
-/// A model file as written in `models/*.toml`. Every key is documented in README.md; unknown
-/// keys are errors. Exactly one of `k` and `[k_by_diameter]` must be given.
+/// A model file as written in `models/*.toml`. Every key is documented in docs/continuum.md
+/// ("Model files"); unknown keys are errors. Exactly one of `k` and `[k_by_diameter]` must be given.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {

@@ -1,5 +1,6 @@
 //! The piecewise wall-force profile ⟨F_w(z)⟩ of the paper and the right-hand side of the
-//! depth-dependent Janssen equation dΣ/dz = ρg − (P/A) τ(z), τ = n_c ⟨F_w⟩ / P (PHYSICS.md §3):
+//! depth-dependent Janssen equation dΣ/dz = ρg − (P/A) τ(z), τ = n_c ⟨F_w⟩ / P
+//! (docs/physics.md §3):
 //!
 //! ```text
 //! ⟨F_w(z)⟩ = 0                                     z < h_a

@@ -52,7 +52,7 @@ fn pile_scene(friction: bool, dt: f64) -> Result<Scene> {
     Scene::parse(&t, "accuracy:pile", &[])
 }
 
-/// Restitution at time step `dt` (PHYSICS.md §4 protocol) and the analytic value.
+/// Restitution at time step `dt` (docs/physics.md §4 protocol) and the analytic value.
 pub fn restitution(dt: f64) -> Result<(f64, f64)> {
     let s = collision_scene(dt)?;
     let mut e = Engine::from_scene(&s)?;

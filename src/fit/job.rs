@@ -20,6 +20,28 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Everything a fit needs, as plain data (the flags of `janssen fit`).
+///
+/// Fitting the shipped synthetic readings (made from the paper's experimental set, ξ = 5,
+/// h_a = 9, h* = 17σ, F_c = −1.4 Mg) with k free per cylinder recovers the truth:
+///
+/// ```
+/// use janssen::continuum::ModelFile;
+/// use janssen::fit::job::FitJob;
+/// use std::path::Path;
+///
+/// let mut job = FitJob {
+///     files: vec!["data/synthetic-reverse.csv".into()],
+///     model: Some(ModelFile::load(Path::new("models/paper-experiment.toml"))?),
+///     ..FitJob::default()
+/// };
+/// job.choices.per_series = vec!["k".into()];
+/// let run = job.run()?;
+/// for (name, truth) in [("h_a", 9.0), ("h_star", 17.0), ("f_c", -1.4)] {
+///     let (value, se) = run.estimate(name, None).unwrap();
+///     assert!((value - truth).abs() < 3.0 * se, "{name} = {value} ± {se}");
+/// }
+/// # Ok::<(), janssen::Error>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct FitJob {
     /// Readings files.

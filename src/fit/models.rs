@@ -127,7 +127,7 @@ fn one_minus_exp_over(x: f64) -> f64 {
 
 /// Janssen (1895): dΣ/dz = ρg − (P/A) k Σ, so Σ = ρgλ(1 − e^{−z/λ}) with λ = A/(P k), and
 /// m_a/m = (λ/h)(1 − e^{−h/λ}); equivalently m_a = m∞(1 − e^{−m/m∞}), m∞ = ρAλ
-/// (PHYSICS.md §3, "Classic models"). One parameter: k (= μK) ≥ 0.
+/// (docs/physics.md §3, "Classic models"). One parameter: k (= μK) ≥ 0.
 #[derive(Debug, Clone, Copy)]
 pub struct Janssen;
 

@@ -24,7 +24,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// the fit and its errors are wrong. The default is `column` when every reading has a std,
 /// else `relative`: the twin experiments in `tests/fit_weights_cover_the_truth.rs` show that
 /// these give intervals that cover the truth at the stated rate on realistic lab noise, and
-/// `absolute` does not (README "Weights").
+/// `absolute` does not (docs/fitting.md, "Weights").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Weights {

@@ -1,9 +1,9 @@
 //! The readings reader: scale readings (lab or reduced units), the 2D DEM per-insertion CSV and
 //! the LAMMPS ingest CSV, all into [`Series`] in reduced units (σ = M = g = 1).
 //!
-//! Format (README "Fitting readings"): CSV with a header whose names carry units, read by the
-//! crate's one CSV reader ([`crate::io::csv`]: quotes, BOM, CRLF, `#` comments, `sep=` line,
-//! `,` `;` or tab). Lab units: `series, diameter_mm, height_mm, added_mass_g,
+//! Format (docs/fitting.md, "The readings format"): CSV with a header whose names carry units,
+//! read by the crate's one CSV reader ([`crate::io::csv`]: quotes, BOM, CRLF, `#` comments,
+//! `sep=` line, `,` `;` or tab). Lab units: `series, diameter_mm, height_mm, added_mass_g,
 //! apparent_mass_g[, apparent_mass_std_g]`; reduced units: `diameter_sigma, height_sigma,
 //! added_mass_M, apparent_mass_M[, apparent_mass_std_M]`. Optional `series` and `geometry`
 //! columns; names are matched without regard to case, and `diameter (mm)` reads as

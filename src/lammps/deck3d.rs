@@ -1,9 +1,10 @@
 //! 3D LAMMPS decks for sequential deposition in a cylinder.
 //!
-//! The deck implements the paper's protocol in reduced (lj) units (σ = M = g = 1, PHYSICS.md §2,
-//! §4): spheres of diameter 1 and mass 1 (density 6/π), `pair_style gran/hooke/history` with
-//! k_n = 2·10⁵, k_t = 2/7 k_n, γ_n = 50, γ_t = γ_n/2, μ, dampflag 1; a `zcylinder` side wall of
-//! radius D/2 and a `zplane` floor at z = 0 with the same law (`fix wall/gran ... contacts`);
+//! The deck implements the paper's protocol in reduced (lj) units (σ = M = g = 1,
+//! docs/physics.md §2, §4b): spheres of diameter 1 and mass 1 (density 6/π),
+//! `pair_style gran/hooke/history` with k_n = 2·10⁵, k_t = 2/7 k_n, γ_n = 50, γ_t = γ_n/2, μ,
+//! dampflag 1; a `zcylinder` side wall of radius D/2 and a `zplane` floor at z = 0 with the same
+//! law (`fix wall/gran ... contacts`);
 //! gravity 1, dt = 10⁻⁴, `comm_modify vel yes`.
 //!
 //! Loop: insert `chunk` grains at rest at random horizontal positions (uniform in the disc of
@@ -38,9 +39,9 @@
 
 use crate::error::{Error, Result};
 
-/// Normal stiffness k_n (Mg/σ), PHYSICS.md §4.
+/// Normal stiffness k_n (Mg/σ), docs/physics.md §4.
 pub const KN: f64 = 2.0e5;
-/// Normal damping γ_n (√(g/σ)), PHYSICS.md §4.
+/// Normal damping γ_n (√(g/σ)), docs/physics.md §4.
 pub const GAMMA_N: f64 = 50.0;
 /// Mass density that gives a sphere of diameter 1 a mass of 1: 6/π.
 pub const DENSITY: f64 = 6.0 / std::f64::consts::PI;

@@ -24,7 +24,7 @@
 //! Wall forces come from `fix wall/gran ... contacts` (per-atom force of the wall on the grain),
 //! summed by `compute reduce`: exact per-step totals. With `column_decomposition` (3D) the
 //! deck cuts the domain along z only and keeps the cuts balanced as the pile grows
-//! (`processors 1 1 *`, `fix balance ... shift z 20 1.0`, PHYSICS.md §4b): harmless serially,
+//! (`processors 1 1 *`, `fix balance ... shift z 20 1.0`, docs/physics.md §4b): harmless serially,
 //! LAMMPS's best set-up under `mpirun`.
 
 use super::rundeck::{Geometry, Law};

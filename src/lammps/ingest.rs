@@ -12,7 +12,7 @@
 //!
 //! Wall-force profile: per dump, grains touching the side wall are binned by depth
 //! `top − z` in 1σ bins; per bin, the mean vertical wall friction ⟨F_w⟩ (the z component of the
-//! force the wall exerts, + = up = supportive, as in PHYSICS.md §3) and the mean mobilisation
+//! force the wall exerts, + = up = supportive, as in docs/physics.md §3) and the mean mobilisation
 //! f_t/(μ f_n) with f_t = √(F_z² + F_φ²) and f_n the inward normal force.
 
 use crate::error::{Error, Result};

@@ -7,7 +7,7 @@
 //! codes start from bit-identical states. Dumps are read back and `lmp` run by [`super::lmp`].
 //!
 //! 2D (slot): `dimension 2`, `boundary m m p`, `xplane 0 W`, `yplane 0 NULL`,
-//! `fix enforce2d`, dump `id x y vx vy omegaz`. 3D (cylinder, PHYSICS.md §4b): `dimension 3`,
+//! `fix enforce2d`, dump `id x y vx vy omegaz`. 3D (cylinder, docs/physics.md §4b): `dimension 3`,
 //! `boundary m m m`, `zcylinder R` (axis z through x = y = 0), `zplane 0 NULL`, dump
 //! `id x y z vx vy vz omegax omegay omegaz`.
 
@@ -74,7 +74,7 @@ pub struct Law {
 }
 
 impl Law {
-    /// The PHYSICS.md §4 defaults (k_n = 2e5, k_t = 2/7 k_n, γ_n = 50, γ_t = γ_n/2) with
+    /// The docs/physics.md §4 defaults (k_n = 2e5, k_t = 2/7 k_n, γ_n = 50, γ_t = γ_n/2) with
     /// friction μ on grains and walls.
     pub fn silbert(mu: f64) -> Law {
         let kn = 2.0e5;
@@ -281,7 +281,7 @@ pub struct DeckOptions {
     pub skin: f64,
     /// 3D columns under MPI: cut the domain along z only (`processors 1 1 *`) and balance the
     /// cuts by particle count (`balance 1.0 shift z 20 1.0`), LAMMPS's best decomposition of a
-    /// narrow column (PHYSICS.md §4b). Harmless on one rank.
+    /// narrow column (docs/physics.md §4b). Harmless on one rank.
     pub column_decomposition: bool,
 }
 

@@ -48,7 +48,7 @@ pub fn scene(text: &str) -> Scene {
     Scene::parse(text, "test.toml", &[]).unwrap()
 }
 
-/// Head-on collision of two diameter-1 disks of areal density 1 (PHYSICS.md §4 protocol:
+/// Head-on collision of two diameter-1 disks of areal density 1 (docs/physics.md §4 protocol:
 /// start in touching contact, relative speed 1, γ_t = 0); returns e_n = −Δv_after/Δv_before.
 pub fn disk_disk_restitution(dt: f64) -> f64 {
     let t = format!(

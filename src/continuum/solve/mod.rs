@@ -1,5 +1,5 @@
-//! Σ(z) solvers. Every path integrates the deviation Δ(z) = Σ(z) − ρ g z of PHYSICS.md §3 and
-//! reports the work it did. Heights may come in any order; they are sorted once here.
+//! Σ(z) solvers. Every path integrates the deviation Δ(z) = Σ(z) − ρ g z (docs/physics.md §3)
+//! and reports the work it did. Heights may come in any order; they are sorted once here.
 //!
 //! - [`exact`]: closed form up to h*, then the integrating-factor solution of the linear ODE with
 //!   adaptive Gauss–Kronrod quadrature, written with propagators e^{−(G(u)−G(s))} ≤ 1 so that it

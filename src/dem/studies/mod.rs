@@ -1,4 +1,5 @@
-//! The 2D studies, built on the engine and its protocols:
+//! The studies of the paper's questions, 2D and 3D, built on the engine and its protocols
+//! (findings: docs/studies-2d.md, docs/studies-3d.md):
 //!
 //! - [`profiles`]: reading deposition outputs, binning by depth or height, n_c;
 //! - [`band`]: the fitted piecewise ⟨F_w⟩ against the measured wall friction, zone by zone;

@@ -3,7 +3,7 @@
 //! displacement is split into the translational part (vertical motion of the disk's centre,
 //! Δy) and the rotational part (∓R Δθ): the contact-point slip on a wall is
 //! v_s,y = v_y − R ω on the left wall (normal +x) and v_y + R ω on the right wall (normal −x)
-//! (PHYSICS.md §4 with the wall's radius term absent), integrated with the same half-step
+//! (docs/physics.md §4 with the wall's radius term absent), integrated with the same half-step
 //! velocities the integrator drifts with, so translational + rotational equals the growth of the
 //! engine's shear history exactly while the contact sticks. The sign of the wall friction on
 //! the disk (vertical, + = up, supportive; − = down, compressive) is recorded before and after.
