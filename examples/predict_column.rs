@@ -38,14 +38,14 @@ fn run() -> janssen::Result<()> {
         diameters = vec![4.0, 8.0, 16.0];
     }
     let solver = Solver::default(); // exact path, rtol = 1e-12
-    let heights = [2.0, 5.6, 8.0, 10.5, 13.0, 20.0, 40.0];
+    let heights = [5.6, 8.0, 10.5, 13.0, 20.0];
 
-    println!("model {}", model_file.display());
-    print!("{:>8} |", "D/σ");
+    println!("model models/paper-simulation.toml: m_a/m at h (σ), then the derived quantities");
+    print!("{:>6}", "D/σ");
     for h in heights {
-        print!(" m_a/m(h={h:>4})");
+        print!("{:>9}", format!("h={h}"));
     }
-    println!(" |   h*/σ   max−1     Eq. maxan    h_d/σ     m∞/M");
+    println!(" |  h*/σ    max−1    maxan   h_d/σ     m∞/M");
     for d in diameters {
         let built = load_and_build(
             &model_file,
@@ -57,18 +57,18 @@ fn run() -> janssen::Result<()> {
         let model = built.model;
         let ratio = model.ratio(&heights, &solver)?;
         let s = model.summary(&solver)?;
-        print!("{d:>8} |");
+        print!("{d:>6}");
         for r in ratio {
-            print!(" {r:>13.6}");
+            print!("{r:>9.5}");
         }
-        let h_d = s.h_d.map_or("none".to_string(), |h| format!("{h:.4}"));
+        let h_d = s.h_d.map_or("none".to_string(), |h| format!("{h:.3}"));
         let m_inf = s.m_inf.map_or("none".to_string(), |m| format!("{m:.1}"));
         println!(
-            " | {:>6.2} {:>8.5} {:>12.5e} {:>8} {:>8}",
+            " | {:>5.2} {:>8.5} {:>8.5} {:>7} {:>8}",
             s.h_star, s.excess, s.excess_analytic, h_d, m_inf
         );
         for note in &built.notes {
-            println!("         note: {note}");
+            println!("       note: {note}");
         }
     }
     Ok(())

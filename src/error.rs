@@ -19,7 +19,9 @@ pub enum Error {
     Runtime(String),
     /// Reading or writing a file failed.
     Io {
+        /// The file.
         path: String,
+        /// What the operating system said.
         source: std::io::Error,
     },
 }

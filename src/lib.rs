@@ -31,6 +31,13 @@
 
 #![warn(missing_docs)]
 
+// The doc comments in `cli` are clap's `--help` text, where `[σ]` and `<D>` are literal text,
+// and clap's subcommand fields carry no docs: those lints do not apply there.
+#[allow(
+    missing_docs,
+    rustdoc::broken_intra_doc_links,
+    rustdoc::invalid_html_tags
+)]
 pub mod cli;
 pub mod continuum;
 pub mod dem;

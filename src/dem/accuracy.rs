@@ -30,7 +30,7 @@ pub struct Row {
     pub value: f64,
     /// Its error (relative unless stated in `quantity`).
     pub error: f64,
-    /// Wall time of the run [s].
+    /// Wall time of the run \[s\].
     pub seconds: f64,
 }
 

@@ -19,6 +19,7 @@ pub struct ContactForce<D: Dim> {
     pub tor: D::W,
 }
 
+/// Parameters of the normal force (docs/physics.md §4).
 #[derive(Debug, Clone, Copy)]
 pub struct NormalParams {
     /// k_n [Mg/σ].

@@ -9,8 +9,11 @@ use super::dim::{dot, Dim};
 /// How the list is built.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
-    /// Cell-grid Verlet list with this skin [σ].
-    Verlet { skin: f64 },
+    /// Cell-grid Verlet list with a skin: rebuilt when a grain moved more than skin/2.
+    Verlet {
+        /// Verlet-list skin \[σ\].
+        skin: f64,
+    },
     /// Every pair i < j (reference; O(N²)).
     Brute,
 }

@@ -8,7 +8,7 @@ use super::walls::WallGeometry;
 use crate::error::{Error, Result};
 
 impl<D: WallGeometry> EngineN<D> {
-    /// Total kinetic energy ½mv² + ½Iω² (I = ½mR² for disks, 2/5 mR² for spheres) [Mgσ].
+    /// Total kinetic energy ½mv² + ½Iω² (I = ½mR² for disks, 2/5 mR² for spheres) \[Mgσ\].
     pub fn kinetic_energy(&self) -> f64 {
         let mut ke = 0.0;
         for i in 0..self.n() {
@@ -22,7 +22,7 @@ impl<D: WallGeometry> EngineN<D> {
         ke
     }
 
-    /// Largest |net force| on a grain [Mg].
+    /// Largest |net force| on a grain \[Mg\].
     pub fn max_net_force(&self) -> f64 {
         let mut m: f64 = 0.0;
         for i in 0..self.n() {
@@ -32,12 +32,12 @@ impl<D: WallGeometry> EngineN<D> {
         m
     }
 
-    /// Total weight [Mg].
+    /// Total weight \[Mg\].
     pub fn weight(&self) -> f64 {
         self.mass.iter().sum::<f64>() * self.g
     }
 
-    /// Pile top: max(height + R) over grains (0 when empty) [σ].
+    /// Pile top: max(height + R) over grains (0 when empty) \[σ\].
     pub fn top(&self) -> f64 {
         (0..self.n())
             .map(|i| self.up(i) + self.radius[i])

@@ -111,15 +111,15 @@ pub enum ContainerKind {
 pub struct Container {
     /// `slot` (2D, default) or `cylinder` (3D).
     pub kind: ContainerKind,
-    /// Slot: distance between the side walls [σ].
+    /// Slot: distance between the side walls \[σ\].
     pub width: f64,
-    /// Cylinder: inner diameter [σ].
+    /// Cylinder: inner diameter \[σ\].
     pub diameter: f64,
     /// Whether the floor (up = 0) exists.
     pub bottom: bool,
     /// Whether the side walls (slot) or the cylinder wall exist.
     pub side_walls: bool,
-    /// Grains above this height [σ] count as escaped (a blow-up).
+    /// Grains above this height \[σ\] count as escaped (a blow-up).
     pub escape_height: f64,
 }
 
@@ -137,7 +137,7 @@ impl Default for Container {
 }
 
 impl Container {
-    /// The lateral size: slot width or cylinder diameter [σ].
+    /// The lateral size: slot width or cylinder diameter \[σ\].
     pub fn size(&self) -> f64 {
         match self.kind {
             ContainerKind::Slot => self.width,
@@ -252,7 +252,7 @@ impl Default for Effects {
 pub struct Integrator {
     /// Time step [√(σ/g)].
     pub dt: f64,
-    /// Verlet-list skin [σ]; the list is rebuilt when a disk moved more than skin/2.
+    /// Verlet-list skin \[σ\]; the list is rebuilt when a disk moved more than skin/2.
     pub skin: f64,
     /// Largest allowed dt as a fraction of the collision time t_c.
     pub max_dt_fraction: f64,
@@ -272,14 +272,14 @@ impl Default for Integrator {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Particle {
-    /// Centre x [σ].
+    /// Centre x \[σ\].
     pub x: f64,
-    /// Centre y [σ].
+    /// Centre y \[σ\].
     pub y: f64,
-    /// Centre z [σ] (3D).
+    /// Centre z \[σ\] (3D).
     #[serde(default)]
     pub z: f64,
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     #[serde(default = "one")]
     pub diameter: f64,
     /// Velocity x [√(gσ)].
@@ -373,19 +373,19 @@ pub struct Generator {
     pub kind: GeneratorKind,
     /// Number of disks.
     pub n: usize,
-    /// Mean diameter [σ].
+    /// Mean diameter \[σ\].
     #[serde(default = "one")]
     pub diameter: f64,
     /// Diameters uniform in diameter·[1 − p, 1 + p].
     #[serde(default)]
     pub polydispersity: f64,
-    /// Lowest y of the region [σ] (default: 0).
+    /// Lowest y of the region \[σ\] (default: 0).
     #[serde(default)]
     pub y_min: f64,
-    /// Height of the region for "random" [σ] (default: enough for packing fraction 0.3).
+    /// Height of the region for "random" \[σ\] (default: enough for packing fraction 0.3).
     #[serde(default)]
     pub height: Option<f64>,
-    /// Extra spacing between lattice sites [σ].
+    /// Extra spacing between lattice sites \[σ\].
     #[serde(default = "default_gap")]
     pub gap: f64,
 }
@@ -402,9 +402,9 @@ pub struct Protocol {
     pub kind: ProtocolKind,
     /// run: number of steps.
     pub steps: u64,
-    /// relax/deposit/add-one: kinetic energy per disk threshold [Mgσ].
+    /// relax/deposit/add-one: kinetic energy per disk threshold \[Mgσ\].
     pub ke_per_disk: f64,
-    /// relax/deposit/add-one: max |net force| on a disk threshold [Mg] (0 = not checked).
+    /// relax/deposit/add-one: max |net force| on a disk threshold \[Mg\] (0 = not checked).
     pub max_force: f64,
     /// Check the thresholds every this many steps.
     pub check_every: u64,
@@ -414,9 +414,9 @@ pub struct Protocol {
     pub fire: bool,
     /// deposit: number of disks to insert.
     pub n_insert: usize,
-    /// deposit: gap between the pile top and the bottom of the new disk [σ].
+    /// deposit: gap between the pile top and the bottom of the new disk \[σ\].
     pub drop_height: f64,
-    /// deposit: diameter of inserted disks [σ].
+    /// deposit: diameter of inserted disks \[σ\].
     pub insert_diameter: f64,
     /// deposit: diameters uniform in insert_diameter·[1 − p, 1 + p].
     pub insert_polydispersity: f64,
@@ -425,14 +425,14 @@ pub struct Protocol {
     /// deposit: where a grain is inserted (`uniform` or `center`).
     pub insert_rule: InsertRule,
     /// deposit: stop at the first settled record whose pile top (max centre height + R)
-    /// reaches this fill height [σ] (0 = insert all `n_insert` grains).
+    /// reaches this fill height \[σ\] (0 = insert all `n_insert` grains).
     pub target_height: f64,
     /// add-one: the disk to add (x, y, diameter) — y is ignored when `add_on_top`.
     pub add_x: f64,
-    /// add-one: y of the added disk [σ].
+    /// add-one: y of the added disk \[σ\].
     pub add_y: f64,
 
-    /// add-one: diameter of the added disk [σ].
+    /// add-one: diameter of the added disk \[σ\].
     pub add_diameter: f64,
     /// add-one: drop it just above the pile top at add_x instead of at add_y.
     pub add_on_top: bool,
@@ -473,10 +473,10 @@ pub struct Output {
     pub contacts: bool,
     /// Write snapshot.svg.
     pub snapshot: bool,
-    /// deposit: fill heights H [σ] at which `wall_contacts_h{H}.csv` is written (every
+    /// deposit: fill heights H \[σ\] at which `wall_contacts_h{H}.csv` is written (every
     /// grain–side-wall contact at the first settled record with pile top ≥ H).
     pub wall_contacts_at: Vec<f64>,
-    /// deposit: fill heights H [σ] at which `contacts_h{H}.csv` (every grain–grain contact)
+    /// deposit: fill heights H \[σ\] at which `contacts_h{H}.csv` (every grain–grain contact)
     /// is written.
     pub contacts_at: Vec<f64>,
 }
@@ -497,7 +497,7 @@ impl Default for Output {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Safety {
-    /// Stop when the kinetic energy per disk exceeds this [Mgσ].
+    /// Stop when the kinetic energy per disk exceeds this \[Mgσ\].
     pub max_ke_per_disk: f64,
     /// Check for NaN, runaway energy and escaped disks every this many steps.
     pub check_every: u64,

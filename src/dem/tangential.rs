@@ -5,6 +5,7 @@
 
 use super::dim::{dot, Dim};
 
+/// Parameters of the tangential force and its history (docs/physics.md §4).
 #[derive(Debug, Clone, Copy)]
 pub struct TangentialParams {
     /// k_t [Mg/σ].

@@ -19,7 +19,7 @@ pub const NAMES: [&str; 3] = ["left", "right", "bottom"];
 pub struct Walls {
     /// Side walls (2D: x = 0 and x = width; 3D: the cylinder of diameter `width`).
     pub side: bool,
-    /// Slot width (2D) or cylinder diameter (3D) [σ].
+    /// Slot width (2D) or cylinder diameter (3D) \[σ\].
     pub width: f64,
     /// Floor at up = 0 (y in 2D, z in 3D).
     pub bottom: bool,

@@ -615,20 +615,20 @@ pub struct ParticleRow {
     pub line: usize,
     /// `id` column, if present.
     pub id: Option<f64>,
-    /// Position (z = 0 in 2D) [σ].
+    /// Position (z = 0 in 2D) \[σ\].
     pub pos: [f64; 3],
     /// Velocity (vz = 0 in 2D) [√(gσ)].
     pub vel: [f64; 3],
     /// Angular velocity: 2D `omega` is the z component [√(g/σ)].
     pub omega: [f64; 3],
-    /// Diameter [σ], > 0.
+    /// Diameter \[σ\], > 0.
     pub diameter: f64,
-    /// Mass [M], if the file gives it.
+    /// Mass \[M\], if the file gives it.
     pub mass: Option<f64>,
 }
 
 /// Reads a particle file: 3D when it has a `z` column, else 2D (`id,x,y,vx,vy,omega,diameter,mass`
-/// or `id,x,y,z,vx,vy,vz,omega_x,omega_y,omega_z,diameter,mass`; only x, y, [z,] diameter are
+/// or `id,x,y,z,vx,vy,vz,omega_x,omega_y,omega_z,diameter,mass`; only x, y, \[z,\] diameter are
 /// required). Returns the dimension (2 or 3) and the rows; diameters must be > 0.
 pub fn read_particles(path: &Path) -> Result<(usize, Vec<ParticleRow>)> {
     let hint = "expected a header like id,x,y,vx,vy,omega,diameter,mass (2D) or id,x,y,z,vx,vy,vz,omega_x,omega_y,omega_z,diameter,mass (3D), as janssen simulate writes in final.csv";

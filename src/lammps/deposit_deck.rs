@@ -3,7 +3,7 @@
 //! insertions* (horizontal position, diameter, mass of every grain, in order). The DEM
 //! deposit scenes fill that list from the engine's own insertion RNG
 //! ([`crate::dem::protocols::deposit::insertion`]), so LAMMPS inserts the same grains at the
-//! same horizontal positions as `janssen simulate` ([`DepositDeck::from_scene`], [`write`]).
+//! same horizontal positions as `janssen simulate` ([`DepositDeck::from_scene`], [`write()`]).
 //!
 //! Loop: insert the next grain at rest (or at the insertion speed, downwards) with its bottom
 //! `drop_height` above the pile top (highest centre + largest radius; the engine uses
@@ -41,11 +41,11 @@ use std::path::{Path, PathBuf};
 /// One inserted grain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Insertion {
-    /// Horizontal position: x (2D: y is ignored), or (x, y) in 3D [σ].
+    /// Horizontal position: x (2D: y is ignored), or (x, y) in 3D \[σ\].
     pub xy: [f64; 2],
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
-    /// Mass [M], as the engine computes it.
+    /// Mass \[M\], as the engine computes it.
     pub mass: f64,
 }
 
@@ -70,13 +70,13 @@ pub struct DepositDeck {
     pub gravity: f64,
     /// The grains to insert, in order.
     pub insertions: Vec<Insertion>,
-    /// Gap between the pile top and a new grain's bottom [σ].
+    /// Gap between the pile top and a new grain's bottom \[σ\].
     pub drop_height: f64,
     /// Downward speed of a new grain.
     pub speed: f64,
     /// Largest radius of an inserted grain (pile top = highest centre + this).
     pub r_max: f64,
-    /// Equilibrium threshold on KE per grain, translational + rotational [Mgσ].
+    /// Equilibrium threshold on KE per grain, translational + rotational \[Mgσ\].
     pub ke_threshold: f64,
     /// Steps between equilibrium checks.
     pub check_every: u64,

@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 pub enum Geometry {
     /// 2D slot: side walls x = 0 and x = `width`, floor y = 0.
     Slot {
-        /// Slot width W [σ].
+        /// Slot width W \[σ\].
         width: f64,
         /// Whether the side walls exist.
         side_walls: bool,
@@ -32,7 +32,7 @@ pub enum Geometry {
     },
     /// 3D cylinder: side wall of radius `diameter`/2 about the z axis, floor z = 0.
     Cylinder {
-        /// Cylinder diameter D [σ].
+        /// Cylinder diameter D \[σ\].
         diameter: f64,
         /// Whether the side wall exists.
         side_walls: bool,
@@ -128,11 +128,11 @@ impl Law {
 /// the x, y components of `omega` are ignored (written as 0).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Grains {
-    /// Centres [σ].
+    /// Centres \[σ\].
     pub x: Vec<f64>,
-    /// Centres y [σ].
+    /// Centres y \[σ\].
     pub y: Vec<f64>,
-    /// Centres z [σ] (3D).
+    /// Centres z \[σ\] (3D).
     pub z: Vec<f64>,
     /// Velocities [√(gσ)].
     pub vx: Vec<f64>,
@@ -142,9 +142,9 @@ pub struct Grains {
     pub vz: Vec<f64>,
     /// Angular velocities [√(g/σ)] (zeros when rotation is off).
     pub omega: Vec<[f64; 3]>,
-    /// Radii [σ].
+    /// Radii \[σ\].
     pub radius: Vec<f64>,
-    /// Masses [M].
+    /// Masses \[M\].
     pub mass: Vec<f64>,
 }
 

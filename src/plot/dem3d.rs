@@ -11,7 +11,7 @@ use std::path::Path;
 /// One diameter's binned curve: (bin centre, seed-mean m_a/m, s.e. over seeds), and seeds.
 #[derive(Debug, Clone)]
 pub struct BinnedCurve {
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
     /// Number of seeds.
     pub seeds: usize,

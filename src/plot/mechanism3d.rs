@@ -411,7 +411,7 @@ pub struct Made {
 /// Diameter and fill heights of the network figure (paper: the anomaly and the Janssen
 /// regime at D ≈ 8σ).
 pub const NETWORK_D: f64 = 8.0;
-/// Fill heights of the network and mobilisation panels [σ].
+/// Fill heights of the network and mobilisation panels \[σ\].
 pub const MECHANISM_HEIGHTS: [f64; 2] = [10.0, 16.0];
 
 /// The 3D mechanism figures for `janssen figures`, from the shipped data under `root`

@@ -23,13 +23,29 @@ use std::str::FromStr;
 #[serde(tag = "solver", rename_all = "lowercase")]
 pub enum Solver {
     /// Closed form + integrating factor with adaptive quadrature to relative tolerance `rtol`.
-    Exact { rtol: f64 },
+    Exact {
+        /// Relative tolerance of the quadrature, 1e-15 ≤ rtol < 1.
+        rtol: f64,
+    },
     /// Dormand–Prince 5(4) (ode_solvers) with tolerances on Δ.
-    Dopri5 { rtol: f64, atol: f64 },
+    Dopri5 {
+        /// Relative tolerance, 0 < rtol < 1.
+        rtol: f64,
+        /// Absolute tolerance on Δ (stress units), > 0.
+        atol: f64,
+    },
     /// Dormand–Prince 8(5,3) (ode_solvers) with tolerances on Δ.
-    Dop853 { rtol: f64, atol: f64 },
+    Dop853 {
+        /// Relative tolerance, 0 < rtol < 1.
+        rtol: f64,
+        /// Absolute tolerance on Δ (stress units), > 0.
+        atol: f64,
+    },
     /// Classical RK4 with about `steps` steps over the deepest column.
-    Rk4 { steps: usize },
+    Rk4 {
+        /// Number of steps over the deepest column, 1 ≤ steps ≤ 1e8.
+        steps: usize,
+    },
 }
 
 impl Default for Solver {
@@ -41,9 +57,13 @@ impl Default for Solver {
 /// Solver names for flags.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SolverKind {
+    /// [`Solver::Exact`].
     Exact,
+    /// [`Solver::Dopri5`].
     Dopri5,
+    /// [`Solver::Dop853`].
     Dop853,
+    /// [`Solver::Rk4`].
     Rk4,
 }
 

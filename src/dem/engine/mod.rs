@@ -5,10 +5,11 @@
 //! `initial_integrate → neighbours → forces (pair, then gravity, side walls, floor) →
 //! final_integrate`.
 //!
-//! - [`forces`]: the pair and wall loops, and the contact visitor the observers use;
-//! - [`parallel`]: the same step on several threads, bit for bit;
-//! - [`snapshot`]: copies of the full state and exact restore;
-//! - [`packing`]: generated packings and particle files.
+//! Private submodules:
+//! - `forces`: the pair and wall loops, and the contact visitor the observers use;
+//! - `parallel`: the same step on several threads, bit for bit;
+//! - `snapshot`: copies of the full state and exact restore;
+//! - `packing`: generated packings and particle files.
 
 mod forces;
 mod packing;
@@ -95,11 +96,11 @@ pub struct Timers {
 /// `vz`, `fz` in 2D; `omega`, `torque` without rotation.
 #[derive(Debug, Clone)]
 pub struct EngineN<D: WallGeometry> {
-    /// Centre x [σ].
+    /// Centre x \[σ\].
     pub x: Vec<f64>,
-    /// Centre y [σ].
+    /// Centre y \[σ\].
     pub y: Vec<f64>,
-    /// Centre z [σ] (3D).
+    /// Centre z \[σ\] (3D).
     pub z: Vec<f64>,
     /// Velocity x.
     pub vx: Vec<f64>,
@@ -586,12 +587,12 @@ impl<D: WallGeometry> EngineN<D> {
         }
     }
 
-    /// Vertical force of the floor on the grains (+ = up) at the last evaluation [Mg].
+    /// Vertical force of the floor on the grains (+ = up) at the last evaluation \[Mg\].
     pub fn base_force(&self) -> f64 {
         self.wall_totals[super::walls::BOTTOM].force[D::UP]
     }
 
-    /// Vertical force of the side walls on the grains (+ = up, supportive) [Mg].
+    /// Vertical force of the side walls on the grains (+ = up, supportive) \[Mg\].
     pub fn wall_vertical_force(&self) -> f64 {
         self.wall_totals[0].tangential[D::UP] + self.wall_totals[1].tangential[D::UP]
     }

@@ -10,16 +10,16 @@ use crate::error::Result;
 /// What to add (from `[protocol]`).
 #[derive(Debug, Clone, Copy)]
 pub struct AddOne {
-    /// x of the added grain [σ].
+    /// x of the added grain \[σ\].
     pub x: f64,
-    /// y of the added grain [σ] (2D: its height unless `on_top`; 3D: horizontal, and the
+    /// y of the added grain \[σ\] (2D: its height unless `on_top`; 3D: horizontal, and the
     /// grain is always dropped on top).
     pub y: f64,
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
     /// Drop it just above the pile top (gap `gap`) instead of at its given height.
     pub on_top: bool,
-    /// Gap above the pile top [σ].
+    /// Gap above the pile top \[σ\].
     pub gap: f64,
     /// Relax with FIRE (frictionless scenes) instead of damped dynamics.
     pub fire: bool,

@@ -29,9 +29,9 @@ pub struct DepositParams {
     pub n_insert: usize,
     /// Stop at the first settled record whose pile top reaches this height (0 = never).
     pub target_height: f64,
-    /// Gap between pile top and the new grain's bottom [σ].
+    /// Gap between pile top and the new grain's bottom \[σ\].
     pub drop_height: f64,
-    /// Diameter of inserted grains [σ].
+    /// Diameter of inserted grains \[σ\].
     pub diameter: f64,
     /// Relative polydispersity of inserted grains.
     pub polydispersity: f64,
@@ -72,11 +72,11 @@ pub struct WallContact<D: Dim> {
     pub wall: usize,
     /// Grain centre.
     pub pos: D::V,
-    /// Depth below the pile top [σ].
+    /// Depth below the pile top \[σ\].
     pub depth: f64,
-    /// Normal force magnitude [Mg].
+    /// Normal force magnitude \[Mg\].
     pub f_n: f64,
-    /// Vertical friction force on the grain (positive = up, supportive) [Mg].
+    /// Vertical friction force on the grain (positive = up, supportive) \[Mg\].
     pub f_t: f64,
 }
 
@@ -85,15 +85,15 @@ pub struct WallContact<D: Dim> {
 pub struct InsertionRecord<D: Dim> {
     /// Number of grains inserted so far (1-based).
     pub n: usize,
-    /// Pile top max(up + R) [σ].
+    /// Pile top max(up + R) \[σ\].
     pub height: f64,
-    /// Total mass of the grains [M].
+    /// Total mass of the grains \[M\].
     pub added_mass: f64,
-    /// Base force / g [M].
+    /// Base force / g \[M\].
     pub apparent_mass: f64,
-    /// Vertical total of the side walls' tangential forces / g (positive = supportive) [M].
+    /// Vertical total of the side walls' tangential forces / g (positive = supportive) \[M\].
     pub wall_friction: f64,
-    /// Kinetic energy at the end of the relaxation [Mgσ].
+    /// Kinetic energy at the end of the relaxation \[Mgσ\].
     pub kinetic_energy: f64,
     /// Steps of this insertion.
     pub steps: u64,

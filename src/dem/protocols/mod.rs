@@ -76,9 +76,9 @@ impl<D: WallGeometry> Guard<D> {
 /// Thresholds of a relaxation.
 #[derive(Debug, Clone, Copy)]
 pub struct RelaxParams {
-    /// Kinetic energy per disk [Mgσ].
+    /// Kinetic energy per disk \[Mgσ\].
     pub ke_per_disk: f64,
-    /// Max |net force| [Mg] (0 = not checked).
+    /// Max |net force| \[Mg\] (0 = not checked).
     pub max_force: f64,
     /// Steps between checks.
     pub check_every: u64,

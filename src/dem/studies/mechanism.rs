@@ -24,24 +24,24 @@ use std::path::{Path, PathBuf};
 pub struct WallRow {
     /// Grain id.
     pub id: usize,
-    /// Centre height [σ].
+    /// Centre height \[σ\].
     pub z: f64,
-    /// |f_n| [Mg].
+    /// |f_n| \[Mg\].
     pub f_n: f64,
-    /// Vertical tangential force on the grain [Mg] (+ = up).
+    /// Vertical tangential force on the grain \[Mg\] (+ = up).
     pub ft_z: f64,
-    /// |f_t| [Mg].
+    /// |f_t| \[Mg\].
     pub f_t: f64,
-    /// |slip| of the last step, translational part [σ].
+    /// |slip| of the last step, translational part \[σ\].
     pub slip_t: f64,
-    /// |slip|, rotational part [σ].
+    /// |slip|, rotational part \[σ\].
     pub slip_r: f64,
 }
 
 /// A wall-contact snapshot: the pile top and its contacts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WallSnapshot {
-    /// Pile top (highest centre + radius) [σ].
+    /// Pile top (highest centre + radius) \[σ\].
     pub top: f64,
     /// The contacts.
     pub rows: Vec<WallRow>,
@@ -538,7 +538,7 @@ pub fn mean_se(v: &[f64]) -> (f64, f64, usize) {
 /// share-binned counts.
 #[derive(Debug, Clone)]
 pub struct SeedAdditions {
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
     /// Seed.
     pub seed: u64,
@@ -695,7 +695,7 @@ pub fn rotation_bins_rows(runs: &[SeedAdditions]) -> String {
 /// A run folder of an ensemble.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunDir {
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
     /// Seed.
     pub seed: u64,

@@ -4,7 +4,7 @@ use super::profiles::{self, Insertion};
 use crate::error::Result;
 use std::path::Path;
 
-/// Heights below this are left out of the maximum of m_a/m [σ]: in the first layers the base
+/// Heights below this are left out of the maximum of m_a/m \[σ\]: in the first layers the base
 /// force of a few disks is dominated by single-disk transients (insertions capped at
 /// max_steps), not by the pile's wall friction.
 pub const MIN_HEIGHT_FOR_MAX: f64 = 5.0;
@@ -12,17 +12,17 @@ pub const MIN_HEIGHT_FOR_MAX: f64 = 5.0;
 /// Numbers of one deposition run.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct RunMetrics {
-    /// Slot width [σ].
+    /// Slot width \[σ\].
     pub width: f64,
     /// Insertions.
     pub n_insert: usize,
-    /// Final pile height [σ].
+    /// Final pile height \[σ\].
     pub final_height: f64,
     /// m_a/m at the end.
     pub final_ratio: f64,
     /// Max of the 1σ-binned m_a/m over heights ≥ [`MIN_HEIGHT_FOR_MAX`].
     pub max_ratio: f64,
-    /// Height of that maximum [σ].
+    /// Height of that maximum \[σ\].
     pub h_at_max: f64,
     /// Wall contacts per unit height at the end [1/σ].
     pub n_c: f64,
@@ -30,7 +30,7 @@ pub struct RunMetrics {
     pub steps_per_insertion: f64,
     /// Fraction of insertions stopped at max_steps.
     pub capped_fraction: f64,
-    /// Wall time of the run [s] (from summary.json).
+    /// Wall time of the run \[s\] (from summary.json).
     pub wall_seconds: f64,
     /// 1σ-binned m_a/m curve (bin centre, ratio).
     pub curve: Vec<(f64, f64)>,

@@ -8,11 +8,11 @@ use std::path::Path;
 /// A disk of the final state.
 #[derive(Debug, Clone, Copy)]
 pub struct Disk {
-    /// Centre [σ].
+    /// Centre \[σ\].
     pub x: f64,
-    /// Centre [σ].
+    /// Centre \[σ\].
     pub y: f64,
-    /// Radius [σ].
+    /// Radius \[σ\].
     pub r: f64,
 }
 
@@ -23,7 +23,7 @@ pub struct Link {
     pub i: usize,
     /// Disk j.
     pub j: usize,
-    /// |F_n + F_t| [Mg].
+    /// |F_n + F_t| \[Mg\].
     pub f: f64,
 }
 

@@ -30,18 +30,18 @@ pub struct PairContact {
     pub i: usize,
     /// Grain j (id).
     pub j: usize,
-    /// |F_n| [Mg].
+    /// |F_n| \[Mg\].
     pub f_n: f64,
-    /// |F_t| [Mg].
+    /// |F_t| \[Mg\].
     pub f_t: f64,
-    /// Centre of i [σ].
+    /// Centre of i \[σ\].
     pub pos_i: [f64; 3],
-    /// Centre of j [σ].
+    /// Centre of j \[σ\].
     pub pos_j: [f64; 3],
 }
 
 impl PairContact {
-    /// |F| = √(f_n² + f_t²) [Mg] (normal and tangential parts are orthogonal).
+    /// |F| = √(f_n² + f_t²) \[Mg\] (normal and tangential parts are orthogonal).
     pub fn force(&self) -> f64 {
         self.f_n.hypot(self.f_t)
     }
@@ -101,7 +101,7 @@ pub struct SnapshotNetwork {
     pub seed: u64,
     /// Whether the run was still going (its working folder).
     pub unfinished: bool,
-    /// Fill height H of the snapshot [σ].
+    /// Fill height H of the snapshot \[σ\].
     pub fill_height: f64,
     /// Grain–grain contacts.
     pub contacts: usize,
@@ -109,7 +109,7 @@ pub struct SnapshotNetwork {
     pub wall_grains: usize,
     /// Contacts in the strongest [`TOP_FRACTION`].
     pub top: usize,
-    /// The smallest |F| among them [Mg].
+    /// The smallest |F| among them \[Mg\].
     pub threshold: f64,
     /// Strongest contacts that touch the wall and point down.
     pub top_wall_down: usize,
@@ -233,9 +233,9 @@ pub fn snapshot_files(run: &Path, h: f64) -> (PathBuf, PathBuf) {
 /// One row of `network.csv`: a fill height, mean and standard error over seeds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NetworkRow {
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
-    /// Fill height [σ].
+    /// Fill height \[σ\].
     pub fill_height: f64,
     /// Seeds used.
     pub seeds: Vec<u64>,
@@ -252,7 +252,7 @@ pub struct NetworkRow {
 pub struct NetworkStudy {
     /// Ensemble folder.
     pub dir: PathBuf,
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
     /// Per seed and fill height.
     pub snapshots: Vec<SnapshotNetwork>,
@@ -444,11 +444,11 @@ impl NetworkStudy {
 /// axis, h = its height.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
-    /// (r, h) of grain i [σ].
+    /// (r, h) of grain i \[σ\].
     pub a: (f64, f64),
-    /// (r, h) of grain j [σ].
+    /// (r, h) of grain j \[σ\].
     pub b: (f64, f64),
-    /// |F| [Mg].
+    /// |F| \[Mg\].
     pub force: f64,
     /// Touches the wall and points down from it.
     pub wall_down: bool,

@@ -9,13 +9,13 @@ use std::path::Path;
 pub struct Insertion {
     /// Disks inserted.
     pub n: usize,
-    /// Pile top [σ].
+    /// Pile top \[σ\].
     pub height: f64,
-    /// Added mass [M].
+    /// Added mass \[M\].
     pub added_mass: f64,
-    /// Apparent mass [M].
+    /// Apparent mass \[M\].
     pub apparent_mass: f64,
-    /// Vertical wall friction total [M] (+ = supportive).
+    /// Vertical wall friction total \[M\] (+ = supportive).
     pub wall_friction: f64,
     /// Steps of this insertion.
     pub steps: u64,
@@ -28,13 +28,13 @@ pub struct WallRow {
     pub n: usize,
     /// Disk id.
     pub disk: usize,
-    /// Disk centre height [σ].
+    /// Disk centre height \[σ\].
     pub y: f64,
-    /// Depth below the pile top [σ].
+    /// Depth below the pile top \[σ\].
     pub depth: f64,
-    /// Normal force [Mg].
+    /// Normal force \[Mg\].
     pub f_n: f64,
-    /// Vertical friction on the disk [Mg] (+ = up, supportive).
+    /// Vertical friction on the disk \[Mg\] (+ = up, supportive).
     pub f_t: f64,
     /// f_t/(μ f_n).
     pub mobilisation: f64,

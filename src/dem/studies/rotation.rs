@@ -23,20 +23,20 @@ pub struct WallSlip {
     pub disk: usize,
     /// `"left"` or `"right"`.
     pub wall: &'static str,
-    /// Depth below the pile top before the addition [σ].
+    /// Depth below the pile top before the addition \[σ\].
     pub depth: f64,
-    /// Translational part Δy of the tangential displacement growth [σ].
+    /// Translational part Δy of the tangential displacement growth \[σ\].
     pub translational: f64,
-    /// Rotational part ∓R Δθ [σ].
+    /// Rotational part ∓R Δθ \[σ\].
     pub rotational: f64,
-    /// Growth of the engine's stored shear history (vertical) [σ] (differs from
+    /// Growth of the engine's stored shear history (vertical) \[σ\] (differs from
     /// translational + rotational only where the contact slid at the Coulomb limit).
     pub history_growth: f64,
-    /// Vertical wall friction on the disk before [Mg] (+ = up).
+    /// Vertical wall friction on the disk before \[Mg\] (+ = up).
     pub f_t_before: f64,
-    /// After [Mg].
+    /// After \[Mg\].
     pub f_t_after: f64,
-    /// Normal force after [Mg].
+    /// Normal force after \[Mg\].
     pub f_n_after: f64,
     /// The contact never opened during the relaxation (its shear history was never reset).
     pub continuous: bool,

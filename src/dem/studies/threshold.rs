@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 /// The cost and the curve of one threshold.
 #[derive(Debug, Clone)]
 pub struct Threshold {
-    /// Kinetic energy per grain threshold [Mgσ].
+    /// Kinetic energy per grain threshold \[Mgσ\].
     pub ke: f64,
     /// Its folder.
     pub dir: PathBuf,
@@ -30,7 +30,7 @@ pub struct Threshold {
 /// One threshold against the reference, bin by bin.
 #[derive(Debug, Clone)]
 pub struct Change {
-    /// Bin centre [σ].
+    /// Bin centre \[σ\].
     pub centre: f64,
     /// Δ / s.
     pub delta_sd: f64,

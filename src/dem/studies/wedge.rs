@@ -20,15 +20,15 @@ use crate::error::Result;
 pub struct WedgeDisk {
     /// Disk id.
     pub id: usize,
-    /// Centre before the addition [σ].
+    /// Centre before the addition \[σ\].
     pub x: f64,
-    /// Centre before the addition [σ].
+    /// Centre before the addition \[σ\].
     pub y: f64,
-    /// Radius [σ].
+    /// Radius \[σ\].
     pub r: f64,
-    /// Displacement [σ].
+    /// Displacement \[σ\].
     pub dx: f64,
-    /// Displacement [σ].
+    /// Displacement \[σ\].
     pub dy: f64,
     /// Wall touched before the addition (`"left"`, `"right"` or `""`).
     pub wall: &'static str,
@@ -41,15 +41,15 @@ pub struct Rise {
     pub disk: usize,
     /// Its wall (`"left"`, `"right"`; 3D: `"side"`).
     pub wall: &'static str,
-    /// Its upward displacement (y in 2D, z in 3D) [σ].
+    /// Its upward displacement (y in 2D, z in 3D) \[σ\].
     pub dy: f64,
-    /// Height of b (before the addition) below the pile top after it [σ].
+    /// Height of b (before the addition) below the pile top after it \[σ\].
     pub depth: f64,
     /// The wedge c (None if no neighbour below moved outward).
     pub wedge: Option<usize>,
-    /// Outward displacement of c [σ].
+    /// Outward displacement of c \[σ\].
     pub wedge_outward: f64,
-    /// Normal force c exerts on b after the addition [Mg] (vertical component, + = up).
+    /// Normal force c exerts on b after the addition \[Mg\] (vertical component, + = up).
     pub wedge_push_up: f64,
 }
 
@@ -64,13 +64,13 @@ pub struct WedgeFinding {
     pub risen: Vec<Rise>,
     /// Wall-touching disks in total.
     pub wall_disks: usize,
-    /// Rise threshold [σ] (far above the displacement error).
+    /// Rise threshold \[σ\] (far above the displacement error).
     pub threshold: f64,
-    /// Largest |displacement| [σ].
+    /// Largest |displacement| \[σ\].
     pub max_displacement: f64,
-    /// Max net force after each FIRE relaxation [Mg].
+    /// Max net force after each FIRE relaxation \[Mg\].
     pub residual_before: f64,
-    /// Max net force after each FIRE relaxation [Mg].
+    /// Max net force after each FIRE relaxation \[Mg\].
     pub residual_after: f64,
 }
 
@@ -85,7 +85,7 @@ pub fn touching_wall(x: f64, r: f64, w: f64) -> &'static str {
     }
 }
 
-/// Runs the add-one test and analyses it. `threshold`: smallest rise that counts [σ].
+/// Runs the add-one test and analyses it. `threshold`: smallest rise that counts \[σ\].
 pub fn wedge_test(
     eng: &mut Engine,
     guard: &mut Guard<Two>,
@@ -151,9 +151,9 @@ pub fn analyse(
 pub struct Moved {
     /// Grain id.
     pub id: usize,
-    /// Centre before the addition [σ].
+    /// Centre before the addition \[σ\].
     pub pos: [f64; 3],
-    /// Equilibrium displacement [σ].
+    /// Equilibrium displacement \[σ\].
     pub disp: [f64; 3],
     /// Unit vector from the centre towards its side-wall contact before the addition (2D:
     /// ∓x̂ for the left/right wall; 3D: the radial unit vector), `None` off the wall.

@@ -25,7 +25,7 @@ use crate::io::write_atomic;
 use std::path::Path;
 
 /// A packing whose largest displacement (rotation removed) exceeds this has rearranged
-/// (plastic event) rather than responded elastically [σ]: 200 × the elastic scale, the
+/// (plastic event) rather than responded elastically \[σ\]: 200 × the elastic scale, the
 /// added weight over one contact's stiffness (1 Mg / 2·10⁵ Mg/σ = 5·10⁻⁶ σ).
 pub const REARRANGED: f64 = 1e-3;
 
@@ -34,9 +34,9 @@ pub const REARRANGED: f64 = 1e-3;
 pub struct Wedge3Finding {
     /// Every original sphere, displacements with the rigid rotation removed.
     pub grains: Vec<Moved>,
-    /// Radii of the original spheres [σ].
+    /// Radii of the original spheres \[σ\].
     pub radius: Vec<f64>,
-    /// The added sphere: centre after the relaxation and radius [σ].
+    /// The added sphere: centre after the relaxation and radius \[σ\].
     pub added: ([f64; 3], f64),
     /// Risen wall spheres, largest rise first.
     pub risen: Vec<Rise>,
@@ -46,16 +46,16 @@ pub struct Wedge3Finding {
     pub sunk: Vec<Rise>,
     /// Wall-touching spheres before the addition.
     pub wall_grains: usize,
-    /// Rise threshold [σ].
+    /// Rise threshold \[σ\].
     pub threshold: f64,
-    /// Angle of the removed rigid rotation about the axis [rad].
+    /// Angle of the removed rigid rotation about the axis \[rad\].
     pub rotation: f64,
-    /// Largest |displacement| after removing the rotation [σ].
+    /// Largest |displacement| after removing the rotation \[σ\].
     pub max_displacement: f64,
     /// Largest change of a grain (rotation removed) when the final relaxation is tightened
-    /// 100× [σ]: the measured displacement error.
+    /// 100× \[σ\]: the measured displacement error.
     pub noise: f64,
-    /// Pile top after the addition (depths are measured from it) [σ].
+    /// Pile top after the addition (depths are measured from it) \[σ\].
     pub top: f64,
     /// The relaxations: before the addition, after it, and the tightening.
     pub reports: [RelaxReport; 3],
@@ -70,7 +70,7 @@ impl Wedge3Finding {
     pub fn wedge_found(&self) -> bool {
         self.risen.iter().any(|r| r.wedge.is_some())
     }
-    /// The largest net force left by the two relaxations the displacements come from [Mg].
+    /// The largest net force left by the two relaxations the displacements come from \[Mg\].
     pub fn residual(&self) -> f64 {
         self.reports[0].max_force.max(self.reports[2].max_force)
     }
@@ -133,7 +133,7 @@ pub fn moved_grains(pos: &[[f64; 3]], disp: &[[f64; 3]], radius: &[f64], cyl: f6
 }
 
 /// Runs the 3D add-one test on a frictionless packing and analyses it. `threshold`: smallest
-/// rise that counts [σ].
+/// rise that counts \[σ\].
 pub fn wedge3d_test(
     eng: &mut Engine3,
     guard: &mut Guard<crate::dem::dim::Three>,
@@ -288,7 +288,7 @@ pub fn packing_row(seed: u64, f: &Wedge3Finding, seconds: f64) -> String {
     )
 }
 
-/// Smallest upward displacement that counts as a rise in 3D [σ]. FIRE stops at a net force
+/// Smallest upward displacement that counts as a rise in 3D \[σ\]. FIRE stops at a net force
 /// of 10⁻⁷ Mg, but soft modes (spheres near the top held mainly by gravity, stiffness ~ Mg/σ
 /// rather than k_n) turn that residual into displacement errors far above 10⁻⁷/k_n: the
 /// measured error (`noise`, the change when the last relaxation is tightened 100×) is
@@ -305,7 +305,7 @@ pub struct PackingRun {
     pub seed: u64,
     /// The finding.
     pub finding: Wedge3Finding,
-    /// Wall time [s] (a timing).
+    /// Wall time \[s\] (a timing).
     pub seconds: f64,
 }
 
