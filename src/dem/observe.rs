@@ -8,7 +8,7 @@ use super::walls::WallGeometry;
 use crate::error::{Error, Result};
 
 impl<D: WallGeometry> EngineN<D> {
-    /// Total kinetic energy ½mv² + ½Iω² (I = ½mR² for disks, 2/5 mR² for spheres) [Mgσ].
+    /// Total kinetic energy ½mv² + ½Iω² (I = ½mR² for disks, 2/5 mR² for spheres) \[Mgσ\].
     pub fn kinetic_energy(&self) -> f64 {
         let mut ke = 0.0;
         for i in 0..self.n() {
@@ -22,7 +22,7 @@ impl<D: WallGeometry> EngineN<D> {
         ke
     }
 
-    /// Translational kinetic energy ½mv² summed over grains [Mgσ] (LAMMPS `compute ke`).
+    /// Translational kinetic energy ½mv² summed over grains \[Mgσ\] (LAMMPS `compute ke`).
     pub fn translational_ke(&self) -> f64 {
         (0..self.n())
             .map(|i| {
@@ -32,7 +32,7 @@ impl<D: WallGeometry> EngineN<D> {
             .sum()
     }
 
-    /// Rotational kinetic energy ½Iω² summed over grains (0 when rotation is off) [Mgσ].
+    /// Rotational kinetic energy ½Iω² summed over grains (0 when rotation is off) \[Mgσ\].
     pub fn rotational_ke(&self) -> f64 {
         if !self.flags.rotation {
             return 0.0;
@@ -40,7 +40,7 @@ impl<D: WallGeometry> EngineN<D> {
         (0..self.n()).map(|i| self.grain_rotational_ke(i)).sum()
     }
 
-    /// ½Iω² of grain i [Mgσ].
+    /// ½Iω² of grain i \[Mgσ\].
     pub fn grain_rotational_ke(&self, i: usize) -> f64 {
         let inertia = D::INERTIA * self.mass[i] * self.radius[i] * self.radius[i];
         D::rot_ke(inertia, self.omega[i])
@@ -71,7 +71,7 @@ impl<D: WallGeometry> EngineN<D> {
         })
     }
 
-    /// Largest |net force| on a grain [Mg].
+    /// Largest |net force| on a grain \[Mg\].
     pub fn max_net_force(&self) -> f64 {
         let mut m: f64 = 0.0;
         for i in 0..self.n() {
@@ -81,12 +81,12 @@ impl<D: WallGeometry> EngineN<D> {
         m
     }
 
-    /// Total weight [Mg].
+    /// Total weight \[Mg\].
     pub fn weight(&self) -> f64 {
         self.mass.iter().sum::<f64>() * self.g
     }
 
-    /// Pile top: max(height + R) over grains (0 when empty) [σ].
+    /// Pile top: max(height + R) over grains (0 when empty) \[σ\].
     pub fn top(&self) -> f64 {
         (0..self.n())
             .map(|i| self.up(i) + self.radius[i])

@@ -42,13 +42,13 @@ use std::path::{Path, PathBuf};
 /// One inserted grain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Insertion {
-    /// Horizontal position: x (2D: y is ignored), or (x, y) in 3D [σ].
+    /// Horizontal position: x (2D: y is ignored), or (x, y) in 3D \[σ\].
     pub xy: [f64; 2],
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     pub diameter: f64,
-    /// Mass [M], as the engine computes it.
+    /// Mass \[M\], as the engine computes it.
     pub mass: f64,
-    /// Height of the centre above pile top + drop height [σ] (R for one grain at a time; in
+    /// Height of the centre above pile top + drop height \[σ\] (R for one grain at a time; in
     /// a chunk, stacked without overlap: [`chunk_offsets`]).
     pub offset: f64,
 }
@@ -74,14 +74,14 @@ pub struct DepositDeck {
     pub gravity: f64,
     /// The grains to insert, in order.
     pub insertions: Vec<Insertion>,
-    /// Gap between the pile top and a new grain's bottom [σ].
+    /// Gap between the pile top and a new grain's bottom \[σ\].
     pub drop_height: f64,
     /// Downward speed of a new grain.
     pub speed: f64,
     /// Largest radius of an inserted grain (pile top = highest centre + this).
     pub r_max: f64,
     /// Equilibrium threshold on KE per grain (`mean_ke`: translational + rotational,
-    /// `translational_ke`: translational) [Mgσ].
+    /// `translational_ke`: translational) \[Mgσ\].
     pub ke_threshold: f64,
     /// The equilibrium rule.
     pub rule: Equilibrium,

@@ -84,7 +84,7 @@ pub const BOUNCE_KE: f64 = 1e-6;
 /// Where the steps of one relaxation went, observed every `every` steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
-    /// Observation interval [steps].
+    /// Observation interval \[steps\].
     pub every: u64,
     /// Grains `new_from..` are the ones just inserted.
     pub new_from: usize,
@@ -191,9 +191,9 @@ pub fn relax_traced<D: WallGeometry>(
 /// contacts, walls included), grains on the floor, and the rest of the pile.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Residual {
-    /// Translational KE per grain [Mgσ].
+    /// Translational KE per grain \[Mgσ\].
     pub ke_trans: f64,
-    /// Rotational KE per grain [Mgσ].
+    /// Rotational KE per grain \[Mgσ\].
     pub ke_rot: f64,
     /// Shares of the total KE: [new, rattler, floor, bulk] × [translational, rotational].
     pub shares: [[f64; 2]; 4],
