@@ -31,7 +31,7 @@ pub struct Row {
     pub value: f64,
     /// Its error (relative unless stated in `quantity`).
     pub error: f64,
-    /// Wall time of the run [s].
+    /// Wall time of the run \[s\].
     pub seconds: f64,
 }
 
@@ -53,7 +53,7 @@ fn pile_scene(friction: bool, dt: f64) -> Result<Scene> {
     Scene::parse(&t, "accuracy:pile", &[])
 }
 
-/// Restitution at time step `dt` (PHYSICS.md §4 protocol) and the analytic value.
+/// Restitution at time step `dt` (docs/physics.md §4 protocol) and the analytic value.
 pub fn restitution(dt: f64) -> Result<(f64, f64)> {
     let s = collision_scene(dt)?;
     let mut e = Engine::from_scene(&s)?;
