@@ -22,6 +22,8 @@
 //! floor rolls on for ever under the paper's law, and stops under rolling resistance, within
 //! the distance its kinetic energy pays for against the rolling torque R μ_r F_n.
 
+// both shims load tests/it/common.rs (the gate); this file needs common's CLI helpers too
+#![allow(clippy::duplicate_mod)]
 mod common;
 #[path = "common3d/mod.rs"]
 mod common3d;
