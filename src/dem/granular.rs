@@ -54,11 +54,11 @@ pub enum TwistParams {
     Marshall,
     /// `twisting sds k_tw γ_tw μ_tw`.
     Sds {
-        /// Twisting stiffness [Mgσ].
+        /// Twisting stiffness \[Mgσ\].
         k: f64,
         /// Twisting damping [Mσ² √(g/σ)].
         gamma: f64,
-        /// Twisting friction coefficient [σ] (the torque is at most μ_tw |F_n|).
+        /// Twisting friction coefficient \[σ\] (the torque is at most μ_tw |F_n|).
         mu: f64,
     },
 }

@@ -188,13 +188,13 @@ pub struct Material {
     /// contact radius) or `sds` (k_tw, gamma_tw, mu_tw).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub twist_model: Option<TwistModel>,
-    /// `sds` twisting stiffness [Mgσ].
+    /// `sds` twisting stiffness \[Mgσ\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub k_tw: Option<f64>,
     /// `sds` twisting damping [Mσ²√(g/σ)].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gamma_tw: Option<f64>,
-    /// `sds` twisting friction coefficient [σ] (torque at most μ_tw |F_n|).
+    /// `sds` twisting friction coefficient \[σ\] (torque at most μ_tw |F_n|).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mu_tw: Option<f64>,
 }
