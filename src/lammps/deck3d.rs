@@ -190,7 +190,7 @@ impl Deck3d {
         Ok(())
     }
 
-    /// The contact law of the deck (grains and walls): PHYSICS.md §4 with μ, plus the rolling
+    /// The contact law of the deck (grains and walls): docs/physics.md §4 with μ, plus the rolling
     /// and twisting resistance asked for.
     pub fn law(&self) -> crate::lammps::rundeck::Law {
         use crate::dem::granular::{RollParams, TwistParams};
