@@ -77,6 +77,7 @@ pub fn frictional_pile(dt: f64) -> Result<(f64, f64, f64)> {
         max_steps: (100.0 / dt) as u64,
         rule: Equilibrium::MeanKe,
         force_tol: 0.0,
+        new_from: usize::MAX,
     };
     relax::relax(&mut e, &mut g, &p)?;
     let wt = e.wall_totals;
@@ -158,6 +159,7 @@ pub fn threshold_study(max_forces: &[f64], mut progress: impl FnMut()) -> Result
                 max_steps: 3_000_000,
                 rule: Equilibrium::MeanKe,
                 force_tol: 0.0,
+                new_from: usize::MAX,
             };
             let t = Instant::now();
             if method == "fire" {

@@ -537,8 +537,13 @@ pub enum Equilibrium {
     /// |F|/(m g) and |T|/(m g R) below force_tol. Rattlers (fewer contacts: a grain rocking
     /// or rolling without slip on one or two others, which this law never damps) are left
     /// out, as jamming studies leave them out of force balance. The default.
-    #[default]
     BackboneBalance,
+    /// `backbone_balance`, and the grains just inserted held to it whatever their contacts
+    /// and brought to rest: each new grain's |F|/(m g), |T|/(m g R) and speed |v|/√(g d)
+    /// below force_tol. Under `backbone_balance` a new grain still rolling or bouncing on the
+    /// surface on one or two contacts is left out; under this rule it is not. The default.
+    #[default]
+    BackboneAndNewAtRest,
     /// Translational kinetic energy per grain below `ke_per_disk` (LAMMPS `compute ke`).
     TranslationalKe,
     /// Kinetic energy per grain, translational + rotational, below `ke_per_disk`: the rule of
@@ -552,7 +557,9 @@ impl Equilibrium {
     pub fn uses_force_tol(self) -> bool {
         matches!(
             self,
-            Equilibrium::ForceBalance | Equilibrium::BackboneBalance
+            Equilibrium::ForceBalance
+                | Equilibrium::BackboneBalance
+                | Equilibrium::BackboneAndNewAtRest
         )
     }
 
@@ -561,6 +568,7 @@ impl Equilibrium {
         match self {
             Equilibrium::ForceBalance => "force_balance",
             Equilibrium::BackboneBalance => "backbone_balance",
+            Equilibrium::BackboneAndNewAtRest => "backbone_and_new_at_rest",
             Equilibrium::TranslationalKe => "translational_ke",
             Equilibrium::MeanKe => "mean_ke",
         }
@@ -752,11 +760,10 @@ impl Scene {
     /// absent under the energy rules.
     pub fn resolve_defaults(&mut self) {
         let p = &mut self.protocol;
-        p.force_tol = match p.equilibrium {
-            Equilibrium::ForceBalance | Equilibrium::BackboneBalance => {
-                Some(p.force_tol.unwrap_or(DEFAULT_FORCE_TOL))
-            }
-            _ => None,
+        p.force_tol = if p.equilibrium.uses_force_tol() {
+            Some(p.force_tol.unwrap_or(DEFAULT_FORCE_TOL))
+        } else {
+            None
         };
     }
 

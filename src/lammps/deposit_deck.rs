@@ -239,6 +239,12 @@ impl DepositDeck {
                 if self.geometry.dimension() == 3 { 3 } else { 2 },
                 self.force_tol
             ),
+            Equilibrium::BackboneAndNewAtRest => format!(
+                "every grain touches something, every grain with >= {} contacts and every new grain has |F|/(m g) and |T|/(m g R) < {:e}, and every new grain |v|/sqrt(g d) < {:e}",
+                if self.geometry.dimension() == 3 { 3 } else { 2 },
+                self.force_tol,
+                self.force_tol
+            ),
         }
     }
 
@@ -451,6 +457,35 @@ impl DepositDeck {
                 l("variable imb equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax+1e30*(c_nfree>0)");
                 ("v_imb", self.force_tol)
             }
+            Equilibrium::BackboneAndNewAtRest => {
+                // backbone_balance, with the grains of the present insertion (id > v_nb, the
+                // count before it) held to balance whatever their contacts and to rest
+                // (|v|/sqrt(g d) below the same tolerance)
+                let g = fmt_num(self.gravity);
+                let dim = if three { 3 } else { 2 };
+                l("variable nb equal 0");
+                l("compute tq all property/atom tqx tqy tqz radius");
+                l("compute cn all contact/atom");
+                l("variable nc atom c_cn+f_side[1]+f_floor[1]");
+                l("variable new atom id>v_nb");
+                l(&format!(
+                    "variable fr atom ((v_nc>={dim})||v_new)*sqrt(fx*fx+fy*fy+fz*fz)/(mass*{g})"
+                ));
+                l(&format!(
+                    "variable tr atom ((v_nc>={dim})||v_new)*sqrt(c_tq[1]*c_tq[1]+c_tq[2]*c_tq[2]+c_tq[3]*c_tq[3])/(mass*{g}*c_tq[4])"
+                ));
+                l(&format!(
+                    "variable vr atom v_new*sqrt(vx*vx+vy*vy+vz*vz)/sqrt({g}*2*c_tq[4])"
+                ));
+                l("variable free atom v_nc<1");
+                l("compute frmax all reduce max v_fr");
+                l("compute trmax all reduce max v_tr");
+                l("compute vrmax all reduce max v_vr");
+                l("compute nfree all reduce sum v_free");
+                l("variable imb1 equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax");
+                l("variable imb equal (v_imb1>c_vrmax)*v_imb1+(v_imb1<=c_vrmax)*c_vrmax+1e30*(c_nfree>0)");
+                ("v_imb", self.force_tol)
+            }
         };
         l(&format!(
             "fix eq all halt {} {eqv} < {:e} error continue message no",
@@ -504,6 +539,11 @@ impl DepositDeck {
             }
         };
         let chunks = n.div_ceil(self.chunk.max(1));
+        let mark_new = |l: &mut dyn FnMut(&str)| {
+            if self.rule == Equilibrium::BackboneAndNewAtRest {
+                l("  variable nb equal $(count(all))");
+            }
+        };
         if self.chunk <= 1 {
             l("label loop");
             l(&format!("variable i loop {n}"));
@@ -512,6 +552,7 @@ impl DepositDeck {
                 fmt_num(self.r_max),
                 fmt_num(self.drop_height)
             ));
+            mark_new(&mut l);
             create(&mut l);
         } else {
             // per chunk: the base (pile top + drop height) once, then each grain at its
@@ -528,6 +569,7 @@ impl DepositDeck {
                 fmt_num(self.r_max),
                 fmt_num(self.drop_height)
             ));
+            mark_new(&mut l);
             l("  variable j loop ${ks}");
             l("  label grain");
             l("  variable h equal $(v_base+v_os:%.17g)");

@@ -20,6 +20,7 @@ fn fire_relaxes_a_frictionless_pile_exactly() {
         max_steps: 1_000_000,
         rule: Equilibrium::MeanKe,
         force_tol: 0.0,
+        new_from: usize::MAX,
     };
     let r = fire::fire(&mut e, &mut g, &p, &fire::FireParams::default()).unwrap();
     assert!(r.converged, "{r:?}");
@@ -55,6 +56,7 @@ fn adding_a_disk_is_carried_by_the_floor_elastically() {
         max_steps: 1_000_000,
         rule: Equilibrium::MeanKe,
         force_tol: 0.0,
+        new_from: usize::MAX,
     };
     let a = add_one::AddOne {
         x: 3.1,

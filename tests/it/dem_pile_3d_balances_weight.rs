@@ -30,6 +30,7 @@ fn base_plus_side_wall_equals_weight() {
         max_steps: 1_000_000,
         rule: Equilibrium::MeanKe,
         force_tol: 0.0,
+        new_from: usize::MAX,
     };
     let r = relax(&mut e, &mut g, &p).unwrap();
     assert!(r.converged, "{r:?}");

@@ -20,6 +20,7 @@ fn base_plus_wall_friction_equals_weight() {
         max_steps: 2_000_000,
         rule: Equilibrium::MeanKe,
         force_tol: 0.0,
+        new_from: usize::MAX,
     };
     let r = relax(&mut e, &mut g, &p).unwrap();
     assert!(r.converged, "{r:?}");

@@ -60,14 +60,14 @@ pub fn add_one<D: WallGeometry>(
     p: &RelaxParams,
     a: &AddOne,
 ) -> Result<AddOneResult<D>> {
-    let go = |eng: &mut EngineN<D>, guard: &mut Guard<D>| {
+    let go = |eng: &mut EngineN<D>, guard: &mut Guard<D>, p: &RelaxParams| {
         if a.fire {
             fire(eng, guard, p, &FireParams::default())
         } else {
             relax(eng, guard, p)
         }
     };
-    let before = go(eng, guard)?;
+    let before = go(eng, guard, p)?;
     let n0 = eng.n();
     let x0: Vec<D::V> = (0..n0).map(|i| eng.pos(i)).collect();
     let up = if a.on_top || D::N == 3 {
@@ -77,7 +77,14 @@ pub fn add_one<D: WallGeometry>(
     };
     let pos = D::vec(|k| if k == D::UP { up } else { [a.x, a.y][k] });
     eng.add_grain(pos, a.diameter, D::V::default(), D::W::default());
-    let after = go(eng, guard)?;
+    let after = go(
+        eng,
+        guard,
+        &RelaxParams {
+            new_from: n0,
+            ..*p
+        },
+    )?;
     let displacement = (0..n0)
         .map(|i| {
             let p = eng.pos(i);

@@ -283,7 +283,11 @@ pub fn deposit<D: WallGeometry>(
         let new_from = eng.n();
         insert_chunk(eng, p, n, k);
         let mut trace = (p.trace_every > 0).then(|| Trace::new(p.trace_every, new_from));
-        let rep = relax_traced(eng, guard, &p.relax, trace.as_mut())?;
+        let rp = RelaxParams {
+            new_from,
+            ..p.relax
+        };
+        let rep = relax_traced(eng, guard, &rp, trace.as_mut())?;
         n += k;
         let mut rec = record(eng, n, rep.steps, rep);
         rec.anatomy = trace.map(|t| (t, residual(eng, new_from)));

@@ -88,6 +88,9 @@ pub struct RelaxParams {
     pub rule: Equilibrium,
     /// `force_balance`: largest allowed |F|/(m g) and |T|/(m g R).
     pub force_tol: f64,
+    /// Grains `new_from..` are the ones just inserted (`backbone_and_new_at_rest` holds them
+    /// to balance and rest whatever their contacts); `usize::MAX` when none is new.
+    pub new_from: usize,
 }
 
 impl RelaxParams {
@@ -101,6 +104,7 @@ impl RelaxParams {
             max_steps: p.max_steps,
             rule: p.equilibrium,
             force_tol: p.force_tol.unwrap_or(crate::dem::scene::DEFAULT_FORCE_TOL),
+            new_from: usize::MAX,
         }
     }
 
@@ -118,6 +122,12 @@ impl RelaxParams {
                 Some((f, t)) => f < self.force_tol && t < self.force_tol,
                 None => false,
             },
+            Equilibrium::BackboneAndNewAtRest => {
+                match relax::backbone_and_new_imbalance(eng, self.new_from) {
+                    Some(m) => m < self.force_tol,
+                    None => false,
+                }
+            }
         };
         rule && (self.max_force <= 0.0 || eng.max_net_force() < self.max_force)
     }

@@ -78,6 +78,35 @@ pub fn backbone_imbalance<D: WallGeometry>(eng: &EngineN<D>) -> Option<(f64, f64
     )
 }
 
+/// [`backbone_imbalance`] with the new grains (`new_from..`) held to it whatever their
+/// contacts, and to rest: the largest of the backbone's and the new grains' |F|/(m g),
+/// |T|/(m g R) and speed |v|/√(g d) (d the grain's diameter), or `None` when some grain
+/// touches nothing. A new grain still bouncing or rolling on the surface on one or two
+/// contacts fails it; a rattler of the pile below is left out as before.
+pub fn backbone_and_new_imbalance<D: WallGeometry>(
+    eng: &EngineN<D>,
+    new_from: usize,
+) -> Option<f64> {
+    let c = contact_counts(eng);
+    if c.contains(&0) {
+        return None;
+    }
+    Some((0..eng.n()).fold(0.0, |m: f64, i| {
+        let new = i >= new_from;
+        if !new && c[i] < D::N {
+            return m;
+        }
+        let (f, t) = eng.imbalance(i);
+        let mut m = m.max(f).max(t);
+        if new {
+            let v = eng.vel(i);
+            let speed = crate::dem::dim::dot::<D>(&v, &v).sqrt();
+            m = m.max(speed / (eng.g * 2.0 * eng.radius[i]).sqrt());
+        }
+        m
+    }))
+}
+
 /// Translational KE per grain below which the bounces of the new grains count as over.
 pub const BOUNCE_KE: f64 = 1e-6;
 
