@@ -49,6 +49,7 @@ pub mod snapshots;
 pub mod studies;
 pub mod sweep;
 pub mod tangential;
+pub mod wall_stream;
 pub mod walls;
 
 pub use engine::{Engine, Engine3, EngineN, Term};

@@ -538,11 +538,16 @@ pub enum Equilibrium {
     /// or rolling without slip on one or two others, which this law never damps) are left
     /// out, as jamming studies leave them out of force balance. The default.
     BackboneBalance,
-    /// `backbone_balance`, and the grains just inserted held to it whatever their contacts
-    /// and brought to rest: each new grain's |F|/(m g), |T|/(m g R) and speed |v|/√(g d)
-    /// below force_tol. Under `backbone_balance` a new grain still rolling or bouncing on the
-    /// surface on one or two contacts is left out; under this rule it is not. The default.
+    /// `backbone_balance`, and the grains just inserted held to it whatever their contacts:
+    /// each new grain's |F|/(m g) and |T|/(m g R) below force_tol. Under `backbone_balance` a
+    /// new grain sliding down the wall or rolling over the surface on one or two contacts is
+    /// left out (its weight not yet on the pile); under this rule it is not. A new grain
+    /// rolling without slip on the flat floor is in balance and passes. The default.
     #[default]
+    BackboneAndNew,
+    /// `backbone_and_new`, and each new grain at rest: speed |v|/√(g d) below force_tol too.
+    /// A grain rolling without slip on the floor is never damped by this law, so the rule is
+    /// often out of reach in the floor layer (docs/equilibrium.md).
     BackboneAndNewAtRest,
     /// Translational kinetic energy per grain below `ke_per_disk` (LAMMPS `compute ke`).
     TranslationalKe,
@@ -559,6 +564,7 @@ impl Equilibrium {
             self,
             Equilibrium::ForceBalance
                 | Equilibrium::BackboneBalance
+                | Equilibrium::BackboneAndNew
                 | Equilibrium::BackboneAndNewAtRest
         )
     }
@@ -568,6 +574,7 @@ impl Equilibrium {
         match self {
             Equilibrium::ForceBalance => "force_balance",
             Equilibrium::BackboneBalance => "backbone_balance",
+            Equilibrium::BackboneAndNew => "backbone_and_new",
             Equilibrium::BackboneAndNewAtRest => "backbone_and_new_at_rest",
             Equilibrium::TranslationalKe => "translational_ke",
             Equilibrium::MeanKe => "mean_ke",
@@ -633,6 +640,20 @@ pub struct Output {
     /// the trajectory is unchanged.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub anatomy: bool,
+    /// deposit: append the side-wall contacts of every record, binned by depth, to
+    /// `fw_bins.csv`, and sum the settled ones into `fw_stream.csv` at the end (⟨F_w⟩ by
+    /// depth over all insertions and fill heights).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub wall_stream: bool,
+    /// deposit: append every side-wall contact of the grains whose index is a multiple of
+    /// this to `wall_track.csv` after every relaxation (0 = none): a grain's wall force as
+    /// it is buried.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub wall_track_every: usize,
+}
+
+fn is_zero(v: &usize) -> bool {
+    *v == 0
 }
 
 impl Default for Output {
@@ -644,6 +665,8 @@ impl Default for Output {
             wall_contacts_at: vec![],
             contacts_at: vec![],
             anatomy: false,
+            wall_stream: false,
+            wall_track_every: 0,
         }
     }
 }

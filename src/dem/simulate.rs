@@ -13,6 +13,7 @@ use super::protocols::RelaxReport;
 use super::protocols::{self, add_one, deposit, fire, relax, run as runp, Guard, RelaxParams};
 use super::scene::{Dimension, ProtocolKind, Scene};
 use super::snapshots;
+use super::wall_stream;
 use super::walls::{WallGeometry, BOTTOM};
 use crate::error::{Error, Result};
 use crate::io::write_atomic;
@@ -550,6 +551,13 @@ fn deposit_protocol<D: WallGeometry>(
     if scene.output.anatomy {
         heads.push(("anatomy.csv", anatomy_head(&header)));
     }
+    if scene.output.wall_stream {
+        heads.push(("fw_bins.csv", wall_stream::bins_head(&header)));
+    }
+    let track = scene.output.wall_track_every;
+    if track > 0 {
+        heads.push(("wall_track.csv", wall_stream::track_head(&header, track)));
+    }
     let mut files = vec![];
     for (k, (name, head)) in heads.iter().enumerate() {
         let resume_len = if opts.resume && start > 0 {
@@ -605,6 +613,8 @@ fn deposit_protocol<D: WallGeometry>(
                         .collect::<Vec<_>>(),
                 )?,
                 "deposit_wall_contacts.csv" => f.append(&rec.wall_rows(mu_wall, &D::WALL_NAMES))?,
+                "fw_bins.csv" => f.append(&wall_stream::bins_rows(rec))?,
+                "wall_track.csv" => f.append(&wall_stream::track_rows(rec, track))?,
                 _ => f.append(&anatomy_row(rec).into_iter().collect::<Vec<_>>())?,
             }
         }
@@ -637,6 +647,20 @@ fn deposit_protocol<D: WallGeometry>(
     })?;
     pb.finish_and_clear();
     st.insertions = done;
+    if scene.output.wall_stream {
+        let w = wall_stream::Window::ALL;
+        let bins = wall_stream::fw_stream_of_run(out, w)?;
+        let what = format!(
+            "janssen {}D DEM deposition, scene={} seed={}",
+            D::N,
+            scene.name,
+            scene.seed
+        );
+        write_atomic(
+            out.join("fw_stream.csv"),
+            wall_stream::fw_stream_csv(&bins, &what, w).as_bytes(),
+        )?;
+    }
     Ok(())
 }
 

@@ -239,6 +239,11 @@ impl DepositDeck {
                 if self.geometry.dimension() == 3 { 3 } else { 2 },
                 self.force_tol
             ),
+            Equilibrium::BackboneAndNew => format!(
+                "every grain touches something, and every grain with >= {} contacts and every new grain has |F|/(m g) and |T|/(m g R) < {:e}",
+                if self.geometry.dimension() == 3 { 3 } else { 2 },
+                self.force_tol
+            ),
             Equilibrium::BackboneAndNewAtRest => format!(
                 "every grain touches something, every grain with >= {} contacts and every new grain has |F|/(m g) and |T|/(m g R) < {:e}, and every new grain |v|/sqrt(g d) < {:e}",
                 if self.geometry.dimension() == 3 { 3 } else { 2 },
@@ -457,10 +462,11 @@ impl DepositDeck {
                 l("variable imb equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax+1e30*(c_nfree>0)");
                 ("v_imb", self.force_tol)
             }
-            Equilibrium::BackboneAndNewAtRest => {
+            Equilibrium::BackboneAndNew | Equilibrium::BackboneAndNewAtRest => {
                 // backbone_balance, with the grains of the present insertion (id > v_nb, the
-                // count before it) held to balance whatever their contacts and to rest
-                // (|v|/sqrt(g d) below the same tolerance)
+                // count before it) held to balance whatever their contacts and, at rest, to
+                // |v|/sqrt(g d) below the same tolerance
+                let at_rest = self.rule == Equilibrium::BackboneAndNewAtRest;
                 let g = fmt_num(self.gravity);
                 let dim = if three { 3 } else { 2 };
                 l("variable nb equal 0");
@@ -474,16 +480,20 @@ impl DepositDeck {
                 l(&format!(
                     "variable tr atom ((v_nc>={dim})||v_new)*sqrt(c_tq[1]*c_tq[1]+c_tq[2]*c_tq[2]+c_tq[3]*c_tq[3])/(mass*{g}*c_tq[4])"
                 ));
-                l(&format!(
-                    "variable vr atom v_new*sqrt(vx*vx+vy*vy+vz*vz)/sqrt({g}*2*c_tq[4])"
-                ));
                 l("variable free atom v_nc<1");
                 l("compute frmax all reduce max v_fr");
                 l("compute trmax all reduce max v_tr");
-                l("compute vrmax all reduce max v_vr");
                 l("compute nfree all reduce sum v_free");
                 l("variable imb1 equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax");
-                l("variable imb equal (v_imb1>c_vrmax)*v_imb1+(v_imb1<=c_vrmax)*c_vrmax+1e30*(c_nfree>0)");
+                if at_rest {
+                    l(&format!(
+                        "variable vr atom v_new*sqrt(vx*vx+vy*vy+vz*vz)/sqrt({g}*2*c_tq[4])"
+                    ));
+                    l("compute vrmax all reduce max v_vr");
+                    l("variable imb equal (v_imb1>c_vrmax)*v_imb1+(v_imb1<=c_vrmax)*c_vrmax+1e30*(c_nfree>0)");
+                } else {
+                    l("variable imb equal v_imb1+1e30*(c_nfree>0)");
+                }
                 ("v_imb", self.force_tol)
             }
         };
@@ -540,7 +550,10 @@ impl DepositDeck {
         };
         let chunks = n.div_ceil(self.chunk.max(1));
         let mark_new = |l: &mut dyn FnMut(&str)| {
-            if self.rule == Equilibrium::BackboneAndNewAtRest {
+            if matches!(
+                self.rule,
+                Equilibrium::BackboneAndNew | Equilibrium::BackboneAndNewAtRest
+            ) {
                 l("  variable nb equal $(count(all))");
             }
         };

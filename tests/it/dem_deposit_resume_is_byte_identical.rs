@@ -4,7 +4,8 @@
 //! draws from an RNG derived from (seed, n) only. The per-insertion files are appended, and
 //! checkpoints are written every K relaxations: a kill between checkpoints leaves rows the
 //! checkpoint does not know, which the resumed run cuts away and writes again. The same holds
-//! for chunked deposition (several grains per relaxation).
+//! for chunked deposition (several grains per relaxation) and for the streamed wall force
+//! (`fw_bins.csv`, `fw_stream.csv`, `wall_track.csv`).
 
 use std::path::Path;
 use std::process::Command;
@@ -83,7 +84,14 @@ fn kill_and_resume(extra: &[&str], records: usize, kill_at: usize) -> [serde_jso
         "readings.csv",
         "deposit_wall_contacts.csv",
         "final.csv",
+        "fw_bins.csv",
+        "fw_stream.csv",
+        "wall_track.csv",
     ] {
+        if !full.join(f).exists() {
+            assert!(!cut.join(f).exists(), "{f} only in the resumed run");
+            continue;
+        }
         let a = std::fs::read(full.join(f)).unwrap();
         let b = std::fs::read(cut.join(f)).unwrap();
         assert!(
@@ -124,6 +132,18 @@ fn killed_and_resumed_deposit_matches_uninterrupted() {
 fn kill_between_sparse_checkpoints_resumes_byte_identically() {
     // checkpoints every 4 relaxations: rows after the last one are cut and redone
     let [_, b] = kill_and_resume(&["--checkpoint-every=4"], 30, 7);
+    assert_eq!(b["relaxations"], 30);
+}
+
+#[test]
+fn wall_stream_and_track_resume_byte_identically() {
+    // the streamed wall force and the tracked grains are appended files too
+    let stream = [
+        "--set=output.wall_stream=true",
+        "--set=output.wall_track_every=2",
+        "--checkpoint-every=3",
+    ];
+    let [_, b] = kill_and_resume(&stream, 30, 8);
     assert_eq!(b["relaxations"], 30);
 }
 

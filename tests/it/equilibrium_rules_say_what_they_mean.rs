@@ -1,23 +1,31 @@
 //! The equilibrium rules of a relaxation (`[protocol] equilibrium`), on cases whose answer is
 //! known. A sphere resting on the floor and spinning about the vertical has no contact slip,
 //! so this law (no twisting resistance) never damps its spin: it exerts no force and is in
-//! mechanical equilibrium, which `force_balance` and `backbone_balance` say at once, while
+//! mechanical equilibrium, which the force rules say at once, while
 //! `mean_ke` (the rule of runs made before 2026-12-18) can never be met. A sphere in free
-//! fall is in equilibrium for no rule. A deposition whose relaxations all hit the step cap
+//! fall is in equilibrium for no rule. A new grain sliding down the wall on one contact is
+//! out of balance, which `backbone_balance` misses and `backbone_and_new` (the default) sees; a
+//! grain rolling without slip on the floor is balanced, and only `backbone_and_new_at_rest`
+//! asks it to stop. A deposition whose relaxations all hit the step cap
 //! still stops at its target height, and its summary counts the capped relaxations. Bad
 //! values are input errors that name the key and the allowed values.
 
 use crate::common::janssen;
 use janssen::dem::dim::Three;
 use janssen::dem::engine::EngineN;
-use janssen::dem::protocols::relax::{backbone_imbalance, relax};
+use janssen::dem::protocols::relax::{backbone_and_new_imbalance, backbone_imbalance, relax};
 use janssen::dem::protocols::{Guard, RelaxParams};
 use janssen::dem::scene::Equilibrium;
 use janssen::dem::Scene;
 
 fn sphere(z: f64, vz: f64, omega_z: f64) -> (EngineN<Three>, Guard<Three>) {
+    sphere_at(0.3, z, vz, omega_z, "")
+}
+
+/// One sphere at (x, -0.2, z) in a D = 4σ cylinder; `extra` adds particle keys.
+fn sphere_at(x: f64, z: f64, vz: f64, omega_z: f64, extra: &str) -> (EngineN<Three>, Guard<Three>) {
     let text = format!(
-        "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 4.0\n[protocol]\nkind = \"relax\"\n[[particles]]\nx = 0.3\ny = -0.2\nz = {z:?}\nvz = {vz:?}\nomega_z = {omega_z:?}\n"
+        "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 4.0\n[protocol]\nkind = \"relax\"\n[[particles]]\nx = {x:?}\ny = -0.2\nz = {z:?}\nvz = {vz:?}\nomega_z = {omega_z:?}\n{extra}"
     );
     let scene = Scene::parse(&text, "t.toml", &[]).unwrap();
     (
@@ -34,6 +42,7 @@ fn params(rule: Equilibrium, max_steps: u64) -> RelaxParams {
         max_steps,
         rule,
         force_tol: 1e-3,
+        new_from: 0,
     }
 }
 
@@ -41,7 +50,12 @@ fn params(rule: Equilibrium, max_steps: u64) -> RelaxParams {
 fn a_spinning_sphere_at_rest_on_the_floor_is_in_equilibrium() {
     // resting overlap m g / k_n = 5e-6σ: the sphere starts where it will stay
     let z = 0.5 - 1.0 / 2.0e5;
-    for rule in [Equilibrium::ForceBalance, Equilibrium::BackboneBalance] {
+    for rule in [
+        Equilibrium::ForceBalance,
+        Equilibrium::BackboneBalance,
+        Equilibrium::BackboneAndNew,
+        Equilibrium::BackboneAndNewAtRest,
+    ] {
         let (mut e, mut g) = sphere(z, 0.0, 5.0);
         let r = relax(&mut e, &mut g, &params(rule, 20_000)).unwrap();
         assert!(r.converged, "{rule}: {r:?}");
@@ -66,6 +80,8 @@ fn a_falling_sphere_is_never_in_equilibrium() {
     for rule in [
         Equilibrium::ForceBalance,
         Equilibrium::BackboneBalance,
+        Equilibrium::BackboneAndNew,
+        Equilibrium::BackboneAndNewAtRest,
         Equilibrium::TranslationalKe,
         Equilibrium::MeanKe,
     ] {
@@ -158,4 +174,54 @@ fn bad_equilibrium_settings_are_input_errors() {
             assert!(err.contains(m), "{set}: '{m}' not in: {err}");
         }
     }
+}
+
+#[test]
+fn a_new_grain_sliding_down_the_wall_is_not_in_equilibrium() {
+    // touching the cylinder wall (overlap 1e-6σ: normal force 0.2 m g, friction at most
+    // 0.04 m g) far above the floor: it falls almost freely along the wall. One contact, so
+    // backbone_balance leaves it out and holds; the rules that hold the new grain to balance
+    // see |F|/(m g) = 1 - μ 0.2 = 0.96.
+    let r_in = 2.0 - 0.5 + 1e-6;
+    let y: f64 = -0.2;
+    let x = (r_in * r_in - y * y).sqrt();
+    let (mut e, _) = sphere_at(x, 5.0, -0.5, 0.0, "");
+    e.setup();
+    assert_eq!(backbone_imbalance(&e), Some((0.0, 0.0)), "no backbone yet");
+    let m = backbone_and_new_imbalance(&e, 0, false).unwrap();
+    assert!(
+        (m - 0.96).abs() < 1e-3,
+        "|F|/(m g) of the sliding grain: {m}"
+    );
+    // as an old grain (new_from past it) it is a rattler and left out
+    assert_eq!(backbone_and_new_imbalance(&e, 1, false), Some(0.0));
+}
+
+#[test]
+fn a_grain_rolling_on_the_floor_is_balanced_but_not_at_rest() {
+    // rolling without slip along x at 0.05 √(gσ) (ω_y = v / R): nothing damps it, it is in
+    // force and torque balance, and only the rule that asks for rest refuses it
+    let z = 0.5 - 1.0 / 2.0e5;
+    let (v, w) = (0.05, 0.1);
+    for (rule, met) in [
+        (Equilibrium::BackboneAndNew, true),
+        (Equilibrium::BackboneAndNewAtRest, false),
+    ] {
+        let (mut e, mut g) =
+            sphere_at(-1.0, z, 0.0, 0.0, &format!("vx = {v:?}\nomega_y = {w:?}\n"));
+        let mut p = params(rule, 3_000);
+        p.force_tol = 1e-2;
+        let r = relax(&mut e, &mut g, &p).unwrap();
+        assert_eq!(r.converged, met, "{rule}: {r:?}");
+        let vx = e.vel(0)[0];
+        assert!(
+            (vx - v).abs() < 1e-3,
+            "{rule}: still rolling at {v}, got {vx}"
+        );
+    }
+    // at rest it passes both
+    let (mut e, mut g) = sphere_at(-1.0, z, 0.0, 0.0, "");
+    let mut p = params(Equilibrium::BackboneAndNewAtRest, 3_000);
+    p.force_tol = 1e-2;
+    assert!(relax(&mut e, &mut g, &p).unwrap().converged);
 }

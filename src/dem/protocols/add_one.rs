@@ -77,14 +77,7 @@ pub fn add_one<D: WallGeometry>(
     };
     let pos = D::vec(|k| if k == D::UP { up } else { [a.x, a.y][k] });
     eng.add_grain(pos, a.diameter, D::V::default(), D::W::default());
-    let after = go(
-        eng,
-        guard,
-        &RelaxParams {
-            new_from: n0,
-            ..*p
-        },
-    )?;
+    let after = go(eng, guard, &RelaxParams { new_from: n0, ..*p })?;
     let displacement = (0..n0)
         .map(|i| {
             let p = eng.pos(i);

@@ -122,8 +122,9 @@ impl RelaxParams {
                 Some((f, t)) => f < self.force_tol && t < self.force_tol,
                 None => false,
             },
-            Equilibrium::BackboneAndNewAtRest => {
-                match relax::backbone_and_new_imbalance(eng, self.new_from) {
+            Equilibrium::BackboneAndNew | Equilibrium::BackboneAndNewAtRest => {
+                let at_rest = self.rule == Equilibrium::BackboneAndNewAtRest;
+                match relax::backbone_and_new_imbalance(eng, self.new_from, at_rest) {
                     Some(m) => m < self.force_tol,
                     None => false,
                 }

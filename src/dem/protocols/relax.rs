@@ -79,13 +79,15 @@ pub fn backbone_imbalance<D: WallGeometry>(eng: &EngineN<D>) -> Option<(f64, f64
 }
 
 /// [`backbone_imbalance`] with the new grains (`new_from..`) held to it whatever their
-/// contacts, and to rest: the largest of the backbone's and the new grains' |F|/(m g),
-/// |T|/(m g R) and speed |v|/√(g d) (d the grain's diameter), or `None` when some grain
-/// touches nothing. A new grain still bouncing or rolling on the surface on one or two
-/// contacts fails it; a rattler of the pile below is left out as before.
+/// contacts: the largest of the backbone's and the new grains' |F|/(m g) and |T|/(m g R),
+/// and with `at_rest` also the new grains' speed |v|/√(g d) (d the grain's diameter), or
+/// `None` when some grain touches nothing. A new grain sliding down the wall or rolling over
+/// the surface on one or two contacts fails it; a rattler of the pile below is left out as
+/// before.
 pub fn backbone_and_new_imbalance<D: WallGeometry>(
     eng: &EngineN<D>,
     new_from: usize,
+    at_rest: bool,
 ) -> Option<f64> {
     let c = contact_counts(eng);
     if c.contains(&0) {
@@ -98,7 +100,7 @@ pub fn backbone_and_new_imbalance<D: WallGeometry>(
         }
         let (f, t) = eng.imbalance(i);
         let mut m = m.max(f).max(t);
-        if new {
+        if new && at_rest {
             let v = eng.vel(i);
             let speed = crate::dem::dim::dot::<D>(&v, &v).sqrt();
             m = m.max(speed / (eng.g * 2.0 * eng.radius[i]).sqrt());
