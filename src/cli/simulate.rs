@@ -21,6 +21,10 @@ pub struct Args {
     /// Resume a killed `deposit` run from OUT/checkpoint.bin (a finished run is left as is).
     #[arg(long)]
     pub resume: bool,
+    /// Replace the run already in OUT (finished or killed): the new run is built beside it and
+    /// takes its place, so no file of the old run is left. Without it such a folder is refused.
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
     /// Engine threads (default: all cores; 1 = serial). Every count gives the same bytes.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -42,6 +46,7 @@ pub fn default_threads() -> usize {
 
 /// Runs `janssen simulate`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
+    crate::io::output::check_dir_path("--out", &args.out)?;
     let scene = Scene::load(&args.scene, &args.set)?;
     let threads = args.threads.unwrap_or_else(default_threads);
     if threads == 0 || threads > 1024 {
@@ -62,6 +67,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         &SimOptions {
             out: args.out.clone(),
             resume: args.resume,
+            force: args.force,
             threads,
             quiet,
         },

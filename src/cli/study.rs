@@ -1,4 +1,5 @@
-//! `janssen study SCENE --out DIR`: the 2D studies, one command per scene. What it does
+//! `janssen study SCENE --out DIR`: the studies, one command per scene (2D, and the 3D wedge
+//! test with `--seeds`). What it does
 //! follows from the scene:
 //!
 //! - `add-one` without friction: the wedge test (FIRE), `wedge.csv`, `summary.json` with the
@@ -29,7 +30,9 @@ use std::path::PathBuf;
 /// Arguments of `janssen study`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Scene file: models/scenes/wedge.toml, rotation.toml or deposit.toml.
+    /// Scene file: models/scenes/wedge.toml or wedge3d.toml (3D wedge test), rotation.toml,
+    /// deposit.toml (2D; 3D depositions run with `janssen simulate` or `sweep`); or a
+    /// width-sweep folder (closing the loop).
     pub scene: PathBuf,
     /// Output folder (created if missing; checked before any work).
     #[arg(long)]
@@ -43,6 +46,10 @@ pub struct Args {
     /// 3D wedge scenes: packings to test, seeds `seed`, `seed + 1`, … (one table each).
     #[arg(long, default_value_t = 1)]
     pub seeds: u64,
+    /// Deposition studies: replace a finished or killed run in --out instead of refusing it
+    /// (a killed run is otherwise resumed from its checkpoint).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Smallest upward displacement that counts as a rise in the wedge finding [σ]; the FIRE
@@ -303,7 +310,8 @@ fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
         scene,
         &crate::dem::simulate::SimOptions {
             out: args.out.clone(),
-            resume: args.out.join("checkpoint.bin").exists(),
+            resume: !args.force && args.out.join("checkpoint.bin").exists(),
+            force: args.force,
             threads: 1,
             quiet,
         },

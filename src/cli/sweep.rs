@@ -39,9 +39,14 @@ pub struct Args {
     /// Fixed override for every run (as in `simulate --set`), repeatable.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
-    /// Output folder.
+    /// Output folder. Rerunning into it continues the sweep (finished runs skipped, killed
+    /// ones resumed); a run folder made from a different scene is refused.
     #[arg(long)]
     pub out: PathBuf,
+    /// Make this share's runs anew: finished runs are replaced (each when its new run is
+    /// done), checkpoints discarded.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `janssen sweep`.
@@ -74,6 +79,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         layout: args.layout.clone(),
         seeds_first: args.seeds_first,
         quiet,
+        force: args.force,
         command: std::env::args().collect::<Vec<_>>().join(" "),
     };
     let o = run_sweep(&cfg)?;

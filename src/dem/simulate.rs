@@ -27,6 +27,9 @@ pub struct SimOptions {
     pub out: PathBuf,
     /// Resume a killed deposition from `out/checkpoint.bin`; a finished run is left as it is.
     pub resume: bool,
+    /// Replace a folder that holds a run (built beside it and swapped in; a checkpoint is
+    /// discarded). Without it, such a folder is refused unless `resume`.
+    pub force: bool,
     /// Threads for the engine (1 = serial; every count gives the same bits).
     pub threads: usize,
     /// Hide progress bars.
@@ -147,6 +150,13 @@ pub fn scene_differences(a: &str, b: &str) -> Vec<String> {
 pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimReport> {
     let out = opts.out.clone();
     let resolved = scene_text(scene)?;
+    if opts.resume && opts.force {
+        return Err(Error::input(
+            "--resume/--force",
+            "--resume continues the run in the folder, --force replaces it",
+            "give one of them",
+        ));
+    }
     if opts.resume {
         if let Ok(old) = std::fs::read_to_string(out.join("scene.toml")) {
             if old != resolved {
@@ -185,8 +195,20 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             "only kind = \"deposit\" runs can be resumed; drop --resume",
         ));
     }
-    std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
-    write_atomic(out.join("scene.toml"), resolved.as_bytes())?;
+    if opts.force {
+        // the new run's first file is written in a fresh folder that then takes the old one's place
+        crate::io::run_folder::replace(&out, |d| {
+            write_atomic(d.join("scene.toml"), resolved.as_bytes())
+        })?;
+    } else {
+        if !opts.resume {
+            if let Some(e) = crate::io::run_folder::refusal(&out, "janssen simulate", true) {
+                return Err(e);
+            }
+        }
+        std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+        write_atomic(out.join("scene.toml"), resolved.as_bytes())?;
+    }
     let mut eng = EngineN::<D>::from_scene(scene)?;
     eng.set_threads(opts.threads);
     let mut guard = Guard::from_scene(scene);
@@ -521,20 +543,17 @@ fn summary_json<D: WallGeometry>(
     let t = eng.timers;
     let steps_total: u64 = eng.step;
     let settled = st.reports.iter().filter(|r| r.converged).count();
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "name": scene.name,
         "dimension": D::N,
         "protocol": scene.protocol.kind.name(),
         "complete": true,
         "engine": format!("janssen {}", env!("CARGO_PKG_VERSION")),
         "threads": threads,
-        "disks": eng.n(),
         "grains": eng.n(),
         "steps": steps_total,
         "kinetic_energy": eng.kinetic_energy(),
         "base_force": wt[BOTTOM].force,
-        "left_wall_force": wt[0].force,
-        "right_wall_force": wt[1].force,
         "wall_friction_vertical": eng.wall_vertical_force(),
         "weight": eng.weight(),
         "max_net_force": eng.max_net_force(),
@@ -557,7 +576,19 @@ fn summary_json<D: WallGeometry>(
             "total": wall,
         },
         "particle_steps_per_second": if wall > 0.0 { steps_total as f64 * eng.n() as f64 / wall } else { 0.0 },
-    })
+    });
+    // the walls as they are: two side walls of a slot (disks), one cylinder wall (spheres)
+    if let Some(m) = v.as_object_mut() {
+        if D::N == 2 {
+            m.insert("disks".into(), eng.n().into());
+            m.insert("left_wall_force".into(), serde_json::json!(wt[0].force));
+            m.insert("right_wall_force".into(), serde_json::json!(wt[1].force));
+        } else {
+            m.insert("spheres".into(), eng.n().into());
+            m.insert("cylinder_wall_force".into(), serde_json::json!(wt[0].force));
+        }
+    }
+    v
 }
 
 /// CPU seconds (user + system) of the calling thread when the engine runs serially (a sweep

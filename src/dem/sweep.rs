@@ -170,12 +170,16 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
     let mut sets = cfg.set.clone();
     sets.extend(spec.overrides());
     let scene = crate::dem::Scene::load(&cfg.scene, &sets)?;
+    if cfg.force {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
     let resume = tmp.join("checkpoint.bin").exists();
     let rep = crate::dem::simulate::simulate(
         &scene,
         &crate::dem::simulate::SimOptions {
             out: tmp.clone(),
             resume,
+            force: false,
             threads: cfg.threads,
             quiet: true,
         },
@@ -203,7 +207,16 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
         tmp.join("run.json"),
         (serde_json::to_string_pretty(&run).unwrap_or_default() + "\n").as_bytes(),
     )?;
-    std::fs::rename(&tmp, &fin).map_err(|e| Error::io(&fin, e))?;
+    if fin.exists() {
+        // --force: the old run goes aside, the new one in, then the old one is removed
+        let old = parent.join(format!(".old-{leaf}"));
+        let _ = std::fs::remove_dir_all(&old);
+        std::fs::rename(&fin, &old).map_err(|e| Error::io(&fin, e))?;
+        std::fs::rename(&tmp, &fin).map_err(|e| Error::io(&fin, e))?;
+        std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
+    } else {
+        std::fs::rename(&tmp, &fin).map_err(|e| Error::io(&fin, e))?;
+    }
     Ok(())
 }
 
@@ -235,6 +248,10 @@ pub struct SweepConfig {
     pub seeds_first: bool,
     /// Hide progress.
     pub quiet: bool,
+    /// Make every run of this share anew, replacing finished runs and discarding checkpoints
+    /// (each replaced only when its new run is done). Without it a finished run is skipped, a
+    /// killed one resumed, and a run folder made from a different scene is refused.
+    pub force: bool,
     /// The command line, recorded in each run's `run.json`.
     pub command: String,
 }
@@ -255,6 +272,7 @@ impl SweepConfig {
             layout: None,
             seeds_first: false,
             quiet: true,
+            force: false,
             command: "janssen sweep (library call)".into(),
         }
     }
@@ -296,29 +314,76 @@ pub fn sweep(
 /// Runs the sweep's share of jobs, skipping finished runs, and rewrites the summaries.
 pub fn run_sweep(cfg: &SweepConfig) -> Result<Outcome> {
     let (out, shard, jobs, quiet) = (&cfg.out, cfg.shard, cfg.jobs, cfg.quiet);
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    // Fail early on a bad scene or key, before any job starts.
-    let mut probe = cfg.set.clone();
-    if let Some(first) = plan(&cfg.params, 1).first() {
-        probe.extend(first.overrides());
+    if crate::io::run_folder::holds(out) != crate::io::run_folder::Holds::Nothing {
+        return Err(Error::input(
+            "--out",
+            format!(
+                "{} holds a single run (janssen simulate), not a sweep",
+                out.display()
+            ),
+            "give the sweep its own --out folder",
+        ));
     }
-    crate::dem::Scene::load(&cfg.scene, &probe)?;
+    // Fail early, before any job starts: every run's scene is built (a bad key or value in any
+    // of them is refused now), and a finished run folder made from another scene is refused.
     let runs = cfg.runs();
     let mut outcome = Outcome::default();
     let mut todo = vec![];
     for (i, r) in runs.iter().enumerate() {
+        let mut sets = cfg.set.clone();
+        sets.extend(r.overrides());
+        let scene = crate::dem::Scene::load(&cfg.scene, &sets).map_err(|e| match e {
+            Error::Input {
+                location,
+                message,
+                hint,
+            } => Error::input(
+                location,
+                format!("{message} (run {}; nothing was run)", r.name()),
+                hint,
+            ),
+            e => e,
+        })?;
+        let dir = out.join(run_dir(r, cfg.layout.as_deref()));
+        let finished = dir.join("metrics.json").exists();
         if i % shard.1 != shard.0 - 1 {
             outcome.other_shards += 1;
-        } else if out
-            .join(run_dir(r, cfg.layout.as_deref()))
-            .join("metrics.json")
-            .exists()
-        {
+            continue;
+        }
+        if !cfg.force {
+            if let Ok(old) = std::fs::read_to_string(dir.join("scene.toml")) {
+                let now = crate::dem::simulate::scene_text(&scene)?;
+                if old != now {
+                    return Err(Error::input(
+                        "--out",
+                        format!(
+                            "{} holds a run of a different scene: {}; nothing was run",
+                            dir.display(),
+                            crate::dem::simulate::scene_differences(&old, &now).join("; ")
+                        ),
+                        "rerun with the same scene and --set flags to continue the sweep, --force to replace its runs, or choose another --out folder",
+                    ));
+                }
+            } else if !finished
+                && crate::io::run_folder::holds(&dir) != crate::io::run_folder::Holds::Nothing
+            {
+                return Err(Error::input(
+                    "--out",
+                    format!(
+                        "{} holds files of another run; nothing was run",
+                        dir.display()
+                    ),
+                    "--force replaces it, or choose another --out folder",
+                ));
+            }
+        }
+        if finished && !cfg.force {
             outcome.skipped += 1;
         } else {
             todo.push(r.clone());
         }
     }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let pb = if quiet {
         ProgressBar::hidden()
     } else {
@@ -426,8 +491,15 @@ pub fn write_summaries(out: &Path) -> Result<()> {
         }
     }
     let names = RunMetrics::scalar_names();
-    let mut csv = String::from(
-        "# janssen sweep summary (simulated, 2D DEM): mean and sample std across seeds\n",
+    // the runs say what they are: 2D disks in a slot or 3D spheres in a cylinder
+    let dimension = found
+        .first()
+        .and_then(|r| std::fs::read_to_string(out.join(r.name()).join("summary.json")).ok())
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["dimension"].as_u64())
+        .unwrap_or(2);
+    let mut csv = format!(
+        "# janssen sweep summary (simulated, {dimension}D DEM): mean and sample std across seeds\n"
     );
     let mut head: Vec<String> = keys.clone();
     head.push("n_seeds".into());
@@ -440,7 +512,8 @@ pub fn write_summaries(out: &Path) -> Result<()> {
     head.push("curve_h_at_max".into());
     csv.push_str(&head.join(","));
     csv.push('\n');
-    let mut curves = String::from("# seed-averaged m_a/m in 1σ height bins (simulated, 2D DEM)\n");
+    let mut curves =
+        format!("# seed-averaged m_a/m in 1σ height bins (simulated, {dimension}D DEM)\n");
     let mut ch = keys.clone();
     ch.extend(
         ["height_sigma", "ratio_mean", "ratio_std", "n_seeds"]

@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod csv;
 pub mod output;
+pub mod run_folder;
 pub mod tomlfile;
 
 pub use atomic::{write_atomic, AtomicWriter};

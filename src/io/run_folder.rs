@@ -1,0 +1,153 @@
+//! A run folder is a unit: files of two runs never mix. A folder that holds a run (its
+//! `scene.toml`, `summary.json`, `checkpoint.bin`, ...) is refused unless the caller resumes it
+//! or replaces it; a replacement is built beside the old folder and swapped into place, so the
+//! old run's files do not survive next to the new run's, and a killed run's checkpoint is only
+//! discarded when asked to.
+
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Files whose presence means a folder holds a (finished, killed or failed) run.
+pub const RUN_FILES: [&str; 6] = [
+    "scene.toml",
+    "summary.json",
+    "checkpoint.bin",
+    "final.csv",
+    "deposit.csv",
+    "metrics.json",
+];
+
+/// What a folder holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Holds {
+    /// Nothing of a run (missing, empty, or other files only).
+    Nothing,
+    /// A killed deposition: a checkpoint to resume from.
+    Checkpoint,
+    /// A run that finished (`summary.json` says `complete`).
+    Finished,
+    /// Run files without a checkpoint or a finished summary (a failed or killed run).
+    Partial,
+}
+
+/// What `dir` holds.
+pub fn holds(dir: &Path) -> Holds {
+    if dir.join("checkpoint.bin").exists() {
+        return Holds::Checkpoint;
+    }
+    let complete = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+        .and_then(|v| v.get("complete").and_then(|c| c.as_bool()))
+        == Some(true);
+    if complete {
+        Holds::Finished
+    } else if RUN_FILES.iter().any(|f| dir.join(f).exists()) {
+        Holds::Partial
+    } else {
+        Holds::Nothing
+    }
+}
+
+/// The refusal for writing a new run into `dir` (None when `dir` holds no run). `resume` says
+/// whether the caller can resume (`--resume`), `command` names it in the message.
+pub fn refusal(dir: &Path, command: &str, resume: bool) -> Option<Error> {
+    let shown = dir.display();
+    let (what, hint) = match holds(dir) {
+        Holds::Nothing => return None,
+        Holds::Checkpoint => (
+            "a killed run (checkpoint.bin)",
+            if resume {
+                "--resume continues it; --force discards it and starts over; or choose another --out folder"
+            } else {
+                "--force discards it and starts over; or choose another --out folder"
+            },
+        ),
+        Holds::Finished => (
+            "a finished run",
+            "--force replaces it; or choose another --out folder (--resume leaves a finished run as it is)",
+        ),
+        Holds::Partial => (
+            "the files of an unfinished run (no checkpoint)",
+            "--force replaces them; or choose another --out folder",
+        ),
+    };
+    Some(Error::input(
+        "--out",
+        format!("{shown} already holds {what}; {command} will not mix a new run into it"),
+        hint,
+    ))
+}
+
+/// A fresh folder beside `dir` (same parent, so the final rename stays on one file system).
+fn beside(dir: &Path, tag: &str) -> PathBuf {
+    let leaf = dir
+        .file_name()
+        .map(|f| f.to_string_lossy().to_string())
+        .unwrap_or_else(|| "run".into());
+    let parent = dir.parent().unwrap_or(Path::new("."));
+    parent.join(format!(".{leaf}.{tag}-{}", std::process::id()))
+}
+
+/// Replaces `dir` by a new folder whose first files `fill` writes: the new folder is made
+/// beside `dir`, filled, and swapped into place (old renamed aside, new renamed in, old
+/// removed), so that at no time are files of both runs in `dir`.
+pub fn replace(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let new = beside(dir, "new");
+    let _ = std::fs::remove_dir_all(&new);
+    std::fs::create_dir_all(&new).map_err(|e| Error::io(&new, e))?;
+    if let Err(e) = fill(&new) {
+        let _ = std::fs::remove_dir_all(&new);
+        return Err(e);
+    }
+    if dir.exists() {
+        let old = beside(dir, "old");
+        let _ = std::fs::remove_dir_all(&old);
+        std::fs::rename(dir, &old).map_err(|e| Error::io(dir, e))?;
+        if let Err(e) = std::fs::rename(&new, dir) {
+            // put the old run back rather than leave nothing
+            let _ = std::fs::rename(&old, dir);
+            return Err(Error::io(dir, e));
+        }
+        std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
+    } else {
+        std::fs::rename(&new, dir).map_err(|e| Error::io(dir, e))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_folder_with_run_files_is_refused_and_replace_leaves_only_the_new_files() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("run");
+        assert!(refusal(&dir, "simulate", true).is_none());
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+        assert!(refusal(&dir, "simulate", true).is_none());
+        std::fs::write(dir.join("checkpoint.bin"), "x").unwrap();
+        assert_eq!(holds(&dir), Holds::Checkpoint);
+        let e = refusal(&dir, "simulate", true).unwrap();
+        assert_eq!(e.exit_code(), 2);
+        assert!(e.to_string().contains("--resume") && e.to_string().contains("--force"));
+        std::fs::remove_file(dir.join("checkpoint.bin")).unwrap();
+        std::fs::write(dir.join("summary.json"), r#"{"complete": true}"#).unwrap();
+        std::fs::write(dir.join("final.csv"), "old").unwrap();
+        assert_eq!(holds(&dir), Holds::Finished);
+        replace(&dir, |d| {
+            std::fs::write(d.join("scene.toml"), "new").map_err(|e| Error::io(d, e))
+        })
+        .unwrap();
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        names.sort();
+        assert_eq!(names, vec!["scene.toml"]);
+        let left: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().collect();
+        assert_eq!(left.len(), 1, "no folder left beside the run");
+    }
+}
