@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::Command;
 
 /// (file, line the message must name, text the message must contain)
-const CASES: [(&str, usize, &str); 34] = [
+const CASES: [(&str, usize, &str); 36] = [
     ("empty.csv", 1, "empty file"),
     ("comments_only.csv", 2, "empty file"),
     ("header_only.csv", 1, "no readings"),
@@ -61,6 +61,8 @@ const CASES: [(&str, usize, &str); 34] = [
         "column 'height_sigma': value -1 is negative",
     ),
     ("only_series_column.csv", 1, "accepted layouts:"),
+    ("kilogram_header.csv", 1, "unit 'kg' is not supported"),
+    ("centimetre_header.csv", 1, "unit 'cm' is not supported"),
     (
         "sep_line_disagrees.csv",
         2,
@@ -142,6 +144,9 @@ fn bad_flags_exit_2() {
         vec!["--predict-diameter-mm", "49"],
         vec!["--diameter-mm", "49"],
         vec!["--grain-diameter-mm", "5.94"],
+        vec!["--bin", "0"],
+        vec!["--thin", "0"],
+        vec!["--bin", "10", "--thin", "10"],
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_janssen"))
             .arg("fit")

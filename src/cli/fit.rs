@@ -9,7 +9,8 @@ use crate::continuum::ModelFile;
 use crate::error::{Error, Result};
 use crate::fit::job::FitJob;
 use crate::fit::loss::{Loss, LossKind};
-use crate::fit::problem::{Choices, Weights};
+use crate::fit::problem::{Choices, Weights, READINGS_EVALUATED};
+use crate::fit::readings::Reduce;
 use crate::fit::report;
 use crate::fit::solvers::SolverSettings;
 use crate::io::output::{check_distinct, write_all, Output};
@@ -122,6 +123,13 @@ pub struct Options {
     /// Print the JSON report on stdout instead of the text tables.
     #[arg(long)]
     pub json: bool,
+    /// Average each N consecutive readings of a series into one before fitting (long logger
+    /// files: 36 000 readings at --bin 100 fit as 360); the report says so.
+    #[arg(long, value_name = "N", conflicts_with = "thin")]
+    pub bin: Option<usize>,
+    /// Keep every N-th reading of a series before fitting; the report says so.
+    #[arg(long, value_name = "N")]
+    pub thin: Option<usize>,
 }
 
 fn split_names(v: &[String]) -> Vec<String> {
@@ -200,7 +208,60 @@ pub fn job(o: &Options) -> Result<FitJob> {
         bootstrap: o.bootstrap,
         bootstrap_seed: o.seed,
         predict_diameters,
+        reduce: match (o.bin, o.thin) {
+            (Some(n), _) => Some(Reduce::Bin(n)),
+            (None, Some(n)) => Some(Reduce::Thin(n)),
+            (None, None) => None,
+        },
     })
+}
+
+/// Prints a line every few seconds while a long fit runs (readings evaluated so far), so that
+/// a fit of 10⁶ readings does not look hung, on a terminal or in a log file alike.
+struct FitProgress {
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    handle: Option<std::thread::JoinHandle<()>>,
+}
+
+impl FitProgress {
+    fn start(n_readings: usize, quiet: bool) -> FitProgress {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let stop = std::sync::Arc::new(AtomicBool::new(false));
+        if quiet || n_readings < 100_000 {
+            return FitProgress { stop, handle: None };
+        }
+        let flag = stop.clone();
+        let handle = std::thread::spawn(move || {
+            let t0 = Instant::now();
+            let base = READINGS_EVALUATED.load(Ordering::Relaxed);
+            let mut last = Instant::now();
+            while !flag.load(Ordering::Relaxed) {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+                if last.elapsed().as_secs_f64() >= 5.0 {
+                    last = Instant::now();
+                    let evals = (READINGS_EVALUATED.load(Ordering::Relaxed) - base) as f64
+                        / n_readings as f64;
+                    eprintln!(
+                        "fit: {:.0} s, {evals:.0} model evaluations of {n_readings} readings",
+                        t0.elapsed().as_secs_f64()
+                    );
+                }
+            }
+        });
+        FitProgress {
+            stop,
+            handle: Some(handle),
+        }
+    }
+}
+
+impl Drop for FitProgress {
+    fn drop(&mut self) {
+        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
 }
 
 /// Runs `janssen fit`.
@@ -238,12 +299,16 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             quiet,
         );
     }
+    let progress = FitProgress::start(readings.len(), quiet);
     let run = job.run_on(readings)?;
+    drop(progress);
     let text = Text {
         to_stderr: outs.iter().any(|x| x.is_stdout()),
         quiet,
     };
-    let rep = run.report(t0.elapsed().as_secs_f64());
+    let mut rep = run.report(t0.elapsed().as_secs_f64());
+    let extrapolated = run.extrapolation_notes();
+    rep.notes.extend(extrapolated.iter().cloned());
     let json = serde_json::to_string_pretty(&rep)
         .map_err(|e| Error::runtime(format!("cannot serialize the report: {e}")));
     if o.json {
@@ -258,6 +323,9 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         if let Some(c) = &run.comparison {
             s.push('\n');
             s.push_str(&report::comparison_table(c));
+        }
+        for n in &extrapolated {
+            s.push_str(&format!("note: {n}\n"));
         }
         text.result(&s);
     }

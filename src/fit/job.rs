@@ -55,6 +55,8 @@ pub struct FitJob {
     pub bootstrap_seed: u64,
     /// Sizes (σ) at which to predict max(m_a/m) − 1.
     pub predict_diameters: Vec<f64>,
+    /// Bin or thin long series before fitting (None: every reading).
+    pub reduce: Option<readings::Reduce>,
 }
 
 impl Default for FitJob {
@@ -79,6 +81,7 @@ impl Default for FitJob {
             bootstrap: 0,
             bootstrap_seed: 1,
             predict_diameters: vec![],
+            reduce: None,
         }
     }
 }
@@ -136,6 +139,9 @@ impl FitJob {
                 "e.g. --predict-diameter 10,20,40",
             ));
         }
+        if let Some(r) = &self.reduce {
+            r.validate()?;
+        }
         fitter::check_names(&self.choices)
     }
 
@@ -186,7 +192,11 @@ impl FitJob {
             grain: self.grain(),
             phi: self.params_at(10.0)?.phi,
         };
-        readings::read_files(&self.files, &opts)
+        let mut r = readings::read_files(&self.files, &opts)?;
+        if let Some(how) = &self.reduce {
+            how.apply(&mut r);
+        }
+        Ok(r)
     }
 
     /// Fits readings already read.
@@ -267,6 +277,48 @@ impl FitJob {
             files: self.files.iter().map(|p| p.display().to_string()).collect(),
             seconds: t0.elapsed().as_secs_f64(),
         })
+    }
+}
+
+impl FitRun {
+    /// Notes on derived quantities that lie beyond the data: m∞ (the deep-column plateau) of a
+    /// series whose fullest reading is below 90 % of it is an extrapolation of the law.
+    pub fn extrapolation_notes(&self) -> Vec<String> {
+        let Some(f) = self.fits.get(self.main) else {
+            return vec![];
+        };
+        let mut notes = vec![];
+        for ser in &self.readings.series {
+            let Some(d) = f
+                .derived
+                .iter()
+                .find(|d| d.name == "m_inf" && d.series == ser.name)
+            else {
+                continue;
+            };
+            let Some(top) = ser
+                .points
+                .iter()
+                .max_by(|a, b| a.apparent_mass.total_cmp(&b.apparent_mass))
+            else {
+                continue;
+            };
+            if d.value.is_finite() && top.apparent_mass < 0.9 * d.value {
+                let (unit, scale) = match ser.grain {
+                    Some(g) => ("g", g.m_to_g(1.0)),
+                    None => ("M", 1.0),
+                };
+                notes.push(format!(
+                    "m_inf of series {} ({:.4e} {unit}) is extrapolated by the law: the largest reading, m_a = {:.4e} {unit} at h = {}σ, is {:.0} % of it",
+                    ser.name,
+                    d.value * scale,
+                    top.apparent_mass * scale,
+                    fmt_size(top.height),
+                    100.0 * top.apparent_mass / d.value
+                ));
+            }
+        }
+        notes
     }
 }
 

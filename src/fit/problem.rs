@@ -314,6 +314,10 @@ impl Layout {
     }
 }
 
+/// Readings evaluated by every fit problem of this process (one per reading per model
+/// evaluation): what a progress line on a long fit reports.
+pub static READINGS_EVALUATED: AtomicU64 = AtomicU64::new(0);
+
 /// The fit problem: data, law, layout, loss; counts its model evaluations.
 pub struct FitProblem<'a> {
     /// The law being fitted.
@@ -407,6 +411,7 @@ impl<'a> FitProblem<'a> {
     /// Predicted apparent masses m R(h; θ) per series (θ assumed feasible).
     pub fn predict(&self, theta: &[f64]) -> Result<Vec<Vec<f64>>> {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
+        READINGS_EVALUATED.fetch_add(self.n_points() as u64, Ordering::Relaxed);
         self.series
             .iter()
             .enumerate()

@@ -21,7 +21,7 @@ use crate::continuum::{Column, Geometry};
 use crate::error::{Error, Result};
 use crate::io::csv::{self, Layout, Table};
 use crate::units::Grain;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 /// How to interpret files that do not say everything themselves.
@@ -123,6 +123,76 @@ impl Readings {
     }
 }
 
+/// How to shrink a long series before fitting (`janssen fit --bin N` / `--thin N`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reduce {
+    /// Average each run of N consecutive readings of a series (file order): mean height,
+    /// added and apparent mass; a std column combines as √(Σ s²)/n.
+    Bin(usize),
+    /// Keep every N-th reading of a series (the first, the (N+1)-th, ...).
+    Thin(usize),
+}
+
+impl Reduce {
+    /// Checks N ≥ 1.
+    pub fn validate(&self) -> Result<()> {
+        let (flag, n) = match *self {
+            Reduce::Bin(n) => ("--bin", n),
+            Reduce::Thin(n) => ("--thin", n),
+        };
+        if n == 0 {
+            return Err(Error::input(
+                flag,
+                "0 readings per group",
+                format!("give N >= 1, e.g. {flag} 100 (1 keeps every reading)"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Applies the reduction to every series and adds a note saying what was done.
+    pub fn apply(&self, r: &mut Readings) {
+        let before = r.len();
+        for ser in &mut r.series {
+            ser.points = match *self {
+                Reduce::Thin(n) => ser.points.iter().step_by(n.max(1)).copied().collect(),
+                Reduce::Bin(n) => ser.points.chunks(n.max(1)).map(mean_point).collect(),
+            };
+        }
+        let what = match *self {
+            Reduce::Bin(n) => format!(
+                "binned: each {n} consecutive readings of a series averaged into one (mean height, added and apparent mass; a std column combined as √(Σ s²)/n)"
+            ),
+            Reduce::Thin(n) => format!("thinned: every {n}-th reading of a series kept"),
+        };
+        r.notes
+            .push(format!("readings {what}: {before} → {} readings", r.len()));
+    }
+}
+
+fn mean_point(g: &[Point]) -> Point {
+    let n = g.len() as f64;
+    let mean = |f: fn(&Point) -> f64| g.iter().map(f).sum::<f64>() / n;
+    let std = if g.iter().all(|p| p.std.is_some()) {
+        Some(
+            g.iter()
+                .map(|p| p.std.unwrap_or(0.0).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                / n,
+        )
+    } else {
+        None
+    };
+    Point {
+        height: mean(|p| p.height),
+        added_mass: mean(|p| p.added_mass),
+        apparent_mass: mean(|p| p.apparent_mass),
+        std,
+        line: g[0].line,
+    }
+}
+
 /// Physical quantity of a header column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Quantity {
@@ -159,6 +229,14 @@ fn classify(name: &str) -> Option<(Quantity, Units)> {
         "apparent_mass_m" => (ApparentMass, Units::Reduced),
         "apparent_mass_std_g" => (ApparentStd, Units::Lab),
         "apparent_mass_std_m" => (ApparentStd, Units::Reduced),
+        // names a lab spreadsheet uses for the same columns
+        "scale_reading_g" | "scale_g" | "reading_g" | "apparent_g" => (ApparentMass, Units::Lab),
+        "std_g" | "sd_g" | "scale_reading_std_g" | "apparent_mass_sd_g" => {
+            (ApparentStd, Units::Lab)
+        }
+        "added_g" | "mass_added_g" | "poured_mass_g" => (AddedMass, Units::Lab),
+        "fill_height_mm" | "filling_height_mm" => (Height, Units::Lab),
+        "column_diameter_mm" => (Diameter, Units::Lab),
         _ => return None,
     })
 }
@@ -195,6 +273,40 @@ const UNITLESS: [(&str, &str); 7] = [
     ("mass", "added_mass_g / apparent_mass_g (or _M)"),
     ("std", "apparent_mass_std_g or apparent_mass_std_M"),
 ];
+
+/// A column of ours in a unit the reader does not take (`added_mass_kg`, `height_cm`):
+/// (unit, how to convert).
+fn other_unit(name: &str) -> Option<(&'static str, String)> {
+    const UNITS: [(&str, &str, &str, f64); 7] = [
+        ("kg", "g", "mass", 1000.0),
+        ("mg", "g", "mass", 1e-3),
+        ("lb", "g", "mass", 453.59237),
+        ("cm", "mm", "length", 10.0),
+        ("in", "mm", "length", 25.4),
+        ("um", "mm", "length", 1e-3),
+        ("µm", "mm", "length", 1e-3),
+    ];
+    let (stem, unit) = name.rsplit_once('_')?;
+    let (u, ours, what, factor) = UNITS.iter().find(|u| u.0 == unit)?;
+    let known = [
+        "diameter",
+        "height",
+        "added_mass",
+        "apparent_mass",
+        "apparent_mass_std",
+        "scale_reading",
+        "std",
+        "mass",
+    ];
+    known.contains(&stem).then(|| {
+        (
+            *u,
+            format!(
+                "convert the {what} to {ours} ({stem}_{ours} = {factor} × {stem}_{u}) and name the column {stem}_{ours}"
+            ),
+        )
+    })
+}
 
 /// The header layouts the reader accepts (for the "matches no layout" message).
 pub const LAYOUTS: [Layout; 3] = [
@@ -415,6 +527,13 @@ pub fn header(s: &Scanned, opts: &ReadOptions) -> Result<Header> {
                         format!("write {fix}"),
                     ));
                 }
+                if let Some((unit, fix)) = other_unit(n) {
+                    return Err(Error::input(
+                        format!("{hat}, column '{raw}'"),
+                        format!("unit '{unit}' is not supported: lab files are in mm and g, reduced files in σ and M"),
+                        fix,
+                    ));
+                }
                 ignored.push(raw.clone());
             }
         }
@@ -531,8 +650,8 @@ pub struct RowReading {
     pub column: Column,
     /// The reading (height and added mass derived with φ when missing).
     pub point: Point,
-    /// The row's fields as written (for the duplicate check).
-    pub fields: Vec<String>,
+    /// Index of the row in the table's `rows` (its fields, for the duplicate check).
+    pub row: usize,
 }
 
 /// Step 3: every row checked and converted (errors name `file:line, column`).
@@ -542,7 +661,7 @@ pub fn rows(s: &Scanned, h: &Header, opts: &ReadOptions) -> Result<Vec<RowReadin
     let mut out = Vec::with_capacity(t.rows.len());
     let conv_len = |v: f64| h.grain.map(|g| g.mm_to_sigma(v)).unwrap_or(v);
     let conv_mass = |v: f64| h.grain.map(|g| g.g_to_m(v)).unwrap_or(v);
-    for r in &t.rows {
+    for (row, r) in t.rows.iter().enumerate() {
         let line = r.line;
         let loc = |name: &str| format!("{}, column '{name}'", t.at(line));
         // A value of quantity q: None when the column is absent; errors name the column.
@@ -627,7 +746,7 @@ pub fn rows(s: &Scanned, h: &Header, opts: &ReadOptions) -> Result<Vec<RowReadin
                 std,
                 line,
             },
-            fields: r.fields.clone(),
+            row,
         });
     }
     Ok(out)
@@ -657,11 +776,18 @@ pub fn group(
     };
     let mut order: Vec<String> = Vec::new();
     let mut by_name: BTreeMap<String, Series> = BTreeMap::new();
-    let mut first_seen: BTreeMap<Vec<String>, usize> = BTreeMap::new();
+    // Rows borrowed from the table (no copy of 10⁶ rows); the implied series name is
+    // remembered for the last column seen (a logger file is one column).
+    let mut first_seen: HashMap<&[String], usize> = HashMap::new();
+    let mut last_name: Option<(Column, String)> = None;
     for r in rows {
         warn_row(&mut out.warnings, t, h, &r, &mut first_seen);
+        let implied = r.series.is_none();
         let name = match r.series {
             Some(n) => n,
+            None if last_name.as_ref().map(|l| l.0 == r.column).unwrap_or(false) => {
+                last_name.as_ref().map(|l| l.1.clone()).unwrap_or_default()
+            }
             None => match file_stem {
                 Some(st) if h.diameter.is_some() && h.col(Quantity::Diameter).is_none() => {
                     st.to_string()
@@ -670,6 +796,9 @@ pub fn group(
                 None => format!("D={}", size_name(&r.column)),
             },
         };
+        if implied {
+            last_name = Some((r.column, name.clone()));
+        }
         match by_name.get_mut(&name) {
             Some(ser) => {
                 if ser.column != r.column {
@@ -737,20 +866,21 @@ const MAX_DIAMETER_MM: f64 = 1000.0;
 
 /// Warnings on one row: an exact repeat of an earlier row, a column wider than 1 m or
 /// narrower than a grain, a reading above ten times the added mass.
-fn warn_row(
+fn warn_row<'t>(
     w: &mut Vec<String>,
-    t: &Table,
+    t: &'t Table,
     h: &Header,
     r: &RowReading,
-    first_seen: &mut BTreeMap<Vec<String>, usize>,
+    first_seen: &mut HashMap<&'t [String], usize>,
 ) {
     let at = t.at(r.line);
-    if let Some(prev) = first_seen.get(&r.fields) {
+    let fields: &'t [String] = &t.rows[r.row].fields;
+    if let Some(prev) = first_seen.get(fields) {
         w.push(format!(
             "{at}: same values as line {prev} (duplicate row?); both are used"
         ));
     } else {
-        first_seen.insert(r.fields.clone(), r.line);
+        first_seen.insert(fields, r.line);
     }
     let size = r.column.size;
     match h.grain {
@@ -878,6 +1008,57 @@ mod tests {
         assert!((r.series[0].points[0].height - 10.0).abs() < 1e-12);
         let t = "sep=,\ndiameter_mm,height_mm,added_mass_g,apparent_mass_g\n49.1,59.4,1.126,1.0\n";
         assert_eq!(parse(t, "x.csv", &o, None).unwrap().len(), 1);
+    }
+
+    #[test]
+    fn lab_spreadsheet_names_read_and_other_units_are_refused_with_the_conversion() {
+        let o = ReadOptions {
+            grain: Some(Grain::PAPER),
+            ..opts()
+        };
+        let t = "Series;Diameter (mm);Height (mm);Added mass (g);Scale reading (g);Std (g)\nA;49.1;59.4;1.2;1.1;0.05\n";
+        let r = parse(t, "x.csv", &o, None).unwrap();
+        let p = r.series[0].points[0];
+        assert!((p.height - 10.0).abs() < 1e-12);
+        assert!((Grain::PAPER.m_to_g(p.apparent_mass) - 1.1).abs() < 1e-12);
+        assert!((Grain::PAPER.m_to_g(p.std.unwrap()) - 0.05).abs() < 1e-12);
+        for (t, unit) in [
+            (
+                "diameter_mm,height_mm,added_mass_kg,apparent_mass_kg\n49,1,1,1\n",
+                "'kg'",
+            ),
+            (
+                "diameter_mm,height_cm,added_mass_g,apparent_mass_g\n49,1,1,1\n",
+                "'cm'",
+            ),
+        ] {
+            let e = parse(t, "x.csv", &o, None).unwrap_err().to_string();
+            assert!(
+                e.contains(unit) && e.contains("mm and g") && e.contains("convert"),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn binning_averages_runs_of_readings_and_says_so() {
+        let t = "diameter_sigma,height_sigma,added_mass_M,apparent_mass_M,apparent_mass_std_M\n8,1,1,1,0.3\n8,2,2,3,0.4\n8,3,3,2,0.1\n";
+        let mut r = parse(t, "x.csv", &opts(), None).unwrap();
+        Reduce::Bin(2).apply(&mut r);
+        let p = &r.series[0].points;
+        assert_eq!(p.len(), 2);
+        assert_eq!((p[0].height, p[0].apparent_mass), (1.5, 2.0));
+        assert!((p[0].std.unwrap() - 0.25).abs() < 1e-15);
+        assert_eq!((p[1].height, p[1].std), (3.0, Some(0.1)));
+        assert!(r
+            .notes
+            .iter()
+            .any(|n| n.contains("binned") && n.contains("3 → 2")));
+        let mut r = parse(t, "x.csv", &opts(), None).unwrap();
+        Reduce::Thin(2).apply(&mut r);
+        let hs: Vec<f64> = r.series[0].points.iter().map(|p| p.height).collect();
+        assert_eq!(hs, vec![1.0, 3.0]);
+        assert!(Reduce::Bin(0).validate().is_err());
     }
 
     #[test]

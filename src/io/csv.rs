@@ -181,6 +181,8 @@ pub fn parse(text: &str, origin: &str) -> Result<Table> {
     let mut header = Vec::new();
     let mut rows = Vec::new();
     let mut first = true;
+    // Line numbers counted incrementally (records come in byte order): linear in the file.
+    let (mut seen_byte, mut seen_lines) = (0usize, 0usize);
     for rec in rdr.records() {
         let rec = rec.map_err(|e| {
             let line = e.position().map(|p| p.line() as usize).unwrap_or(0);
@@ -199,11 +201,13 @@ pub fn parse(text: &str, origin: &str) -> Result<Table> {
                 while cleaned.as_bytes().get(b) == Some(&b'\n') {
                     b += 1;
                 }
-                cleaned.as_bytes()[..b.min(cleaned.len())]
+                let b = b.min(cleaned.len()).max(seen_byte);
+                seen_lines += cleaned.as_bytes()[seen_byte..b]
                     .iter()
                     .filter(|c| **c == b'\n')
-                    .count()
-                    + 1
+                    .count();
+                seen_byte = b;
+                seen_lines + 1
             })
             .unwrap_or(0);
         let mut fields: Vec<String> = rec.iter().map(|s| s.to_string()).collect();

@@ -187,9 +187,92 @@ fn propagator_integral(
     (total, err)
 }
 
-/// Δ at sorted heights.
+/// Δ at sorted heights. Many heights past h* (a scale logged at 10 Hz, 10⁶ readings) are
+/// served by [`solve_dense`], which costs a fixed number of quadratures instead of one per
+/// height; a few heights take the height-by-height path.
 pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], rtol: f64) -> Result<Raw> {
+    let above = hs.len() - hs.partition_point(|h| *h <= p.h_star);
+    if above >= DENSE_MIN_HEIGHTS {
+        if let Some(raw) = solve_dense(p, hs, rtol)? {
+            return Ok(raw);
+        }
+    }
     solve_sorted_with(p, hs, rtol, Rule::K7)
+}
+
+/// Heights past h* from which [`solve_dense`] is tried (below it, fits of shipped data keep
+/// the height-by-height path and its bits).
+pub const DENSE_MIN_HEIGHTS: usize = 4096;
+
+/// Σ on a uniform grid of depths u = z − h* (the height-by-height path at the nodes), then
+/// 4-point Lagrange interpolation at the requested heights; heights ≤ h* take the closed form.
+/// The spacing starts at min(ξ, 1/c)/16 and is halved until the interpolation error estimate
+/// is below rtol/2: the cubic through the nodes j ± 1, j ± 2 misses Σ_j by 1/6 Δ⁴ Σ⁗, the
+/// interpolant between nodes by at most 0.04 Δ⁴ Σ⁗, so a quarter of the leave-one-out miss
+/// bounds the latter. The estimate is added to the quadrature bound. `None` when the grid
+/// would not be smaller than a quarter of the heights (then one quadrature per height is cheaper).
+pub(crate) fn solve_dense(p: &Profile, hs: &[f64], rtol: f64) -> Result<Option<Raw>> {
+    let first = hs.partition_point(|h| *h <= p.h_star);
+    let above = hs.len() - first;
+    let Some(&h_max) = hs.last() else {
+        return Ok(None);
+    };
+    let u_max = h_max - p.h_star;
+    let mut scale = p.xi;
+    if p.c > 0.0 {
+        scale = scale.min(1.0 / p.c);
+    }
+    if !(scale.is_finite() && scale > 0.0 && u_max > 0.0) {
+        return Ok(None);
+    }
+    let mut du = scale / 16.0;
+    let mut work = Work::default();
+    loop {
+        let n = (u_max / du).ceil() as usize + 1;
+        if n.max(5) > above / 4 {
+            return Ok(None);
+        }
+        let n = n.max(5);
+        let du_n = u_max / (n - 1) as f64;
+        let nodes: Vec<f64> = (0..n).map(|j| p.h_star + j as f64 * du_n).collect();
+        let raw = solve_sorted_with(p, &nodes, rtol, Rule::K7)?;
+        work.add(raw.work);
+        let s = &raw.sigma;
+        let mut est: f64 = 0.0;
+        for j in 2..n - 2 {
+            let loo = (-s[j - 2] + 4.0 * s[j - 1] + 4.0 * s[j + 1] - s[j + 2]) / 6.0;
+            if s[j] > 0.0 {
+                est = est.max(0.25 * (loo - s[j]).abs() / s[j]);
+            }
+        }
+        if est > 0.5 * rtol && du_n > 1e-9 * scale {
+            du = du_n / 2.0;
+            continue;
+        }
+        let mut deviation = Vec::with_capacity(hs.len());
+        let mut sigma = Vec::with_capacity(hs.len());
+        for &h in &hs[..first] {
+            deviation.push(p.band_deviation(h));
+            sigma.push(p.closed_form(h));
+        }
+        for &h in &hs[first..] {
+            let x = (h - p.h_star) / du_n;
+            let j0 = (x.floor() as usize).saturating_sub(1).min(n - 4);
+            let t = x - j0 as f64;
+            let (t1, t2, t3) = (t - 1.0, t - 2.0, t - 3.0);
+            let v = -s[j0] * t1 * t2 * t3 / 6.0 + s[j0 + 1] * t * t2 * t3 / 2.0
+                - s[j0 + 2] * t * t1 * t3 / 2.0
+                + s[j0 + 3] * t * t1 * t2 / 6.0;
+            deviation.push(v - p.rho * h);
+            sigma.push(v);
+        }
+        return Ok(Some(Raw {
+            deviation,
+            sigma,
+            work,
+            error_estimate: raw.error_estimate.map(|e| e + est),
+        }));
+    }
 }
 
 /// Δ at sorted heights with a chosen panel rule.
@@ -229,4 +312,53 @@ pub(crate) fn solve_sorted_with(p: &Profile, hs: &[f64], rtol: f64, rule: Rule) 
         work,
         error_estimate: Some(max_rel),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::continuum::{Column, Geometry, Params};
+
+    /// The grid-and-interpolate path agrees with one quadrature per height to the tolerance,
+    /// for a narrow and a wide column (the deep-column scale 1/c differs tenfold).
+    #[test]
+    fn dense_heights_match_height_by_height_to_rtol() {
+        for size in [4.0, 40.0] {
+            let col = Column::new(Geometry::Cylinder, size).unwrap();
+            let p = Profile::new(&Params::default(), &col);
+            let hs: Vec<f64> = (0..20_000).map(|i| 0.37 + i as f64 * 0.003).collect();
+            let rtol = 1e-10;
+            let dense = solve_dense(&p, &hs, rtol)
+                .unwrap()
+                .expect("grid is worth it");
+            let each = solve_sorted_with(&p, &hs, rtol, Rule::K7).unwrap();
+            let worst = dense
+                .sigma
+                .iter()
+                .zip(&each.sigma)
+                .map(|(a, b)| ((a - b) / b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst < 10.0 * rtol,
+                "D = {size}: max relative miss {worst:e}"
+            );
+            let est = dense.error_estimate.unwrap();
+            assert!(est < rtol, "D = {size}: estimate {est:e}");
+            assert!(
+                2 * dense.work.evaluations < each.work.evaluations,
+                "D = {size}: {} integrand evaluations on the grid, {} height by height",
+                dense.work.evaluations,
+                each.work.evaluations
+            );
+        }
+    }
+
+    /// A few heights are not worth a grid.
+    #[test]
+    fn few_heights_keep_the_height_by_height_path() {
+        let col = Column::new(Geometry::Cylinder, 16.0).unwrap();
+        let p = Profile::new(&Params::default(), &col);
+        let hs: Vec<f64> = (1..200).map(|i| i as f64 * 0.3).collect();
+        assert!(solve_dense(&p, &hs, 1e-10).unwrap().is_none());
+    }
 }
