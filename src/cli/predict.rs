@@ -14,7 +14,8 @@ use std::time::Instant;
 /// Arguments of `janssen predict`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Model file (models/*.toml).
+    /// Model file (models/*.toml), or the JSON report of `janssen fit --out fit.json` (its
+    /// reverse-law parameters, per-series k as a k-by-diameter table, grain for lab sizes).
     #[arg(long)]
     pub model: PathBuf,
     /// Column size in grain diameters σ: D (cylinder), W (slot) or L (square).
@@ -147,7 +148,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             "send the other output to a file, or drop --json",
         ));
     }
-    let file = ModelFile::load(&args.model)?;
+    let file = crate::fit::model_file::load_model(&args.model)?;
     let grain = grain_from(args.grain_diameter_mm, args.grain_mass_mg, Some(&file))?;
     let ds = args.diameter.map(|d| d.to_string());
     let dm = args.diameter_mm.map(|d| d.to_string());

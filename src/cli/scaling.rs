@@ -4,7 +4,6 @@
 use crate::cli::predict::ModelArgs;
 use crate::cli::util::{grain_from, sizes_sigma, Text};
 use crate::continuum::scaling::{self, Row, Slopes};
-use crate::continuum::ModelFile;
 use crate::error::{Error, Result};
 use crate::fit::readings::fmt_size;
 use crate::io::output::{check_distinct, write_all, Output};
@@ -15,7 +14,8 @@ use std::path::PathBuf;
 /// Arguments of `janssen scaling`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Model file (models/*.toml).
+    /// Model file (models/*.toml), or the JSON report of `janssen fit --out fit.json` (its
+    /// reverse-law parameters, per-series k as a k-by-diameter table, grain for lab sizes).
     #[arg(long)]
     pub model: PathBuf,
     /// Sizes in σ: a list 4,8,16, or START:STOP:n=N, START:STOP:log=N (geometric),
@@ -60,7 +60,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             "send the other output to a file, or drop --json",
         ));
     }
-    let file = ModelFile::load(&args.model)?;
+    let file = crate::fit::model_file::load_model(&args.model)?;
     let grain = grain_from(args.grain_diameter_mm, args.grain_mass_mg, Some(&file))?;
     let (ds, lab) = sizes_sigma(
         args.diameters.as_deref(),

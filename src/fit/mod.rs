@@ -8,6 +8,7 @@
 //! - [`uncertainty`]: covariance, correlations, identifiability flags, bootstrap, propagation;
 //! - [`compare`]: χ², AIC, BIC, ΔAIC;
 //! - [`report`]: the stdout table and the JSON report;
+//! - [`model_file`]: a fit report read back as a model file (fit → predict);
 //! - [`job`]: a whole fit from a configuration struct (what the CLI and the studies call);
 //! - [`synth`]: synthetic readings from a law;
 //! - [`ensemble`]: replicate runs (seeds), the binned seed-mean curve, its maximum, comparisons;
@@ -22,6 +23,7 @@ pub mod ensemble_job;
 pub mod fitter;
 pub mod job;
 pub mod loss;
+pub mod model_file;
 pub mod models;
 pub mod nc;
 pub mod problem;
