@@ -213,7 +213,8 @@ impl FitOpts {
 /// Arguments of `janssen ensemble summary`.
 #[derive(Debug, clap::Args)]
 pub struct SummaryArgs {
-    /// Folder with D{D}/seed{S}/readings.csv, or one ensemble folder with seed{S}/readings.csv.
+    /// Folder with D{D}/seed{S}/readings.csv, `janssen sweep`'s default key=value,seed=S/
+    /// folders, or one ensemble folder with seed{S}/readings.csv.
     pub dir: PathBuf,
     /// summary.csv to write (default DIR/summary.csv); the per-bin tables go next to it as
     /// NAME_bins.csv and NAME_seeds.csv.
@@ -260,7 +261,8 @@ pub struct CompareArgs {
 /// Arguments of `janssen ensemble fit`.
 #[derive(Debug, clap::Args)]
 pub struct EnsembleFitArgs {
-    /// Folder with D{D}/seed{S}/readings.csv or seed{S}/readings.csv.
+    /// Folder with D{D}/seed{S}/readings.csv, `janssen sweep`'s default key=value,seed=S/
+    /// folders, or seed{S}/readings.csv.
     pub dir: PathBuf,
     /// One joint fit across all diameters (shared ξ, h_a, h*, F_c; --per-series k) instead of
     /// one fit per diameter.
@@ -347,7 +349,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
 /// The height bins of the ensemble subcommands.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BinArgs {
-    /// Bins START:STOP:WIDTH in σ (issue 10: 4:16:2).
+    /// Height bins START:STOP:WIDTH in σ: 2σ bins from 4σ to 16σ, as in the shipped summaries.
     #[arg(
         long = "bins",
         value_name = "START:STOP:WIDTH",

@@ -19,7 +19,8 @@ use crate::error::Result;
 use clap::{Parser, Subcommand};
 
 /// janssen: the reverse Janssen effect in narrow granular columns — continuum model, fits to
-/// scale readings, a 2D disk DEM, LAMMPS decks for 3D, and the paper's figures.
+/// scale readings, a DEM of disks (2D slot) and spheres (3D cylinder), LAMMPS decks, and the
+/// paper's figures.
 #[derive(Debug, Parser)]
 #[command(name = "janssen", version, about, long_about = None)]
 pub struct Cli {
@@ -43,9 +44,9 @@ pub enum Command {
     Fit(fit::Args),
     /// Make synthetic readings from a model (labelled synthetic in the file).
     Synth(synth::Args),
-    /// Run a 2D disk DEM scene.
+    /// Run a DEM scene: disks in a slot (2D) or spheres in a cylinder (3D), from its dimension.
     Simulate(simulate::Args),
-    /// The 2D studies: wedge, rotation, deposition profiles, closing the loop with the fit.
+    /// The studies: wedge (2D and 3D), rotation, deposition profiles, closing the loop with the fit.
     Study(study::Args),
     /// Run a DEM scene over a parameter sweep and several seeds.
     Sweep(sweep::Args),

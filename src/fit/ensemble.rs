@@ -2,11 +2,12 @@
 //! m_a/m curve averaged over seeds, the exactly defined binned maximum, and the bin-by-bin
 //! comparison of two ensembles.
 //!
-//! Layout read (issue 10): `DIR/D{D}/seed{S}/readings.csv` (a sweep over diameters) or
+//! Layouts read: `DIR/D{D}/seed{S}/readings.csv` (a sweep over diameters), `janssen sweep`'s
+//! default `DIR/container.diameter=D,seed=S/readings.csv` (one swept key), or
 //! `DIR/seed{S}/readings.csv` (one ensemble, e.g. `data/dem3d/lammps-D4`), settled records only,
 //! in the readings format `series,geometry,diameter_sigma,height_sigma,added_mass_M,apparent_mass_M`.
 //!
-//! The binned maximum (issue 10, item 2), so that anyone can recompute it: bin the fill height
+//! The binned maximum, so that anyone can recompute it: bin the fill height
 //! in 2σ bins from 4σ ([4,6), [6,8), …, [14,16)); per seed, the mean m_a/m of the records in
 //! each bin, kept only for bins with at least 2 records; average the seeds bin by bin (the
 //! seed-mean curve, with its standard error over seeds, sd/√n); `binned_max_mean` = the largest
@@ -140,12 +141,15 @@ pub fn load_dir(dir: &Path) -> Result<Vec<Ensemble>> {
                 out.push(e);
             }
         }
+        if out.is_empty() {
+            out = load_sweep_default(dir, &subdirs)?;
+        }
     }
     if out.is_empty() {
         return Err(Error::input(
             dir.display().to_string(),
             "no replicates found",
-            "expected DIR/D{D}/seed{S}/readings.csv or DIR/seed{S}/readings.csv",
+            "expected DIR/D{D}/seed{S}/readings.csv (sweep --layout 'D{container.diameter}/seed{seed}'), DIR/seed{S}/readings.csv, or janssen sweep's default DIR/container.diameter=D,seed=S/readings.csv",
         ));
     }
     Ok(out)
@@ -190,7 +194,7 @@ fn name_of(p: &Path) -> Option<String> {
 
 /// The `seed{S}` folders of `dir` that hold a `readings.csv`.
 fn load_seeds(dir: &Path, diameter: Option<f64>) -> Result<Ensemble> {
-    let mut seeds: Vec<(u64, PathBuf)> = sorted_dirs(dir)?
+    let seeds: Vec<(u64, PathBuf)> = sorted_dirs(dir)?
         .into_iter()
         .filter_map(|p| {
             let s = name_of(&p)?.strip_prefix("seed")?.parse::<u64>().ok()?;
@@ -198,6 +202,57 @@ fn load_seeds(dir: &Path, diameter: Option<f64>) -> Result<Ensemble> {
             f.is_file().then_some((s, f))
         })
         .collect();
+    load_seed_files(dir, seeds, diameter)
+}
+
+/// `janssen sweep`'s default layout, `DIR/key=value,seed=S/readings.csv` with one swept key:
+/// one ensemble per value (sorted), the value checked against the readings' size when the key
+/// is the container's size.
+fn load_sweep_default(dir: &Path, subdirs: &[PathBuf]) -> Result<Vec<Ensemble>> {
+    type Group = (String, f64, Vec<(u64, PathBuf)>);
+    let mut groups: Vec<Group> = Vec::new();
+    for p in subdirs {
+        let Some(spec) = name_of(p).and_then(|n| crate::dem::sweep::parse_name(&n)) else {
+            continue;
+        };
+        let f = p.join("readings.csv");
+        if !f.is_file() {
+            continue;
+        }
+        if spec.values.len() != 1 {
+            return Err(Error::input(
+                p.display().to_string(),
+                format!(
+                    "a sweep over {} parameters: an ensemble is the seeds of one value of one parameter",
+                    spec.values.len()
+                ),
+                "sweep one parameter per folder, or lay the runs out as D{D}/seed{S} (sweep --layout 'D{container.diameter}/seed{seed}')",
+            ));
+        }
+        let (key, v) = spec.values[0].clone();
+        match groups.iter_mut().find(|g| g.0 == key && g.1 == v) {
+            Some(g) => g.2.push((spec.seed, f)),
+            None => groups.push((key, v, vec![(spec.seed, f)])),
+        }
+    }
+    groups.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut out = Vec::new();
+    for (key, v, seeds) in groups {
+        let size_key = key == "container.diameter" || key == "container.width";
+        let e = load_seed_files(dir, seeds, size_key.then_some(v))?;
+        if !e.replicates.is_empty() {
+            out.push(e);
+        }
+    }
+    Ok(out)
+}
+
+/// Ensemble of the readings files `seeds` (seed, readings.csv), ordered by seed.
+fn load_seed_files(
+    dir: &Path,
+    mut seeds: Vec<(u64, PathBuf)>,
+    diameter: Option<f64>,
+) -> Result<Ensemble> {
     seeds.sort_by_key(|s| s.0);
     let mut reps = Vec::new();
     for (s, f) in &seeds {
@@ -415,7 +470,7 @@ pub struct BinStat {
     pub in_every_seed: bool,
 }
 
-/// The binned maximum of the seed-mean curve (issue 10, item 2).
+/// The binned maximum of the seed-mean curve (module docs).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct BinnedMax {
     /// Index of the bin.
@@ -592,6 +647,17 @@ pub struct SummaryRow {
     pub h_d: Option<f64>,
     /// Its between-seed standard error.
     pub h_d_se: Option<f64>,
+    /// Why a height is left empty: `h_a: at bound`, `h_star: not determined …` (`; `-joined
+    /// in the CSV). An undetermined value is never written as a number.
+    pub flags: Vec<String>,
+}
+
+/// A fitted value the data do not determine (at a bound, near-singular, or a between-seed
+/// error above 100 %): written as an empty cell with its flag.
+fn undetermined(flags: &[String]) -> bool {
+    flags
+        .iter()
+        .any(|f| f.contains("at bound") || f.contains("not determined"))
 }
 
 /// The summary row of one ensemble from its binned curve and (optionally) its replicate fit.
@@ -601,10 +667,21 @@ pub fn summary_row(
 ) -> SummaryRow {
     let m = curve.max();
     let group = format!("D={}", fmt_size(curve.diameter));
-    let q = |name: &str| fit.and_then(|f| f.get(name, &group));
+    let q = |name: &str| {
+        fit.and_then(|f| f.get(name, &group))
+            .filter(|x| !undetermined(&x.flags))
+    };
     let val = |name: &str| q(name).map(|x| x.value).filter(|v| v.is_finite());
     let se = |name: &str| q(name).and_then(|x| x.between.map(|b| b.se));
+    let flags = ["h_a", "h_star", "h_d"]
+        .iter()
+        .filter_map(|n| {
+            let x = fit.and_then(|f| f.get(n, &group))?;
+            undetermined(&x.flags).then(|| format!("{n}: {}", x.flags.join(", ")))
+        })
+        .collect();
     SummaryRow {
+        flags,
         diameter_sigma: curve.diameter,
         seeds: curve.seeds,
         binned_max_mean: m.map(|m| m.mean),
@@ -627,14 +704,20 @@ fn cell(v: Option<f64>) -> String {
 }
 
 /// `summary.csv` text: header `diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,
-/// h_a_se,h_star,h_star_se,h_d,h_d_se`; unknown values are empty cells.
+/// h_a_se,h_star,h_star_se,h_d,h_d_se,flags`; unknown and undetermined values are empty cells,
+/// `flags` says why (quoted, `; `-separated).
 pub fn summary_csv(rows: &[SummaryRow]) -> String {
     let mut s = String::from(
-        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se\n",
+        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se,flags\n",
     );
     for r in rows {
+        let flags = if r.flags.is_empty() {
+            String::new()
+        } else {
+            format!("\"{}\"", r.flags.join("; ").replace('"', "'"))
+        };
         s.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{flags}\n",
             fmt_size(r.diameter_sigma),
             r.seeds,
             cell(r.binned_max_mean),
@@ -805,6 +888,33 @@ pub fn comparison_csv(rows: &[BinComparison]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_undetermined_height_is_an_empty_cell_with_its_flag_never_zero() {
+        let row = SummaryRow {
+            diameter_sigma: 4.0,
+            seeds: 3,
+            binned_max_mean: Some(0.03),
+            binned_max_se: Some(0.01),
+            h_at_max: Some(9.0),
+            h_a: None,
+            h_a_se: None,
+            h_star: Some(10.5),
+            h_star_se: Some(0.5),
+            h_d: None,
+            h_d_se: None,
+            flags: vec!["h_a: at bound".into()],
+        };
+        let csv = summary_csv(&[row]);
+        let line = csv.lines().nth(1).unwrap();
+        assert_eq!(
+            line,
+            "4,3,0.030000,0.010000,9.000000,,,10.500000,0.500000,,,\"h_a: at bound\""
+        );
+        assert!(!csv.contains("0.000000"));
+        assert!(undetermined(&["at bound".into()]));
+        assert!(!undetermined(&["relative error > 100%".into()]));
+    }
 
     #[test]
     fn bin_edges_follow_the_definition() {

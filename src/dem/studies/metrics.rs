@@ -119,7 +119,7 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
                 final_height,
             )
         } else {
-            stored_nc()
+            cylinder_nc(dir, final_height).unwrap_or_else(stored_nc)
         },
         steps_per_insertion: ins.iter().map(|r| r.steps as f64).sum::<f64>() / n,
         // A run whose every insertion converged early has max < cap; count those at the cap.
@@ -131,6 +131,33 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
         wall_seconds,
         curve,
     })
+}
+
+/// n_c of a cylinder run (3D): grains overlapping the side wall in `final.csv`
+/// (distance from the axis + radius > D/2) per unit of the final height; None when the run is
+/// not a cylinder or the files are missing.
+pub fn cylinder_nc(dir: &Path, height: f64) -> Option<f64> {
+    let scene: toml::Table = std::fs::read_to_string(dir.join("scene.toml"))
+        .ok()?
+        .parse()
+        .ok()?;
+    let c = scene.get("container")?.as_table()?;
+    if c.get("kind")?.as_str()? != "cylinder" || height.is_nan() || height <= 0.0 {
+        return None;
+    }
+    let radius = 0.5 * c.get("diameter")?.as_float()?;
+    let t = crate::io::csv::read(&dir.join("final.csv")).ok()?;
+    let col = |n: &str| t.header.iter().position(|h| h == n);
+    let (x, y, d) = (col("x")?, col("y")?, col("diameter")?);
+    let num = |r: &crate::io::csv::Row, j: usize| r.fields.get(j)?.parse::<f64>().ok();
+    let mut touching = 0usize;
+    for r in &t.rows {
+        let (px, py, pd) = (num(r, x)?, num(r, y)?, num(r, d)?);
+        if px.hypot(py) + 0.5 * pd > radius {
+            touching += 1;
+        }
+    }
+    Some(touching as f64 / height)
 }
 
 /// Mean and sample standard deviation (0 for one value).
