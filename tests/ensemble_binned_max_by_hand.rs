@@ -158,11 +158,11 @@ fn binned_maximum_matches_the_hand_computation() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se"
+        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se,flags"
     );
     assert_eq!(
         lines.next().unwrap(),
-        "4,3,0.066667,0.012019,7.000000,,,,,,"
+        "4,3,0.066667,0.012019,7.000000,,,,,,,"
     );
     let bins = std::fs::read_to_string(tmp.path().join("summary_bins.csv")).unwrap();
     assert!(bins.contains("\n4,10,12,11,2,"), "{bins}");

@@ -63,10 +63,12 @@ fn shipped_summary_matches_its_definition() {
     assert!((f(2) - m.mean).abs() < 1e-6);
     assert!((f(3) - m.se.unwrap()).abs() < 1e-6);
     assert_eq!(f(4), m.h_at_max);
-    // The heights come from the replicate fit and carry between-seed errors.
-    for (i, cell) in row.iter().enumerate().skip(5) {
+    // The heights come from the replicate fit and carry between-seed errors; nothing flagged.
+    assert_eq!(row.len(), 12);
+    for (i, cell) in row.iter().enumerate().take(11).skip(5) {
         assert!(cell.parse::<f64>().unwrap().is_finite(), "column {i}");
     }
+    assert_eq!(row[11], "", "flags");
 }
 
 #[test]

@@ -46,7 +46,7 @@ fn shipped_diameter_summary_matches_its_definition() {
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     assert_eq!(
         lines.next().unwrap(),
-        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se"
+        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se,flags"
     );
     let rows: Vec<Vec<String>> = lines
         .map(|l| l.split(',').map(String::from).collect())
