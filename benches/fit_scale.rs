@@ -1,7 +1,8 @@
 //! How `janssen fit` scales with the number of readings: synthetic readings of one 16σ cylinder
 //! (`janssen synth`, 2% noise, with a std column) from 10³ to 10⁷ rows, each fitted by the
 //! binary with its default settings (4 Nelder–Mead starts, Levenberg–Marquardt). Prints rows,
-//! wall seconds, peak resident memory (MB, polled from /proc) and both per row. Goal: linear in
+//! wall and CPU seconds (CPU is what a busy machine does not distort), peak resident memory
+//! (MB; both polled from /proc every 20 ms) and both per row. Goal: linear in
 //! rows, 10⁶ rows well under a minute. `FIT_SCALE_MAX=100000` stops earlier (the 10⁷ file is
 //! 0.7 GB); `FIT_SCALE_DIR` is where the files go (default: the system temp folder).
 //! Results are in docs/fitting-scale.md.
@@ -23,8 +24,16 @@ fn vm_hwm(pid: u32) -> Option<u64> {
         .ok()
 }
 
-/// Runs the binary, returning (wall seconds, peak MB).
-fn measure(args: &[&str]) -> (f64, f64) {
+/// CPU seconds (user + system) of a running process, from /proc/PID/stat.
+fn cpu_seconds(pid: u32) -> Option<f64> {
+    let s = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    let f: Vec<&str> = s[s.rfind(')')? + 2..].split_whitespace().collect();
+    let t = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok());
+    Some((t(11)? + t(12)?) / 100.0)
+}
+
+/// Runs the binary, returning (wall seconds, CPU seconds, peak MB).
+fn measure(args: &[&str]) -> (f64, f64, f64) {
     let t0 = Instant::now();
     let mut child = Command::new(BIN)
         .args(args)
@@ -33,10 +42,13 @@ fn measure(args: &[&str]) -> (f64, f64) {
         .spawn()
         .expect("run janssen");
     let pid = child.id();
-    let mut peak = 0;
+    let (mut peak, mut cpu) = (0, 0.0f64);
     loop {
         if let Some(k) = vm_hwm(pid) {
             peak = peak.max(k);
+        }
+        if let Some(c) = cpu_seconds(pid) {
+            cpu = cpu.max(c);
         }
         match child.try_wait().expect("wait") {
             Some(status) => {
@@ -46,7 +58,7 @@ fn measure(args: &[&str]) -> (f64, f64) {
             None => std::thread::sleep(Duration::from_millis(20)),
         }
     }
-    (t0.elapsed().as_secs_f64(), peak as f64 / 1024.0)
+    (t0.elapsed().as_secs_f64(), cpu, peak as f64 / 1024.0)
 }
 
 fn synth(rows: usize, path: &Path) {
@@ -71,14 +83,14 @@ fn main() {
     let dir = std::env::var("FIT_SCALE_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|_| std::env::temp_dir());
-    println!("| rows | fit seconds | peak MB | µs per row | kB per row |");
-    println!("|---:|---:|---:|---:|---:|");
+    println!("| rows | wall seconds | CPU seconds | peak MB | CPU µs per row | kB per row |");
+    println!("|---:|---:|---:|---:|---:|---:|");
     let mut rows = 1000;
     while rows <= max {
         let file = dir.join(format!("janssen-fit-scale-{rows}.csv"));
         synth(rows, &file);
         let report = dir.join(format!("janssen-fit-scale-{rows}.json"));
-        let (s, mb) = measure(&[
+        let (s, cpu, mb) = measure(&[
             "fit",
             file.to_str().unwrap_or_default(),
             "--quiet",
@@ -86,8 +98,8 @@ fn main() {
             report.to_str().unwrap_or_default(),
         ]);
         println!(
-            "| {rows} | {s:.2} | {mb:.0} | {:.1} | {:.2} |",
-            s / rows as f64 * 1e6,
+            "| {rows} | {s:.2} | {cpu:.2} | {mb:.0} | {:.1} | {:.2} |",
+            cpu / rows as f64 * 1e6,
             mb * 1024.0 / rows as f64
         );
         let _ = std::fs::remove_file(&file);

@@ -25,7 +25,8 @@ pub struct Args {
     /// takes its place, so no file of the old run is left. Without it such a folder is refused.
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
-    /// Engine threads (default: all cores; 1 = serial). Every count gives the same bytes.
+    /// Engine threads (default: all cores on an idle machine, 1 when other jobs already keep
+    /// the cores busy; at most the cores). Every count gives the same bytes.
     #[arg(long)]
     pub threads: Option<usize>,
     /// Print the run summary (summary.json) on stdout as JSON.
@@ -37,24 +38,78 @@ pub struct Args {
     pub lammps_deck: Option<PathBuf>,
 }
 
-/// All cores of this machine.
-pub fn default_threads() -> usize {
+/// The cores of this machine.
+pub fn cores() -> usize {
     std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1)
+}
+
+/// Runnable processes over the last minute (/proc/loadavg), None where unavailable.
+pub fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Default engine threads for `jobs` runs at once: the cores shared between the jobs, or one
+/// per job when other work already keeps the cores busy (load average ≥ cores − ½): the
+/// engine's threads meet at spin barriers every step, and a thread waiting for a core that
+/// another job holds stalls the others. Measured on this project's 2-core machine at load
+/// average 12 (column500.toml, 500 spheres, 4000 steps): 1 thread 0.73 and 0.89 s, 2 threads
+/// 6.9 and 5.7 s of wall time (docs/fitting-scale.md).
+pub fn default_threads_for(jobs: usize) -> usize {
+    let cores = cores();
+    let busy = load_average().is_some_and(|l| l >= cores as f64 - 0.5);
+    if busy {
+        1
+    } else {
+        (cores / jobs.max(1)).max(1)
+    }
+}
+
+/// Default engine threads of one run ([`default_threads_for`] one job).
+pub fn default_threads() -> usize {
+    default_threads_for(1)
+}
+
+/// Checks `--threads`: 0 is refused, more than the cores is clamped to the cores with a note
+/// (spin barriers on more threads than cores only wait). Returns (threads, note).
+pub fn check_threads(requested: Option<usize>, jobs: usize) -> Result<(usize, Option<String>)> {
+    let Some(t) = requested else {
+        return Ok((default_threads_for(jobs), None));
+    };
+    if t == 0 {
+        return Err(Error::input(
+            "--threads",
+            "0 threads",
+            "give 1 (serial) up to the number of cores, e.g. --threads 2",
+        ));
+    }
+    let cores = cores();
+    let per_job = (cores / jobs.max(1)).max(1);
+    if t > per_job {
+        return Ok((
+            per_job,
+            Some(format!(
+                "note: --threads {t} is more than the {cores} cores of this machine allow{}; using {per_job}",
+                if jobs > 1 { format!(" for {jobs} jobs") } else { String::new() }
+            )),
+        ));
+    }
+    Ok((t, None))
 }
 
 /// Runs `janssen simulate`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     crate::io::output::check_dir_path("--out", &args.out)?;
     let scene = Scene::load(&args.scene, &args.set)?;
-    let threads = args.threads.unwrap_or_else(default_threads);
-    if threads == 0 || threads > 1024 {
-        return Err(Error::input(
-            "--threads",
-            format!("{threads} threads"),
-            "give 1 (serial) up to the number of cores, e.g. --threads 2",
-        ));
+    let (threads, note) = check_threads(args.threads, 1)?;
+    if let Some(n) = note {
+        eprintln!("{n}");
     }
     if let Some(dir) = &args.lammps_deck {
         let deck = crate::lammps::scene_deck(&scene, dir)?;

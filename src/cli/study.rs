@@ -3,7 +3,7 @@
 //! follows from the scene:
 //!
 //! - `add-one` without friction: the wedge test (FIRE), `wedge.csv`, `summary.json` with the
-//!   automatic finding, `wedge.svg` (displacements ×10⁵);
+//!   automatic finding, `wedge.svg` (displacements magnified by a power of ten);
 //! - `add-one` with friction: the rotation study (dynamics with shear history),
 //!   `protocol.n_insert` successive additions (the first at `add_x`, the others at random x),
 //!   `rotation.csv`, `summary.json`, `rotation.svg`;

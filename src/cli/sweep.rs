@@ -27,7 +27,8 @@ pub struct Args {
     /// Runs at the same time.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Engine threads per run (default: cores / jobs, at least 1).
+    /// Engine threads per run (default: cores / jobs, at least 1; 1 on a busy machine; more
+    /// than cores / jobs is clamped with a note).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Run-folder template, e.g. 'D{container.diameter}/seed{seed}' (default key=value,...,seed=S).
@@ -63,9 +64,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             "write e.g. --seeds 3 (seeds 1..=3) or --first-seed 4 --seeds 6",
         ));
     }
-    let cores = super::simulate::default_threads();
     let jobs = args.jobs.max(1);
-    let threads = args.threads.unwrap_or((cores / jobs).max(1));
+    let (threads, note) = super::simulate::check_threads(args.threads, jobs)?;
+    if let Some(n) = note {
+        eprintln!("{n}");
+    }
     let cfg = SweepConfig {
         scene: args.scene.clone(),
         params,

@@ -558,7 +558,23 @@ impl Scene {
                 "give the path of a scene TOML file, e.g. models/scenes/pile.toml",
             )
         })?;
-        Scene::parse(&text, &origin, sets)
+        let mut scene = Scene::parse(&text, &origin, sets)?;
+        scene.resolve_particles_csv(path);
+        Ok(scene)
+    }
+
+    /// A relative `particles_csv` names a file next to the scene file (as a scene is read from
+    /// anywhere); a path that only exists from the current folder is kept as it is.
+    fn resolve_particles_csv(&mut self, scene_path: &Path) {
+        let Some(p) = &self.particles_csv else { return };
+        let rel = Path::new(p);
+        if rel.is_absolute() {
+            return;
+        }
+        let beside = scene_path.parent().unwrap_or(Path::new("")).join(rel);
+        if beside.is_file() {
+            self.particles_csv = Some(beside.display().to_string());
+        }
     }
 
     /// Parses scene text (named `origin`), applies overrides, validates.

@@ -68,7 +68,49 @@ fn bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
         ))
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    log_lines(&pb, what);
     pb
+}
+
+/// Seconds between progress lines when stderr is a log file, not a terminal (environment
+/// variable `JANSSEN_LOG_EVERY` overrides it).
+pub const LOG_EVERY_SECONDS: u64 = 10;
+
+/// When stderr is not a terminal (a log file, a batch job), the bar draws nothing: print a
+/// plain line with position, length and elapsed time every [`LOG_EVERY_SECONDS`] instead,
+/// until the bar is finished or dropped.
+fn log_lines(pb: &ProgressBar, what: &str) {
+    use std::io::IsTerminal;
+    if std::io::stderr().is_terminal() {
+        return;
+    }
+    let every = std::env::var("JANSSEN_LOG_EVERY")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+        .filter(|v| *v > 0)
+        .unwrap_or(LOG_EVERY_SECONDS);
+    let weak = pb.downgrade();
+    let what = what.to_string();
+    std::thread::spawn(move || {
+        let t0 = Instant::now();
+        let mut last = Instant::now();
+        loop {
+            std::thread::sleep(std::time::Duration::from_millis(200));
+            let Some(pb) = weak.upgrade() else { break };
+            if pb.is_finished() {
+                break;
+            }
+            if last.elapsed().as_secs() >= every {
+                last = Instant::now();
+                eprintln!(
+                    "{what}: {}/{} after {:.0} s",
+                    pb.position(),
+                    pb.length().unwrap_or(0),
+                    t0.elapsed().as_secs_f64()
+                );
+            }
+        }
+    });
 }
 
 /// A spinner with elapsed time for protocols of unknown length (cleared on drop).
@@ -195,6 +237,9 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             "only kind = \"deposit\" runs can be resumed; drop --resume",
         ));
     }
+    // a scene that cannot run is refused before its folder is touched
+    let mut eng = EngineN::<D>::from_scene(scene)?;
+    check_start(scene, &eng)?;
     if opts.force {
         // the new run's first file is written in a fresh folder that then takes the old one's place
         crate::io::run_folder::replace(&out, |d| {
@@ -209,7 +254,6 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
         std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
         write_atomic(out.join("scene.toml"), resolved.as_bytes())?;
     }
-    let mut eng = EngineN::<D>::from_scene(scene)?;
     eng.set_threads(opts.threads);
     let mut guard = Guard::from_scene(scene);
     let mut st = RunState::start(opts.threads);
@@ -242,7 +286,21 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
         crate::plot::dem::snapshot(&eng, &title, &out.join("snapshot.svg"))?;
     }
     eng.timers.observe += t.elapsed().as_secs_f64();
-    let summary = summary_json(scene, &eng, &st, wall, cpu, opts.threads);
+    // the engine runs serially below MIN_GRAINS_PER_THREAD grains per thread
+    let used = if opts.threads > 1 && eng.n() >= super::engine::MIN_GRAINS_PER_THREAD * opts.threads
+    {
+        opts.threads
+    } else {
+        1
+    };
+    let this_process = st.t0.elapsed().as_secs_f64();
+    let resumed = st.prior.1 > 0.0;
+    let mut summary = summary_json(scene, &eng, &st, wall, cpu, used);
+    if let Some(m) = summary.as_object_mut() {
+        m.insert("threads_requested".into(), opts.threads.into());
+        m.insert("resumed".into(), resumed.into());
+        m.insert("wall_seconds_this_process".into(), this_process.into());
+    }
     write_atomic(
         out.join("summary.json"),
         (serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n").as_bytes(),
@@ -251,16 +309,28 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
     let wt = &eng.wall_totals;
     let lines = vec![
         format!(
-            "{}: {}D, protocol {}, {} grains, {} steps in {:.2} s ({:.2} M particle-steps/s, {} thread{})",
+            "{}: {}D, protocol {}, {} grains, {} steps in {} ({:.2} M particle-steps/s, {})",
             scene.name,
             D::N,
             scene.protocol.kind,
             eng.n(),
             eng.step,
-            wall,
+            if resumed {
+                format!(
+                    "{this_process:.2} s in this process after a resume, {wall:.2} s in total"
+                )
+            } else {
+                format!("{wall:.2} s")
+            },
             eng.step as f64 * eng.n() as f64 / wall.max(1e-9) / 1e6,
-            opts.threads,
-            if opts.threads == 1 { "" } else { "s" }
+            match (used, opts.threads) {
+                (1, 1) => "1 thread".to_string(),
+                (1, r) => format!(
+                    "1 thread: {r} requested, but piles under {} grains run serially",
+                    super::engine::MIN_GRAINS_PER_THREAD * r
+                ),
+                (u, _) => format!("{u} threads"),
+            }
         ),
         format!(
             "  kinetic energy {:.3e}, base force (vertical) {:.6}, weight {:.6}, wall friction (vertical) {:.6}",
@@ -292,6 +362,66 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
         notes,
         already_complete: false,
     })
+}
+
+/// Overlap, as a fraction of the smaller diameter, above which two initial grains are an
+/// input error (the first steps would fling them apart: a "runaway kinetic energy" stop).
+pub const MAX_START_OVERLAP: f64 = 0.1;
+
+/// Checks the initial state a user wrote: some grain to simulate (or a protocol that adds
+/// them), and no pair of grains overlapping by more than [`MAX_START_OVERLAP`] (the pair is
+/// named). Deep overlaps are searched by brute force up to 20 000 grains.
+fn check_start<D: WallGeometry>(scene: &Scene, eng: &EngineN<D>) -> Result<()> {
+    let n = eng.n();
+    if n == 0 && scene.protocol.kind != ProtocolKind::Deposit {
+        return Err(Error::input(
+            "scene",
+            format!(
+                "{} has no grains and protocol '{}' adds none: the run would be empty",
+                scene.name, scene.protocol.kind
+            ),
+            "give [[particles]], particles_csv or a [generator], or use protocol.kind = \"deposit\"",
+        ));
+    }
+    if n > 20_000 {
+        return Ok(());
+    }
+    let mut worst: Option<(f64, usize, usize)> = None;
+    for i in 0..n {
+        let pi = eng.pos(i);
+        for j in i + 1..n {
+            let pj = eng.pos(j);
+            let d2: f64 = (0..D::N).map(|k| (pi[k] - pj[k]).powi(2)).sum();
+            let (ri, rj) = (eng.radius[i], eng.radius[j]);
+            let overlap = (ri + rj - d2.sqrt()) / (2.0 * ri.min(rj));
+            if overlap > MAX_START_OVERLAP && worst.is_none_or(|w| overlap > w.0) {
+                worst = Some((overlap, i, j));
+            }
+        }
+    }
+    if let Some((o, i, j)) = worst {
+        let at = |k: usize| {
+            let p = eng.pos(k);
+            (0..D::N)
+                .map(|c| format!("{:.4}", p[c]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        return Err(Error::input(
+            "scene: initial particles",
+            format!(
+                "grains {i} at ({}) and {j} at ({}) overlap by {:.0} % of the smaller diameter",
+                at(i),
+                at(j),
+                100.0 * o
+            ),
+            format!(
+                "move them apart (overlaps above {:.0} % blow the pile up in the first steps); ids count from 0 in the order given",
+                100.0 * MAX_START_OVERLAP
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Protocol bookkeeping for the summary.

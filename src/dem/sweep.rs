@@ -191,7 +191,8 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
     let run = serde_json::json!({
         "engine": s["engine"],
         "dimension": s["dimension"],
-        "threads": cfg.threads,
+        "threads": s["threads"],
+        "threads_requested": cfg.threads,
         "cpu_seconds": s["cpu_seconds"],
         "wall_seconds": s["wall_seconds"],
         "steps_per_grain": s["steps_per_grain"],

@@ -165,7 +165,7 @@ pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> 
     Ok(())
 }
 
-/// The accuracy figure: left, error vs dt/t_c; right, base-force error vs wall time for
+/// The accuracy figure: on top, error vs dt/t_c; below, base-force error vs wall time for
 /// relax and FIRE. Log–log axes; zero errors are drawn at the axis floor.
 pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
     let svg = accuracy_svg(rows, "")?;
@@ -173,8 +173,12 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
 }
 
 /// [`accuracy`] as SVG text; `source` (e.g. `drawn from figures/accuracy-dem.csv`) is added to
-/// the timing panel's caption. The right panel's x axis is wall time: a re-run changes it.
+/// the timing panel's title. The lower panel's x axis is wall time: a re-run changes it. Two
+/// panels of the common figure size, one above the other (the shared style of
+/// [`crate::plot::xy::XyPlot`]: fonts, palette, numbered log ticks, the legend where it covers
+/// no data), each axis fitted to its data.
 pub fn accuracy_svg(rows: &[crate::dem::accuracy::Row], source: &str) -> Result<String> {
+    use crate::plot::xy::{Mark, Series, XyPlot};
     let floor = 1e-16; // errors at round-off are drawn at this floor
     let series = |study: &str, q: &str, by_time: bool| -> Vec<(f64, f64)> {
         rows.iter()
@@ -188,96 +192,56 @@ pub fn accuracy_svg(rows: &[crate::dem::accuracy::Row], source: &str) -> Result<
             })
             .collect()
     };
-    let size = (SIZE.0 + 400, SIZE.1);
-    let timing_caption = if source.is_empty() {
-        "thresholds: error vs wall time (timings: vary run to run)".to_string()
-    } else {
-        format!("thresholds: error vs wall time (timings, {source})")
-    };
-    svg_string(size, |root| {
-        let (left, right) = root.split_horizontally(size.0 / 2);
-        let mut c = ChartBuilder::on(&left)
-            .caption("time step: error vs dt / t_c", (FONT, 18))
-            .margin(14)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d((5e-4f64..0.2f64).log_scale(), (1e-17f64..1f64).log_scale())
-            .map_err(e2s)?;
-        c.configure_mesh()
-            .x_desc("dt / t_c")
-            .y_desc("error (relative)")
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .x_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style((FONT, 13))
-            .draw()
-            .map_err(e2s)?;
-        for (k, (q, label)) in [
-            ("restitution", "restitution e_n vs analytic"),
-            (
-                "base_force_vs_finest",
-                "pile base force vs finest dt (/ weight)",
-            ),
-            ("base_force_balance", "pile |F_base + F_wall − W| / W"),
-        ]
+    let mut top = XyPlot::new(
+        "DEM time step: error vs dt / t_c",
+        "dt / t_c",
+        "error (relative)",
+    );
+    top.x_log = true;
+    top.y_log = true;
+    for (k, (q, label)) in [
+        ("restitution", "restitution e_n vs analytic"),
+        (
+            "base_force_vs_finest",
+            "pile base force vs finest dt (/ weight)",
+        ),
+        ("base_force_balance", "pile |F_base + F_wall − W| / W"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        top.series.push(Series::new(
+            *label,
+            series("dt", q, false),
+            Mark::LinePoints,
+            k,
+        ));
+    }
+    let mut bottom = XyPlot::new(
+        &if source.is_empty() {
+            "DEM thresholds: error vs wall time (timings vary run to run)".to_string()
+        } else {
+            format!("DEM thresholds: error vs wall time ({source})")
+        },
+        "wall time [s] (a timing on this machine)",
+        "|F_base − W| / W (frictionless pile)",
+    );
+    bottom.x_log = true;
+    bottom.y_log = true;
+    for (k, (study, label)) in [("relax", "damped dynamics (relax)"), ("fire", "FIRE")]
         .iter()
         .enumerate()
-        {
-            let pts = series("dt", q, false);
-            let col = color(k);
-            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
-                .map_err(e2s)?
-                .label(*label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2))
-                });
-            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled())))
-                .map_err(e2s)?;
-        }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 12))
-            .draw()
-            .map_err(e2s)?;
-
-        let mut c = ChartBuilder::on(&right)
-            .caption(timing_caption.as_str(), (FONT, 16))
-            .margin(14)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d((1e-4f64..30f64).log_scale(), (1e-14f64..1f64).log_scale())
-            .map_err(e2s)?;
-        c.configure_mesh()
-            .x_desc("wall time [s] (a timing on this machine)")
-            .y_desc("|F_base − W| / W (frictionless pile)")
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .x_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style((FONT, 13))
-            .draw()
-            .map_err(e2s)?;
-        for (k, (study, label)) in [("relax", "damped dynamics (relax)"), ("fire", "FIRE")]
-            .iter()
-            .enumerate()
-        {
-            let pts = series(study, "base_force", true);
-            let col = color(k + 3);
-            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
-                .map_err(e2s)?
-                .label(format!("{label}, max force 1e-2 … 1e-8"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2))
-                });
-            c.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, col.filled())))
-                .map_err(e2s)?;
-        }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 12))
-            .draw()
-            .map_err(e2s)?;
-        Ok(())
+    {
+        bottom.series.push(Series::new(
+            format!("{label}, max force 1e-2 … 1e-8"),
+            series(study, "base_force", true),
+            Mark::LinePoints,
+            k + 3,
+        ));
+    }
+    svg_string((SIZE.0, 2 * SIZE.1), |root| {
+        let (a, b) = root.split_vertically(SIZE.1);
+        top.draw_into(&a)?;
+        bottom.draw_into(&b)
     })
 }

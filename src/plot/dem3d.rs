@@ -132,10 +132,6 @@ pub fn excess_vs_diameter(
         p.x_range = Some((dlo / 1.15, dhi * 1.15));
     }
     p.legend = Corner::LowerRight;
-    // plotters puts no ticks inside a decade of a log axis: mark each diameter instead
-    for q in &pos {
-        p.v_lines.push((q.0, format!("D = {}σ", q.0)));
-    }
     p.series.push(
         Series::new(
             "DEM ensembles (no bar: one seed)",

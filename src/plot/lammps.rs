@@ -114,8 +114,11 @@ pub fn wall_force_vs_depth(path: impl AsRef<Path>, series: &[ProfileSeries]) -> 
     crate::io::write_atomic(path, svg.as_bytes())
 }
 
-/// [`wall_force_vs_depth`] as SVG text.
+/// [`wall_force_vs_depth`] as SVG text: the common figure style
+/// ([`crate::plot::xy::XyPlot`]), one colour per filling height, solid for the first column
+/// size and dashed for the next (the label's `D = …`), headroom above the data for the legend.
 pub fn wall_force_vs_depth_svg(series: &[ProfileSeries]) -> Result<String> {
+    use crate::plot::xy::{Mark, Series, XyPlot};
     let (x0, x1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
     let (y0, y1) = bounds(
         series
@@ -123,48 +126,39 @@ pub fn wall_force_vs_depth_svg(series: &[ProfileSeries]) -> Result<String> {
             .flat_map(|s| s.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2]))
             .chain([0.0]),
     );
-    svg_string(SIZE, |root| {
-        let mut ch = ChartBuilder::on(root)
-            .caption(
-                "3D LAMMPS: vertical wall friction per wall grain (+ = up)",
-                (FONT, 22),
+    let mut p = XyPlot::new(
+        "3D LAMMPS: vertical wall friction per wall grain (+ = up)",
+        "depth below the pile top z / σ",
+        "⟨F_w⟩ / Mg",
+    );
+    p.x_range = Some((x0.max(0.0), x1));
+    // the legend (one line per series) goes above the data
+    p.y_range = Some((y0, y1 + (y1 - y0) * (0.1 + 0.07 * series.len() as f64)));
+    p.h_lines.push((0.0, String::new()));
+    let size_of = |label: &str| label.split(',').next().unwrap_or("").to_string();
+    let mut sizes: Vec<String> = vec![];
+    let mut per_size: Vec<usize> = vec![];
+    for s in series {
+        let d = size_of(&s.label);
+        let k = match sizes.iter().position(|x| *x == d) {
+            Some(k) => k,
+            None => {
+                sizes.push(d);
+                per_size.push(0);
+                sizes.len() - 1
+            }
+        };
+        let colour = per_size[k];
+        per_size[k] += 1;
+        p.series.push(
+            Series::new(
+                s.label.clone(),
+                s.points.iter().map(|q| (q.0, q.1)).collect(),
+                if k % 2 == 0 { Mark::Line } else { Mark::Dashed },
+                colour,
             )
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0.max(0.0)..x1, y0..y1)
-            .map_err(e2s)?;
-        ch.configure_mesh()
-            .x_desc("depth below the pile top z / σ")
-            .y_desc("⟨F_w⟩ / Mg")
-            .label_style((FONT, 16))
-            .draw()
-            .map_err(e2s)?;
-        ch.draw_series(LineSeries::new([(x0.max(0.0), 0.0), (x1, 0.0)], BLACK))
-            .map_err(e2s)?;
-        for (k, s) in series.iter().enumerate() {
-            let c = color(k);
-            ch.draw_series(LineSeries::new(
-                s.points.iter().map(|p| (p.0, p.1)),
-                c.stroke_width(2),
-            ))
-            .map_err(e2s)?
-            .label(s.label.clone())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
-            ch.draw_series(
-                s.points
-                    .iter()
-                    .map(|p| PathElement::new([(p.0, p.1 - p.2), (p.0, p.1 + p.2)], c)),
-            )
-            .map_err(e2s)?;
-        }
-        ch.configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font((FONT, 15))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(e2s)?;
-        Ok(())
-    })
+            .with_errors(s.points.iter().map(|q| q.2).collect()),
+        );
+    }
+    p.render()
 }

@@ -77,13 +77,39 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
     let pw = 520.0;
     let ph = pw * (y1 - y0) / (x1 - x0);
     let size = (pw as u32 + 120, ph as u32 + 110);
-    let scale = 1e5;
+    // arrows magnified by a power of ten that makes the longest at most 0.8σ
+    let longest = disks
+        .iter()
+        .filter(|d| d.5 != "added")
+        .map(|d| d.3.hypot(d.4))
+        .fold(0.0, f64::max);
+    let exponent = if longest > 0.0 {
+        (0.8 / longest).log10().floor() as i32
+    } else {
+        0
+    };
+    let scale = 10f64.powi(exponent);
+    let times = format!("×10{}", superscript(exponent));
+    let title = format!("wedge test (simulated 2D DEM, frictionless): displacement {times}");
+    let legend = format!("displacement {times} [σ]");
+    // an arrow stops at the walls, the floor and the frame (a head still shows its direction)
+    let clip = |(sx, sy): (f64, f64), (ex, ey): (f64, f64)| -> (f64, f64) {
+        let (lo_x, hi_x, lo_y, hi_y) = (0.0f64.max(x0), w.min(x1), 0.0f64.max(y0), y1);
+        let mut t: f64 = 1.0;
+        for (p, d, lo, hi) in [(sx, ex - sx, lo_x, hi_x), (sy, ey - sy, lo_y, hi_y)] {
+            if p + t * d > hi && d > 0.0 {
+                t = t.min((hi - p) / d);
+            }
+            if p + t * d < lo && d < 0.0 {
+                t = t.min((lo - p) / d);
+            }
+        }
+        let t = t.max(0.0);
+        (sx + t * (ex - sx), sy + t * (ey - sy))
+    };
     render_svg(svg, size, |root| {
         let mut c = ChartBuilder::on(root)
-            .caption(
-                "wedge test (simulated 2D DEM, frictionless): displacement ×10⁵",
-                (FONT, 16),
-            )
+            .caption(title.as_str(), (FONT, 19))
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(45)
@@ -93,7 +119,8 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
             .disable_mesh()
             .x_desc("x [σ]")
             .y_desc("y [σ]")
-            .label_style((FONT, 12))
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 16))
             .draw()
             .map_err(e2s)?;
         let xr = c.plotting_area().get_pixel_range().0;
@@ -141,14 +168,14 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
             .iter()
             .filter(|d| d.5 != "added")
             .flat_map(|d| {
-                let (ex, ey) = (d.0 + scale * d.3, d.1 + scale * d.4);
-                let len = (scale * d.3).hypot(scale * d.4);
+                let (ex, ey) = clip((d.0, d.1), (d.0 + scale * d.3, d.1 + scale * d.4));
+                let len = (ex - d.0).hypot(ey - d.1);
                 let mut v = vec![PathElement::new(
                     vec![(d.0, d.1), (ex, ey)],
                     BLACK.stroke_width(2),
                 )];
                 if len > 0.03 {
-                    let (ux, uy) = (scale * d.3 / len, scale * d.4 / len);
+                    let (ux, uy) = ((ex - d.0) / len, (ey - d.1) / len);
                     let hl = 0.12f64.min(0.5 * len);
                     for s in [-1.0, 1.0] {
                         let (hx, hy) = (
@@ -166,17 +193,30 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
             .collect();
         c.draw_series(arrows)
             .map_err(e2s)?
-            .label("displacement ×10⁵ [σ]")
+            .label(legend.as_str())
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
         c.configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)
             .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 12))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font((FONT, 15))
             .draw()
             .map_err(e2s)?;
         Ok(())
     })
+}
+
+/// `k` in Unicode superscript digits (`5` → `⁵`, `-3` → `⁻³`).
+fn superscript(k: i32) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut s = String::new();
+    if k < 0 {
+        s.push('⁻');
+    }
+    for c in k.unsigned_abs().to_string().chars() {
+        s.push(DIGITS[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    s
 }
 
 /// The rotation study: per persisting wall contact, |rotational| vs |translational| slip

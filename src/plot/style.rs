@@ -9,7 +9,8 @@ pub const SIZE: (u32, u32) = (900, 620);
 /// Font family used everywhere.
 pub const FONT: &str = "sans-serif";
 
-/// A colour-blind-safe palette (Okabe–Ito), in order of use.
+/// A colour-blind-safe palette (Okabe–Ito), in order of use; Okabe–Ito's yellow
+/// (240, 228, 66), unreadable as a thin line on white, is replaced by Tol's wine.
 pub const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
@@ -18,7 +19,7 @@ pub const PALETTE: [RGBColor; 8] = [
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
-    RGBColor(240, 228, 66),
+    RGBColor(136, 34, 85),
 ];
 
 /// The i-th palette colour (wraps around).

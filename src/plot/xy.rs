@@ -3,6 +3,7 @@
 
 use super::style::{color, e2s, svg_string, FONT, SIZE};
 use crate::error::Result;
+use plotters::coord::combinators::WithKeyPoints;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -239,9 +240,9 @@ impl XyPlot {
         }
         svg_string(SIZE, |root| match (self.x_log, self.y_log) {
             (false, false) => self.draw(root, xr.0..xr.1, yr.0..yr.1),
-            (true, false) => self.draw(root, (xr.0..xr.1).log_scale(), yr.0..yr.1),
-            (false, true) => self.draw(root, xr.0..xr.1, (yr.0..yr.1).log_scale()),
-            (true, true) => self.draw(root, (xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale()),
+            (true, false) => self.draw(root, log_axis(xr), yr.0..yr.1),
+            (false, true) => self.draw(root, xr.0..xr.1, log_axis(yr)),
+            (true, true) => self.draw(root, log_axis(xr), log_axis(yr)),
         })
     }
 
@@ -258,9 +259,9 @@ impl XyPlot {
             .unwrap_or_else(|| self.data_range(|p| p.1, self.y_log, true));
         match (self.x_log, self.y_log) {
             (false, false) => self.draw(area, xr.0..xr.1, yr.0..yr.1),
-            (true, false) => self.draw(area, (xr.0..xr.1).log_scale(), yr.0..yr.1),
-            (false, true) => self.draw(area, xr.0..xr.1, (yr.0..yr.1).log_scale()),
-            (true, true) => self.draw(area, (xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale()),
+            (true, false) => self.draw(area, log_axis(xr), yr.0..yr.1),
+            (false, true) => self.draw(area, xr.0..xr.1, log_axis(yr)),
+            (true, true) => self.draw(area, log_axis(xr), log_axis(yr)),
         }
     }
 
@@ -453,19 +454,64 @@ fn best_corner(
         .unwrap_or(Corner::UpperRight)
 }
 
-/// Tick label: powers of ten only on log axes ("1e-6", "100"), compact numbers on linear ones.
+/// Ticks of a log axis from `lo` to `hi`: every power of ten over many decades; 1, 2, 5 × 10ᵏ
+/// over two or three; 1, 2, 3, 4, 5, 6, 8 × 10ᵏ inside about one decade (at least two ticks,
+/// so an axis from 2.6σ to 9σ is numbered too). No minor grid: the numbers are the grid.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return vec![];
+    }
+    let decades = (hi / lo).log10();
+    let sets: [&[f64]; 4] = [
+        &[1.0],
+        &[1.0, 2.0, 5.0],
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0],
+        &[1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+    ];
+    let first = if decades > 3.0 {
+        0
+    } else if decades > 1.3 {
+        1
+    } else {
+        2
+    };
+    let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let mut out = vec![];
+    for set in &sets[first..] {
+        out = (e0..=e1)
+            .flat_map(|e| set.iter().map(move |m| m * 10f64.powi(e)))
+            .filter(|v| *v >= lo * (1.0 - 1e-12) && *v <= hi * (1.0 + 1e-12))
+            .collect();
+        if out.len() >= 2 {
+            break;
+        }
+    }
+    // many decades: every other power so the labels do not collide
+    let mut step = 1;
+    while out.len() / step > 12 {
+        step += 1;
+    }
+    out.into_iter().step_by(step).collect()
+}
+
+/// A log axis numbered by [`log_ticks`].
+fn log_axis(r: (f64, f64)) -> WithKeyPoints<LogCoord<f64>> {
+    (r.0..r.1).log_scale().with_key_points(log_ticks(r.0, r.1))
+}
+
+/// Tick label: compact numbers ("0.02", "3", "100"; "1e-6" for powers of ten far from 1 on
+/// log axes, "1.0e-6" for tiny or huge values on linear ones).
 pub fn tick(v: f64, log: bool) -> String {
     if log {
         let e = v.log10();
-        if (e - e.round()).abs() > 1e-6 {
-            return String::new();
+        if (e - e.round()).abs() < 1e-6 {
+            let e = e.round() as i32;
+            return if (-3..=4).contains(&e) {
+                format!("{}", 10f64.powi(e))
+            } else {
+                format!("1e{e}")
+            };
         }
-        let e = e.round() as i32;
-        return if (-2..=3).contains(&e) {
-            format!("{}", 10f64.powi(e))
-        } else {
-            format!("1e{e}")
-        };
     }
     // Ticks a rounding error away from zero (e.g. −2.8e-17 on a range symmetric about 0).
     if v.abs() < 1e-14 {
@@ -486,6 +532,25 @@ pub type Lin = RangedCoordf64;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn log_axes_are_numbered_inside_a_decade_and_across_many() {
+        let close = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12 * y)
+        };
+        // the Fig. 4 analogue: D from 2.6σ to 9.2σ, excess from 0.005 to 0.16
+        let x = log_ticks(2.6, 9.2);
+        assert!(close(&x, &[3.0, 4.0, 5.0, 6.0, 8.0]), "{x:?}");
+        let y = log_ticks(0.005, 0.16);
+        assert!(close(&y, &[0.005, 0.01, 0.02, 0.05, 0.1]), "{y:?}");
+        let labels: Vec<String> = y.iter().map(|v| tick(*v, true)).collect();
+        assert_eq!(labels, ["0.005", "0.01", "0.02", "0.05", "0.1"]);
+        // seventeen decades: powers of ten, thinned to at most twelve labels
+        let w = log_ticks(1e-17, 1.0);
+        assert!(w.len() <= 12 && w.len() >= 6, "{w:?}");
+        assert_eq!(tick(1e-12, true), "1e-12");
+        assert!(log_ticks(0.0, 1.0).is_empty());
+    }
 
     #[test]
     fn best_corner_avoids_the_data() {

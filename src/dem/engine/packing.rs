@@ -250,7 +250,7 @@ fn read_columns(path: &str, cols: &[&str], hint: &str) -> Result<Vec<Vec<f64>>> 
             Error::input(
                 "particles_csv",
                 format!("cannot read '{path}': {e}"),
-                "give the path of a final.csv written by janssen simulate",
+                "give the path of a final.csv written by janssen simulate (a relative path is read next to the scene file, else from the current folder)",
             )
         })?;
     let header = rd
