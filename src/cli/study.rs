@@ -314,6 +314,7 @@ fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
             force: args.force,
             threads: 1,
             quiet,
+            checkpoint: Default::default(),
         },
     )?;
     for l in &rep.lines {

@@ -12,6 +12,7 @@ use super::engine::Engine;
 use super::protocols::{fire, relax, Guard, RelaxParams};
 use super::scene::Scene;
 use super::walls::{BOTTOM, LEFT, RIGHT};
+use crate::dem::scene::Equilibrium;
 use crate::error::Result;
 use std::time::Instant;
 
@@ -30,7 +31,7 @@ pub struct Row {
     pub value: f64,
     /// Its error (relative unless stated in `quantity`).
     pub error: f64,
-    /// Wall time of the run [s].
+    /// Wall time of the run \[s\].
     pub seconds: f64,
 }
 
@@ -52,7 +53,7 @@ fn pile_scene(friction: bool, dt: f64) -> Result<Scene> {
     Scene::parse(&t, "accuracy:pile", &[])
 }
 
-/// Restitution at time step `dt` (PHYSICS.md §4 protocol) and the analytic value.
+/// Restitution at time step `dt` (docs/physics.md §4 protocol) and the analytic value.
 pub fn restitution(dt: f64) -> Result<(f64, f64)> {
     let s = collision_scene(dt)?;
     let mut e = Engine::from_scene(&s)?;
@@ -74,6 +75,8 @@ pub fn frictional_pile(dt: f64) -> Result<(f64, f64, f64)> {
         max_force: 1e-7,
         check_every: 1000,
         max_steps: (100.0 / dt) as u64,
+        rule: Equilibrium::MeanKe,
+        force_tol: 0.0,
     };
     relax::relax(&mut e, &mut g, &p)?;
     let wt = e.wall_totals;
@@ -153,6 +156,8 @@ pub fn threshold_study(max_forces: &[f64], mut progress: impl FnMut()) -> Result
                 max_force: mf,
                 check_every: 100,
                 max_steps: 3_000_000,
+                rule: Equilibrium::MeanKe,
+                force_tol: 0.0,
             };
             let t = Instant::now();
             if method == "fire" {

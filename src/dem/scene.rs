@@ -111,15 +111,15 @@ pub enum ContainerKind {
 pub struct Container {
     /// `slot` (2D, default) or `cylinder` (3D).
     pub kind: ContainerKind,
-    /// Slot: distance between the side walls [σ].
+    /// Slot: distance between the side walls \[σ\].
     pub width: f64,
-    /// Cylinder: inner diameter [σ].
+    /// Cylinder: inner diameter \[σ\].
     pub diameter: f64,
     /// Whether the floor (up = 0) exists.
     pub bottom: bool,
     /// Whether the side walls (slot) or the cylinder wall exist.
     pub side_walls: bool,
-    /// Grains above this height [σ] count as escaped (a blow-up).
+    /// Grains above this height \[σ\] count as escaped (a blow-up).
     pub escape_height: f64,
 }
 
@@ -137,7 +137,7 @@ impl Default for Container {
 }
 
 impl Container {
-    /// The lateral size: slot width or cylinder diameter [σ].
+    /// The lateral size: slot width or cylinder diameter \[σ\].
     pub fn size(&self) -> f64 {
         match self.kind {
             ContainerKind::Slot => self.width,
@@ -252,7 +252,7 @@ impl Default for Effects {
 pub struct Integrator {
     /// Time step [√(σ/g)].
     pub dt: f64,
-    /// Verlet-list skin [σ]; the list is rebuilt when a disk moved more than skin/2.
+    /// Verlet-list skin \[σ\]; the list is rebuilt when a disk moved more than skin/2.
     pub skin: f64,
     /// Largest allowed dt as a fraction of the collision time t_c.
     pub max_dt_fraction: f64,
@@ -272,14 +272,14 @@ impl Default for Integrator {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Particle {
-    /// Centre x [σ].
+    /// Centre x \[σ\].
     pub x: f64,
-    /// Centre y [σ].
+    /// Centre y \[σ\].
     pub y: f64,
-    /// Centre z [σ] (3D).
+    /// Centre z \[σ\] (3D).
     #[serde(default)]
     pub z: f64,
-    /// Diameter [σ].
+    /// Diameter \[σ\].
     #[serde(default = "one")]
     pub diameter: f64,
     /// Velocity x [√(gσ)].
@@ -373,19 +373,19 @@ pub struct Generator {
     pub kind: GeneratorKind,
     /// Number of disks.
     pub n: usize,
-    /// Mean diameter [σ].
+    /// Mean diameter \[σ\].
     #[serde(default = "one")]
     pub diameter: f64,
     /// Diameters uniform in diameter·[1 − p, 1 + p].
     #[serde(default)]
     pub polydispersity: f64,
-    /// Lowest y of the region [σ] (default: 0).
+    /// Lowest y of the region \[σ\] (default: 0).
     #[serde(default)]
     pub y_min: f64,
-    /// Height of the region for "random" [σ] (default: enough for packing fraction 0.3).
+    /// Height of the region for "random" \[σ\] (default: enough for packing fraction 0.3).
     #[serde(default)]
     pub height: Option<f64>,
-    /// Extra spacing between lattice sites [σ].
+    /// Extra spacing between lattice sites \[σ\].
     #[serde(default = "default_gap")]
     pub gap: f64,
 }
@@ -402,9 +402,9 @@ pub struct Protocol {
     pub kind: ProtocolKind,
     /// run: number of steps.
     pub steps: u64,
-    /// relax/deposit/add-one: kinetic energy per disk threshold [Mgσ].
+    /// relax/deposit/add-one: kinetic energy per disk threshold \[Mgσ\].
     pub ke_per_disk: f64,
-    /// relax/deposit/add-one: max |net force| on a disk threshold [Mg] (0 = not checked).
+    /// relax/deposit/add-one: max |net force| on a disk threshold \[Mg\] (0 = not checked).
     pub max_force: f64,
     /// Check the thresholds every this many steps.
     pub check_every: u64,
@@ -414,9 +414,9 @@ pub struct Protocol {
     pub fire: bool,
     /// deposit: number of disks to insert.
     pub n_insert: usize,
-    /// deposit: gap between the pile top and the bottom of the new disk [σ].
+    /// deposit: gap between the pile top and the bottom of the new disk \[σ\].
     pub drop_height: f64,
-    /// deposit: diameter of inserted disks [σ].
+    /// deposit: diameter of inserted disks \[σ\].
     pub insert_diameter: f64,
     /// deposit: diameters uniform in insert_diameter·[1 − p, 1 + p].
     pub insert_polydispersity: f64,
@@ -425,17 +425,80 @@ pub struct Protocol {
     /// deposit: where a grain is inserted (`uniform` or `center`).
     pub insert_rule: InsertRule,
     /// deposit: stop at the first settled record whose pile top (max centre height + R)
-    /// reaches this fill height [σ] (0 = insert all `n_insert` grains).
+    /// reaches this fill height \[σ\] (0 = insert all `n_insert` grains).
     pub target_height: f64,
     /// add-one: the disk to add (x, y, diameter) — y is ignored when `add_on_top`.
     pub add_x: f64,
-    /// add-one: y of the added disk [σ].
+    /// add-one: y of the added disk \[σ\].
     pub add_y: f64,
 
-    /// add-one: diameter of the added disk [σ].
+    /// add-one: diameter of the added disk \[σ\].
     pub add_diameter: f64,
     /// add-one: drop it just above the pile top at add_x instead of at add_y.
     pub add_on_top: bool,
+    /// relax/deposit/add-one: what "mechanical equilibrium" means (`backbone_balance`, the
+    /// default, `force_balance`, `translational_ke` or `mean_ke`, the rule of runs made before
+    /// 2026-12-18).
+    pub equilibrium: Equilibrium,
+    /// force_balance: every grain's |net force| below force_tol · m g and |net torque| below
+    /// force_tol · m g R (filled with the default when the rule is `force_balance`; absent
+    /// otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_tol: Option<f64>,
+    /// deposit: grains inserted together before each relaxation (1 = one grain at a time).
+    pub chunk: usize,
+}
+
+/// The equilibrium rule of a relaxation (see docs/equilibrium.md for how the default was
+/// chosen).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Equilibrium {
+    /// Every grain in force and torque balance against its own weight:
+    /// max_i |F_i|/(m_i g) < force_tol and max_i |T_i|/(m_i g R_i) < force_tol, with F_i, T_i
+    /// the total force and torque (contacts, walls, gravity). A grain spinning freely about a
+    /// contact normal, which exerts no force, is in equilibrium; a falling or bouncing one
+    /// is not.
+    ForceBalance,
+    /// The load-bearing grains in force and torque balance: every grain touches something,
+    /// and every grain with at least as many contacts as the dimension (walls included) has
+    /// |F|/(m g) and |T|/(m g R) below force_tol. Rattlers (fewer contacts: a grain rocking
+    /// or rolling without slip on one or two others, which this law never damps) are left
+    /// out, as jamming studies leave them out of force balance. The default.
+    #[default]
+    BackboneBalance,
+    /// Translational kinetic energy per grain below `ke_per_disk` (LAMMPS `compute ke`).
+    TranslationalKe,
+    /// Kinetic energy per grain, translational + rotational, below `ke_per_disk`: the rule of
+    /// every run made before 2026-12-18. A grain spinning without slip is never damped by
+    /// this law, so the rule can be out of reach.
+    MeanKe,
+}
+
+impl Equilibrium {
+    /// Whether the rule is a force balance (threshold `force_tol`, not `ke_per_disk`).
+    pub fn uses_force_tol(self) -> bool {
+        matches!(
+            self,
+            Equilibrium::ForceBalance | Equilibrium::BackboneBalance
+        )
+    }
+
+    /// The name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Equilibrium::ForceBalance => "force_balance",
+            Equilibrium::BackboneBalance => "backbone_balance",
+            Equilibrium::TranslationalKe => "translational_ke",
+            Equilibrium::MeanKe => "mean_ke",
+        }
+    }
+}
+
+impl std::fmt::Display for Equilibrium {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 impl Default for Protocol {
@@ -459,9 +522,15 @@ impl Default for Protocol {
             add_y: 0.0,
             add_diameter: 1.0,
             add_on_top: true,
+            equilibrium: Equilibrium::default(),
+            force_tol: None,
+            chunk: 1,
         }
     }
 }
+
+/// Default `protocol.force_tol` (see docs/equilibrium.md).
+pub const DEFAULT_FORCE_TOL: f64 = 3e-2;
 
 /// Optional outputs.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -473,12 +542,17 @@ pub struct Output {
     pub contacts: bool,
     /// Write snapshot.svg.
     pub snapshot: bool,
-    /// deposit: fill heights H [σ] at which `wall_contacts_h{H}.csv` is written (every
+    /// deposit: fill heights H \[σ\] at which `wall_contacts_h{H}.csv` is written (every
     /// grain–side-wall contact at the first settled record with pile top ≥ H).
     pub wall_contacts_at: Vec<f64>,
-    /// deposit: fill heights H [σ] at which `contacts_h{H}.csv` (every grain–grain contact)
+    /// deposit: fill heights H \[σ\] at which `contacts_h{H}.csv` (every grain–grain contact)
     /// is written.
     pub contacts_at: Vec<f64>,
+    /// deposit: write `anatomy.csv`, where each relaxation's steps go (fall, bounces, tail,
+    /// when each candidate equilibrium rule is met) and who holds the energy left at its end;
+    /// the trajectory is unchanged.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub anatomy: bool,
 }
 
 impl Default for Output {
@@ -489,6 +563,7 @@ impl Default for Output {
             snapshot: true,
             wall_contacts_at: vec![],
             contacts_at: vec![],
+            anatomy: false,
         }
     }
 }
@@ -497,7 +572,7 @@ impl Default for Output {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Safety {
-    /// Stop when the kinetic energy per disk exceeds this [Mgσ].
+    /// Stop when the kinetic energy per disk exceeds this \[Mgσ\].
     pub max_ke_per_disk: f64,
     /// Check for NaN, runaway energy and escaped disks every this many steps.
     pub check_every: u64,
@@ -593,6 +668,7 @@ impl Scene {
             }
         }
         if sets.is_empty() {
+            scene.resolve_defaults();
             scene.validate(origin, &[])?;
             return Ok(scene);
         }
@@ -603,15 +679,29 @@ impl Scene {
             let key = apply_set(&mut value, s)?;
             keys.push(key);
         }
-        let scene: Scene = value.try_into().map_err(|e: toml::de::Error| {
+        let mut scene: Scene = value.try_into().map_err(|e: toml::de::Error| {
             Error::input(
                 format!("--set {}", keys.join(",")),
                 e.message().trim().to_string(),
                 "check the key and value type (numbers, true/false, \"strings\")",
             )
         })?;
+        scene.resolve_defaults();
         scene.validate(origin, &keys)?;
         Ok(scene)
+    }
+
+    /// Writes defaults that depend on other keys into the scene, so that the resolved scene
+    /// (`scene.toml` of a run) states them: `protocol.force_tol` under `force_balance`,
+    /// absent under the energy rules.
+    pub fn resolve_defaults(&mut self) {
+        let p = &mut self.protocol;
+        p.force_tol = match p.equilibrium {
+            Equilibrium::ForceBalance | Equilibrium::BackboneBalance => {
+                Some(p.force_tol.unwrap_or(DEFAULT_FORCE_TOL))
+            }
+            _ => None,
+        };
     }
 
     /// Checks every value; the error location is `--set key` when the key was overridden.
@@ -796,6 +886,35 @@ impl Scene {
                 loc("protocol.insert_diameter"),
                 "inserted grains do not fit in the container",
                 format!("must be < {} = {}", c.size_key(), c.size()),
+            ));
+        }
+        if p.equilibrium.uses_force_tol()
+            && matches!(
+                p.kind,
+                ProtocolKind::Relax | ProtocolKind::Deposit | ProtocolKind::AddOne
+            )
+        {
+            let tol = p.force_tol.unwrap_or(DEFAULT_FORCE_TOL);
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(Error::input(
+                    loc("protocol.force_tol"),
+                    format!("force_tol = {tol} must be a finite number > 0"),
+                    format!("a fraction of each grain's weight, e.g. {DEFAULT_FORCE_TOL}"),
+                ));
+            }
+            if !self.effects.gravity {
+                return Err(Error::input(
+                    loc("protocol.equilibrium"),
+                    format!("equilibrium = \"{}\" measures each grain's net force against its weight, and this scene has no gravity", p.equilibrium),
+                    "use equilibrium = \"translational_ke\" or \"mean_ke\" with ke_per_disk, or turn gravity on",
+                ));
+            }
+        }
+        if p.chunk == 0 {
+            return Err(Error::input(
+                loc("protocol.chunk"),
+                "chunk must be >= 1",
+                "grains inserted together before each relaxation, e.g. 1 (one at a time) or 12",
             ));
         }
         nonneg(

@@ -182,6 +182,7 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
             force: false,
             threads: cfg.threads,
             quiet: true,
+            checkpoint: Default::default(),
         },
     )?;
     let _ = std::fs::remove_file(tmp.join("checkpoint.bin"));

@@ -1,4 +1,5 @@
-//! The 2D studies, built on the engine and its protocols:
+//! The studies of the paper's questions, 2D and 3D, built on the engine and its protocols
+//! (findings: docs/studies-2d.md, docs/studies-3d.md):
 //!
 //! - [`profiles`]: reading deposition outputs, binning by depth or height, n_c;
 //! - [`band`]: the fitted piecewise ⟨F_w⟩ against the measured wall friction, zone by zone;
@@ -15,6 +16,7 @@
 //! - [`threshold`]: the deposition's equilibrium threshold: cost against the change of the curve;
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
+pub mod anatomy;
 pub mod band;
 pub mod closing;
 pub mod ensemble3d;
