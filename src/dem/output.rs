@@ -200,6 +200,10 @@ pub struct RunTotals {
 }
 
 const MAGIC: &[u8; 7] = b"JNSDEM2";
+/// Marks the rolling/twisting history section after the run totals.
+const RESISTANCE_TAG: u64 = u64::from_le_bytes(*b"ROLLTWST");
+/// Marks the particle-steps counter (last).
+const PARTICLE_STEPS_TAG: u64 = u64::from_le_bytes(*b"PARTSTEP");
 
 struct Buf(Vec<u8>);
 impl Buf {
@@ -331,6 +335,27 @@ impl<D: WallGeometry> Checkpoint<D> {
             b.s(name);
             b.u64(*len);
         }
+        // tagged trailers: rolling/twisting histories (only with those terms), particle-steps
+        let vs = |b: &mut Buf, v: &[D::V]| {
+            b.u64(v.len() as u64);
+            v.iter()
+                .for_each(|h| h.as_ref().iter().for_each(|x| b.f64(*x)));
+        };
+        if !s.pair_roll.is_empty()
+            || !s.pair_twist.is_empty()
+            || s.wall_roll.iter().any(|h| !h.is_empty())
+            || s.wall_twist.iter().any(|h| !h.is_empty())
+        {
+            b.u64(RESISTANCE_TAG);
+            vs(&mut b, &s.pair_roll);
+            b.fs(&s.pair_twist);
+            vs(&mut b, &s.wall_roll[0]);
+            vs(&mut b, &s.wall_roll[1]);
+            b.fs(&s.wall_twist[0]);
+            b.fs(&s.wall_twist[1]);
+        }
+        b.u64(PARTICLE_STEPS_TAG);
+        b.u64(s.particle_steps);
         b.0
     }
 
@@ -416,8 +441,34 @@ impl<D: WallGeometry> Checkpoint<D> {
                 let name = r.s()?;
                 lengths.push((name, r.u64()?));
             }
-            if r.1 != bytes.len() {
+        }
+        let (mut pair_roll, mut pair_twist) = (vec![], vec![]);
+        let (mut wall_roll, mut wall_twist): ([Vec<D::V>; 2], [Vec<f64>; 2]) = Default::default();
+        let mut particle_steps = None;
+        // tagged trailers, each at most once, in this order
+        let mut last_tag = 0;
+        while r.1 != bytes.len() {
+            let tag = r.u64()?;
+            let order = match tag {
+                RESISTANCE_TAG => 1,
+                PARTICLE_STEPS_TAG => 2,
+                _ => 0,
+            };
+            if order <= last_tag {
                 return Err(corrupt("corrupt (trailing bytes)"));
+            }
+            last_tag = order;
+            if tag == RESISTANCE_TAG {
+                let vs = |r: &mut Rd| -> Result<Vec<D::V>> {
+                    let n = r.len()?;
+                    (0..n).map(|_| r.v::<D>()).collect()
+                };
+                pair_roll = vs(&mut r)?;
+                pair_twist = r.fs()?;
+                wall_roll = [vs(&mut r)?, vs(&mut r)?];
+                wall_twist = [r.fs()?, r.fs()?];
+            } else {
+                particle_steps = Some(r.u64()?);
             }
         }
         let [rows, wall_rows, readings] = rows;
@@ -430,8 +481,11 @@ impl<D: WallGeometry> Checkpoint<D> {
         let mut hi = hist.into_iter();
         let (side_history, floor_history) =
             (hi.next().unwrap_or_default(), hi.next().unwrap_or_default());
+        // checkpoints from before the counter: the old estimate, steps × final N
+        let particle_steps = particle_steps.unwrap_or(step * x.len() as u64);
         let state = Snapshot {
             step,
+            particle_steps,
             x,
             y,
             z,
@@ -447,6 +501,10 @@ impl<D: WallGeometry> Checkpoint<D> {
             pair_history,
             side_history,
             floor_history,
+            pair_roll,
+            pair_twist,
+            wall_roll,
+            wall_twist,
         };
         state.validate()?;
         Ok(Checkpoint {
@@ -534,8 +592,9 @@ mod tests {
         assert_eq!(back, ck);
         // a checkpoint from before the lengths trailer (a count; per file a length-prefixed
         // name and a length) reads with no lengths
+        // (and before the particle-steps trailer, a tag and a count, the last 16 bytes)
         let lens_bytes = 8 + (8 + 11 + 8) + (8 + 12 + 8);
-        let no_lens = &bytes[..bytes.len() - lens_bytes];
+        let no_lens = &bytes[..bytes.len() - 16 - lens_bytes];
         let back_nl = Checkpoint::<crate::dem::dim::Two>::from_bytes(no_lens).unwrap();
         assert!(back_nl.lengths.is_empty());
         assert_eq!(back_nl.totals, ck.totals);

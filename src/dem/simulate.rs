@@ -324,7 +324,7 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             } else {
                 format!("{wall:.2} s")
             },
-            eng.step as f64 * eng.n() as f64 / wall.max(1e-9) / 1e6,
+            eng.particle_steps as f64 / wall.max(1e-9) / 1e6,
             match (used, opts.threads) {
                 (1, 1) => "1 thread".to_string(),
                 (1, r) => format!(
@@ -885,7 +885,7 @@ fn summary_json<D: WallGeometry>(
             "observe": t.observe,
             "total": wall,
         },
-        "particle_steps_per_second": if wall > 0.0 { steps_total as f64 * eng.n() as f64 / wall } else { 0.0 },
+        "particle_steps_per_second": if wall > 0.0 { eng.particle_steps as f64 / wall } else { 0.0 },
     });
     // the walls as they are: two side walls of a slot (disks), one cylinder wall (spheres)
     if let Some(m) = v.as_object_mut() {

@@ -239,6 +239,12 @@ impl DepositDeck {
                 if self.geometry.dimension() == 3 { 3 } else { 2 },
                 self.force_tol
             ),
+            Equilibrium::BackboneAndNewAtRest => format!(
+                "every grain touches something, every grain with >= {} contacts and every new grain has |F|/(m g) and |T|/(m g R) < {:e}, and every new grain |v|/sqrt(g d) < {:e}",
+                if self.geometry.dimension() == 3 { 3 } else { 2 },
+                self.force_tol,
+                self.force_tol
+            ),
         }
     }
 
@@ -283,10 +289,19 @@ impl DepositDeck {
                 fmt_num(size)
             ));
         }
-        l(&format!(
-            "# law: gran/hooke/history {law_p} (grain-grain), {law_w} (walls); dt = {}",
-            fmt_num(self.dt)
-        ));
+        if self.law.granular() {
+            l(&format!(
+                "# law: {} (grain-grain); walls: the same with mu_wall = {}; dt = {}",
+                self.law.pair_lines().replace('\n', "; "),
+                self.law.mu_wall,
+                fmt_num(self.dt)
+            ));
+        } else {
+            l(&format!(
+                "# law: gran/hooke/history {law_p} (grain-grain), {law_w} (walls); dt = {}",
+                fmt_num(self.dt)
+            ));
+        }
         l(&format!(
             "# protocol: insert {grains}{} at the engine's insertion positions, bottom {} above the pile top (max centre + {}), speed {} down; run until {} (checked every {} steps, at most {}){}",
             if self.chunk > 1 {
@@ -355,8 +370,7 @@ impl DepositDeck {
             ));
         }
         l("create_box 1 box");
-        l(&format!("pair_style gran/hooke/history {law_p}"));
-        l("pair_coeff * *");
+        l(&self.law.pair_lines());
         l(&format!("neighbor {} bin", fmt_num(self.skin)));
         l("neigh_modify delay 0 every 1 check yes");
         l(&format!("timestep {}", fmt_num(self.dt)));
@@ -366,13 +380,11 @@ impl DepositDeck {
                 "fix grav all gravity {} vector 0 0 -1",
                 fmt_num(self.gravity)
             ));
-            l(&format!(
-                "fix side all wall/gran hooke/history {law_w} zcylinder {} contacts",
-                fmt_num(0.5 * size)
+            l(&self.law.wall_fix(
+                "side",
+                &format!("zcylinder {} contacts", fmt_num(0.5 * size)),
             ));
-            l(&format!(
-                "fix floor all wall/gran hooke/history {law_w} zplane 0.0 NULL contacts"
-            ));
+            l(&self.law.wall_fix("floor", "zplane 0.0 NULL contacts"));
             if self.column_decomposition {
                 l(&format!(
                     "fix bal all balance {} 1.0 shift z 20 1.0",
@@ -387,13 +399,10 @@ impl DepositDeck {
                 "fix grav all gravity {} vector 0 -1 0",
                 fmt_num(self.gravity)
             ));
-            l(&format!(
-                "fix side all wall/gran hooke/history {law_w} xplane 0.0 {} contacts",
-                fmt_num(size)
-            ));
-            l(&format!(
-                "fix floor all wall/gran hooke/history {law_w} yplane 0.0 NULL contacts"
-            ));
+            l(&self
+                .law
+                .wall_fix("side", &format!("xplane 0.0 {} contacts", fmt_num(size))));
+            l(&self.law.wall_fix("floor", "yplane 0.0 NULL contacts"));
             l("fix 2d all enforce2d");
             l("compute base all reduce sum f_floor[3]");
             l("compute wallz all reduce sum f_side[3]");
@@ -446,6 +455,35 @@ impl DepositDeck {
                 l("compute trmax all reduce max v_tr");
                 l("compute nfree all reduce sum v_free");
                 l("variable imb equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax+1e30*(c_nfree>0)");
+                ("v_imb", self.force_tol)
+            }
+            Equilibrium::BackboneAndNewAtRest => {
+                // backbone_balance, with the grains of the present insertion (id > v_nb, the
+                // count before it) held to balance whatever their contacts and to rest
+                // (|v|/sqrt(g d) below the same tolerance)
+                let g = fmt_num(self.gravity);
+                let dim = if three { 3 } else { 2 };
+                l("variable nb equal 0");
+                l("compute tq all property/atom tqx tqy tqz radius");
+                l("compute cn all contact/atom");
+                l("variable nc atom c_cn+f_side[1]+f_floor[1]");
+                l("variable new atom id>v_nb");
+                l(&format!(
+                    "variable fr atom ((v_nc>={dim})||v_new)*sqrt(fx*fx+fy*fy+fz*fz)/(mass*{g})"
+                ));
+                l(&format!(
+                    "variable tr atom ((v_nc>={dim})||v_new)*sqrt(c_tq[1]*c_tq[1]+c_tq[2]*c_tq[2]+c_tq[3]*c_tq[3])/(mass*{g}*c_tq[4])"
+                ));
+                l(&format!(
+                    "variable vr atom v_new*sqrt(vx*vx+vy*vy+vz*vz)/sqrt({g}*2*c_tq[4])"
+                ));
+                l("variable free atom v_nc<1");
+                l("compute frmax all reduce max v_fr");
+                l("compute trmax all reduce max v_tr");
+                l("compute vrmax all reduce max v_vr");
+                l("compute nfree all reduce sum v_free");
+                l("variable imb1 equal (c_frmax>c_trmax)*c_frmax+(c_frmax<=c_trmax)*c_trmax");
+                l("variable imb equal (v_imb1>c_vrmax)*v_imb1+(v_imb1<=c_vrmax)*c_vrmax+1e30*(c_nfree>0)");
                 ("v_imb", self.force_tol)
             }
         };
@@ -501,6 +539,11 @@ impl DepositDeck {
             }
         };
         let chunks = n.div_ceil(self.chunk.max(1));
+        let mark_new = |l: &mut dyn FnMut(&str)| {
+            if self.rule == Equilibrium::BackboneAndNewAtRest {
+                l("  variable nb equal $(count(all))");
+            }
+        };
         if self.chunk <= 1 {
             l("label loop");
             l(&format!("variable i loop {n}"));
@@ -509,6 +552,7 @@ impl DepositDeck {
                 fmt_num(self.r_max),
                 fmt_num(self.drop_height)
             ));
+            mark_new(&mut l);
             create(&mut l);
         } else {
             // per chunk: the base (pile top + drop height) once, then each grain at its
@@ -525,6 +569,7 @@ impl DepositDeck {
                 fmt_num(self.r_max),
                 fmt_num(self.drop_height)
             ));
+            mark_new(&mut l);
             l("  variable j loop ${ks}");
             l("  label grain");
             l("  variable h equal $(v_base+v_os:%.17g)");
