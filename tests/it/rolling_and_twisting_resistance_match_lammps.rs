@@ -23,11 +23,7 @@
 //! the distance its kinetic energy pays for against the rolling torque R μ_r F_n.
 
 // both shims load tests/it/common.rs (the gate); this file needs common's CLI helpers too
-#![allow(clippy::duplicate_mod)]
-mod common;
-#[path = "common3d/mod.rs"]
-mod common3d;
-use common3d::*;
+use crate::common3d::*;
 
 const CYL: &str = "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 3.0\n\
     [effects]\nrolling = true\ntwisting = true\n\
