@@ -75,6 +75,53 @@ fn bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
     pb
 }
 
+/// The progress of a deposition, counted towards what ends it: the pile top against
+/// `target_height` (in hundredths of σ) when the run has one, else the insertions against
+/// `n_insert`.
+struct DepositBar {
+    pb: ProgressBar,
+    target: f64,
+}
+
+impl DepositBar {
+    fn new(quiet: bool, target: f64, n_insert: usize) -> DepositBar {
+        if target <= 0.0 {
+            return DepositBar {
+                pb: bar(n_insert as u64, quiet, "deposit"),
+                target,
+            };
+        }
+        let pb = if quiet {
+            ProgressBar::hidden()
+        } else {
+            let pb = ProgressBar::new((target * 100.0).round() as u64);
+            pb.set_style(
+                ProgressStyle::with_template(
+                    "deposit [{elapsed_precise}] {bar:40} {msg} (eta {eta}, the cost per grain grows with the pile)",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            log_lines(&pb, "deposit");
+            pb
+        };
+        DepositBar { pb, target }
+    }
+
+    fn set(&self, grains: usize, height: f64) {
+        if self.target <= 0.0 {
+            self.pb.set_position(grains as u64);
+            return;
+        }
+        let len = self.pb.length().unwrap_or(0);
+        self.pb
+            .set_position(((height * 100.0).round().max(0.0) as u64).min(len));
+        self.pb.set_message(format!(
+            "pile top {height:.2}σ of {}σ, {grains} grains",
+            self.target
+        ));
+    }
+}
+
 /// Seconds between progress lines when stderr is a log file, not a terminal (environment
 /// variable `JANSSEN_LOG_EVERY` overrides it).
 pub const LOG_EVERY_SECONDS: u64 = 10;
@@ -105,12 +152,17 @@ fn log_lines(pb: &ProgressBar, what: &str) {
             }
             if last.elapsed().as_secs() >= every {
                 last = Instant::now();
-                eprintln!(
-                    "{what}: {}/{} after {:.0} s",
-                    pb.position(),
-                    pb.length().unwrap_or(0),
-                    t0.elapsed().as_secs_f64()
-                );
+                let msg = pb.message();
+                if msg.is_empty() {
+                    eprintln!(
+                        "{what}: {}/{} after {:.0} s",
+                        pb.position(),
+                        pb.length().unwrap_or(0),
+                        t0.elapsed().as_secs_f64()
+                    );
+                } else {
+                    eprintln!("{what}: {msg} after {:.0} s", t0.elapsed().as_secs_f64());
+                }
             }
         }
     });
@@ -688,8 +740,8 @@ fn deposit_protocol<D: WallGeometry>(
     } else {
         0.0
     };
-    let pb = bar(dp.n_insert as u64, quiet, "deposit");
-    pb.set_position(start as u64);
+    let pb = DepositBar::new(quiet, dp.target_height, dp.n_insert);
+    pb.set(start, if start > 0 { eng.top() } else { 0.0 });
     let mut heads: Vec<(&'static str, String)> = vec![
         ("deposit.csv", format!("{header}{}\n", deposit::CSV_COLUMNS)),
         ("readings.csv", snapshots::readings_csv(scene, &[])),
@@ -794,10 +846,10 @@ fn deposit_protocol<D: WallGeometry>(
             .write(&ck_path)?;
             since = (0, Instant::now());
         }
-        pb.set_position(rec.n as u64);
+        pb.set(rec.n, rec.height);
         Ok(())
     })?;
-    pb.finish_and_clear();
+    pb.pb.finish_and_clear();
     st.insertions = done;
     if scene.output.wall_stream {
         let w = wall_stream::Window::ALL;

@@ -59,7 +59,12 @@ fn fmt_value(v: f64) -> String {
     }
 }
 
+/// A swept value as a TOML literal: whole numbers as integers (which an integer key such as
+/// `protocol.chunk` needs, and a float key reads as the same float), the rest as floats.
 fn toml_float(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 9.0e15 {
+        return format!("{}", v as i64);
+    }
     let s = format!("{v}");
     if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
         s
@@ -564,4 +569,33 @@ pub fn write_summaries(out: &Path) -> Result<()> {
     write_atomic(out.join("summary.csv"), csv.as_bytes())?;
     write_atomic(out.join("curves.csv"), curves.as_bytes())?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::Scene;
+
+    #[test]
+    fn swept_whole_numbers_set_integer_and_float_keys_alike() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/scenes/deposit3d.toml"
+        ))
+        .unwrap();
+        let params = parse_params(&[
+            "protocol.chunk=12".to_string(),
+            "container.diameter=8".to_string(),
+            "integrator.dt=2e-4".to_string(),
+        ])
+        .unwrap();
+        let run = &plan(&params, 1)[0];
+        let s = Scene::parse(&text, "deposit3d.toml", &run.overrides()).unwrap();
+        assert_eq!(s.protocol.chunk, 12);
+        assert_eq!(s.container.size(), 8.0);
+        assert_eq!(s.integrator.dt, 2e-4);
+        // a fractional value for an integer key is still refused
+        let bad = plan(&parse_params(&["protocol.chunk=1.5".to_string()]).unwrap(), 1);
+        assert!(Scene::parse(&text, "deposit3d.toml", &bad[0].overrides()).is_err());
+    }
 }

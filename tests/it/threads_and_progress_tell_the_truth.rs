@@ -78,7 +78,6 @@ fn a_run_logging_to_a_file_prints_progress_lines() {
 }
 
 #[test]
-#[ignore = "written before the checkpoint policy (checkpoints every 30 s by default): waits for a checkpoint that comes too late; rerun with --checkpoint-every 1"]
 fn a_resumed_run_says_so_and_separates_its_time() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("cut");
@@ -91,6 +90,9 @@ fn a_resumed_run_says_so_and_separates_its_time() {
             "1",
             "--set",
             "protocol.n_insert=30",
+            // a checkpoint after every relaxation (the default is every 30 s)
+            "--checkpoint-every",
+            "1",
             "--out",
         ]);
         c.arg(&out);
@@ -118,9 +120,10 @@ fn a_resumed_run_says_so_and_separates_its_time() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    if !out.join("checkpoint.bin").exists() {
-        return; // finished before the kill: nothing to resume on this machine
-    }
+    assert!(
+        out.join("checkpoint.bin").exists(),
+        "the run finished before it was killed: nothing to resume"
+    );
     // without --resume the checkpoint is kept and the folder refused
     let r = args(false).output().unwrap();
     assert_eq!(r.status.code(), Some(2));
