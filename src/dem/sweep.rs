@@ -595,7 +595,10 @@ mod tests {
         assert_eq!(s.container.size(), 8.0);
         assert_eq!(s.integrator.dt, 2e-4);
         // a fractional value for an integer key is still refused
-        let bad = plan(&parse_params(&["protocol.chunk=1.5".to_string()]).unwrap(), 1);
+        let bad = plan(
+            &parse_params(&["protocol.chunk=1.5".to_string()]).unwrap(),
+            1,
+        );
         assert!(Scene::parse(&text, "deposit3d.toml", &bad[0].overrides()).is_err());
     }
 }

@@ -31,12 +31,14 @@ fn large_dt_is_refused_with_the_limit() {
 
 #[test]
 fn escaped_disks_stop_the_run_and_keep_the_last_good_state() {
+    // two disks overlapping by 9 % (deeper overlaps are refused as input) with a stiff
+    // spring: the stored energy ½ k δ² ≈ 8·10⁴ Mgσ blows them apart at the first check
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("bad.toml");
     std::fs::write(
         &scene,
         "name = \"bad\"\n[container]\nwidth = 3.0\n[material]\nkn = 2e7\n[integrator]\ndt = 1e-5\n[safety]\ncheck_every = 100\n\
-         [[particles]]\nx = 1.5\ny = 0.5\n[[particles]]\nx = 1.5\ny = 0.52\n[protocol]\nkind = \"run\"\nsteps = 100000\n",
+         [[particles]]\nx = 1.5\ny = 0.5\n[[particles]]\nx = 1.5\ny = 1.41\n[protocol]\nkind = \"run\"\nsteps = 100000\n",
     )
     .unwrap();
     let out = dir.path().join("out");

@@ -181,16 +181,19 @@ fn a_new_grain_sliding_down_the_wall_is_not_in_equilibrium() {
     // touching the cylinder wall (overlap 1e-6σ: normal force 0.2 m g, friction at most
     // 0.04 m g) far above the floor: it falls almost freely along the wall. One contact, so
     // backbone_balance leaves it out and holds; the rules that hold the new grain to balance
-    // see |F|/(m g) = 1 - μ 0.2 = 0.96.
+    // see it out of balance.
     let r_in = 2.0 - 0.5 + 1e-6;
     let y: f64 = -0.2;
     let x = (r_in * r_in - y * y).sqrt();
     let (mut e, _) = sphere_at(x, 5.0, -0.5, 0.0, "");
     e.setup();
     assert_eq!(backbone_imbalance(&e), Some((0.0, 0.0)), "no backbone yet");
+    // at the first force evaluation no shear has built up: gravity and the wall's normal
+    // force 0.2 m g, |F|/(m g) = √(1 + 0.2²) ≈ 1.02; with full friction it would be
+    // √(0.96² + 0.2²) ≈ 0.98: far from balance either way
     let m = backbone_and_new_imbalance(&e, 0, false).unwrap();
     assert!(
-        (m - 0.96).abs() < 1e-3,
+        (0.97..1.03).contains(&m),
         "|F|/(m g) of the sliding grain: {m}"
     );
     // as an old grain (new_from past it) it is a rattler and left out

@@ -63,7 +63,10 @@ fn quick_from_an_empty_folder_outside_the_checkout() {
         "{md}"
     );
     let svg = std::fs::read_to_string(figs.join("accuracy-dem.svg")).unwrap();
-    assert!(svg.contains("timings"), "the timing figure says so");
+    assert!(
+        svg.contains("timing on this machine"),
+        "the timing figure says so"
+    );
 }
 
 #[test]

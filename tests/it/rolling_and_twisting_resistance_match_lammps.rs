@@ -22,7 +22,7 @@
 //! floor rolls on for ever under the paper's law, and stops under rolling resistance, within
 //! the distance its kinetic energy pays for against the rolling torque R μ_r F_n.
 
-// both shims load tests/it/common.rs (the gate); this file needs common's CLI helpers too
+use crate::common::{self, lmp_or_skip};
 use crate::common3d::*;
 
 const CYL: &str = "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 3.0\n\
