@@ -209,7 +209,8 @@ fn jobs() -> Vec<Job> {
             files: &["dem-pile/snapshot.svg"],
             panel: "—",
             what: "DEM: a relaxed frictional pile (a short simulation, under a second)",
-            make: Make::Command("simulate models/scenes/pile.toml --out {out}/dem-pile"),
+            // a rebuild replaces the previous run (a figure folder is a product, not a record)
+            make: Make::Command("simulate models/scenes/pile.toml --out {out}/dem-pile --force"),
             quick: None,
             needs: Some("models/scenes/pile.toml"),
             timing: false,

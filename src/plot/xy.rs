@@ -103,6 +103,11 @@ pub enum Corner {
     LowerLeft,
     /// Upper left.
     UpperLeft,
+    /// Middle of the left edge (chosen by `Best` only when it covers fewer data than every
+    /// corner).
+    MiddleLeft,
+    /// Middle of the right edge.
+    MiddleRight,
 }
 
 impl Corner {
@@ -112,6 +117,8 @@ impl Corner {
             Corner::LowerRight => SeriesLabelPosition::LowerRight,
             Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
             Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::MiddleLeft => SeriesLabelPosition::MiddleLeft,
+            Corner::MiddleRight => SeriesLabelPosition::MiddleRight,
         }
     }
 }
@@ -427,7 +434,7 @@ impl XyPlot {
 
 /// The corner where a legend box of `size` (pixels) inside the plot area covers the fewest
 /// `marks` (pixel positions of drawn data); ties go to upper right, upper left, lower right,
-/// lower left.
+/// lower left, then the middles of the right and left edges.
 fn best_corner(
     marks: &[(i32, i32)],
     area: (std::ops::Range<i32>, std::ops::Range<i32>),
@@ -440,6 +447,16 @@ fn best_corner(
         (Corner::UpperLeft, px.start + m, py.start + m),
         (Corner::LowerRight, px.end - m - w, py.end - m - h),
         (Corner::LowerLeft, px.start + m, py.end - m - h),
+        (
+            Corner::MiddleRight,
+            px.end - m - w,
+            (py.start + py.end - h) / 2,
+        ),
+        (
+            Corner::MiddleLeft,
+            px.start + m,
+            (py.start + py.end - h) / 2,
+        ),
     ];
     let covered = |&(_, x0, y0): &(Corner, i32, i32)| {
         marks
@@ -566,6 +583,10 @@ mod tests {
         // data along the top and down the right edge: the lower left is the only free corner
         let mut edge: Vec<(i32, i32)> = (0..=40).map(|k| (100 + 10 * k, 70)).collect();
         edge.extend((0..=30).map(|k| (470, 50 + 10 * k)));
-        assert_eq!(best_corner(&edge, area, size), Corner::LowerLeft);
+        assert_eq!(best_corner(&edge, area.clone(), size), Corner::LowerLeft);
+        // curves through all four corners (an X): the middle of an edge is free
+        let mut x: Vec<(i32, i32)> = (0..=40).map(|k| (100 + 10 * k, 50 + 7 * k + 10)).collect();
+        x.extend((0..=40).map(|k| (100 + 10 * k, 340 - 7 * k)));
+        assert_eq!(best_corner(&x, area, size), Corner::MiddleRight);
     }
 }

@@ -67,6 +67,18 @@ fn quick_from_an_empty_folder_outside_the_checkout() {
         svg.contains("timing on this machine"),
         "the timing figure says so"
     );
+    // again into the same folder (as the README's main job does on the shipped figures/):
+    // the pile run it holds is replaced, not refused
+    let o = Command::new(env!("CARGO_BIN_EXE_janssen"))
+        .args(["figures", "--quick", "--out", "figs"])
+        .current_dir(cwd.path())
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "second run: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 #[test]
