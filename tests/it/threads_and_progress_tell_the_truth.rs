@@ -146,3 +146,32 @@ fn a_resumed_run_says_so_and_separates_its_time() {
         "this process {this} s, total {total} s"
     );
 }
+
+#[test]
+fn a_deposition_counts_its_progress_towards_the_target_height() {
+    // the run ends at its target height long before n_insert (30): the progress says how far
+    // the pile top is, not how many of n_insert are in
+    let dir = tempfile::tempdir().unwrap();
+    let r = Command::new(env!("CARGO_BIN_EXE_janssen"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("JANSSEN_LOG_EVERY", "1")
+        .args([
+            "simulate",
+            "models/scenes/deposit-small.toml",
+            "--threads",
+            "1",
+            "--set",
+            "protocol.target_height=6",
+            "--out",
+        ])
+        .arg(dir.path().join("d"))
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let err = String::from_utf8_lossy(&r.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("deposit: ")).collect();
+    assert!(!lines.is_empty(), "no progress line in: {err}");
+    for l in lines {
+        assert!(l.contains("σ of 6σ") && !l.contains("/30"), "{l}");
+    }
+}
