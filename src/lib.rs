@@ -6,10 +6,8 @@
 //! - [`fit`]: readings, least-squares fits with argmin, uncertainties, model comparison;
 //! - [`dem`]: the 2D disk DEM engine (LAMMPS `gran/hooke/history` law) and its protocols;
 //! - [`lammps`]: input decks out, logs and dumps in;
-//! - [`plot`]: SVG figures;
-//! - [`cli`]: the `janssen` subcommands.
+//! - [`plot`]: SVG figures.
 
-pub mod cli;
 pub mod continuum;
 pub mod dem;
 pub mod error;

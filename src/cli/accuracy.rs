@@ -1,6 +1,6 @@
 //! `janssen accuracy continuum|dem`: work–precision reports.
 
-use crate::error::Result;
+use janssen::error::Result;
 
 /// Arguments of `janssen accuracy`.
 #[derive(Debug, clap::Args)]

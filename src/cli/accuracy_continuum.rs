@@ -2,10 +2,10 @@
 //! `--from` redraws a table written earlier instead of timing the solvers again.
 
 use crate::cli::util::{parse_range, Text};
-use crate::continuum::accuracy::{default_settings, read_table, report, Entry};
-use crate::continuum::{load_and_build, ModelSpec};
-use crate::error::{Error, Result};
-use crate::io::output::{check_distinct, write_all, Output};
+use janssen::continuum::accuracy::{default_settings, read_table, report, Entry};
+use janssen::continuum::{load_and_build, ModelSpec};
+use janssen::error::{Error, Result};
+use janssen::io::output::{check_distinct, write_all, Output};
 use std::path::PathBuf;
 
 /// Arguments of `janssen accuracy continuum`.
@@ -105,7 +105,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         items.push((o, Ok(csv.into_bytes())));
     }
     if let Some(o) = &svg {
-        let p = crate::plot::continuum::work_precision(&entries, args.diameter, &source);
+        let p = janssen::plot::continuum::work_precision(&entries, args.diameter, &source);
         items.push((o, p.render().map(String::into_bytes)));
     }
     for w in write_all(items)? {

@@ -5,11 +5,11 @@
 //! run that wrote it.
 
 use crate::cli::util::Text;
-use crate::dem::accuracy::{dt_study, threshold_study, Row};
-use crate::error::{Error, Result};
-use crate::io::csv::{self, Layout};
-use crate::io::output::{check_distinct, write_all, Output};
 use indicatif::ProgressBar;
+use janssen::dem::accuracy::{dt_study, threshold_study, Row};
+use janssen::error::{Error, Result};
+use janssen::io::csv::{self, Layout};
+use janssen::io::output::{check_distinct, write_all, Output};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `janssen accuracy dem`.
@@ -113,7 +113,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     if let Some(o) = &svg {
         items.push((
             o,
-            crate::plot::dem::accuracy_svg(&rows, &source).map(String::into_bytes),
+            janssen::plot::dem::accuracy_svg(&rows, &source).map(String::into_bytes),
         ));
     }
     for w in write_all(items)? {

@@ -6,17 +6,17 @@
 //! `janssen fit --replicates` mode ([`run_fit_replicates`]).
 
 use crate::cli::util::parse_assignment;
-use crate::continuum::{Geometry, Params};
-use crate::error::{Error, Result};
-use crate::fit::ensemble::Bins;
-use crate::fit::ensemble_job::{self, EnsembleFitSpec, Split};
-use crate::fit::fitter::FitConfig;
-use crate::fit::models::LawKind;
-use crate::fit::nc;
-use crate::fit::readings::Readings;
-use crate::fit::replicates::{self, ReplicateSettings};
-use crate::fit::twin::{self, TwinSpec};
-use crate::io::write_atomic;
+use janssen::continuum::{Geometry, Params};
+use janssen::error::{Error, Result};
+use janssen::fit::ensemble::Bins;
+use janssen::fit::ensemble_job::{self, EnsembleFitSpec, Split};
+use janssen::fit::fitter::FitConfig;
+use janssen::fit::models::LawKind;
+use janssen::fit::nc;
+use janssen::fit::readings::Readings;
+use janssen::fit::replicates::{self, ReplicateSettings};
+use janssen::fit::twin::{self, TwinSpec};
+use janssen::io::write_atomic;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `janssen ensemble`.
@@ -506,8 +506,8 @@ fn run_nc(a: NcArgs) -> Result<()> {
 }
 
 fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
-    let heights = crate::ranges::parse_list(&a.heights, "--heights", false)?;
-    let o = crate::dem::studies::network3d::write_network(
+    let heights = janssen::ranges::parse_list(&a.heights, "--heights", false)?;
+    let o = janssen::dem::studies::network3d::write_network(
         &a.dir,
         a.diameter,
         &heights,
@@ -547,7 +547,7 @@ pub fn run_fit_replicates(
     };
     let f = replicates::fit_replicates(law, &readings.series, cfg, &rs)?;
     if !quiet {
-        print!("{}", crate::fit::report::data_header(readings));
+        print!("{}", janssen::fit::report::data_header(readings));
     }
     print!("{}", replicates::report(&f));
     if let Some(p) = out {
@@ -565,8 +565,8 @@ fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
             println!("{t}");
         }
     };
-    use crate::dem::studies::mechanism;
-    let heights = crate::ranges::parse_list(&a.heights, "--heights", false)?;
+    use janssen::dem::studies::mechanism;
+    let heights = janssen::ranges::parse_list(&a.heights, "--heights", false)?;
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
     let fw = mechanism::fw_profile(&a.dir, &heights, a.mu)?;
     write_atomic(a.out.join("fw_profile.csv"), fw.as_bytes())?;
@@ -586,8 +586,8 @@ fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
     let nc = mechanism::nc_points(&a.dir, hmax)?;
     write_atomic(a.out.join("nc.csv"), nc.as_bytes())?;
     if let Some(f) = &a.fits {
-        let params = crate::dem::studies::ensemble3d::fitted_params(f)?;
-        let t = crate::dem::studies::band::fw_zones(&a.dir, &heights, &params, a.mu)?;
+        let params = janssen::dem::studies::ensemble3d::fitted_params(f)?;
+        let t = janssen::dem::studies::band::fw_zones(&a.dir, &heights, &params, a.mu)?;
         write_atomic(a.out.join("fw_band.csv"), t.as_bytes())?;
         say(format!("wrote {}", a.out.join("fw_band.csv").display()));
         print!("{t}");
@@ -613,7 +613,7 @@ fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
 }
 
 fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
-    let inputs = crate::dem::studies::ensemble3d::Inputs {
+    let inputs = janssen::dem::studies::ensemble3d::Inputs {
         dir: a.dir,
         lammps: a.lammps,
         fw: a.fw,
@@ -621,7 +621,7 @@ fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
         friction: a.friction,
         threshold: a.threshold,
     };
-    let fit = crate::dem::studies::ensemble3d::figures(&inputs, &a.out)?;
+    let fit = janssen::dem::studies::ensemble3d::figures(&inputs, &a.out)?;
     match fit {
         Some((c, s, se, n)) => println!(
             "ln(excess) vs ln D over {n} diameters: slope {s:.3} ± {se:.3} (c = {c:.4}); -1 is {} two standard errors",
@@ -654,14 +654,14 @@ fn write_tables(
 }
 
 fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
-    use crate::dem::studies::threshold;
+    use janssen::dem::studies::threshold;
     let bins = a.bins.bins()?;
     let tables = threshold::tables(&threshold::load(&a.dir, &bins)?);
     write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
 }
 
 fn run_friction(a: ThresholdArgs, quiet: bool) -> Result<()> {
-    use crate::dem::studies::friction;
+    use janssen::dem::studies::friction;
     let bins = a.bins.bins()?;
     let tables = friction::tables(&friction::load(&a.dir, &bins)?);
     write_tables(&a, ["summary.csv", "summary_bins.csv"], tables, quiet)

@@ -11,8 +11,8 @@
 //! says FAILED; the index stays a well-formed table.
 
 use crate::cli::util::Text;
-use crate::error::{Error, Result};
-use crate::io::output::check_dir_path;
+use janssen::error::{Error, Result};
+use janssen::io::output::check_dir_path;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -401,7 +401,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                 h_max,
                 file,
             } => {
-                let r = crate::plot::continuum::ratio_curves(
+                let r = janssen::plot::continuum::ratio_curves(
                     &root.join(model),
                     diameters,
                     *h_max,
@@ -418,7 +418,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                 diameters,
                 file,
             } => {
-                let r = crate::plot::continuum::characteristic_heights(
+                let r = janssen::plot::continuum::characteristic_heights(
                     &root.join(model),
                     diameters,
                     &out.join(file),
@@ -462,7 +462,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     };
     if data.exists() {
         let t = Instant::now();
-        match crate::plot::studies::study_figures(&data, &out) {
+        match janssen::plot::studies::study_figures(&data, &out) {
             Ok(files) => {
                 let list = files
                     .iter()
@@ -491,7 +491,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     let _ = std::fs::remove_dir_all(&fresh);
     // The 3D mechanism panels: drawn from the shipped snapshots and tables (never simulated);
     // a missing input is a skipped row.
-    for m in crate::plot::mechanism3d::mechanism_figures(&root, &out) {
+    for m in janssen::plot::mechanism3d::mechanism_figures(&root, &out) {
         record(
             format!("`{}`", m.file),
             m.panel,
@@ -518,7 +518,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             r[0], r[1], r[2], r[3], r[4]
         ));
     }
-    crate::io::write_atomic(out.join("README.md"), md.as_bytes())?;
+    janssen::io::write_atomic(out.join("README.md"), md.as_bytes())?;
     text.result(&format!(
         "figures: {} jobs, {} failed, in {:.1} s; index in {}/README.md\n",
         rows.len(),

@@ -1,18 +1,18 @@
 //! `janssen fit`: fit a law (or, with `--compare`, all four) to readings files; print the
 //! tables, and write the JSON report (`--out`), the figure (`--svg`) and the fitted curves
-//! (`--curve`). The fit itself is [`crate::fit::job::FitJob`].
+//! (`--curve`). The fit itself is [`janssen::fit::job::FitJob`].
 
 use crate::cli::util::{
     grain_from, need_grain, parse_assignment, parse_geometry, parse_range, Text,
 };
-use crate::continuum::ModelFile;
-use crate::error::{Error, Result};
-use crate::fit::job::FitJob;
-use crate::fit::loss::{Loss, LossKind};
-use crate::fit::problem::{Choices, Weights};
-use crate::fit::report;
-use crate::fit::solvers::SolverSettings;
-use crate::io::output::{check_distinct, write_all, Output};
+use janssen::continuum::ModelFile;
+use janssen::error::{Error, Result};
+use janssen::fit::job::FitJob;
+use janssen::fit::loss::{Loss, LossKind};
+use janssen::fit::problem::{Choices, Weights};
+use janssen::fit::report;
+use janssen::fit::solvers::SolverSettings;
+use janssen::io::output::{check_distinct, write_all, Output};
 use std::path::PathBuf;
 use std::time::Instant;
 

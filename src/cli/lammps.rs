@@ -2,10 +2,10 @@
 //! (`ingest`) into the fit toolkit's readings format and wall-force profiles.
 
 use crate::cli::util::{parse_range, Text};
-use crate::error::{Error, Result};
-use crate::io::output::{check_dir_path, check_distinct, write_all, Output};
-use crate::lammps::deck3d::Deck3d;
-use crate::lammps::ingest;
+use janssen::error::{Error, Result};
+use janssen::io::output::{check_dir_path, check_distinct, write_all, Output};
+use janssen::lammps::deck3d::Deck3d;
+use janssen::lammps::ingest;
 use std::path::PathBuf;
 
 /// Arguments of `janssen lammps`.
@@ -145,7 +145,7 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
             .clone()
             .unwrap_or_else(|| PathBuf::from("lammps-scene"));
         check_dir_path("--out", &dir)?;
-        let scene = crate::dem::Scene::load(scene_path, &a.set)?;
+        let scene = janssen::dem::Scene::load(scene_path, &a.set)?;
         let cmd = format!(
             "janssen lammps deck --scene {} --out {}{}{}",
             scene_path.display(),
@@ -160,7 +160,7 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
                 ""
             }
         );
-        let deck = crate::lammps::deck_for_scene(&scene, &dir, &cmd, a.column_decomposition)?;
+        let deck = janssen::lammps::deck_for_scene(&scene, &dir, &cmd, a.column_decomposition)?;
         if !quiet {
             println!("wrote {} ({})", deck.path.display(), deck.summary);
         }
@@ -347,7 +347,7 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
 }
 
 fn run_plot(a: PlotArgs, quiet: bool) -> Result<()> {
-    use crate::plot::lammps::{
+    use janssen::plot::lammps::{
         ratio_vs_height_svg, wall_force_vs_depth_svg, ProfileSeries, RatioSeries,
     };
     let out = Output::file("--out", &a.out)?;

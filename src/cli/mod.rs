@@ -15,8 +15,8 @@ pub mod sweep;
 pub mod synth;
 pub mod util;
 
-use crate::error::Result;
 use clap::{Parser, Subcommand};
+use janssen::error::Result;
 
 /// janssen: the reverse Janssen effect in narrow granular columns — continuum model, fits to
 /// scale readings, a 2D disk DEM, LAMMPS decks for 3D, and the paper's figures.

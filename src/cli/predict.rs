@@ -3,11 +3,13 @@
 use crate::cli::util::{
     grain_from, parse_geometry, parse_overrides, parse_range, sizes_sigma, Text, RANGE_FORMS,
 };
-use crate::continuum::{build, Built, Geometry, ModelFile, ModelSpec, Solver, SolverKind, Summary};
-use crate::error::{Error, Result};
-use crate::io::output::{check_distinct, write_all, Output};
-use crate::plot::xy::{Mark, Series, XyPlot};
-use crate::units::Grain;
+use janssen::continuum::{
+    build, Built, Geometry, ModelFile, ModelSpec, Solver, SolverKind, Summary,
+};
+use janssen::error::{Error, Result};
+use janssen::io::output::{check_distinct, write_all, Output};
+use janssen::plot::xy::{Mark, Series, XyPlot};
+use janssen::units::Grain;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -185,7 +187,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     }
     let m = &built.model;
     let t0 = Instant::now();
-    let sol = crate::continuum::solve_with_estimate(&m.profile(), &heights, &solver)?;
+    let sol = janssen::continuum::solve_with_estimate(&m.profile(), &heights, &solver)?;
     let seconds = t0.elapsed().as_secs_f64();
     let summary = m.summary(&solver)?;
     let rho = m.density();
@@ -275,7 +277,7 @@ fn curve_csv(rows: &[[f64; 4]], grain: Option<Grain>) -> String {
     text
 }
 
-fn size_label(m: &crate::continuum::Model, grain: Option<Grain>) -> String {
+fn size_label(m: &janssen::continuum::Model, grain: Option<Grain>) -> String {
     let letter = if m.column.geometry == Geometry::Slot {
         "W"
     } else {
@@ -292,7 +294,7 @@ fn size_label(m: &crate::continuum::Model, grain: Option<Grain>) -> String {
 }
 
 fn fmt_g(v: f64) -> String {
-    crate::fit::readings::fmt_size(v)
+    janssen::fit::readings::fmt_size(v)
 }
 
 fn figure(
@@ -339,7 +341,7 @@ fn summary_json(
     b: &Built,
     s: &Summary,
     solver: &Solver,
-    sol: &crate::continuum::Solution,
+    sol: &janssen::continuum::Solution,
     seconds: f64,
     n: usize,
     grain: Option<Grain>,
@@ -388,7 +390,7 @@ fn summary_text(
     b: &Built,
     s: &Summary,
     solver: &Solver,
-    sol: &crate::continuum::Solution,
+    sol: &janssen::continuum::Solution,
     seconds: f64,
     n: usize,
     grain: Option<Grain>,

@@ -1,15 +1,15 @@
 //! `janssen scaling`: max(m_a/m) and its excess over 1 against column size, with the log–log
-//! slope of the excess (library: [`crate::continuum::scaling`]).
+//! slope of the excess (library: [`janssen::continuum::scaling`]).
 
 use crate::cli::predict::ModelArgs;
 use crate::cli::util::{grain_from, sizes_sigma, Text};
-use crate::continuum::scaling::{self, Row, Slopes};
-use crate::continuum::ModelFile;
-use crate::error::{Error, Result};
-use crate::fit::readings::fmt_size;
-use crate::io::output::{check_distinct, write_all, Output};
-use crate::plot::xy::{Mark, Series, XyPlot};
-use crate::units::Grain;
+use janssen::continuum::scaling::{self, Row, Slopes};
+use janssen::continuum::ModelFile;
+use janssen::error::{Error, Result};
+use janssen::fit::readings::fmt_size;
+use janssen::io::output::{check_distinct, write_all, Output};
+use janssen::plot::xy::{Mark, Series, XyPlot};
+use janssen::units::Grain;
 use std::path::PathBuf;
 
 /// Arguments of `janssen scaling`.

@@ -1,10 +1,10 @@
 //! `janssen simulate SCENE --out DIR [--set section.key=value]... [--threads N] [--resume]`:
 //! runs a DEM scene (2D disks or 3D spheres, from its `dimension`) through
-//! [`crate::dem::simulate::simulate`] and prints the result.
+//! [`janssen::dem::simulate::simulate`] and prints the result.
 
-use crate::dem::scene::Scene;
-use crate::dem::simulate::{simulate, SimOptions};
-use crate::error::{Error, Result};
+use janssen::dem::scene::Scene;
+use janssen::dem::simulate::{simulate, SimOptions};
+use janssen::error::{Error, Result};
 use std::path::PathBuf;
 
 /// Arguments of `janssen simulate`.
@@ -52,7 +52,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         ));
     }
     if let Some(dir) = &args.lammps_deck {
-        let deck = crate::lammps::scene_deck(&scene, dir)?;
+        let deck = janssen::lammps::scene_deck(&scene, dir)?;
         if !quiet {
             println!("wrote {}", deck.display());
         }

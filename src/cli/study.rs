@@ -12,17 +12,17 @@
 //!   width through the fit toolkit ([`FitJob`], φ, a, b fixed at the measured values);
 //!   `fits.csv` + reports.
 
-use crate::continuum::Geometry;
-use crate::dem::engine::Engine;
-use crate::dem::protocols::add_one::AddOne;
-use crate::dem::protocols::deposit::insertion_rng;
-use crate::dem::protocols::{not_converged, Guard, RelaxParams};
-use crate::dem::scene::Scene;
-use crate::dem::studies::{profiles, rotation, wedge};
-use crate::error::{Error, Result};
-use crate::fit::job::FitJob;
-use crate::fit::problem::Choices;
-use crate::io::write_atomic;
+use janssen::continuum::Geometry;
+use janssen::dem::engine::Engine;
+use janssen::dem::protocols::add_one::AddOne;
+use janssen::dem::protocols::deposit::insertion_rng;
+use janssen::dem::protocols::{not_converged, Guard, RelaxParams};
+use janssen::dem::scene::Scene;
+use janssen::dem::studies::{profiles, rotation, wedge};
+use janssen::error::{Error, Result};
+use janssen::fit::job::FitJob;
+use janssen::fit::problem::Choices;
+use janssen::io::write_atomic;
 use rand::Rng;
 use std::path::PathBuf;
 
@@ -51,12 +51,12 @@ pub const RISE_THRESHOLD: f64 = 1e-8;
 
 /// Runs `janssen study`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
-    crate::io::output::check_dir_path("--out", &args.out)?;
+    janssen::io::output::check_dir_path("--out", &args.out)?;
     if args.figures {
         let made = if args.scene.join("packings.csv").exists() {
-            crate::plot::wedge3d::wedge3d_figures(&args.scene, &args.out)?
+            janssen::plot::wedge3d::wedge3d_figures(&args.scene, &args.out)?
         } else {
-            crate::plot::studies::study_figures(&args.scene, &args.out)?
+            janssen::plot::studies::study_figures(&args.scene, &args.out)?
         };
         if !quiet {
             for p in made {
@@ -69,11 +69,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         return run_closing(&args, quiet);
     }
     let scene = Scene::load(&args.scene, &args.set)?;
-    use crate::dem::scene::ProtocolKind;
+    use janssen::dem::scene::ProtocolKind;
     let wedge3d = scene.protocol.kind == ProtocolKind::AddOne
         && !scene.effects.friction
         && !scene.effects.wall_friction
-        && scene.dimension == crate::dem::Dimension::Three;
+        && scene.dimension == janssen::dem::Dimension::Three;
     if args.seeds != 1 && !wedge3d {
         return Err(Error::input(
             "--seeds",
@@ -138,7 +138,7 @@ fn run_wedge(scene: &Scene, args: &Args) -> Result<()> {
             .unwrap_or_default()
             .as_bytes(),
     )?;
-    crate::plot::studies::wedge_figure(&args.out.join("wedge.csv"), &args.out.join("wedge.svg"))?;
+    janssen::plot::studies::wedge_figure(&args.out.join("wedge.csv"), &args.out.join("wedge.svg"))?;
     println!("{}", finding_text(&f));
     println!(
         "  FIRE residual {:.1e} Mg → displacement error ≈ {:.0e} σ; wrote {}",
@@ -152,7 +152,7 @@ fn run_wedge(scene: &Scene, args: &Args) -> Result<()> {
 /// The 3D wedge test over `--seeds` packings: `seedS.csv` per packing, `packings.csv`,
 /// `summary.json` and `wedge3d.svg` (the packing with the largest elastic rise).
 fn run_wedge3d(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
-    use crate::dem::studies::wedge3d;
+    use janssen::dem::studies::wedge3d;
     let mut runs = vec![];
     for s in scene.seed..scene.seed + args.seeds.max(1) {
         let r = wedge3d::run_packing(scene, s, wedge3d::RISE_THRESHOLD)?;
@@ -173,7 +173,7 @@ fn run_wedge3d(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
         runs.push(r);
     }
     let sum = wedge3d::write_study(scene, &runs, &args.out)?;
-    crate::plot::wedge3d::wedge3d_figures(&args.out, &args.out)?;
+    janssen::plot::wedge3d::wedge3d_figures(&args.out, &args.out)?;
     let g = |k: &str, q: &str| sum[k][q].as_f64().unwrap_or(f64::NAN);
     println!(
         "wedge3d: {} packings ({} rearranged): a wall sphere rose in {:.0} % ({:.0} % of the elastic ones), {:.1} risen per addition, largest rise {:.3} ×1e-5 σ; wedge found in {:.0} %; {:.1} s per packing; wrote {}",
@@ -269,7 +269,7 @@ fn run_rotation(scene: &Scene, args: &Args) -> Result<()> {
             .unwrap_or_default()
             .as_bytes(),
     )?;
-    crate::plot::studies::rotation_figure(
+    janssen::plot::studies::rotation_figure(
         &args.out.join("rotation.csv"),
         &args.out.join("rotation.svg"),
     )?;
@@ -299,9 +299,9 @@ fn run_rotation(scene: &Scene, args: &Args) -> Result<()> {
 }
 
 fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
-    let rep = crate::dem::simulate::simulate(
+    let rep = janssen::dem::simulate::simulate(
         scene,
-        &crate::dem::simulate::SimOptions {
+        &janssen::dem::simulate::SimOptions {
             out: args.out.clone(),
             resume: args.out.join("checkpoint.bin").exists(),
             threads: 1,
@@ -311,7 +311,7 @@ fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
     for l in &rep.lines {
         println!("{l}");
     }
-    let m = crate::dem::studies::metrics::run_metrics(&args.out)?;
+    let m = janssen::dem::studies::metrics::run_metrics(&args.out)?;
     write_atomic(args.out.join("metrics.json"), m.to_json().as_bytes())?;
     let wall = profiles::read_wall_contacts(&args.out.join("deposit_wall_contacts.csv"))?;
     let last = profiles::last_state(&wall);
@@ -349,7 +349,7 @@ fn round6(x: f64) -> f64 {
 }
 
 fn run_closing(args: &Args, quiet: bool) -> Result<()> {
-    use crate::dem::studies::{closing, metrics};
+    use janssen::dem::studies::{closing, metrics};
     let sweep = &args.scene;
     let out = &args.out;
     let ws = closing::widths(sweep)?;

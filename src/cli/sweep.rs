@@ -1,10 +1,9 @@
 //! `janssen sweep SCENE --param section.key=LIST --seeds N [--shard K/N] [--jobs J]
 //! [--threads T] [--layout TEMPLATE] --out DIR`: runs a DEM scene over the product of
-//! parameter lists × seeds through [`crate::dem::sweep::run_sweep`].
+//! parameter lists × seeds through [`janssen::dem::sweep::run_sweep`].
 
-pub use crate::dem::sweep::{parse_params, parse_shard, plan, sweep, Outcome, RunSpec};
-use crate::dem::sweep::{run_sweep, SweepConfig};
-use crate::error::{Error, Result};
+use janssen::dem::sweep::{parse_params, parse_shard, run_sweep, SweepConfig};
+use janssen::error::{Error, Result};
 use std::path::PathBuf;
 
 /// Arguments of `janssen sweep`.

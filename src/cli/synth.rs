@@ -5,11 +5,11 @@
 use crate::cli::util::{
     grain_from, need_grain, parse_assignment, parse_geometry, parse_range, sizes_sigma, Text,
 };
-use crate::continuum::{ModelFile, Params};
-use crate::error::{Error, Result};
-use crate::fit::models::LawKind;
-use crate::fit::synth::{generate, to_csv, to_csv_lab, SynthSpec};
-use crate::io::output::Output;
+use janssen::continuum::{ModelFile, Params};
+use janssen::error::{Error, Result};
+use janssen::fit::models::LawKind;
+use janssen::fit::synth::{generate, to_csv, to_csv_lab, SynthSpec};
+use janssen::io::output::Output;
 use std::path::PathBuf;
 
 /// Arguments of `janssen synth`.

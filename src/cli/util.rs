@@ -3,10 +3,10 @@
 //! `NAME=VALUE` overrides, the grain and lab sizes, and where text goes. Errors name the flag
 //! and show the expected form.
 
-use crate::continuum::{Geometry, ModelFile};
-use crate::error::{Error, Result};
-pub use crate::ranges::{parse_assignment, parse_list, parse_range, parse_step_range, RANGE_FORMS};
-use crate::units::Grain;
+use janssen::continuum::{Geometry, ModelFile};
+use janssen::error::{Error, Result};
+pub use janssen::ranges::{parse_assignment, parse_range, parse_step_range, RANGE_FORMS};
+use janssen::units::Grain;
 
 /// `--geometry` value, if given.
 pub fn parse_geometry(text: Option<&str>) -> Result<Option<Geometry>> {
@@ -25,15 +25,6 @@ pub fn parse_geometry(text: Option<&str>) -> Result<Option<Geometry>> {
 /// `--set NAME=VALUE` overrides, in order.
 pub fn parse_overrides(sets: &[String]) -> Result<Vec<(String, f64)>> {
     sets.iter().map(|s| parse_assignment(s, "--set")).collect()
-}
-
-/// Moves a library error onto a flag: its location becomes `flag` (the library's location,
-/// e.g. `parameter 'kappa'`, is kept in brackets when it says more).
-pub fn at_flag(e: Error, flag: &str) -> Error {
-    match e {
-        Error::Input { message, hint, .. } => Error::input(flag, message, hint),
-        other => other,
-    }
 }
 
 /// The grain for lab units: `--grain-diameter-mm` and `--grain-mass-mg` together, else the

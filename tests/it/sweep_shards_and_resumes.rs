@@ -2,7 +2,7 @@
 //! skipped on rerun, a lost run is redone with the same bytes (same seed → same run), and the
 //! summary holds one row per parameter value with the number of seeds it averaged.
 
-use janssen::cli::sweep::{parse_params, parse_shard, plan, sweep};
+use janssen::dem::sweep::{parse_params, parse_shard, plan, sweep};
 use std::path::Path;
 
 fn read(p: &Path) -> String {
