@@ -6,8 +6,10 @@
 //! - [`fit`]: readings, least-squares fits with argmin, uncertainties, model comparison;
 //! - [`dem`]: the 2D disk DEM engine (LAMMPS `gran/hooke/history` law) and its protocols;
 //! - [`lammps`]: input decks out, logs and dumps in;
+//! - [`analysis`]: the studies (2D and 3D), from run folders to typed tables;
 //! - [`plot`]: SVG figures.
 
+pub mod analysis;
 pub mod continuum;
 pub mod dem;
 pub mod error;

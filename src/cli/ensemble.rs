@@ -507,7 +507,7 @@ fn run_nc(a: NcArgs) -> Result<()> {
 
 fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
     let heights = janssen::ranges::parse_list(&a.heights, "--heights", false)?;
-    let o = janssen::dem::studies::network3d::write_network(
+    let o = janssen::analysis::network3d::write_network(
         &a.dir,
         a.diameter,
         &heights,
@@ -565,7 +565,7 @@ fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
             println!("{t}");
         }
     };
-    use janssen::dem::studies::mechanism;
+    use janssen::analysis::mechanism;
     let heights = janssen::ranges::parse_list(&a.heights, "--heights", false)?;
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
     let fw = mechanism::fw_profile(&a.dir, &heights, a.mu)?;
@@ -586,8 +586,8 @@ fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
     let nc = mechanism::nc_points(&a.dir, hmax)?;
     write_atomic(a.out.join("nc.csv"), nc.as_bytes())?;
     if let Some(f) = &a.fits {
-        let params = janssen::dem::studies::ensemble3d::fitted_params(f)?;
-        let t = janssen::dem::studies::band::fw_zones(&a.dir, &heights, &params, a.mu)?;
+        let params = janssen::analysis::ensemble3d::fitted_params(f)?;
+        let t = janssen::analysis::band::fw_zones(&a.dir, &heights, &params, a.mu)?;
         write_atomic(a.out.join("fw_band.csv"), t.as_bytes())?;
         say(format!("wrote {}", a.out.join("fw_band.csv").display()));
         print!("{t}");
@@ -613,7 +613,7 @@ fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
 }
 
 fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
-    let inputs = janssen::dem::studies::ensemble3d::Inputs {
+    let inputs = janssen::analysis::ensemble3d::Inputs {
         dir: a.dir,
         lammps: a.lammps,
         fw: a.fw,
@@ -621,7 +621,7 @@ fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
         friction: a.friction,
         threshold: a.threshold,
     };
-    let fit = janssen::dem::studies::ensemble3d::figures(&inputs, &a.out)?;
+    let fit = janssen::analysis::ensemble3d::figures(&inputs, &a.out)?;
     match fit {
         Some((c, s, se, n)) => println!(
             "ln(excess) vs ln D over {n} diameters: slope {s:.3} ± {se:.3} (c = {c:.4}); -1 is {} two standard errors",
@@ -654,14 +654,14 @@ fn write_tables(
 }
 
 fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
-    use janssen::dem::studies::threshold;
+    use janssen::analysis::threshold;
     let bins = a.bins.bins()?;
     let tables = threshold::tables(&threshold::load(&a.dir, &bins)?);
     write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
 }
 
 fn run_friction(a: ThresholdArgs, quiet: bool) -> Result<()> {
-    use janssen::dem::studies::friction;
+    use janssen::analysis::friction;
     let bins = a.bins.bins()?;
     let tables = friction::tables(&friction::load(&a.dir, &bins)?);
     write_tables(&a, ["summary.csv", "summary_bins.csv"], tables, quiet)

@@ -12,13 +12,14 @@
 //!   width through the fit toolkit ([`FitJob`], φ, a, b fixed at the measured values);
 //!   `fits.csv` + reports.
 
+use janssen::analysis::{rotation, wedge};
 use janssen::continuum::Geometry;
 use janssen::dem::engine::Engine;
+use janssen::dem::profiles;
 use janssen::dem::protocols::add_one::AddOne;
 use janssen::dem::protocols::deposit::insertion_rng;
 use janssen::dem::protocols::{not_converged, Guard, RelaxParams};
 use janssen::dem::scene::Scene;
-use janssen::dem::studies::{profiles, rotation, wedge};
 use janssen::error::{Error, Result};
 use janssen::fit::job::FitJob;
 use janssen::fit::problem::Choices;
@@ -152,7 +153,7 @@ fn run_wedge(scene: &Scene, args: &Args) -> Result<()> {
 /// The 3D wedge test over `--seeds` packings: `seedS.csv` per packing, `packings.csv`,
 /// `summary.json` and `wedge3d.svg` (the packing with the largest elastic rise).
 fn run_wedge3d(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
-    use janssen::dem::studies::wedge3d;
+    use janssen::analysis::wedge3d;
     let mut runs = vec![];
     for s in scene.seed..scene.seed + args.seeds.max(1) {
         let r = wedge3d::run_packing(scene, s, wedge3d::RISE_THRESHOLD)?;
@@ -311,7 +312,7 @@ fn run_deposit(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
     for l in &rep.lines {
         println!("{l}");
     }
-    let m = janssen::dem::studies::metrics::run_metrics(&args.out)?;
+    let m = janssen::dem::metrics::run_metrics(&args.out)?;
     write_atomic(args.out.join("metrics.json"), m.to_json().as_bytes())?;
     let wall = profiles::read_wall_contacts(&args.out.join("deposit_wall_contacts.csv"))?;
     let last = profiles::last_state(&wall);
@@ -349,7 +350,8 @@ fn round6(x: f64) -> f64 {
 }
 
 fn run_closing(args: &Args, quiet: bool) -> Result<()> {
-    use janssen::dem::studies::{closing, metrics};
+    use janssen::analysis::closing;
+    use janssen::dem::metrics;
     let sweep = &args.scene;
     let out = &args.out;
     let ws = closing::widths(sweep)?;

@@ -157,6 +157,7 @@ impl Text {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use janssen::ranges::parse_list;
     #[test]
     fn one_range_syntax() {
         assert_eq!(

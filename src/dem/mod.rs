@@ -8,6 +8,8 @@
 //! - [`observe`]: contacts, energies, forces, safety checks;
 //! - [`protocols`]: run, relax, FIRE, deposit, add-one;
 //! - [`output`]: final.csv, summary.json, contacts, LAMMPS dumps, checkpoints;
+//! - [`profiles`], [`metrics`]: a deposition run folder read back (deposit.csv, wall contacts)
+//!   and the per-run numbers a sweep writes (metrics.json) with their seed averages;
 //! - [`accuracy`]: what accuracy costs in time.
 
 pub mod accuracy;
@@ -15,15 +17,16 @@ pub mod contact;
 pub mod dim;
 pub mod engine;
 pub mod integrator;
+pub mod metrics;
 pub mod neighbours;
 pub mod normal;
 pub mod observe;
 pub mod output;
+pub mod profiles;
 pub mod protocols;
 pub mod scene;
 pub mod simulate;
 pub mod snapshots;
-pub mod studies;
 pub mod sweep;
 pub mod tangential;
 pub mod walls;

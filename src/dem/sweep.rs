@@ -8,7 +8,7 @@
 //! holds mean and std across seeds per parameter value and `curves.csv` the seed-averaged
 //! m_a/m vs height of deposition runs.
 
-use crate::dem::studies::metrics::{self, RunMetrics};
+use crate::dem::metrics::{self, RunMetrics};
 use crate::error::{Error, Result};
 use crate::io::write_atomic;
 use crate::ranges::parse_list;

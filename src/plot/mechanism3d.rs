@@ -2,12 +2,12 @@
 //! of grain–grain forces in the (r, h) plane (paper Fig. 2c, d), the mobilisation
 //! f_t/(μ f_n) of the wall contacts against depth (Fig. 3d), and rotation against translation
 //! at the wall with the friction reversals (SM rotation figure). The numbers come from
-//! [`crate::dem::studies::network3d`] and the `janssen ensemble mechanism` tables; these
+//! [`crate::analysis::network3d`] and the `janssen ensemble mechanism` tables; these
 //! functions only read those tables and draw. [`mechanism_figures`] is the `janssen figures`
 //! entry: it draws what the shipped data allow and says why it skips the rest.
 
-use crate::dem::studies::mechanism::RunDir;
-use crate::dem::studies::network3d::{self, Segment, SnapshotNetwork};
+use crate::analysis::mechanism::RunDir;
+use crate::analysis::network3d::{self, Segment, SnapshotNetwork};
 use crate::error::{Error, Result};
 use crate::plot::style::{e2s, render_svg, svg_string, FONT, SIZE};
 use crate::plot::xy::{Corner, Mark, Series, XyPlot};

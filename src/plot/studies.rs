@@ -309,11 +309,11 @@ fn fit_curve(dir: &Path, w: f64) -> Option<Vec<(f64, f64)>> {
 
 /// A force network: disks, disk–disk links with width ∝ |F|, the strongest 5 % in red.
 pub fn network_figure(run: &Path, title: &str, svg: &Path) -> Result<()> {
-    use crate::dem::studies::network;
+    use crate::analysis::network;
     let (disks, links) = network::read(run)?;
     let thr = network::threshold(&links, 0.05);
     let fmax = links.iter().map(|l| l.f).fold(1e-300, f64::max);
-    let (w, ins) = crate::dem::studies::profiles::read_deposit(&run.join("deposit.csv"))?;
+    let (w, ins) = crate::dem::profiles::read_deposit(&run.join("deposit.csv"))?;
     let w = if w.is_finite() { w } else { 10.0 };
     let top = ins.last().map(|r| r.height).unwrap_or(10.0);
     let (x0, x1, y0, y1) = (-0.5, w + 0.5, -0.5, top + 0.5 + 3.0);
@@ -419,8 +419,8 @@ pub const POOLED_INSERTIONS: usize = 30;
 
 /// Wall contacts of the last [`POOLED_INSERTIONS`] piles of the given runs, pooled (depths are
 /// measured from each pile's own top).
-fn final_wall_rows(runs: &[PathBuf]) -> Result<Vec<crate::dem::studies::profiles::WallRow>> {
-    use crate::dem::studies::profiles;
+fn final_wall_rows(runs: &[PathBuf]) -> Result<Vec<crate::dem::profiles::WallRow>> {
+    use crate::dem::profiles;
     let mut v = vec![];
     for r in runs {
         let p = r.join("deposit_wall_contacts.csv");
@@ -435,7 +435,8 @@ fn final_wall_rows(runs: &[PathBuf]) -> Result<Vec<crate::dem::studies::profiles
 
 /// Rebuilds every study figure from `data_dir` (= data/dem2d) into `out_dir`.
 pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
-    use crate::dem::studies::{closing, profiles};
+    use crate::analysis::closing;
+    use crate::dem::profiles;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
     let mut out = vec![];
     let save = |p: &XyPlot, name: &str, out: &mut Vec<PathBuf>| -> Result<()> {

@@ -1,7 +1,7 @@
 //! Depth profiles (paper Figs. 3a, 3d) bin wall-contact values by depth below the pile top;
 //! checked against a hand-computed case, and n_c against a counted one.
 
-use janssen::dem::studies::profiles::{bin_profile, n_c, WallRow};
+use janssen::dem::profiles::{bin_profile, n_c, WallRow};
 
 #[test]
 fn bins_match_a_hand_computed_case() {

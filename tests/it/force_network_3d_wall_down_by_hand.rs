@@ -7,7 +7,7 @@
 //! were taken after different insertions, is left out and listed with the reason.
 //! `janssen ensemble network` writes the same numbers to network.csv.
 
-use janssen::dem::studies::network3d::{self, PairContact};
+use janssen::analysis::network3d::{self, PairContact};
 use std::collections::HashSet;
 use std::path::Path;
 use std::process::Command;
@@ -133,7 +133,7 @@ fn wall_down_fractions_of_a_hand_built_ensemble() {
     );
     // The strongest contact of seed 1 is picked by |F|: by f_n alone it would be the weakest.
     let w = network3d::strongest_segments(
-        &janssen::dem::studies::mechanism::ensemble_runs_with(dir.path(), false).unwrap()[0],
+        &janssen::analysis::mechanism::ensemble_runs_with(dir.path(), false).unwrap()[0],
         10.0,
     )
     .unwrap()

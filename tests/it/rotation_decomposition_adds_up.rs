@@ -5,8 +5,8 @@
 //! breaks the equality. With μ_wall = 50 no wall contact slides; contacts that opened during
 //! the relaxation (history reset) are flagged `continuous = false` and left out.
 
+use janssen::analysis::rotation;
 use janssen::dem::protocols::{relax::relax, Guard, RelaxParams};
-use janssen::dem::studies::rotation;
 use janssen::dem::{Engine, Scene};
 
 #[test]

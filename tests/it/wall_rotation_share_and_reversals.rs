@@ -5,7 +5,7 @@
 //! is a sign change of the vertical wall friction f_t,z between a snapshot and the next one,
 //! for grains on the wall in both. The per-D table averages per-seed fractions over seeds.
 
-use janssen::dem::studies::mechanism::{self, rotation_share, Reversals};
+use janssen::analysis::mechanism::{self, rotation_share, Reversals};
 use std::path::Path;
 
 const HEADER: &str = "id,x,y,z,radius,fn_x,fn_y,fn_z,ft_x,ft_y,ft_z,slip_t_x,slip_t_y,slip_t_z,slip_r_x,slip_r_y,slip_r_z\n";

@@ -8,8 +8,8 @@
 //! sinking wall sphere in the control. Any sign slip (outward/inward, up/down, force on i vs
 //! on j) or a rotation left in the field changes the answer.
 
-use janssen::dem::studies::wedge::find_rises;
-use janssen::dem::studies::wedge3d::{moved_grains, rotation_angle, without_rotation};
+use janssen::analysis::wedge::find_rises;
+use janssen::analysis::wedge3d::{moved_grains, rotation_angle, without_rotation};
 use janssen::dem::{Engine3, Scene};
 
 const HEADER: &str = "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 4.0\n[effects]\ngravity = false\nfriction = false\nwall_friction = false\n";
@@ -86,7 +86,7 @@ fn the_wedge_under_a_risen_wall_sphere_is_found_through_a_rigid_rotation() {
     // The control (vertical displacements flipped): e sank; b's "rise" is gone.
     let flipped: Vec<_> = grains
         .iter()
-        .map(|g| janssen::dem::studies::wedge::Moved {
+        .map(|g| janssen::analysis::wedge::Moved {
             disp: [g.disp[0], g.disp[1], -g.disp[2]],
             ..*g
         })

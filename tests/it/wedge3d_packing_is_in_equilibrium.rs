@@ -5,7 +5,7 @@
 //! (`noise`) stays far below the rise threshold; and the finding is a function of the seed:
 //! the same seed gives the same bytes, another seed another packing.
 
-use janssen::dem::studies::wedge3d::{csv, run_packing, RISE_THRESHOLD};
+use janssen::analysis::wedge3d::{csv, run_packing, RISE_THRESHOLD};
 use janssen::dem::walls::BOTTOM;
 use janssen::dem::{Engine3, Scene};
 

@@ -3,9 +3,9 @@
 //! neighbour below it that moved outward towards the wall and pushes it up. Downward-only
 //! (hydrostatic, incompressible-like) responses would fail this test.
 
+use janssen::analysis::wedge;
 use janssen::dem::protocols::add_one::AddOne;
 use janssen::dem::protocols::{Guard, RelaxParams};
-use janssen::dem::studies::wedge;
 use janssen::dem::walls::BOTTOM;
 use janssen::dem::{Engine, Scene};
 

@@ -3,8 +3,8 @@
 //! the packing fraction φ = π m / (4 W h) (reduced units: a diameter-1 disk has mass 1) and the
 //! wall-contact density n_c(W) are measured, and σ n_c = 2a/(1 + bσ/W) is fitted to n_c(W).
 
-use super::metrics::mean_std;
-use super::profiles::{self, bin_profile};
+use crate::dem::metrics::mean_std;
+use crate::dem::profiles::{self, bin_profile};
 use crate::error::{Error, Result};
 use std::path::Path;
 

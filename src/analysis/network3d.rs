@@ -13,7 +13,7 @@
 //! other grain's centre is below that wall grain's centre (z_other < z_wall). A contact between
 //! two wall grains at different heights counts (it points down from the upper one).
 
-use crate::dem::studies::mechanism::{ensemble_runs_with, mean_se, read_wall_snapshot, RunDir};
+use crate::analysis::mechanism::{ensemble_runs_with, mean_se, read_wall_snapshot, RunDir};
 use crate::error::{Error, Result};
 use crate::io::csv::{self, Layout};
 use crate::io::write_atomic;

@@ -10,11 +10,11 @@
 //!   (`rotation.csv` per D and fill height, `rotation_by_diameter.csv` pooled over heights,
 //!   `rotation_bins.csv` reversals against the rotation share);
 //! - the run folders of an ensemble, finished or still going ([`ensemble_runs_with`]), which
-//!   [`crate::dem::studies::network3d`] (paper Fig. 2c, d) also reads.
+//!   [`crate::analysis::network3d`] (paper Fig. 2c, d) also reads.
 //!
 //! Signs: f_t,z > 0 is up on the grain (supportive), as in the continuum model's ⟨F_w⟩.
 
-use crate::dem::studies::metrics::mean_std;
+use crate::dem::metrics::mean_std;
 use crate::error::{Error, Result};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -1,12 +1,11 @@
-//! The 2D studies, built on the engine and its protocols:
+//! The studies, 2D and 3D: each reads run folders (through `dem`'s readers and `fit`'s
+//! statistics) and returns typed tables; `plot` draws them and `cli` prints them.
 //!
-//! - [`profiles`]: reading deposition outputs, binning by depth or height, n_c;
 //! - [`band`]: the fitted piecewise ⟨F_w⟩ against the measured wall friction, zone by zone;
 //! - [`closing`]: readings for the continuum fit, φ and n_c(W) measured, n_c fitted;
 //! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and their figures;
 //! - [`friction`]: the friction sweep's binned curves and maxima per μ;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
-//! - [`metrics`]: per-run numbers of a deposition (for sweeps) and seed averages;
 //! - [`network3d`]: 3D force networks from ensemble snapshots, the strongest 5 % and the share
 //!   of them leaving the wall downward (paper Fig. 2c/d);
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
@@ -20,10 +19,8 @@ pub mod closing;
 pub mod ensemble3d;
 pub mod friction;
 pub mod mechanism;
-pub mod metrics;
 pub mod network;
 pub mod network3d;
-pub mod profiles;
 pub mod rotation;
 pub mod threshold;
 pub mod wedge;

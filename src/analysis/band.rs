@@ -8,10 +8,10 @@
 //! The band as measured: the 1σ depth bins whose seed mean is compressive by more than two
 //! standard errors, from the first to the last of them.
 
+use crate::analysis::ensemble3d::model_wall_force;
+use crate::analysis::mechanism::{ensemble_runs, read_wall_snapshot, seed_profile};
 use crate::continuum::params::Params;
-use crate::dem::studies::ensemble3d::model_wall_force;
-use crate::dem::studies::mechanism::{ensemble_runs, read_wall_snapshot, seed_profile};
-use crate::dem::studies::metrics::mean_std;
+use crate::dem::metrics::mean_std;
 use crate::error::Result;
 use std::fmt::Write as _;
 use std::path::Path;
