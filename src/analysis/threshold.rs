@@ -51,8 +51,14 @@ fn mean_se(v: &[f64]) -> (f64, f64) {
 
 /// The `ke{KE}` folders of `dir`, loosest first.
 pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
+    load_prefix(dir, "ke", bins)
+}
+
+/// The `{prefix}{value}` folders of `dir` (a larger value is a looser threshold: `ke` for
+/// the energy rules, `tol` for the force-balance rules), loosest first.
+pub fn load_prefix(dir: &Path, prefix: &str, bins: &Bins) -> Result<Vec<Threshold>> {
     let mut out = Vec::new();
-    for (ke, p, ens) in ensemble::load_by_prefix(dir, "ke", "threshold")? {
+    for (ke, p, ens) in ensemble::load_by_prefix(dir, prefix, "threshold")? {
         let curve = ensemble::binned_curve(&ens, bins);
         let mut costs = Vec::new();
         for r in &ens.replicates {
@@ -83,7 +89,7 @@ pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
         return Err(Error::input(
             dir.display().to_string(),
             format!("{} threshold folders", out.len()),
-            "expected two or more DIR/ke{KE}/seed{S}/ ensembles",
+            format!("expected two or more DIR/{prefix}{{value}}/seed{{S}}/ ensembles"),
         ));
     }
     out.sort_by(|a, b| b.ke.total_cmp(&a.ke));
@@ -113,14 +119,21 @@ pub fn changes(t: &BinnedCurve, reference: &BinnedCurve) -> Vec<Change> {
 /// The study's tables: `threshold.csv` (one row per threshold) and `threshold_bins.csv`
 /// (one row per threshold and bin).
 pub fn tables(ts: &[Threshold]) -> (String, String) {
+    tables_named(ts, "ke_per_grain")
+}
+
+/// [`tables`] with `name` for the threshold column (`ke_per_grain` for the energy rules,
+/// `force_tol` for the force-balance rules).
+pub fn tables_named(ts: &[Threshold], name: &str) -> (String, String) {
     let reference = ts.last().expect("two or more thresholds");
     let mut a = format!(
         "# simulated (3D DEM, D = {}σ): cost of the equilibrium threshold and the change of the binned m_a/m curve against the tightest threshold ({:e}), in units of the between-seed standard deviation s; noise_sd = s.e. of the change in the same units\n",
         reference.curve.diameter, reference.ke
     );
-    a.push_str("ke_per_grain,seeds,steps_per_grain_mean,steps_per_grain_se,cpu_seconds_mean,cpu_seconds_se,settled_fraction_mean,cost_vs_reference,bins_compared,max_abs_change_sd,rms_change_sd,noise_sd,binned_max_mean,binned_max_se\n");
-    let mut b = String::from(
-        "# simulated (3D DEM): per-bin change against the tightest threshold in units of the between-seed s.d.\nke_per_grain,bin_centre_sigma,seeds,mean_ratio,se_ratio,change_sd,noise_sd\n",
+    a.push_str(name);
+    a.push_str(",seeds,steps_per_grain_mean,steps_per_grain_se,cpu_seconds_mean,cpu_seconds_se,settled_fraction_mean,cost_vs_reference,bins_compared,max_abs_change_sd,rms_change_sd,noise_sd,binned_max_mean,binned_max_se\n");
+    let mut b = format!(
+        "# simulated (3D DEM): per-bin change against the tightest threshold in units of the between-seed s.d.\n{name},bin_centre_sigma,seeds,mean_ratio,se_ratio,change_sd,noise_sd\n",
     );
     let ref_steps = mean_se(&reference.costs.iter().map(|c| c.0).collect::<Vec<_>>()).0;
     for t in ts {
