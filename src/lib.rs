@@ -38,6 +38,7 @@ pub mod analysis;
 pub mod continuum;
 pub mod dem;
 pub mod error;
+pub mod figures;
 pub mod fit;
 pub mod io;
 pub mod lammps;

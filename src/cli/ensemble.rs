@@ -537,7 +537,7 @@ fn run_nc(a: NcArgs) -> Result<()> {
 
 fn run_network(a: NetworkArgs, quiet: bool) -> Result<()> {
     let heights = janssen::ranges::parse_list(&a.heights, "--heights", false)?;
-    let o = janssen::analysis::network3d::write_network(
+    let o = janssen::figures::network3d::write_network(
         &a.dir,
         a.diameter,
         &heights,
@@ -643,7 +643,7 @@ fn run_mechanism(a: MechanismArgs, quiet: bool) -> Result<()> {
 }
 
 fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
-    let inputs = janssen::analysis::ensemble3d::Inputs {
+    let inputs = janssen::figures::ensemble3d::Inputs {
         dir: a.dir,
         lammps: a.lammps,
         fw: a.fw,
@@ -651,7 +651,7 @@ fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
         friction: a.friction,
         threshold: a.threshold,
     };
-    let fit = janssen::analysis::ensemble3d::figures(&inputs, &a.out)?;
+    let fit = janssen::figures::ensemble3d::figures(&inputs, &a.out)?;
     match fit {
         Some((c, s, se, n)) => println!(
             "ln(excess) vs ln D over {n} diameters: slope {s:.3} ± {se:.3} (c = {c:.4}); -1 is {} two standard errors",
