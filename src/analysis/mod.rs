@@ -1,9 +1,10 @@
-//! The studies, 2D and 3D: each reads run folders (through `dem`'s readers and `fit`'s
-//! statistics) and returns typed tables; `plot` draws them and `cli` prints them.
+//! The studies of the paper's questions, 2D and 3D (findings: docs/studies-2d.md,
+//! docs/studies-3d.md): each reads run folders (through `dem`'s readers and `fit`'s
+//! statistics) and returns typed tables; `figures` draws them with `plot`, `cli` prints them.
 //!
 //! - [`band`]: the fitted piecewise ⟨F_w⟩ against the measured wall friction, zone by zone;
 //! - [`closing`]: readings for the continuum fit, φ and n_c(W) measured, n_c fitted;
-//! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and their figures;
+//! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and the model curves;
 //! - [`friction`]: the friction sweep's binned curves and maxima per μ;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`network3d`]: 3D force networks from ensemble snapshots, the strongest 5 % and the share
