@@ -8,12 +8,15 @@
 //! - [`fit`]: readings, least-squares fits with argmin, uncertainties, model comparison,
 //!   ensembles of seeds;
 //! - [`dem`]: the DEM engine for disks (2D) and spheres in a cylinder (3D) with the LAMMPS
-//!   `gran/hooke/history` law, its protocols, sweeps and studies;
+//!   `gran/hooke/history` law, its protocols and sweeps;
 //! - [`lammps`]: input decks out, logs and dumps in;
+//! - [`analysis`]: the studies (2D and 3D), from run folders to typed tables;
 //! - [`plot`]: SVG figures;
 //! - [`io`], [`units`], [`ranges`], [`error`]: files, lab ⇄ reduced units, height/diameter
-//!   ranges, the error type;
-//! - [`cli`]: the `janssen` subcommands.
+//!   ranges, the error type.
+//!
+//! The `janssen` command line is the binary (`src/main.rs`, `src/cli/`), not part of this
+//! library.
 //!
 //! Predict a column from the paper's simulation parameter set (docs/physics.md §3):
 //!
@@ -31,17 +34,11 @@
 
 #![warn(missing_docs)]
 
-// The doc comments in `cli` are clap's `--help` text, where `[σ]` and `<D>` are literal text,
-// and clap's subcommand fields carry no docs: those lints do not apply there.
-#[allow(
-    missing_docs,
-    rustdoc::broken_intra_doc_links,
-    rustdoc::invalid_html_tags
-)]
-pub mod cli;
+pub mod analysis;
 pub mod continuum;
 pub mod dem;
 pub mod error;
+pub mod figures;
 pub mod fit;
 pub mod io;
 pub mod lammps;

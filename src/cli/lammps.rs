@@ -2,10 +2,10 @@
 //! (`ingest`) into the fit toolkit's readings format and wall-force profiles.
 
 use crate::cli::util::{parse_range, Text};
-use crate::error::{Error, Result};
-use crate::io::output::{check_dir_path, check_distinct, write_all, Output};
-use crate::lammps::deck3d::Deck3d;
-use crate::lammps::ingest;
+use janssen::error::{Error, Result};
+use janssen::io::output::{check_dir_path, check_distinct, write_all, Output};
+use janssen::lammps::deck3d::Deck3d;
+use janssen::lammps::ingest;
 use std::path::PathBuf;
 
 /// Arguments of `janssen lammps`.
@@ -158,7 +158,7 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
         if a.chunk != 1 {
             sets.push(format!("protocol.chunk={}", a.chunk));
         }
-        let scene = crate::dem::Scene::load(scene_path, &sets)?;
+        let scene = janssen::dem::Scene::load(scene_path, &sets)?;
         let cmd = format!(
             "janssen lammps deck --scene {} --out {}{}{}",
             scene_path.display(),
@@ -172,7 +172,7 @@ fn run_deck(a: DeckArgs, quiet: bool) -> Result<()> {
                 ""
             }
         );
-        let deck = crate::lammps::deck_for_scene(&scene, &dir, &cmd, a.column_decomposition)?;
+        let deck = janssen::lammps::deck_for_scene(&scene, &dir, &cmd, a.column_decomposition)?;
         if !quiet {
             println!("wrote {} ({})", deck.path.display(), deck.summary);
         }
@@ -361,7 +361,7 @@ fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
 }
 
 fn run_plot(a: PlotArgs, quiet: bool) -> Result<()> {
-    use crate::plot::lammps::{
+    use janssen::plot::lammps::{
         ratio_vs_height_svg, wall_force_vs_depth_svg, ProfileSeries, RatioSeries,
     };
     let out = Output::file("--out", &a.out)?;

@@ -1,10 +1,10 @@
 //! `janssen simulate SCENE --out DIR [--set section.key=value]... [--threads N] [--resume]`:
 //! runs a DEM scene (2D disks or 3D spheres, from its `dimension`) through
-//! [`crate::dem::simulate::simulate`] and prints the result.
+//! [`janssen::dem::simulate::simulate`] and prints the result.
 
-use crate::dem::scene::Scene;
-use crate::dem::simulate::{simulate, SimOptions};
-use crate::error::{Error, Result};
+use janssen::dem::scene::Scene;
+use janssen::dem::simulate::{simulate, SimOptions};
+use janssen::error::{Error, Result};
 use std::path::PathBuf;
 
 /// Arguments of `janssen simulate`.
@@ -108,14 +108,14 @@ pub fn check_threads(requested: Option<usize>, jobs: usize) -> Result<(usize, Op
 
 /// Runs `janssen simulate`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
-    crate::io::output::check_dir_path("--out", &args.out)?;
+    janssen::io::output::check_dir_path("--out", &args.out)?;
     let scene = Scene::load(&args.scene, &args.set)?;
     let (threads, note) = check_threads(args.threads, 1)?;
     if let Some(n) = note {
         eprintln!("{n}");
     }
     if let Some(dir) = &args.lammps_deck {
-        let deck = crate::lammps::scene_deck(&scene, dir)?;
+        let deck = janssen::lammps::scene_deck(&scene, dir)?;
         if !quiet {
             println!("wrote {}", deck.display());
         }
@@ -161,8 +161,8 @@ pub struct CheckpointArgs {
 
 impl CheckpointArgs {
     /// The library's policy.
-    pub fn policy(&self) -> crate::dem::simulate::CheckpointPolicy {
-        crate::dem::simulate::CheckpointPolicy {
+    pub fn policy(&self) -> janssen::dem::simulate::CheckpointPolicy {
+        janssen::dem::simulate::CheckpointPolicy {
             every_insertions: self.checkpoint_every,
             every_seconds: self.checkpoint_seconds,
         }

@@ -1,6 +1,7 @@
 //! The DEM engine, for disks in a slot (2D) and spheres in a cylinder (3D): scenes, the LAMMPS
 //! `gran/hooke/history` contact law, walls, neighbours, the `nve/sphere` integrator (`disc` in
-//! 2D), protocols, observers, and the studies built on them. The law and its parameters:
+//! 2D), protocols, observers, run folders and sweeps (no analysis, no plotting: those are
+//! `analysis` and `plot`). The law and its parameters:
 //! docs/physics.md §4 (disks) and §4b (spheres); scenes and outputs: docs/dem.md.
 //!
 //! - [`scene`]: the TOML scene (plain data, `validate()`);
@@ -13,7 +14,8 @@
 //! - [`simulate`], [`sweep`]: a scene run to completion with its outputs; parameter sweeps;
 //! - [`output`], [`snapshots`]: final.csv, summary.json, contacts, LAMMPS dumps, checkpoints,
 //!   readings and per-contact snapshots of a deposition;
-//! - [`studies`]: the 2D and 3D studies of the paper's questions;
+//! - [`profiles`], [`metrics`]: a deposition run folder read back (deposit.csv, wall contacts)
+//!   and the per-run numbers a sweep writes (metrics.json) with their seed averages;
 //! - [`accuracy`]: what accuracy costs in time.
 //!
 //! A scene is data; the engine assembles only the terms it asks for. The shipped head-on
@@ -38,15 +40,16 @@ pub mod dim;
 pub mod engine;
 pub mod granular;
 pub mod integrator;
+pub mod metrics;
 pub mod neighbours;
 pub mod normal;
 pub mod observe;
 pub mod output;
+pub mod profiles;
 pub mod protocols;
 pub mod scene;
 pub mod simulate;
 pub mod snapshots;
-pub mod studies;
 pub mod sweep;
 pub mod tangential;
 pub mod wall_stream;

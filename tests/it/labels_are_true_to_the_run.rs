@@ -14,7 +14,7 @@ fn cylinder_n_c_counts_the_grains_on_the_side_wall() {
     let text = std::fs::read_to_string(run.join("wall_contacts_h16.csv")).unwrap();
     assert!(text.contains("after insertion 201"));
     let contacts = text.lines().filter(|l| !l.starts_with('#')).count() - 1;
-    let m = janssen::dem::studies::metrics::run_metrics(&run).unwrap();
+    let m = janssen::dem::metrics::run_metrics(&run).unwrap();
     assert_eq!(m.n_insert, 201);
     let want = contacts as f64 / m.final_height;
     assert!(
