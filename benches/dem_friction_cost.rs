@@ -18,6 +18,7 @@ fn settled() -> Vec<Particle> {
         max_steps: 80_000,
         rule: janssen::dem::scene::Equilibrium::MeanKe,
         force_tol: 0.0,
+        new_from: usize::MAX,
     };
     relax(&mut e, &mut g, &p).unwrap();
     (0..e.n())

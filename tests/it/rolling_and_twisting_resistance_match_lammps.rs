@@ -22,7 +22,8 @@
 //! floor rolls on for ever under the paper's law, and stops under rolling resistance, within
 //! the distance its kinetic energy pays for against the rolling torque R μ_r F_n.
 
-// both shims load tests/it/common.rs (the gate); this file needs common's CLI helpers too
+// the gate and the CLI helpers are in tests/it/common.rs, the 3D scenes in common3d.rs
+use crate::common::{self, lmp_or_skip};
 use crate::common3d::*;
 
 const CYL: &str = "dimension = 3\n[container]\nkind = \"cylinder\"\ndiameter = 3.0\n\
