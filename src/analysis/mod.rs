@@ -7,11 +7,13 @@
 //! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and the model curves;
 //! - [`friction`]: the friction sweep's binned curves and maxima per μ;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
+//! - [`mechanism_tables`]: the tables of `janssen ensemble mechanism`, written into one folder;
 //! - [`network3d`]: 3D force networks from ensemble snapshots, the strongest 5 % and the share
 //!   of them leaving the wall downward (paper Fig. 2c/d);
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
 //! - [`wedge3d`]: the same test with spheres in a cylinder, over several packings;
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
+//! - [`study2d`]: the 2D studies of `janssen study`, from a scene or sweep to files and findings;
 //! - [`threshold`]: the deposition's equilibrium threshold: cost against the change of the curve;
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
@@ -21,9 +23,11 @@ pub mod closing;
 pub mod ensemble3d;
 pub mod friction;
 pub mod mechanism;
+pub mod mechanism_tables;
 pub mod network;
 pub mod network3d;
 pub mod rotation;
+pub mod study2d;
 pub mod threshold;
 pub mod wedge;
 pub mod wedge3d;

@@ -244,3 +244,41 @@ pub fn csv(f: &WedgeFinding, added_xy: (f64, f64, f64), width: f64) -> String {
     ));
     s
 }
+
+/// Smallest upward displacement that counts as a rise in the 2D wedge finding \[σ\]; the FIRE
+/// residual makes the displacement error ~1e-12σ (see wedge.toml).
+pub const RISE_THRESHOLD: f64 = 1e-8;
+
+/// The finding in words, as `janssen study` prints it and `summary.json` records it.
+pub fn finding_text(f: &WedgeFinding) -> String {
+    if f.risen.is_empty() {
+        return format!(
+            "wedge: none of the {} wall-touching disks rose after disk {} was added",
+            f.wall_disks, f.added
+        );
+    }
+    let parts: Vec<String> = f
+        .risen
+        .iter()
+        .map(|r| {
+            let w = match r.wedge {
+                Some(c) => format!(
+                    "wedge disk {c} (moved {:.2e} σ outward, pushes it up with {:.3} Mg)",
+                    r.wedge_outward, r.wedge_push_up
+                ),
+                None => "no wedge found".into(),
+            };
+            format!(
+                "disk {} ({} wall, {:.1} σ below the top) rose {:.2e} σ — {w}",
+                r.disk, r.wall, r.depth, r.dy
+            )
+        })
+        .collect();
+    format!(
+        "wedge: added disk {}; {} of {} wall-touching disks rose:\n  {}",
+        f.added,
+        f.risen.len(),
+        f.wall_disks,
+        parts.join("\n  ")
+    )
+}

@@ -4,9 +4,15 @@ pub mod accuracy;
 pub mod accuracy_continuum;
 pub mod accuracy_dem;
 pub mod ensemble;
-pub mod figures;
+pub mod ensemble_3d;
+pub mod ensemble_bins;
+pub mod ensemble_fit;
+pub mod ensemble_twin;
+pub mod figures_cmd;
 pub mod fit;
+pub mod fit_options;
 pub mod lammps;
+pub mod lammps_read;
 pub mod predict;
 pub mod scaling;
 pub mod simulate;
@@ -55,7 +61,7 @@ pub enum Command {
     /// Ensembles of replicate runs: binned maximum, comparisons, replicate-aware fits, twin experiment.
     Ensemble(ensemble::Args),
     /// Rebuild every figure of the project.
-    Figures(figures::Args),
+    Figures(figures_cmd::Args),
 }
 
 /// Runs the parsed command line.
@@ -72,6 +78,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sweep(a) => sweep::run(a, quiet),
         Command::Lammps(a) => lammps::run(a, quiet),
         Command::Ensemble(a) => ensemble::run(a, quiet),
-        Command::Figures(a) => figures::run(a, quiet),
+        Command::Figures(a) => figures_cmd::run(a, quiet),
     }
 }

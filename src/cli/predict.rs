@@ -3,15 +3,11 @@
 use crate::cli::util::{
     grain_from, parse_geometry, parse_overrides, parse_range, sizes_sigma, Text, RANGE_FORMS,
 };
-use janssen::continuum::{
-    build, Built, Geometry, ModelFile, ModelSpec, Solver, SolverKind, Summary,
-};
+use janssen::continuum::{build, Built, Geometry, ModelFile, ModelSpec, Solver, SolverKind};
 use janssen::error::{Error, Result};
+use janssen::fit::prediction;
 use janssen::io::output::{check_distinct, write_all, Output};
-use janssen::plot::xy::{Mark, Series, XyPlot};
-use janssen::units::Grain;
 use std::path::PathBuf;
-use std::time::Instant;
 
 /// Arguments of `janssen predict`.
 #[derive(Debug, clap::Args)]
@@ -131,11 +127,6 @@ pub fn parse_solver(name: &str, rtol: f64, atol: f64, steps: usize) -> Result<So
     Ok(s)
 }
 
-fn fmt_opt(v: Option<f64>, digits: usize) -> String {
-    v.map(|x| format!("{x:.digits$}"))
-        .unwrap_or_else(|| "none".into())
-}
-
 /// Runs `janssen predict`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     // Everything the user typed is checked before any work.
@@ -186,34 +177,20 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             format!("start the range above 0, e.g. 0.1:40:step=0.1 ({RANGE_FORMS})"),
         ));
     }
-    let m = &built.model;
-    let t0 = Instant::now();
-    let sol = janssen::continuum::solve_with_estimate(&m.profile(), &heights, &solver)?;
-    let seconds = t0.elapsed().as_secs_f64();
-    let summary = m.summary(&solver)?;
-    let rho = m.density();
-    let area = m.column.area();
-    let rows: Vec<[f64; 4]> = heights
-        .iter()
-        .zip(&sol.deviation)
-        .map(|(&h, &d)| {
-            let mm = rho * area * h;
-            let ma = area * (rho * h + d);
-            [h, mm, ma, 1.0 + d / (rho * h)]
-        })
-        .collect();
+    let p = prediction::predict(&built.model, &heights, &solver)?;
+    let (sol, seconds, summary, rows) = (&p.solution, p.seconds, &p.summary, &p.rows);
     let mut items = Vec::new();
     if let Some(o) = &out {
-        items.push((o, Ok(curve_csv(&rows, lab_grain).into_bytes())));
+        items.push((o, Ok(prediction::curve_csv(rows, lab_grain).into_bytes())));
     }
     if let Some(o) = &svg {
         items.push((
             o,
-            figure(
+            janssen::plot::continuum::prediction_figure(
                 &built,
-                &summary,
+                summary,
                 &solver,
-                &rows,
+                rows,
                 heights[heights.len() - 1],
                 lab_grain,
             )
@@ -226,11 +203,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         quiet,
     };
     if args.json {
-        let v = summary_json(
+        let v = prediction::summary_json(
             &built,
-            &summary,
+            summary,
             &solver,
-            &sol,
+            sol,
             seconds,
             heights.len(),
             lab_grain,
@@ -240,11 +217,11 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             serde_json::to_string_pretty(&v).expect("json")
         ));
     } else {
-        text.result(&summary_text(
+        text.result(&prediction::summary_text(
             &built,
-            &summary,
+            summary,
             &solver,
-            &sol,
+            sol,
             seconds,
             heights.len(),
             lab_grain,
@@ -254,200 +231,4 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         text.chatter(&format!("wrote {w}\n"));
     }
     Ok(())
-}
-
-fn curve_csv(rows: &[[f64; 4]], grain: Option<Grain>) -> String {
-    let mut text = String::from("h_over_sigma,m_over_M,ma_over_M,ma_over_m");
-    text.push_str(if grain.is_some() {
-        ",h_mm,m_g,ma_g\n"
-    } else {
-        "\n"
-    });
-    for r in rows {
-        text.push_str(&format!("{},{},{},{}", r[0], r[1], r[2], r[3]));
-        if let Some(g) = grain {
-            text.push_str(&format!(
-                ",{},{},{}",
-                g.sigma_to_mm(r[0]),
-                g.m_to_g(r[1]),
-                g.m_to_g(r[2])
-            ));
-        }
-        text.push('\n');
-    }
-    text
-}
-
-fn size_label(m: &janssen::continuum::Model, grain: Option<Grain>) -> String {
-    let letter = if m.column.geometry == Geometry::Slot {
-        "W"
-    } else {
-        "D"
-    };
-    match grain {
-        Some(g) => format!(
-            "{letter} = {} mm ({}σ)",
-            fmt_g(g.sigma_to_mm(m.column.size)),
-            fmt_g(m.column.size)
-        ),
-        None => format!("{letter} = {}σ", fmt_g(m.column.size)),
-    }
-}
-
-fn fmt_g(v: f64) -> String {
-    janssen::fit::readings::fmt_size(v)
-}
-
-fn figure(
-    b: &Built,
-    s: &Summary,
-    solver: &Solver,
-    rows: &[[f64; 4]],
-    h_max: f64,
-    grain: Option<Grain>,
-) -> Result<XyPlot> {
-    let m = &b.model;
-    let x = |h: f64| grain.map(|g| g.sigma_to_mm(h)).unwrap_or(h);
-    let mut p = XyPlot::new(
-        &format!(
-            "{}: m_a/m vs filling height, {} {}",
-            b.file.name,
-            m.column.geometry,
-            size_label(m, grain)
-        ),
-        &match grain {
-            Some(g) => format!("filling height h / mm (σ = {} mm)", g.diameter_mm),
-            None => "filling height h / σ".into(),
-        },
-        "m_a / m",
-    );
-    p.series.push(Series::new(
-        format!("model ({})", solver.name()),
-        rows.iter().map(|r| (x(r[0]), r[3])).collect(),
-        Mark::Line,
-        0,
-    ));
-    p.h_lines.push((1.0, "m_a = m (hydrostatic)".into()));
-    p.v_lines.push((x(s.h_a), "h_a".into()));
-    p.v_lines.push((x(s.h_star), "h*".into()));
-    if let Some(hd) = s.h_d {
-        if hd <= h_max {
-            p.v_lines.push((x(hd), "h_d".into()));
-        }
-    }
-    Ok(p)
-}
-
-fn summary_json(
-    b: &Built,
-    s: &Summary,
-    solver: &Solver,
-    sol: &janssen::continuum::Solution,
-    seconds: f64,
-    n: usize,
-    grain: Option<Grain>,
-) -> serde_json::Value {
-    let mut v = serde_json::json!({
-        "model": b.file.name,
-        "geometry": b.model.column.geometry.name(),
-        "diameter": b.model.column.size,
-        "params": b.model.params,
-        "solver": solver.name(),
-        "solver_settings": solver,
-        "max_ratio": s.max_ratio,
-        "excess": s.excess,
-        "excess_analytic": s.excess_analytic,
-        "h_a": s.h_a,
-        "h_star": s.h_star,
-        "h_d": s.h_d,
-        "h_d_text": s.h_d.map(|h| format!("{h}")).unwrap_or_else(|| "none".into()),
-        "m_inf": s.m_inf,
-        "sigma_inf": s.sigma_inf,
-        "rho": s.rho,
-        "n_c": s.n_c,
-        "anomaly_suppressed": s.anomaly_suppressed,
-        "points": n,
-        "evaluations": sol.work.evaluations,
-        "steps": sol.work.steps,
-        "rejected": sol.work.rejected,
-        "error_estimate": sol.error_estimate,
-        "seconds": seconds,
-        "notes": b.notes,
-    });
-    if let Some(g) = grain {
-        v["lab"] = serde_json::json!({
-            "grain": g,
-            "diameter_mm": g.sigma_to_mm(b.model.column.size),
-            "h_a_mm": g.sigma_to_mm(s.h_a),
-            "h_star_mm": g.sigma_to_mm(s.h_star),
-            "h_d_mm": s.h_d.map(|h| g.sigma_to_mm(h)),
-            "m_inf_g": s.m_inf.map(|m| g.m_to_g(m)),
-        });
-    }
-    v
-}
-
-fn summary_text(
-    b: &Built,
-    s: &Summary,
-    solver: &Solver,
-    sol: &janssen::continuum::Solution,
-    seconds: f64,
-    n: usize,
-    grain: Option<Grain>,
-) -> String {
-    let m = &b.model;
-    let mm = |h: f64| match grain {
-        Some(g) => format!(" ({} mm)", fmt_g(g.sigma_to_mm(h))),
-        None => String::new(),
-    };
-    let mut t = format!(
-        "model {} | {} {} | solver {}\n",
-        b.file.name,
-        m.column.geometry,
-        size_label(m, grain),
-        solver
-    );
-    t.push_str(&format!(
-        "  rho = {:.6} | n_c = {:.4}/σ | k = {} | F_c = {} Mg\n",
-        s.rho,
-        s.n_c,
-        m.params.k,
-        m.profile().f_c
-    ));
-    t.push_str(&format!(
-        "  max m_a/m = {:.10} at h* = {}σ{}   (excess {:.6e}; Eq. maxan {:.6e})\n",
-        s.max_ratio,
-        s.h_star,
-        mm(s.h_star),
-        s.excess,
-        s.excess_analytic
-    ));
-    t.push_str(&format!(
-        "  h_a = {}σ{} | h_d = {} | m_inf = {} M{}\n",
-        s.h_a,
-        mm(s.h_a),
-        s.h_d
-            .map(|h| format!("{h:.6}σ{}", mm(h)))
-            .unwrap_or_else(|| "none".into()),
-        fmt_opt(s.m_inf, 4),
-        match (grain, s.m_inf) {
-            (Some(g), Some(x)) => format!(" ({:.2} g)", g.m_to_g(x)),
-            _ => String::new(),
-        }
-    ));
-    t.push_str(&format!(
-        "  {} heights in {:.3} ms | {} evaluations, {} steps | error estimate {}\n",
-        n,
-        seconds * 1e3,
-        sol.work.evaluations,
-        sol.work.steps,
-        sol.error_estimate
-            .map(|e| format!("{e:.1e}"))
-            .unwrap_or_else(|| "n/a".into())
-    ));
-    for note in &b.notes {
-        t.push_str(&format!("  note: {note}\n"));
-    }
-    t
 }

@@ -74,11 +74,6 @@ pub fn default_threads_for(jobs: usize) -> usize {
     }
 }
 
-/// Default engine threads of one run ([`default_threads_for`] one job).
-pub fn default_threads() -> usize {
-    default_threads_for(1)
-}
-
 /// Checks `--threads`: 0 is refused, more than the cores is clamped to the cores with a note
 /// (spin barriers on more threads than cores only wait). Returns (threads, note).
 pub fn check_threads(requested: Option<usize>, jobs: usize) -> Result<(usize, Option<String>)> {
@@ -129,6 +124,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             threads,
             quiet,
             checkpoint: args.checkpoint.policy(),
+            draw_snapshot: Some(janssen::plot::dem::snapshot),
         },
     )?;
     if args.json {

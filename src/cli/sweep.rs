@@ -83,6 +83,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         quiet,
         force: args.force,
         command: std::env::args().collect::<Vec<_>>().join(" "),
+        draw_snapshot: Some(janssen::plot::dem::snapshot),
     };
     let o = run_sweep(&cfg)?;
     println!(

@@ -49,6 +49,7 @@ pub mod profiles;
 pub mod protocols;
 pub mod scene;
 pub mod simulate;
+pub mod snapshot_view;
 pub mod snapshots;
 pub mod sweep;
 pub mod tangential;

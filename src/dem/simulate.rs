@@ -12,6 +12,7 @@ use super::output::{self, Checkpoint, DumpWriter, RunTotals};
 use super::protocols::RelaxReport;
 use super::protocols::{self, add_one, deposit, fire, relax, run as runp, Guard, RelaxParams};
 use super::scene::{Dimension, ProtocolKind, Scene};
+use super::snapshot_view::{DrawSnapshot, SnapshotView};
 use super::snapshots;
 use super::wall_stream;
 use super::walls::{WallGeometry, BOTTOM};
@@ -37,6 +38,9 @@ pub struct SimOptions {
     pub quiet: bool,
     /// When a deposition writes its checkpoint.
     pub checkpoint: CheckpointPolicy,
+    /// Draws `snapshot.svg` when the scene asks for it (`[output] snapshot`); `None` writes
+    /// no picture. The command line passes `janssen::plot::dem::snapshot`.
+    pub draw_snapshot: Option<DrawSnapshot>,
 }
 
 /// What a run produced.
@@ -284,9 +288,9 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
     if scene.output.contacts {
         output::write_contacts(&eng, &out.join("contacts.csv"))?;
     }
-    if scene.output.snapshot {
+    if let (true, Some(draw)) = (scene.output.snapshot, opts.draw_snapshot) {
         let title = format!("{}: {} grains, step {}", scene.name, eng.n(), eng.step);
-        crate::plot::dem::snapshot(&eng, &title, &out.join("snapshot.svg"))?;
+        draw(&SnapshotView::of(&eng), &title, &out.join("snapshot.svg"))?;
     }
     eng.timers.observe += t.elapsed().as_secs_f64();
     // the engine runs serially below MIN_GRAINS_PER_THREAD grains per thread

@@ -183,6 +183,7 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
             threads: cfg.threads,
             quiet: true,
             checkpoint: Default::default(),
+            draw_snapshot: cfg.draw_snapshot,
         },
     )?;
     let _ = std::fs::remove_file(tmp.join("checkpoint.bin"));
@@ -256,6 +257,9 @@ pub struct SweepConfig {
     pub force: bool,
     /// The command line, recorded in each run's `run.json`.
     pub command: String,
+    /// Draws each run's `snapshot.svg` when its scene asks for it (see
+    /// [`SimOptions::draw_snapshot`](crate::dem::simulate::SimOptions::draw_snapshot)).
+    pub draw_snapshot: Option<crate::dem::snapshot_view::DrawSnapshot>,
 }
 
 impl SweepConfig {
@@ -276,6 +280,7 @@ impl SweepConfig {
             quiet: true,
             force: false,
             command: "janssen sweep (library call)".into(),
+            draw_snapshot: None,
         }
     }
 

@@ -1,6 +1,6 @@
 //! The 3D force-network job of `janssen ensemble network`: the study of
 //! [`crate::analysis::network3d`] written as tables, and its figure drawn by
-//! [`crate::plot::mechanism3d`].
+//! [`crate::figures::mechanism3d`].
 
 use crate::analysis::network3d::{figure_run, network_study, NetworkOutput};
 use crate::error::{Error, Result};
@@ -25,7 +25,7 @@ pub fn write_network(
     let run = figure_run(dir, diameter, heights, unfinished)?;
     if let Some((run, hs)) = &run {
         let svg = out.join(format!("network-D{diameter}.svg"));
-        crate::plot::mechanism3d::network_figure_of(run, diameter, hs, &svg)?;
+        crate::figures::mechanism3d::network_figure_of(run, diameter, hs, &svg)?;
         files.push(svg);
     }
     Ok(NetworkOutput {

@@ -14,6 +14,7 @@
 //! bin of the seed-mean curve among the bins every seed has, minus 1; `binned_max_se` = the
 //! standard error over seeds of that same bin; `h_at_max` = that bin's centre.
 
+pub use super::readings::seed_from_name;
 use super::readings::{self, fmt_size, ReadOptions, Series};
 use super::stats;
 use crate::continuum::Geometry;
@@ -67,12 +68,6 @@ impl Ensemble {
 /// Number after `prefix` in a folder name (`D4` → 4, `seed12` → 12).
 fn number_after(name: &str, prefix: &str) -> Option<f64> {
     name.strip_prefix(prefix)?.parse::<f64>().ok()
-}
-
-/// Seed number at the end of a series name such as `lammps3d_D4_seed3`.
-pub fn seed_from_name(name: &str) -> Option<u64> {
-    let i = name.rfind("seed")?;
-    name[i + 4..].parse().ok()
 }
 
 fn sorted_dirs(dir: &Path) -> Result<Vec<PathBuf>> {

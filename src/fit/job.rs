@@ -9,15 +9,29 @@ use super::loss::Loss;
 use super::models::LawKind;
 use super::problem::{Choices, Weights};
 use super::readings::{self, fmt_size, ReadOptions, Readings};
+pub use super::report::scatter_text;
 use super::report::{Comparison, Report};
 use super::solvers::SolverSettings;
 use crate::continuum::{Geometry, ModelFile, Params};
 use crate::error::{Error, Result};
-use crate::plot::fit::FitPanelSeries;
 use crate::units::Grain;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// One series of the fit figure (the data [`crate::plot::fit`] draws): readings, fitted curve
+/// and residuals, heights in σ or mm.
+#[derive(Debug, Clone)]
+pub struct FitPanelSeries {
+    /// Legend name.
+    pub name: String,
+    /// Readings (h, m_a/m, std of m_a/m or 0).
+    pub data: Vec<(f64, f64, f64)>,
+    /// Fitted curve (h, m_a/m).
+    pub curve: Vec<(f64, f64)>,
+    /// Residuals (h, weighted residual).
+    pub residuals: Vec<(f64, f64)>,
+}
 
 /// Everything a fit needs, as plain data (the flags of `janssen fit`).
 ///
@@ -543,12 +557,6 @@ impl FitRun {
         };
         (title, xl, rl)
     }
-
-    /// The figure as SVG text.
-    pub fn figure_svg(&self) -> Result<String> {
-        let (t, x, r) = self.figure_labels();
-        crate::plot::fit::fit_figure_svg(&t, &x, &self.panels()?, &r)
-    }
 }
 
 /// A series' legend label: its name, and for lab series its diameter in mm.
@@ -560,19 +568,5 @@ pub fn series_label(s: &readings::Series) -> String {
             fmt_size(g.sigma_to_mm(s.column.size))
         ),
         _ => s.name.clone(),
-    }
-}
-
-/// The scatter of the residuals in the fit's weighting, in words: `reduced χ² = 0.98`
-/// (std column), `scatter 1.5 % of the reading` (relative), `scatter 3.1 M` (absolute).
-pub fn scatter_text(f: &FitResult, grain: Option<Grain>) -> String {
-    let s = f.reduced_chi2.max(0.0).sqrt();
-    match f.weights {
-        Weights::Column => format!("reduced χ² = {:.3}", f.reduced_chi2),
-        Weights::Relative => format!("scatter {:.2} % of the expected reading", 100.0 * s),
-        Weights::Absolute => match grain {
-            Some(g) => format!("scatter {:.3} g", g.m_to_g(s)),
-            None => format!("scatter {s:.4} M"),
-        },
     }
 }

@@ -946,6 +946,12 @@ pub fn fmt_size(s: f64) -> String {
     t.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
+/// Seed number at the end of a series name such as `lammps3d_D4_seed3`.
+pub fn seed_from_name(name: &str) -> Option<u64> {
+    let i = name.rfind("seed")?;
+    name[i + 4..].parse().ok()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

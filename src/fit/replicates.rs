@@ -24,11 +24,10 @@
 //! fit then reports "between-seed scatter unknown (1 replicate)" and no interval; the
 //! within-fit standard error it still shows is only a lower bound.
 
-use super::ensemble::seed_from_name;
 use super::fitter::{self, FitConfig, FitResult};
 use super::models::LawKind;
 use super::problem::{FitProblem, Layout, Role};
-use super::readings::{fmt_size, Series};
+use super::readings::{fmt_size, seed_from_name, Series};
 use super::reverse;
 use super::solvers;
 use super::stats;

@@ -135,7 +135,7 @@ pub fn fit_table(f: &FitResult, full: bool) -> String {
         o.nm_iterations, o.lm_iterations, o.cost_evaluations, o.seconds
     );
     if f.weights != Weights::Column {
-        let _ = writeln!(s, "  residual {}", super::job::scatter_text(f, f.grain));
+        let _ = writeln!(s, "  residual {}", scatter_text(f, f.grain));
     }
     let lab = |name: &str, v: f64, se: Option<f64>| -> String {
         match f.grain {
@@ -341,4 +341,18 @@ pub fn data_header(r: &Readings) -> String {
         let _ = writeln!(s, "  note: {n}");
     }
     s
+}
+
+/// The scatter of the residuals in the fit's weighting, in words: `reduced χ² = 0.98`
+/// (std column), `scatter 1.5 % of the reading` (relative), `scatter 3.1 M` (absolute).
+pub fn scatter_text(f: &FitResult, grain: Option<Grain>) -> String {
+    let s = f.reduced_chi2.max(0.0).sqrt();
+    match f.weights {
+        Weights::Column => format!("reduced χ² = {:.3}", f.reduced_chi2),
+        Weights::Relative => format!("scatter {:.2} % of the expected reading", 100.0 * s),
+        Weights::Absolute => match grain {
+            Some(g) => format!("scatter {:.3} g", g.m_to_g(s)),
+            None => format!("scatter {s:.4} M"),
+        },
+    }
 }

@@ -2,7 +2,7 @@
 //! with parameters ξ, h_a, h*, F_c, k (free by default) and φ, a, b, anomaly_min_diameter
 //! (fixed unless `--free`).
 
-use super::models::Law;
+use super::law::Law;
 use crate::continuum::{Column, Model, Params, Solver};
 use crate::error::Result;
 

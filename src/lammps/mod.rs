@@ -6,7 +6,8 @@
 //!   engine's own insertions;
 //! - [`deck3d`]: the stand-alone 3D cylinder deposition deck (`--diameter`, LAMMPS's RNG);
 //! - [`lmp`]: running `lmp`, reading dumps; [`deck2d`]: the 2D names of the run deck;
-//!   [`ingest`]: logs and dumps back into readings.
+//!   [`ingest`]: logs and dumps back into readings; [`series`]: the series the LAMMPS figures
+//!   draw, read from logs and dumps.
 
 pub mod deck2d;
 pub mod deck3d;
@@ -14,6 +15,7 @@ pub mod deposit_deck;
 pub mod ingest;
 pub mod lmp;
 pub mod rundeck;
+pub mod series;
 
 /// Writes a LAMMPS deck that runs a scene's `protocol.steps` steps from its initial state, in
 /// the scene's dimension (2D slot or 3D cylinder); returns the deck path.

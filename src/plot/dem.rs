@@ -2,9 +2,7 @@
 //! force network) and the
 //! accuracy-vs-cost figure of `janssen accuracy dem`.
 
-use crate::dem::dim::dot;
-use crate::dem::walls::WallGeometry;
-use crate::dem::EngineN;
+use crate::dem::snapshot_view::SnapshotView;
 use crate::error::Result;
 use crate::plot::style::{color, e2s, render_svg, svg_string, FONT, SIZE};
 use plotters::prelude::*;
@@ -12,16 +10,12 @@ use std::path::Path;
 
 /// Draws the grains to scale, the walls, and a title with the step and kinetic energy (3D:
 /// a side view, x against z, of the spheres in the cylinder).
-pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> Result<()> {
-    let n = eng.n();
-    let off = if D::N == 3 {
-        0.5 * eng.walls.width
-    } else {
-        0.0
-    };
-    let hx = |i: usize| eng.pos(i)[0] + off;
-    let w = eng.walls.width;
-    let top = eng.top().max(1.0);
+pub fn snapshot(view: &SnapshotView, title: &str, path: &Path) -> Result<()> {
+    let n = view.x.len();
+    let off = if view.three_d { 0.5 * view.width } else { 0.0 };
+    let hx = |i: usize| view.x[i] + off;
+    let w = view.width;
+    let top = view.top.max(1.0);
     let (x0, x1) = (-0.5, w + 0.5);
     let (y0, y1) = (-0.5, top + 0.5 + 0.35 * (w + 1.0)); // headroom for the legend
                                                          // Keep σ square: pick the figure height from the aspect ratio.
@@ -29,19 +23,19 @@ pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> 
     let plot_h = (plot_w * (y1 - y0) / (x1 - x0)).clamp(200.0, 1400.0);
     let size = (plot_w as u32 + 140, plot_h as u32 + 110);
     let mut ncont = vec![0usize; n];
-    let contacts = eng.contacts();
+    let contacts = &view.contacts;
     // Force network: pair contacts as segments between centres, width ∝ |F_n|; the strongest
     // 5 % (paper Fig. 2c/d) in a second colour.
     let mut chains: Vec<(usize, usize, f64)> = contacts
         .iter()
-        .filter_map(|c| c.j.map(|j| (c.i, j, dot::<D>(&c.fn_v, &c.fn_v).sqrt())))
+        .filter_map(|&(i, j, f)| j.map(|j| (i, j, f)))
         .collect();
     chains.sort_by(|a, b| b.2.partial_cmp(&a.2).unwrap_or(std::cmp::Ordering::Equal));
     let fmax = chains.first().map(|c| c.2).unwrap_or(1.0).max(1e-300);
     let n_top = (chains.len() as f64 * 0.05).ceil() as usize;
-    for c in &contacts {
-        ncont[c.i] += 1;
-        if let Some(j) = c.j {
+    for &(i, j, _) in contacts {
+        ncont[i] += 1;
+        if let Some(j) = j {
             ncont[j] += 1;
         }
     }
@@ -56,12 +50,12 @@ pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> 
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc(if D::N == 3 {
+            .x_desc(if view.three_d {
                 "x + D/2 [σ] (side view)"
             } else {
                 "x [σ]"
             })
-            .y_desc(if D::N == 3 { "z [σ]" } else { "y [σ]" })
+            .y_desc(if view.three_d { "z [σ]" } else { "y [σ]" })
             .label_style((FONT, 13))
             .draw()
             .map_err(e2s)?;
@@ -69,7 +63,7 @@ pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> 
         let (px0, px1) = (xr.start, xr.end);
         let scale = (px1 - px0) as f64 / (x1 - x0);
         let wall = ShapeStyle::from(&BLACK).stroke_width(3);
-        if eng.walls.side {
+        if view.side {
             chart
                 .draw_series(LineSeries::new(vec![(0.0, 0.0), (0.0, y1)], wall))
                 .map_err(e2s)?;
@@ -77,7 +71,7 @@ pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> 
                 .draw_series(LineSeries::new(vec![(w, 0.0), (w, y1)], wall))
                 .map_err(e2s)?;
         }
-        if eng.walls.bottom {
+        if view.bottom {
             chart
                 .draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], wall))
                 .map_err(e2s)?
@@ -96,8 +90,8 @@ pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> 
             chart
                 .draw_series((0..n).filter(|&i| ncont[i].min(3) == k).map(|i| {
                     Circle::new(
-                        (hx(i), eng.up(i)),
-                        (eng.radius[i] * scale).max(1.0) as i32,
+                        (hx(i), view.up[i]),
+                        (view.radius[i] * scale).max(1.0) as i32,
                         col.mix(0.55).filled(),
                     )
                 }))
@@ -113,7 +107,7 @@ pub fn snapshot<D: WallGeometry>(eng: &EngineN<D>, title: &str, path: &Path) -> 
             };
             let w = (1.0 + 5.0 * f / fmax).round() as u32;
             PathElement::new(
-                vec![(hx(i), eng.up(i)), (hx(j), eng.up(j))],
+                vec![(hx(i), view.up[i]), (hx(j), view.up[j])],
                 col.stroke_width(w),
             )
         };

@@ -4,20 +4,10 @@
 use super::style::{svg_string, SIZE};
 use super::xy::{Corner, Mark, Series, XyPlot};
 use crate::error::Result;
+use crate::fit::job::FitRun;
 use std::path::Path;
 
-/// One series of the figure.
-#[derive(Debug, Clone)]
-pub struct FitPanelSeries {
-    /// Legend name.
-    pub name: String,
-    /// Readings (h, m_a/m, std of m_a/m or 0).
-    pub data: Vec<(f64, f64, f64)>,
-    /// Fitted curve (h, m_a/m).
-    pub curve: Vec<(f64, f64)>,
-    /// Residuals (h, weighted residual).
-    pub residuals: Vec<(f64, f64)>,
-}
+pub use crate::fit::job::FitPanelSeries;
 
 /// Writes the two-panel figure to `path`; `title` names the law, `residual_label` the
 /// residual's units (heights in σ).
@@ -81,4 +71,10 @@ pub fn fit_figure_svg(
         top.draw_into(&a)?;
         bottom.draw_into(&b)
     })
+}
+
+/// The figure of a finished fit ([`FitRun`]): its panels and labels drawn as SVG text.
+pub fn fit_run_svg(run: &FitRun) -> Result<String> {
+    let (t, x, r) = run.figure_labels();
+    fit_figure_svg(&t, &x, &run.panels()?, &r)
 }

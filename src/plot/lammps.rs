@@ -5,23 +5,7 @@ use crate::plot::style::{color, e2s, svg_string, FONT, SIZE};
 use plotters::prelude::*;
 use std::path::Path;
 
-/// One run's apparent-mass curve: (label, points (h σ, m_a/m, settled)).
-#[derive(Debug, Clone)]
-pub struct RatioSeries {
-    /// Legend label, e.g. `D = 4σ, seed 1`.
-    pub label: String,
-    /// (height σ, m_a/m, whether the record met the equilibrium threshold).
-    pub points: Vec<(f64, f64, bool)>,
-}
-
-/// One wall-force profile: (label, points (depth σ, ⟨F_w⟩ Mg, standard error Mg)).
-#[derive(Debug, Clone)]
-pub struct ProfileSeries {
-    /// Legend label, e.g. `D = 6σ, h = 20σ`.
-    pub label: String,
-    /// (depth mid-bin σ, mean vertical wall friction per wall grain Mg (+ = up), s.e.m. Mg).
-    pub points: Vec<(f64, f64, f64)>,
-}
+pub use crate::lammps::series::{ProfileSeries, RatioSeries};
 
 fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = v

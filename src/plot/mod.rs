@@ -1,12 +1,10 @@
-//! SVG figures with plotters. `style` holds the shared look; one file per family of figures.
+//! SVG figures with plotters, from typed data: `style` holds the shared look; one file per
+//! family of figures. The figure jobs that read run folders and tables are in `figures`.
 
 pub mod continuum;
 pub mod dem;
 pub mod dem3d;
 pub mod fit;
 pub mod lammps;
-pub mod mechanism3d;
-pub mod studies;
 pub mod style;
-pub mod wedge3d;
 pub mod xy;

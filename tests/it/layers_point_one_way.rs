@@ -6,10 +6,6 @@
 //! - an import of a later layer (naming the file, the path and both layers), and
 //! - two files that import each other (naming both), a module's `mod.rs` and its own children
 //!   excepted (the facade re-exports them, they use its shared items).
-//!
-//! The imports against the order that are still there are listed in [`KNOWN_UPWARD`] and
-//! [`KNOWN_PAIRS`] (issue 19 item 1 is not finished): the lists may only shrink, so an entry
-//! that is no longer found fails the test too, until it is deleted.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -25,17 +21,6 @@ const LAYERS: [&[&str]; 9] = [
     &["plot"],
     &["figures"],
     &["cli"],
-];
-
-/// Upward imports still to be removed: (file, layer it uses).
-const KNOWN_UPWARD: &[(&str, &str)] =
-    &[("src/dem/simulate.rs", "plot"), ("src/fit/job.rs", "plot")];
-
-/// Pairs of files that still import each other.
-const KNOWN_PAIRS: &[(&str, &str)] = &[
-    ("src/fit/ensemble.rs", "src/fit/replicates.rs"),
-    ("src/fit/job.rs", "src/fit/report.rs"),
-    ("src/fit/models.rs", "src/fit/reverse.rs"),
 ];
 
 fn layer_of(folder: &str) -> Option<usize> {
@@ -213,19 +198,10 @@ fn layers_point_one_way_and_no_two_files_import_each_other() {
     }
     let mut problems = Vec::new();
     for ((file, to), path) in &upward {
-        if !KNOWN_UPWARD.contains(&(file.as_str(), to.as_str())) {
-            let from = file.split('/').nth(1).unwrap().trim_end_matches(".rs");
-            problems.push(format!(
-                "{file} imports {path}: `{to}` is above `{from}` in the layer order ({order})"
-            ));
-        }
-    }
-    for (file, to) in KNOWN_UPWARD {
-        if !upward.contains_key(&(file.to_string(), to.to_string())) {
-            problems.push(format!(
-                "{file} no longer imports `{to}`: delete it from KNOWN_UPWARD"
-            ));
-        }
+        let from = file.split('/').nth(1).unwrap().trim_end_matches(".rs");
+        problems.push(format!(
+            "{file} imports {path}: `{to}` is above `{from}` in the layer order ({order})"
+        ));
     }
     let mut pairs = BTreeSet::new();
     for (a, b) in &edges {
@@ -235,16 +211,33 @@ fn layers_point_one_way_and_no_two_files_import_each_other() {
         }
     }
     for (a, b) in &pairs {
-        if !KNOWN_PAIRS.contains(&(a.as_str(), b.as_str())) {
-            problems.push(format!("{a} and {b} import each other"));
-        }
-    }
-    for (a, b) in KNOWN_PAIRS {
-        if !pairs.contains(&(a.to_string(), b.to_string())) {
-            problems.push(format!(
-                "{a} and {b} no longer import each other: delete them from KNOWN_PAIRS"
-            ));
-        }
+        problems.push(format!("{a} and {b} import each other"));
     }
     assert!(problems.is_empty(), "\n{}", problems.join("\n"));
+}
+
+#[test]
+fn the_cli_is_the_binary_and_its_files_stay_small() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let lib = code(&std::fs::read_to_string(src.join("lib.rs")).unwrap());
+    assert!(
+        !lib.contains("mod cli"),
+        "src/lib.rs declares the cli module: the command line belongs to the binary (src/main.rs)"
+    );
+    // A command file parses, calls one library function and prints; past ~250 lines it holds
+    // something that belongs in the library.
+    let mut files = Vec::new();
+    rs_files(&src.join("cli"), &mut files);
+    let long: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            let n = std::fs::read_to_string(f).unwrap().lines().count();
+            (n > 260).then(|| format!("{} has {n} lines", f.display()))
+        })
+        .collect();
+    assert!(
+        long.is_empty(),
+        "src/cli files over 260 lines:\n{}",
+        long.join("\n")
+    );
 }

@@ -3,7 +3,7 @@
 //! mobilisation (Fig. 3d) and rotation (SM) figures are drawn and say "Simulated"; a table
 //! without its columns is a failure naming the column.
 
-use janssen::plot::mechanism3d::mechanism_figures;
+use janssen::figures::mechanism3d::mechanism_figures;
 
 const FW: &str = "# simulated\ndiameter_sigma,fill_height_sigma,depth_lo,depth_hi,seeds,contacts,fw_mean,fw_se,mobilisation_mean,mobilisation_se\n4,10,0,1,2,10,-0.1,0.01,0.5,0.05\n4,10,1,2,2,12,0.1,0.01,0.4,0.04\n4,16,0,1,2,10,-0.1,0.01,0.3,NaN\n";
 const BINS: &str = "diameter_sigma,share_lo,share_hi,seeds,contacts,reversed_mean,reversed_se\n4,0.0,0.2,2,10,0.3,0.1\n4,0.2,0.4,2,20,0.25,\n";

@@ -1,36 +1,53 @@
-//! `janssen figures`: rebuilds every figure of the project from the shipped models and data,
-//! from any folder, writing only under `--out`.
+//! The job table of `janssen figures` and its runner: rebuilds every figure of the project
+//! from the shipped models and data, from any folder, writing only under the output folder.
 //!
-//! The inputs are found under a root folder: `--root DIR`, else the current folder when it holds
-//! `models/` and `data/`, else the source tree this binary was built from. Each figure is made
-//! by a `janssen` command line run from the root (so `OUT/README.md` prints the exact command),
-//! or by a library call for the few panels that have no command. With `--quick` it takes
-//! seconds: the accuracy studies (a minute of DEM runs, and solver timings) are redrawn from
-//! their shipped tables (`figures/accuracy-*.csv` under the root) and the wedge and rotation
-//! experiments are not simulated afresh. A failing job prints one line and its row in the index
-//! says FAILED; the index stays a well-formed table.
+//! The inputs are found under a root folder: the given one, else the current folder when it
+//! holds `models/` and `data/`, else the source tree this library was built from. Each figure
+//! is made by a `janssen` command line run from the root (so `OUT/README.md` prints the exact
+//! command), or by a library call for the few panels that have no command. With `quick` it
+//! takes seconds: the accuracy studies (a minute of DEM runs, and solver timings) are redrawn
+//! from their shipped tables (`figures/accuracy-*.csv` under the root) and the wedge and
+//! rotation experiments are not simulated afresh. A failing job gives one line and its row in
+//! the index says FAILED; the index stays a well-formed table.
 
-use crate::cli::util::Text;
-use janssen::error::{Error, Result};
-use janssen::io::output::check_dir_path;
+use crate::error::{Error, Result};
+use crate::io::output::check_dir_path;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Arguments of `janssen figures`.
-#[derive(Debug, clap::Args)]
-pub struct Args {
+/// What `janssen figures` was asked for.
+#[derive(Debug, Clone)]
+pub struct FiguresConfig {
     /// Output folder (created if missing); every file is written under it, with an index
     /// README.md.
-    #[arg(long, default_value = "figures")]
     pub out: PathBuf,
-    /// Folder holding the shipped models/ and data/ (default: the current folder when it holds
-    /// them, else the source tree this binary was built from).
-    #[arg(long)]
+    /// Folder holding the shipped models/ and data/ (see [`find_root`]).
     pub root: Option<PathBuf>,
-    /// Take seconds: redraw the accuracy studies from their shipped tables and skip the fresh
-    /// wedge and rotation simulations.
-    #[arg(long)]
+    /// Redraw the accuracy studies from their shipped tables and skip the fresh wedge and
+    /// rotation simulations.
     pub quick: bool,
+    /// The `janssen` binary that runs the command jobs.
+    pub exe: PathBuf,
+}
+
+/// One finished job as the runner reports it: the files, and `Ok(status)` or `Err(why)`.
+#[derive(Debug, Clone)]
+pub struct JobDone {
+    /// The files (`` `a.svg`, `b.svg` ``).
+    pub files: String,
+    /// "made in 0.2 s", "skipped (…)", or the failure in one line.
+    pub status: std::result::Result<String, String>,
+}
+
+/// What a run of every job made.
+#[derive(Debug, Clone)]
+pub struct FiguresReport {
+    /// Rows written to the index.
+    pub jobs: usize,
+    /// The files of the failed jobs.
+    pub failed: Vec<String>,
+    /// Wall seconds of the whole run.
+    pub seconds: f64,
 }
 
 /// How a figure is made.
@@ -265,9 +282,7 @@ fn one_line(text: &str) -> String {
 }
 
 /// Runs one `janssen` command line from `root`, its output captured; Err(one line) on failure.
-fn run_command(words: &[String], root: &Path) -> std::result::Result<(), String> {
-    let exe =
-        std::env::current_exe().map_err(|e| format!("cannot find the janssen binary: {e}"))?;
+fn run_command(exe: &Path, words: &[String], root: &Path) -> std::result::Result<(), String> {
     let out = std::process::Command::new(exe)
         .arg("--quiet")
         .args(words)
@@ -285,8 +300,13 @@ fn cell(s: &str) -> String {
     s.replace('|', "/").replace('\n', " ")
 }
 
-/// Runs `janssen figures`.
-pub fn run(args: Args, quiet: bool) -> Result<()> {
+/// Runs every job and writes the index `OUT/README.md`; `progress` hears of each job as it
+/// ends. A failed job does not stop the others: the report lists it.
+pub fn make_figures(
+    cfg: &FiguresConfig,
+    progress: &mut dyn FnMut(&JobDone),
+) -> Result<FiguresReport> {
+    let args = cfg;
     check_dir_path("--out", &args.out)?;
     let root = find_root(args.root.as_deref())?;
     let root = std::fs::canonicalize(&root).map_err(|e| Error::io(&root, e))?;
@@ -297,10 +317,6 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         .strip_prefix(&root)
         .map(|p| p.display().to_string())
         .unwrap_or_else(|_| out.display().to_string());
-    let text = Text {
-        to_stderr: false,
-        quiet,
-    };
     let t0 = Instant::now();
     let mut rows: Vec<[String; 5]> = Vec::new();
     let mut failed: Vec<String> = Vec::new();
@@ -310,15 +326,17 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                       cmd: String,
                       status: std::result::Result<String, String>,
                       failed: &mut Vec<String>| {
+        progress(&JobDone {
+            files: files.clone(),
+            status: status.clone(),
+        });
         let status = match status {
             Ok(s) => s,
             Err(e) => {
-                eprintln!("figures: FAILED {files}: {e}");
                 failed.push(files.clone());
                 format!("FAILED: {e}")
             }
         };
-        text.chatter(&format!("{files:<60} {status}\n"));
         rows.push([
             cell(&files),
             cell(panel),
@@ -387,7 +405,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                     .map(|w| w.replace("{out}", &out.display().to_string()))
                     .collect();
                 let shown = format!("`janssen {}`", c.replace("{out}", &out_shown));
-                let status = made(run_command(&words, &root));
+                let status = made(run_command(&cfg.exe, &words, &root));
                 let what = if args.quick && j.quick.is_some() {
                     format!("{what}; --quick: drawn from the shipped table")
                 } else {
@@ -401,7 +419,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                 h_max,
                 file,
             } => {
-                let r = janssen::plot::continuum::ratio_curves(
+                let r = crate::figures::curves::ratio_curves(
                     &root.join(model),
                     diameters,
                     *h_max,
@@ -409,7 +427,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                 )
                 .map_err(|e| one_line(&e.to_string()));
                 let shown = format!(
-                    "library: `janssen::plot::continuum::ratio_curves({model}, {diameters:?}, h_max = {h_max}σ)`"
+                    "library: `janssen::figures::curves::ratio_curves({model}, {diameters:?}, h_max = {h_max}σ)`"
                 );
                 record(files, j.panel, what, shown, made(r), &mut failed);
             }
@@ -418,14 +436,14 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                 diameters,
                 file,
             } => {
-                let r = janssen::plot::continuum::characteristic_heights(
+                let r = crate::figures::curves::characteristic_heights(
                     &root.join(model),
                     diameters,
                     &out.join(file),
                 )
                 .map_err(|e| one_line(&e.to_string()));
                 let shown = format!(
-                    "library: `janssen::plot::continuum::characteristic_heights({model}, {diameters:?})`"
+                    "library: `janssen::figures::curves::characteristic_heights({model}, {diameters:?})`"
                 );
                 record(files, j.panel, what, shown, made(r), &mut failed);
             }
@@ -445,7 +463,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                 .map(|w| w.replace("{out}", &out.display().to_string()))
                 .collect();
             let t = Instant::now();
-            let status = run_command(&words, &root)
+            let status = run_command(&cfg.exe, &words, &root)
                 .map(|()| format!("simulated in {:.1} s", t.elapsed().as_secs_f64()));
             record(
                 format!("(data for `dem2d-*{scene}*.svg`)"),
@@ -462,7 +480,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     };
     if data.exists() {
         let t = Instant::now();
-        match janssen::plot::studies::study_figures(&data, &out) {
+        match crate::figures::studies::study_figures(&data, &out) {
             Ok(files) => {
                 let list = files
                     .iter()
@@ -473,7 +491,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                     list,
                     "Figs. 2c/d, 3a–d, 4, SM (2D)",
                     "2D DEM studies: wedge, rotation, deposition, sweeps, fitted model (see README \"2D studies\")".into(),
-                    "library: `janssen::plot::studies::study_figures(data/dem2d, OUT)`".into(),
+                    "library: `janssen::figures::studies::study_figures(data/dem2d, OUT)`".into(),
                     Ok(format!("made in {:.1} s", t.elapsed().as_secs_f64())),
                     &mut failed,
                 );
@@ -482,7 +500,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
                 "`dem2d-*.svg`".into(),
                 "Figs. 2c/d, 3a–d, 4, SM (2D)",
                 "2D DEM studies".into(),
-                "library: `janssen::plot::studies::study_figures(data/dem2d, OUT)`".into(),
+                "library: `janssen::figures::studies::study_figures(data/dem2d, OUT)`".into(),
                 Err(one_line(&e.to_string())),
                 &mut failed,
             ),
@@ -491,7 +509,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     let _ = std::fs::remove_dir_all(&fresh);
     // The 3D mechanism panels: drawn from the shipped snapshots and tables (never simulated);
     // a missing input is a skipped row.
-    for m in janssen::plot::mechanism3d::mechanism_figures(&root, &out) {
+    for m in crate::figures::mechanism3d::mechanism_figures(&root, &out) {
         record(
             format!("`{}`", m.file),
             m.panel,
@@ -518,25 +536,12 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             r[0], r[1], r[2], r[3], r[4]
         ));
     }
-    janssen::io::write_atomic(out.join("README.md"), md.as_bytes())?;
-    text.result(&format!(
-        "figures: {} jobs, {} failed, in {:.1} s; index in {}/README.md\n",
-        rows.len(),
-        failed.len(),
-        t0.elapsed().as_secs_f64(),
-        args.out.display()
-    ));
-    if failed.is_empty() {
-        Ok(())
-    } else {
-        Err(Error::runtime(format!(
-            "{} of {} figure jobs failed: {} (see {}/README.md)",
-            failed.len(),
-            rows.len(),
-            failed.join(", "),
-            args.out.display()
-        )))
-    }
+    crate::io::write_atomic(out.join("README.md"), md.as_bytes())?;
+    Ok(FiguresReport {
+        jobs: rows.len(),
+        failed,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
 }
 
 /// Copies a folder tree.

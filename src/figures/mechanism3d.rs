@@ -447,7 +447,7 @@ pub fn mechanism_figures(root: &Path, out: &Path) -> Vec<Made> {
         file,
         panel: "Fig. 2c/d (3D)",
         what: format!("strongest 5 % of grain–grain forces in the (r, h) plane at h = 10σ and 16σ, D = {NETWORK_D}σ, one seed; wall-down share vs all contacts"),
-        source: format!("library: `janssen::plot::mechanism3d::network_figure_of({}/D{NETWORK_D}/seed…)`; numbers: `janssen ensemble network {} --diameter {NETWORK_D} --heights 10,16`", rel(&sweep), rel(&sweep)),
+        source: format!("library: `janssen::figures::mechanism3d::network_figure_of({}/D{NETWORK_D}/seed…)`; numbers: `janssen ensemble network {} --diameter {NETWORK_D} --heights 10,16`", rel(&sweep), rel(&sweep)),
         status,
     });
     let t = std::time::Instant::now();
@@ -464,7 +464,7 @@ pub fn mechanism_figures(root: &Path, out: &Path) -> Vec<Made> {
         file,
         panel: "Fig. 3d (3D)",
         what: "mobilisation f_t/(μ f_n) of the wall contacts vs depth per D at h = 10σ, 16σ, s.e. over seeds".into(),
-        source: format!("library: `janssen::plot::mechanism3d::mobilisation_figure({})`", rel(&fw)),
+        source: format!("library: `janssen::figures::mechanism3d::mobilisation_figure({})`", rel(&fw)),
         status,
     });
     let t = std::time::Instant::now();
@@ -484,7 +484,7 @@ pub fn mechanism_figures(root: &Path, out: &Path) -> Vec<Made> {
         panel: "SM rotation (3D)",
         what: "friction reversals at the wall vs the rotation share of the slip, per D, s.e. over seeds".into(),
         source: format!(
-            "library: `janssen::plot::mechanism3d::rotation_figure({}, {})`",
+            "library: `janssen::figures::mechanism3d::rotation_figure({}, {})`",
             rel(&bins),
             rel(&by_d)
         ),

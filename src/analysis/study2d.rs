@@ -1,0 +1,321 @@
+//! The 2D studies of `janssen study`, from a scene (or a width sweep) to the files they write
+//! and the typed findings the command prints: the wedge test ([`wedge_study`]), the rotation
+//! study ([`rotation_study`]), a deposition with its metrics ([`deposit_study`]) and closing
+//! the loop with the continuum fit ([`closing_study`]). The figures are drawn by the caller
+//! (`janssen::figures::studies`), above this layer.
+
+use super::{closing, rotation, wedge};
+use crate::continuum::Geometry;
+use crate::dem::engine::Engine;
+use crate::dem::metrics::{self, RunMetrics};
+use crate::dem::profiles;
+use crate::dem::protocols::add_one::AddOne;
+use crate::dem::protocols::deposit::insertion_rng;
+use crate::dem::protocols::{not_converged, Guard, RelaxParams};
+use crate::dem::scene::Scene;
+use crate::dem::simulate::{simulate, SimOptions};
+use crate::dem::snapshot_view::DrawSnapshot;
+use crate::error::{Error, Result};
+use crate::fit::job::FitJob;
+use crate::fit::problem::Choices;
+use crate::io::write_atomic;
+use rand::Rng;
+use std::path::Path;
+
+/// What the 2D wedge test found (`wedge.csv` and `summary.json` are written).
+#[derive(Debug, Clone)]
+pub struct WedgeStudy {
+    /// The finding.
+    pub finding: wedge::WedgeFinding,
+    /// The larger FIRE residual force of the two relaxations \[Mg\].
+    pub residual: f64,
+    /// That residual over the normal stiffness: the displacement error \[σ\].
+    pub displacement_error: f64,
+}
+
+/// The frictionless add-one test of a 2D scene (FIRE): `out/wedge.csv`, `out/summary.json`.
+pub fn wedge_study(scene: &Scene, out: &Path) -> Result<WedgeStudy> {
+    let mut eng = Engine::from_scene(scene)?;
+    let mut guard = Guard::from_scene(scene);
+    let p = RelaxParams::from_scene(scene);
+    let a = AddOne::from_scene(scene);
+    let (res, f) = wedge::wedge_test(&mut eng, &mut guard, &p, &a, wedge::RISE_THRESHOLD)?;
+    for r in [&res.before, &res.after] {
+        if !r.converged {
+            return Err(not_converged(r, "FIRE"));
+        }
+    }
+    let k = eng.n() - 1;
+    let added = (eng.x[k], eng.y[k], eng.radius[k]);
+    write_atomic(
+        out.join("wedge.csv"),
+        wedge::csv(&f, added, eng.walls.width).as_bytes(),
+    )?;
+    let summary = serde_json::json!({
+        "study": "wedge",
+        "simulated": "2D DEM, frictionless, FIRE",
+        "scene": scene.name,
+        "seed": scene.seed,
+        "width_sigma": eng.walls.width,
+        "disks": f.disks.len(),
+        "added_disk": f.added,
+        "added_at": [added.0, added.1],
+        "wall_disks": f.wall_disks,
+        "rise_threshold_sigma": f.threshold,
+        "max_displacement_sigma": f.max_displacement,
+        "fire_residual_before_Mg": f.residual_before,
+        "fire_residual_after_Mg": f.residual_after,
+        "displacement_error_sigma": f.residual_after.max(f.residual_before) / scene.material.kn,
+        "risen": f.risen,
+        "finding": wedge::finding_text(&f),
+    });
+    write_atomic(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    let residual = f.residual_after.max(f.residual_before);
+    Ok(WedgeStudy {
+        residual,
+        displacement_error: residual / scene.material.kn,
+        finding: f,
+    })
+}
+
+/// What the rotation study found (`rotation.csv` and `summary.json` are written).
+#[derive(Debug, Clone)]
+pub struct RotationStudy {
+    /// The finding over every persisting wall contact.
+    pub finding: rotation::RotationFinding,
+    /// Grains added.
+    pub additions: usize,
+}
+
+/// The frictional add-one test of a 2D scene: `protocol.n_insert` successive additions (the
+/// first at `add_x`, the others at random x), `out/rotation.csv`, `out/summary.json`.
+pub fn rotation_study(scene: &Scene, out: &Path) -> Result<RotationStudy> {
+    let mut eng = Engine::from_scene(scene)?;
+    let mut guard = Guard::from_scene(scene);
+    let p = RelaxParams::from_scene(scene);
+    let settle = rotation::settle(&mut eng, &mut guard, &p)?;
+    let pr = &scene.protocol;
+    let mut rows = vec![];
+    let mut reports = vec![settle];
+    let w = eng.walls.width;
+    for k in 0..pr.n_insert.max(1) {
+        let d = pr.add_diameter;
+        let x = if k == 0 {
+            pr.add_x
+        } else {
+            let mut rng = insertion_rng(scene.seed, k);
+            0.5 * d + (w - d) * rng.gen::<f64>()
+        };
+        let (rep, r) =
+            rotation::add_and_decompose(&mut eng, &mut guard, &p, x, d, pr.drop_height, k + 1)?;
+        reports.push(rep);
+        rows.extend(r);
+    }
+    let f = rotation::summarise(&rows);
+    write_atomic(out.join("rotation.csv"), rotation::csv(&rows).as_bytes())?;
+    let unconverged = reports.iter().filter(|r| !r.converged).count();
+    let summary = serde_json::json!({
+        "study": "rotation",
+        "simulated": "2D DEM, frictional (shear history), damped dynamics",
+        "scene": scene.name,
+        "seed": scene.seed,
+        "width_sigma": w,
+        "mu": scene.material.mu,
+        "mu_wall": scene.material.mu_wall(),
+        "additions": pr.n_insert.max(1),
+        "relaxations_not_converged": unconverged,
+        "finding": f,
+    });
+    write_atomic(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    Ok(RotationStudy {
+        finding: f,
+        additions: pr.n_insert.max(1),
+    })
+}
+
+/// A 2D deposition run with its metrics and its final wall-friction profile.
+#[derive(Debug, Clone)]
+pub struct DepositStudy {
+    /// The run's result lines (as `janssen simulate` prints them).
+    pub lines: Vec<String>,
+    /// The run's metrics (also written to `metrics.json`).
+    pub metrics: RunMetrics,
+    /// ⟨F_w⟩ of the final pile in 2σ depth bins \[Mg\].
+    pub fw: Vec<profiles::Bin>,
+}
+
+/// Runs a 2D deposition scene into `out` (resumed from its checkpoint unless `force`), then
+/// writes `metrics.json`; `draw_snapshot` draws `snapshot.svg` when the scene asks for it.
+pub fn deposit_study(
+    scene: &Scene,
+    out: &Path,
+    force: bool,
+    quiet: bool,
+    draw_snapshot: Option<DrawSnapshot>,
+) -> Result<DepositStudy> {
+    let rep = simulate(
+        scene,
+        &SimOptions {
+            out: out.to_path_buf(),
+            resume: !force && out.join("checkpoint.bin").exists(),
+            force,
+            threads: 1,
+            quiet,
+            checkpoint: Default::default(),
+            draw_snapshot,
+        },
+    )?;
+    let m = metrics::run_metrics(out)?;
+    write_atomic(out.join("metrics.json"), m.to_json().as_bytes())?;
+    let wall = profiles::read_wall_contacts(&out.join("deposit_wall_contacts.csv"))?;
+    let last = profiles::last_state(&wall);
+    let fw = profiles::bin_profile(
+        &last.iter().map(|r| (r.depth, r.f_t)).collect::<Vec<_>>(),
+        2.0,
+    );
+    Ok(DepositStudy {
+        lines: rep.lines,
+        metrics: m,
+        fw,
+    })
+}
+
+/// Closing the loop on a width sweep (`fits.csv`, `nc_fit.json`, per width `readings-W=…csv`,
+/// `fit-W=…json`, `fit-curve-W=…csv`).
+#[derive(Debug, Clone)]
+pub struct ClosingStudy {
+    /// a, b of σ n_c = 2a/(1 + bσ/W) and their standard errors (a, b, s.e. a, s.e. b).
+    pub nc_fit: (f64, f64, f64, f64),
+    /// Per fitted width: W and its `fits.csv` row.
+    pub rows: Vec<(f64, String)>,
+    /// Widths whose fit failed, with the reason.
+    pub notes: Vec<String>,
+}
+
+/// `x` to 6 decimals (the values the fits are fixed at, as the reports print them).
+fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
+/// Per width of the sweep the seed-averaged readings, φ and n_c; σ n_c = 2a/(1 + bσ/W) fitted;
+/// the continuum model (slot) fitted per width through [`FitJob`] (φ, a, b fixed at the
+/// measured values).
+pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
+    let ws = closing::widths(sweep)?;
+    let mut nc_pts = vec![];
+    let mut per_w = vec![];
+    for &w in &ws {
+        let runs = closing::runs_of_width(sweep, w)?;
+        let ms: Vec<metrics::RunMetrics> = runs
+            .iter()
+            .map(|r| metrics::run_metrics(r))
+            .collect::<Result<_>>()?;
+        let (nc, nc_sd) = metrics::mean_std(&ms.iter().map(|m| m.n_c).collect::<Vec<_>>());
+        let (rows, phi) = closing::averaged_readings(&runs)?;
+        let file = out.join(format!("readings-W={w}.csv"));
+        write_atomic(
+            &file,
+            closing::readings_csv(w, &rows, runs.len()).as_bytes(),
+        )?;
+        // n_c = wall contacts / pile height includes the sparser top layers, so only the
+        // equally tall columns (≥ 25σ) enter the n_c(W) fit.
+        let (hmean, _) = metrics::mean_std(&ms.iter().map(|m| m.final_height).collect::<Vec<_>>());
+        if hmean >= 25.0 {
+            nc_pts.push((w, nc));
+        }
+        per_w.push((w, runs.len(), phi, nc, nc_sd, file));
+    }
+    let (a, b, sa, sb) = closing::fit_nc(&nc_pts);
+    let nc_json = serde_json::json!({
+        "simulated": "2D DEM width sweep",
+        "law": "sigma n_c = 2a/(1 + b sigma/W)",
+        "fitted_widths": nc_pts.iter().map(|p| p.0).collect::<Vec<_>>(),
+        "note": "n_c = side-wall contacts of the final pile / its height; only columns >= 25 sigma tall are fitted (shorter ones have a larger share of sparse top layers)",
+        "a": a, "a_se": sa, "b": b, "b_se": sb,
+        "points": per_w.iter().map(|p| serde_json::json!({"width": p.0, "seeds": p.1, "n_c": p.3, "n_c_std": p.4, "phi": p.2})).collect::<Vec<_>>(),
+    });
+    write_atomic(
+        out.join("nc_fit.json"),
+        serde_json::to_string_pretty(&nc_json)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    let mut rows_out = vec![];
+    let mut notes = vec![];
+    let names = ["xi", "h_a", "h_star", "f_c", "k"];
+    let mut csv = String::from("# continuum model (slot) fitted to the seed-averaged 2D DEM depositions (simulated); phi, a, b fixed at the measured values; weighted by the standard error across seeds per 1σ bin (absolute errors)\nwidth_sigma,seeds,phi,n_c,xi,xi_se,h_a,h_a_se,h_star,h_star_se,f_c,f_c_se,k,k_se,h_d,h_d_se,excess,excess_se,reduced_chi2\n");
+    for (w, seeds, phi, nc, _, file) in &per_w {
+        let job = FitJob {
+            files: vec![file.clone()],
+            geometry: Some(Geometry::Slot),
+            choices: Choices {
+                fix: vec![
+                    ("phi".into(), Some(round6(*phi))),
+                    ("a".into(), Some(round6(a))),
+                    ("b".into(), Some(round6(b))),
+                ],
+                ..Choices::default()
+            },
+            ..FitJob::default()
+        };
+        let run = match job.run() {
+            Ok(r) => r,
+            Err(e) => {
+                notes.push(format!("fit at W = {w} failed: {e}"));
+                continue;
+            }
+        };
+        let rep = run.report(run.seconds);
+        write_atomic(
+            out.join(format!("fit-W={w}.json")),
+            serde_json::to_string_pretty(&rep)
+                .map_err(|e| Error::runtime(e.to_string()))?
+                .as_bytes(),
+        )?;
+        write_atomic(
+            out.join(format!("fit-curve-W={w}.csv")),
+            run.curves_csv()?.as_bytes(),
+        )?;
+        // A quantity that does not exist (h_d when m_a/m never returns to 1) or an error that
+        // cannot be propagated is an empty cell, not a number.
+        let cell = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
+        let series = run.readings.series[0].name.clone();
+        let mut row = format!("{w},{seeds},{phi:.5},{nc:.5}");
+        for n in names {
+            let e = run.estimate(n, Some(&series));
+            row.push_str(&format!(
+                ",{},{}",
+                cell(e.map(|x| x.0)),
+                cell(e.map(|x| x.1))
+            ));
+        }
+        for n in ["h_d", "excess"] {
+            let d = run.derived(n, &series);
+            row.push_str(&format!(
+                ",{},{}",
+                cell(d.map(|x| x.0)),
+                cell(d.and_then(|x| x.1))
+            ));
+        }
+        row.push_str(&format!(",{:.4}", run.main_fit().reduced_chi2));
+        csv.push_str(&row);
+        csv.push('\n');
+        rows_out.push((*w, row));
+    }
+    write_atomic(out.join("fits.csv"), csv.as_bytes())?;
+    Ok(ClosingStudy {
+        nc_fit: (a, b, sa, sb),
+        rows: rows_out,
+        notes,
+    })
+}
