@@ -501,7 +501,7 @@ pub fn figure_run(
     Ok(best)
 }
 
-/// What [`write_network`] wrote.
+/// What `figures::network3d::write_network` wrote (the numbers, the figure, the files).
 #[derive(Debug, Clone)]
 pub struct NetworkOutput {
     /// The numbers.

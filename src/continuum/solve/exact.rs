@@ -200,8 +200,8 @@ pub(crate) fn solve_sorted(p: &Profile, hs: &[f64], rtol: f64) -> Result<Raw> {
     solve_sorted_with(p, hs, rtol, Rule::K7)
 }
 
-/// Heights past h* from which [`solve_dense`] is tried (below it, fits of shipped data keep
-/// the height-by-height path and its bits).
+/// Heights past h* from which the dense solve (`solve_dense`) is tried (below it, fits of
+/// shipped data keep the height-by-height path and its bits).
 pub const DENSE_MIN_HEIGHTS: usize = 4096;
 
 /// Σ on a uniform grid of depths u = z − h* (the height-by-height path at the nodes), then
