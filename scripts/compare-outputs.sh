@@ -18,8 +18,8 @@
 # "1.2 s" / "3.4 ms" (see `strip_timing` below). Files identical only after that are listed in
 # the report. Exit status 0 when everything else is byte-identical.
 set -euo pipefail
-REF_BIN=$(realpath "$1")
-NEW_BIN=$(realpath "$2")
+REF_BIN=$(realpath -m "$1")
+NEW_BIN=$(realpath -m "$2")
 WORK=${3:-$(mktemp -d /tmp/compare-outputs.XXXXXX)}
 HERE=$(cd "$(dirname "$0")/.." && pwd)
 DATA_REV=${DATA_REV:-$(git -C "$HERE" rev-parse HEAD)}
@@ -81,8 +81,12 @@ EOF
   esac
 }
 
-run_side ref "$REF_BIN"
-run_side new "$NEW_BIN"
+# ONLY=ref or ONLY=new runs one side (into the same WORK_DIR) and stops; a later call with
+# SKIP=ref (or SKIP=new) runs the other side and compares.
+[ "${SKIP:-}" = ref ] || run_side ref "$REF_BIN"
+[ "${ONLY:-}" = ref ] && { echo "ref side done in $WORK"; exit 0; }
+[ "${SKIP:-}" = new ] || run_side new "$NEW_BIN"
+[ "${ONLY:-}" = new ] && { echo "new side done in $WORK"; exit 0; }
 
 status=0
 n_same=0
