@@ -10,13 +10,18 @@
 # never touches a working tree. Compared, for each binary:
 #   1. `janssen figures --quick --root CLONE --out OUT/figures` (every file it writes);
 #   2. `data/dem3d/derive.sh` with JANSSEN=BIN: every file under data/ it writes or rewrites
-#      (the clone's tracked files after the run, plus untracked ones), and its stdout;
+#      (a file it leaves as shipped is the same on both sides by construction; one side changing
+#      a file the other leaves shows as a different file list), and its stdout;
 #   3. the shipped 2D studies from shipped runs: `janssen study data/dem2d/sweep-width --out
 #      OUT/fit` and `janssen study data/dem2d --figures --out OUT/dem2d-figures`.
 # Timing fields are removed before comparing: JSON keys and CSV columns whose name says
 # seconds / time / wall / cpu / per-step cost, and in Markdown, text and captured stdout every
 # "1.2 s" / "3.4 ms" (see `strip_timing` below). Files identical only after that are listed in
-# the report. Exit status 0 when everything else is byte-identical.
+# the report. Exit status 0 when everything else is byte-identical. Expected difference after
+# issue 19 item 1: figures/README.md names the figure jobs' library paths (janssen::figures::…
+# where it said janssen::plot::…). Build both binaries with `cargo build --release` (REF in a
+# clone at the base commit) and run, e.g.:
+#   DATA_REV=<base> scripts/compare-outputs.sh /tmp/ref/target/release/janssen target/release/janssen
 set -euo pipefail
 REF_BIN=$(realpath -m "$1")
 NEW_BIN=$(realpath -m "$2")
