@@ -1,10 +1,10 @@
 //! `janssen simulate SCENE --out DIR [--set section.key=value]... [--threads N] [--resume]`:
 //! runs a DEM scene (2D disks or 3D spheres, from its `dimension`) through
-//! [`crate::dem::simulate::simulate`] and prints the result.
+//! [`janssen::dem::simulate::simulate`] and prints the result.
 
-use crate::dem::scene::Scene;
-use crate::dem::simulate::{simulate, SimOptions};
-use crate::error::{Error, Result};
+use janssen::dem::scene::Scene;
+use janssen::dem::simulate::{simulate, SimOptions};
+use janssen::error::{Error, Result};
 use std::path::PathBuf;
 
 /// Arguments of `janssen simulate`.
@@ -74,11 +74,6 @@ pub fn default_threads_for(jobs: usize) -> usize {
     }
 }
 
-/// Default engine threads of one run ([`default_threads_for`] one job).
-pub fn default_threads() -> usize {
-    default_threads_for(1)
-}
-
 /// Checks `--threads`: 0 is refused, more than the cores is clamped to the cores with a note
 /// (spin barriers on more threads than cores only wait). Returns (threads, note).
 pub fn check_threads(requested: Option<usize>, jobs: usize) -> Result<(usize, Option<String>)> {
@@ -108,14 +103,14 @@ pub fn check_threads(requested: Option<usize>, jobs: usize) -> Result<(usize, Op
 
 /// Runs `janssen simulate`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
-    crate::io::output::check_dir_path("--out", &args.out)?;
+    janssen::io::output::check_dir_path("--out", &args.out)?;
     let scene = Scene::load(&args.scene, &args.set)?;
     let (threads, note) = check_threads(args.threads, 1)?;
     if let Some(n) = note {
         eprintln!("{n}");
     }
     if let Some(dir) = &args.lammps_deck {
-        let deck = crate::lammps::scene_deck(&scene, dir)?;
+        let deck = janssen::lammps::scene_deck(&scene, dir)?;
         if !quiet {
             println!("wrote {}", deck.display());
         }
@@ -129,6 +124,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             threads,
             quiet,
             checkpoint: args.checkpoint.policy(),
+            draw_snapshot: Some(janssen::plot::dem::snapshot),
         },
     )?;
     if args.json {
@@ -161,8 +157,8 @@ pub struct CheckpointArgs {
 
 impl CheckpointArgs {
     /// The library's policy.
-    pub fn policy(&self) -> crate::dem::simulate::CheckpointPolicy {
-        crate::dem::simulate::CheckpointPolicy {
+    pub fn policy(&self) -> janssen::dem::simulate::CheckpointPolicy {
+        janssen::dem::simulate::CheckpointPolicy {
             every_insertions: self.checkpoint_every,
             every_seconds: self.checkpoint_seconds,
         }

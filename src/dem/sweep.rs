@@ -8,7 +8,7 @@
 //! holds mean and std across seeds per parameter value and `curves.csv` the seed-averaged
 //! m_a/m vs height of deposition runs.
 
-use crate::dem::studies::metrics::{self, RunMetrics};
+use crate::dem::metrics::{self, RunMetrics};
 use crate::error::{Error, Result};
 use crate::io::write_atomic;
 use crate::ranges::parse_list;
@@ -188,6 +188,7 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
             threads: cfg.threads,
             quiet: true,
             checkpoint: Default::default(),
+            draw_snapshot: cfg.draw_snapshot,
         },
     )?;
     let _ = std::fs::remove_file(tmp.join("checkpoint.bin"));
@@ -261,6 +262,9 @@ pub struct SweepConfig {
     pub force: bool,
     /// The command line, recorded in each run's `run.json`.
     pub command: String,
+    /// Draws each run's `snapshot.svg` when its scene asks for it (see
+    /// [`SimOptions::draw_snapshot`](crate::dem::simulate::SimOptions::draw_snapshot)).
+    pub draw_snapshot: Option<crate::dem::snapshot_view::DrawSnapshot>,
 }
 
 impl SweepConfig {
@@ -281,6 +285,7 @@ impl SweepConfig {
             quiet: true,
             force: false,
             command: "janssen sweep (library call)".into(),
+            draw_snapshot: None,
         }
     }
 

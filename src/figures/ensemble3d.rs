@@ -1,47 +1,15 @@
-//! The 3D ensembles' headline numbers and figures, from the tables that `janssen ensemble
-//! summary` and `janssen ensemble mechanism` write: the slope of ln(binned excess) against
-//! ln D with its standard error (weighted least squares, weights from the between-seed
-//! standard errors), and the SVG figures of [`crate::plot::dem3d`].
+//! The 3D ensemble figures (simulated data): reads the tables `janssen ensemble summary` and
+//! `janssen ensemble mechanism` write, takes the numbers from [`crate::analysis::ensemble3d`]
+//! and draws them with [`crate::plot::dem3d`].
 
+use crate::analysis::ensemble3d::{
+    col, fitted_params, model_curve, model_wall_force, num, power_law, read_maxima, table,
+};
 use crate::continuum::model::Model;
-use crate::continuum::params::Params;
-use crate::continuum::solve::Solver;
 use crate::continuum::{Column, Geometry};
 use crate::error::{Error, Result};
 use crate::plot::dem3d::{self, BinnedCurve};
 use std::path::{Path, PathBuf};
-
-/// Reads a CSV with a header into rows of named fields (`#` comments skipped).
-fn table(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let mut lines = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
-    let head: Vec<String> = lines
-        .next()
-        .unwrap_or("")
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|s| s.trim().to_string()).collect())
-        .collect();
-    Ok((head, rows))
-}
-
-fn col(head: &[String], name: &str, path: &Path) -> Result<usize> {
-    head.iter().position(|h| h == name).ok_or_else(|| {
-        Error::input(
-            format!("{}:1", path.display()),
-            format!("no column '{name}' (columns: {})", head.join(",")),
-            "give a table written by janssen ensemble summary / mechanism",
-        )
-    })
-}
-
-fn num(s: &str) -> f64 {
-    s.parse().unwrap_or(f64::NAN)
-}
 
 /// Binned curves per diameter from `summary_bins.csv` (bins every seed has).
 pub fn read_binned(path: &Path, source: &str) -> Result<Vec<BinnedCurve>> {
@@ -72,132 +40,6 @@ pub fn read_binned(path: &Path, source: &str) -> Result<Vec<BinnedCurve>> {
         }
     }
     Ok(out)
-}
-
-/// (D, binned_max_mean, binned_max_se, seeds) from `summary.csv`.
-pub fn read_maxima(path: &Path) -> Result<Vec<(f64, f64, f64, usize)>> {
-    let (h, rows) = table(path)?;
-    let (cd, cm, cs, cn) = (
-        col(&h, "diameter_sigma", path)?,
-        col(&h, "binned_max_mean", path)?,
-        col(&h, "binned_max_se", path)?,
-        col(&h, "seeds", path)?,
-    );
-    Ok(rows
-        .iter()
-        .map(|r| (num(&r[cd]), num(&r[cm]), num(&r[cs]), num(&r[cn]) as usize))
-        .collect())
-}
-
-/// Weighted least squares of ln(excess) = ln c + s ln D with σ(ln excess) = se/excess, over
-/// points with excess > 0 and a finite s.e.: (c, s, se(s), points used). The s.e. of s is
-/// scaled by √(χ²/dof) when χ²/dof > 1 (scatter beyond the stated errors).
-pub fn power_law(points: &[(f64, f64, f64)]) -> Option<(f64, f64, f64, usize)> {
-    let pts: Vec<(f64, f64, f64)> = points
-        .iter()
-        .filter(|p| p.1 > 0.0 && p.2.is_finite() && p.2 > 0.0)
-        .map(|p| (p.0.ln(), p.1.ln(), 1.0 / (p.2 / p.1).powi(2)))
-        .collect();
-    if pts.len() < 2 {
-        return None;
-    }
-    let sw: f64 = pts.iter().map(|p| p.2).sum();
-    let sx: f64 = pts.iter().map(|p| p.2 * p.0).sum();
-    let sy: f64 = pts.iter().map(|p| p.2 * p.1).sum();
-    let sxx: f64 = pts.iter().map(|p| p.2 * p.0 * p.0).sum();
-    let sxy: f64 = pts.iter().map(|p| p.2 * p.0 * p.1).sum();
-    let det = sw * sxx - sx * sx;
-    if det <= 0.0 {
-        return None;
-    }
-    let s = (sw * sxy - sx * sy) / det;
-    let a = (sy - s * sx) / sw;
-    let mut var_s = sw / det;
-    if pts.len() > 2 {
-        let chi2: f64 = pts.iter().map(|p| p.2 * (p.1 - a - s * p.0).powi(2)).sum();
-        let red = chi2 / (pts.len() - 2) as f64;
-        if red > 1.0 {
-            var_s *= red;
-        }
-    }
-    Some((a.exp(), s, var_s.sqrt(), pts.len()))
-}
-
-/// Model parameters per column of a replicate-fit JSON report (`janssen ensemble fit --out`,
-/// `janssen ensemble summary --json`; one fit or a list): (D, parameters), the shared values
-/// with each column's own per-series values.
-pub fn fitted_params(path: &Path) -> Result<Vec<(f64, Params)>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-        Error::input(
-            path.display().to_string(),
-            format!("not JSON: {e}"),
-            "give the JSON report of janssen ensemble fit --out",
-        )
-    })?;
-    let fits: Vec<&serde_json::Value> = match &v {
-        serde_json::Value::Array(a) => a.iter().collect(),
-        o => vec![o],
-    };
-    let bad = |what: &str| {
-        Error::input(
-            path.display().to_string(),
-            format!("no {what} in the fit report"),
-            "give the JSON report of janssen ensemble fit --out",
-        )
-    };
-    let mut out = Vec::new();
-    for f in fits {
-        let groups = f["groups"].as_array().ok_or_else(|| bad("groups"))?;
-        let pooled = &f["pooled"];
-        for g in groups {
-            let name = g["name"].as_str().ok_or_else(|| bad("group name"))?;
-            let d = g["size"].as_f64().ok_or_else(|| bad("group size"))?;
-            let mut p = Params::default();
-            for fx in pooled["fixed"].as_array().ok_or_else(|| bad("fixed"))? {
-                if let (Some(n), Some(x)) = (fx[0].as_str(), fx[1].as_f64()) {
-                    p.set(n, x)?;
-                }
-            }
-            for q in pooled["params"].as_array().ok_or_else(|| bad("params"))? {
-                let series = q["series"].as_str();
-                if series.is_none() || series == Some(name) {
-                    if let (Some(n), Some(x)) = (q["name"].as_str(), q["value"].as_f64()) {
-                        p.set(n, x)?;
-                    }
-                }
-            }
-            out.push((d, p));
-        }
-    }
-    Ok(out)
-}
-
-/// m_a/m(h) of the model with `p` in a cylinder of diameter `d`, h in [0.25, h_max].
-pub fn model_curve(p: &Params, d: f64, h_max: f64) -> Result<Vec<(f64, f64)>> {
-    let m = Model::new(*p, Column::new(Geometry::Cylinder, d)?)?;
-    let hs: Vec<f64> = (1..=(h_max * 4.0) as usize)
-        .map(|i| i as f64 * 0.25)
-        .collect();
-    let r = m.ratio(&hs, &Solver::default())?;
-    Ok(hs.into_iter().zip(r).collect())
-}
-
-/// The model's piecewise ⟨F_w⟩ against depth (0 above h_a, F_c in the band, the Janssen
-/// branch k P Σ (1 − e^{−(z−h*)/ξ})/n_c below h*), depths in [0, depth_max].
-pub fn model_wall_force(p: &Params, d: f64, depth_max: f64) -> Result<Vec<(f64, f64)>> {
-    let column = Column::new(Geometry::Cylinder, d)?;
-    let m = Model::new(*p, column)?;
-    let zs: Vec<f64> = (0..=(depth_max * 20.0) as usize)
-        .map(|i| i as f64 * 0.05)
-        .collect();
-    let sol = m.stress(&zs, &Solver::default())?;
-    let prof = m.profile();
-    Ok(zs
-        .iter()
-        .zip(&sol.sigma)
-        .map(|(&z, &s)| (z, prof.wall_force(z, s, &column)))
-        .collect())
 }
 
 /// Rows of `fw_profile.csv` at one fill height: per D, (depth bin centre, mean, se).
@@ -418,25 +260,4 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
         dem3d::threshold_cost(&pts, noise, &out.join("dem3d-threshold.svg"))?;
     }
     Ok(fit)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[test]
-    fn power_law_recovers_one_over_d() {
-        let pts: Vec<(f64, f64, f64)> = [3.0, 4.0, 6.0, 8.0]
-            .iter()
-            .map(|&d| (d, 0.2 / d, 0.01 / d))
-            .collect();
-        let (c, s, se, n) = power_law(&pts).unwrap();
-        assert_eq!(n, 4);
-        assert!(
-            (s + 1.0).abs() < 1e-12 && (c - 0.2).abs() < 1e-12,
-            "{c} {s}"
-        );
-        // exact data: no scatter beyond the errors, se from the weights alone
-        assert!(se > 0.0 && se < 0.2, "{se}");
-        assert!(power_law(&pts[..1]).is_none());
-    }
 }
