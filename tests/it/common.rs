@@ -113,3 +113,16 @@ pub fn mpirun_lmp_or_skip(test: &str) -> bool {
         .unwrap_or(false);
     lmp_or_skip(test) && tool_or_skip(test, "mpirun", mpirun)
 }
+
+/// The values of a deck's `variable NAME index …` line (the insertion lists).
+pub fn index_list(deck: &str, name: &str) -> Vec<f64> {
+    let key = format!("variable {name} index ");
+    let line = deck
+        .lines()
+        .find(|l| l.starts_with(&key))
+        .unwrap_or_else(|| panic!("no {key}"));
+    line[key.len()..]
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect()
+}

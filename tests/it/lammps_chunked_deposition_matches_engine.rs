@@ -7,8 +7,7 @@
 //! floor) ends in the same state to round-off: same steps, same base force, same top.
 //! Without `lmp` the LAMMPS part is skipped with a reason (and fails under CI=true).
 
-use crate::common::janssen_sets;
-use crate::common::lmp_or_skip;
+use crate::common::{index_list, janssen_sets, lmp_or_skip};
 use janssen::dem::dim::Three;
 use janssen::dem::protocols::deposit::{chunk_offsets, insertion, DepositParams};
 
@@ -21,18 +20,6 @@ const SETS: [&str; 6] = [
     "protocol.force_tol=0.05",
     "output.contacts_at=[]",
 ];
-
-fn index_list(deck: &str, name: &str) -> Vec<f64> {
-    let key = format!("variable {name} index ");
-    let line = deck
-        .lines()
-        .find(|l| l.starts_with(&key))
-        .unwrap_or_else(|| panic!("no {key}"));
-    line[key.len()..]
-        .split_whitespace()
-        .map(|v| v.parse().unwrap())
-        .collect()
-}
 
 #[test]
 fn chunk_offsets_stack_grains_without_overlap() {

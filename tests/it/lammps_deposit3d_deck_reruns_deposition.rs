@@ -7,24 +7,12 @@
 //! the log ingests into cylinder readings that `janssen fit` accepts. Without `lmp` the LAMMPS
 //! part is skipped with a reason (and fails under CI=true).
 
-use crate::common::{janssen, janssen_sets, lmp_or_skip};
+use crate::common::{index_list, janssen, janssen_sets, lmp_or_skip};
 use janssen::dem::dim::Three;
 use janssen::dem::protocols::deposit::{insertion, DepositParams};
 
 const SCENE: &str = "models/scenes/deposit3d-small.toml";
 const SETS: [&str; 2] = ["protocol.n_insert=6", "protocol.max_steps=30000"];
-
-fn index_list(deck: &str, name: &str) -> Vec<f64> {
-    let key = format!("variable {name} index ");
-    let line = deck
-        .lines()
-        .find(|l| l.starts_with(&key))
-        .unwrap_or_else(|| panic!("no {key}"));
-    line[key.len()..]
-        .split_whitespace()
-        .map(|v| v.parse().unwrap())
-        .collect()
-}
 
 #[test]
 fn deposition_deck_matches_the_engine_insertions() {
