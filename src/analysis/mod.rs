@@ -5,6 +5,7 @@
 //! - [`band`]: the fitted piecewise ⟨F_w⟩ against the measured wall friction, zone by zone;
 //! - [`closing`]: readings for the continuum fit, φ and n_c(W) measured, n_c fitted;
 //! - [`ensemble3d`]: the 3D ensembles' slope of ln(excess) vs ln D and the model curves;
+//! - [`fc_diameter`]: F_c(D), the premise of the 1/D law, from the runs' wall stream;
 //! - [`friction`]: the friction sweep's binned curves and maxima per μ;
 //! - [`mechanism`]: the 3D mechanism from ensemble snapshots (wall forces by depth, rotation);
 //! - [`mechanism_tables`]: the tables of `janssen ensemble mechanism`, written into one folder;
@@ -21,6 +22,7 @@ pub mod anatomy;
 pub mod band;
 pub mod closing;
 pub mod ensemble3d;
+pub mod fc_diameter;
 pub mod friction;
 pub mod mechanism;
 pub mod mechanism_tables;

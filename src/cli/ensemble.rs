@@ -11,7 +11,8 @@ use crate::cli::ensemble_3d::{
 };
 use crate::cli::ensemble_fit::{CompareArgs, EnsembleFitArgs, SummaryArgs};
 use crate::cli::ensemble_twin::{NcArgs, TwinArgs};
-use crate::cli::{ensemble_3d, ensemble_fit, ensemble_twin};
+use crate::cli::ensemble_wall::FcArgs;
+use crate::cli::{ensemble_3d, ensemble_fit, ensemble_twin, ensemble_wall};
 use janssen::error::Result;
 
 /// Arguments of `janssen ensemble`.
@@ -52,6 +53,9 @@ pub enum Sub {
     /// Where the steps of depositions go (fall, bounces, tail; candidate equilibrium rules;
     /// residual energy at the cap), from runs made with `--set output.anatomy=true`.
     Anatomy(AnatomyArgs),
+    /// F_c(D), the premise of the 1/D law: the band's wall friction per contact, n_c and the
+    /// predicted max − 1 (Eq. maxan) per D from the runs' wall stream (fc_by_diameter.csv).
+    Fc(FcArgs),
 }
 
 /// Runs `janssen ensemble`.
@@ -68,5 +72,6 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Threshold(a) => ensemble_3d::run_threshold(a, quiet),
         Sub::Friction(a) => ensemble_3d::run_friction(a, quiet),
         Sub::Anatomy(a) => ensemble_3d::run_anatomy(a),
+        Sub::Fc(a) => ensemble_wall::run_fc(a, quiet),
     }
 }

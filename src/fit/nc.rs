@@ -234,7 +234,7 @@ pub fn report(f: &NcFit, pts: &[NcPoint], geometry: Geometry) -> String {
         if f.dof > 0 {
             format!(
                 ", P(χ² larger) ≈ {:.3}",
-                1.0 - chi2_cdf(f.chi2, f.dof as f64)
+                stats::chi2_sf(f.chi2, f.dof as f64)
             )
         } else {
             String::new()
@@ -252,53 +252,6 @@ pub fn report(f: &NcFit, pts: &[NcPoint], geometry: Geometry) -> String {
         ));
     }
     s
-}
-
-/// CDF of χ² with k dof, via the regularized incomplete gamma as a beta limit is not needed:
-/// P(k/2, x/2) by its series (k small, x moderate) — used only for the report's p-value.
-fn chi2_cdf(x: f64, k: f64) -> f64 {
-    let a = 0.5 * k;
-    let x = 0.5 * x;
-    if x <= 0.0 {
-        return 0.0;
-    }
-    if x < a + 1.0 {
-        let mut sum = 1.0 / a;
-        let mut term = sum;
-        for n in 1..500 {
-            term *= x / (a + n as f64);
-            sum += term;
-            if term < sum * 1e-15 {
-                break;
-            }
-        }
-        (sum.ln() - x + a * x.ln() - stats::ln_gamma(a)).exp()
-    } else {
-        // Continued fraction for Q(a, x) (Numerical Recipes §6.2).
-        let mut b = x + 1.0 - a;
-        let mut c = 1e300;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..500 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < 1e-300 {
-                d = 1e-300;
-            }
-            c = b + an / c;
-            if c.abs() < 1e-300 {
-                c = 1e-300;
-            }
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-15 {
-                break;
-            }
-        }
-        1.0 - (-x + a * x.ln() - stats::ln_gamma(a)).exp() * h
-    }
 }
 
 #[cfg(test)]
@@ -321,8 +274,8 @@ mod tests {
         assert!(f.chi2 < 1e-12);
         assert!(f.a_se > 0.0 && f.b_se > 0.0 && f.b_se.is_finite());
         // χ² CDF: k = 2 is 1 − e^{−x/2}.
-        assert!((chi2_cdf(3.0, 2.0) - (1.0 - (-1.5f64).exp())).abs() < 1e-12);
-        assert!((chi2_cdf(30.0, 2.0) - (1.0 - (-15.0f64).exp())).abs() < 1e-12);
+        assert!((stats::chi2_cdf(3.0, 2.0) - (1.0 - (-1.5f64).exp())).abs() < 1e-12);
+        assert!((stats::chi2_cdf(30.0, 2.0) - (1.0 - (-15.0f64).exp())).abs() < 1e-12);
     }
 
     #[test]

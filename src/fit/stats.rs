@@ -178,6 +178,58 @@ pub fn t_quantile(p: f64, dof: f64) -> f64 {
 /// Two-sided central probability of ±1 standard deviation of a normal distribution (68.27%).
 pub const ONE_SIGMA: f64 = 0.682_689_492_137_085_9;
 
+/// CDF of χ² with k dof: the regularized lower incomplete gamma P(k/2, x/2), by its series for
+/// x/2 < k/2 + 1 and by the continued fraction of Q otherwise (Numerical Recipes §6.2).
+pub fn chi2_cdf(x: f64, k: f64) -> f64 {
+    let a = 0.5 * k;
+    let x = 0.5 * x;
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x < a + 1.0 {
+        let mut sum = 1.0 / a;
+        let mut term = sum;
+        for n in 1..500 {
+            term *= x / (a + n as f64);
+            sum += term;
+            if term < sum * 1e-15 {
+                break;
+            }
+        }
+        (sum.ln() - x + a * x.ln() - ln_gamma(a)).exp()
+    } else {
+        // Continued fraction for Q(a, x) (Numerical Recipes §6.2).
+        let mut b = x + 1.0 - a;
+        let mut c = 1e300;
+        let mut d = 1.0 / b;
+        let mut h = d;
+        for i in 1..500 {
+            let an = -(i as f64) * (i as f64 - a);
+            b += 2.0;
+            d = an * d + b;
+            if d.abs() < 1e-300 {
+                d = 1e-300;
+            }
+            c = b + an / c;
+            if c.abs() < 1e-300 {
+                c = 1e-300;
+            }
+            d = 1.0 / d;
+            let del = d * c;
+            h *= del;
+            if (del - 1.0).abs() < 1e-15 {
+                break;
+            }
+        }
+        1.0 - (-x + a * x.ln() - ln_gamma(a)).exp() * h
+    }
+}
+
+/// P(χ² ≥ x) for k degrees of freedom: 1 − [`chi2_cdf`].
+pub fn chi2_sf(x: f64, k: f64) -> f64 {
+    1.0 - chi2_cdf(x, k)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
