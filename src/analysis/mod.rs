@@ -11,6 +11,7 @@
 //! - [`mechanism_tables`]: the tables of `janssen ensemble mechanism`, written into one folder;
 //! - [`network3d`]: 3D force networks from ensemble snapshots, the strongest 5 % and the share
 //!   of them leaving the wall downward (paper Fig. 2c/d);
+//! - [`open_question`]: why experiments see more: the deposition arms beside the paper's sets;
 //! - [`wedge`]: the frictionless add-one test and its automatic finding (paper Fig. 4b);
 //! - [`wedge3d`]: the same test with spheres in a cylinder, over several packings;
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
@@ -28,6 +29,7 @@ pub mod mechanism;
 pub mod mechanism_tables;
 pub mod network;
 pub mod network3d;
+pub mod open_question;
 pub mod rotation;
 pub mod study2d;
 pub mod threshold;

@@ -11,7 +11,7 @@ use crate::cli::ensemble_3d::{
 };
 use crate::cli::ensemble_fit::{CompareArgs, EnsembleFitArgs, SummaryArgs};
 use crate::cli::ensemble_twin::{NcArgs, TwinArgs};
-use crate::cli::ensemble_wall::FcArgs;
+use crate::cli::ensemble_wall::{FcArgs, ProtocolArgs};
 use crate::cli::{ensemble_3d, ensemble_fit, ensemble_twin, ensemble_wall};
 use janssen::error::Result;
 
@@ -56,6 +56,10 @@ pub enum Sub {
     /// F_c(D), the premise of the 1/D law: the band's wall friction per contact, n_c and the
     /// predicted max − 1 (Eq. maxan) per D from the runs' wall stream (fc_by_diameter.csv).
     Fc(FcArgs),
+    /// The open question, arm by arm (one grain at a time, chunks, wall friction, rolling
+    /// resistance): binned maximum, fitted h_a, h*, h_d, ξ, F_c, k and F_c at the wall, beside
+    /// the paper's simulation and experimental sets (protocol.csv).
+    Protocol(ProtocolArgs),
 }
 
 /// Runs `janssen ensemble`.
@@ -73,5 +77,6 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Friction(a) => ensemble_3d::run_friction(a, quiet),
         Sub::Anatomy(a) => ensemble_3d::run_anatomy(a),
         Sub::Fc(a) => ensemble_wall::run_fc(a, quiet),
+        Sub::Protocol(a) => ensemble_wall::run_protocol(a, quiet),
     }
 }

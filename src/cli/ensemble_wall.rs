@@ -103,3 +103,71 @@ pub fn run_fc(a: FcArgs, quiet: bool) -> Result<()> {
     }
     Ok(())
 }
+
+/// Arguments of `janssen ensemble protocol`.
+#[derive(Debug, clap::Args)]
+pub struct ProtocolArgs {
+    /// Folder whose subfolders are the arms ({arm}/seed{S}/, e.g. data/dem3d/protocol-D8).
+    pub dir: Option<PathBuf>,
+    /// An arm elsewhere: NAME=FOLDER with seed{S}/ runs (e.g. single=data/dem3d/tall-D8).
+    /// Repeatable; listed first.
+    #[arg(long = "arm", value_name = "NAME=FOLDER")]
+    pub arms: Vec<String>,
+    /// The paper's parameter sets to set beside the arms (model files).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "models/paper-simulation.toml,models/paper-experiment.toml"
+    )]
+    pub paper: Vec<PathBuf>,
+    /// Height bins of the binned maximum.
+    #[command(flatten)]
+    pub bins: crate::cli::ensemble_bins::BinArgs,
+    /// Only the wall-stream records whose fill height is in LO:HI [σ] (default: all).
+    #[arg(long)]
+    pub window: Option<String>,
+    /// Fit options.
+    #[command(flatten)]
+    pub fit: crate::cli::ensemble_fit::FitOpts,
+    /// Output folder (protocol.csv; default DIR).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `janssen ensemble protocol`.
+pub fn run_protocol(a: ProtocolArgs, quiet: bool) -> Result<()> {
+    let mut arms = vec![];
+    for s in &a.arms {
+        let (n, d) = s.split_once('=').ok_or_else(|| {
+            Error::input(
+                "--arm",
+                format!("`{s}` is not NAME=FOLDER"),
+                "e.g. --arm single=data/dem3d/tall-D8",
+            )
+        })?;
+        arms.push((n.to_string(), PathBuf::from(d)));
+    }
+    if let Some(dir) = &a.dir {
+        arms.extend(janssen::analysis::open_question::arm_folders(dir)?);
+    }
+    let out = a.out.clone().or(a.dir.clone()).ok_or_else(|| {
+        Error::input(
+            "--out",
+            "no output folder",
+            "give DIR or --out FOLDER for protocol.csv",
+        )
+    })?;
+    let (q, file) = janssen::analysis::open_question::open_question(
+        &arms,
+        &a.paper,
+        &a.bins.bins()?,
+        &a.fit.spec(quiet)?,
+        window(a.window.as_deref())?,
+        &out,
+    )?;
+    print!("{}", q.report());
+    if !quiet {
+        println!("wrote {}", file.display());
+    }
+    Ok(())
+}
