@@ -16,6 +16,8 @@
 //! - [`wedge3d`]: the same test with spheres in a cylinder, over several packings;
 //! - [`rotation`]: the frictional add-one test, wall slip split into translation and rotation;
 //! - [`study2d`]: the 2D studies of `janssen study`, from a scene or sweep to files and findings;
+//! - [`tall_column`]: tall columns: wall friction and its decay length by depth, strong chains
+//!   below 13σ, the wall force on grains as they are buried, the unrolled wall;
 //! - [`threshold`]: the deposition's equilibrium threshold: cost against the change of the curve;
 //! - [`network`]: contact-force networks and their strongest 5 % (paper Fig. 2c/d).
 
@@ -32,6 +34,7 @@ pub mod network3d;
 pub mod open_question;
 pub mod rotation;
 pub mod study2d;
+pub mod tall_column;
 pub mod threshold;
 pub mod wedge;
 pub mod wedge3d;

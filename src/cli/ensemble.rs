@@ -11,7 +11,7 @@ use crate::cli::ensemble_3d::{
 };
 use crate::cli::ensemble_fit::{CompareArgs, EnsembleFitArgs, SummaryArgs};
 use crate::cli::ensemble_twin::{NcArgs, TwinArgs};
-use crate::cli::ensemble_wall::{FcArgs, ProtocolArgs};
+use crate::cli::ensemble_wall::{FcArgs, ProtocolArgs, TallArgs};
 use crate::cli::{ensemble_3d, ensemble_fit, ensemble_twin, ensemble_wall};
 use janssen::error::Result;
 
@@ -60,6 +60,10 @@ pub enum Sub {
     /// resistance): binned maximum, fitted h_a, h*, h_d, ξ, F_c, k and F_c at the wall, beside
     /// the paper's simulation and experimental sets (protocol.csv).
     Protocol(ProtocolArgs),
+    /// Tall columns (paper Figs. 2d, 3a, 3c, 3d, S1): wall friction by depth with its zones and
+    /// decay length ξ, strong chains below 13σ, the wall force on grains as they are buried,
+    /// the unrolled wall (tall_*.csv).
+    Tall(TallArgs),
 }
 
 /// Runs `janssen ensemble`.
@@ -78,5 +82,6 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Anatomy(a) => ensemble_3d::run_anatomy(a),
         Sub::Fc(a) => ensemble_wall::run_fc(a, quiet),
         Sub::Protocol(a) => ensemble_wall::run_protocol(a, quiet),
+        Sub::Tall(a) => ensemble_wall::run_tall(a, quiet),
     }
 }

@@ -171,3 +171,53 @@ pub fn run_protocol(a: ProtocolArgs, quiet: bool) -> Result<()> {
     }
     Ok(())
 }
+
+/// Arguments of `janssen ensemble tall`.
+#[derive(Debug, clap::Args)]
+pub struct TallArgs {
+    /// Folder with seed{S}/ runs of one tall column (e.g. data/dem3d/tall-D8).
+    pub dir: PathBuf,
+    /// Column diameter [σ].
+    #[arg(long, default_value_t = 8.0)]
+    pub diameter: f64,
+    /// Wall friction coefficient (the ratio f_t,z/(μ|f_n|)).
+    #[arg(long, default_value_t = 0.2)]
+    pub mu: f64,
+    /// Fill height of the depth profile and the network [σ] (paper Figs. 2d, 3a, 3d: 25).
+    #[arg(long, default_value_t = 25.0)]
+    pub height: f64,
+    /// The network's contacts below this height [σ] (paper Fig. 2d: 13).
+    #[arg(long, default_value_t = 13.0)]
+    pub below: f64,
+    /// Fill height of the unrolled wall [σ] (paper Fig. S1: about 11).
+    #[arg(long, default_value_t = 11.0)]
+    pub wall_height: f64,
+    /// Also read the runs still going (`.tmp-seed{S}`).
+    #[arg(long)]
+    pub unfinished: bool,
+    /// Output folder (tall_*.csv; default DIR).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `janssen ensemble tall`.
+pub fn run_tall(a: TallArgs, quiet: bool) -> Result<()> {
+    use janssen::analysis::tall_column::{tall_job, TallSpec};
+    let spec = TallSpec {
+        dir: a.dir.clone(),
+        diameter: a.diameter,
+        mu: a.mu,
+        height: a.height,
+        below: a.below,
+        wall_height: a.wall_height,
+        unfinished: a.unfinished,
+    };
+    let out = a.out.unwrap_or(a.dir);
+    let (study, files) = tall_job(&spec, &out)?;
+    print!("{}", study.report());
+    if !quiet {
+        let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        println!("wrote {}", names.join(", "));
+    }
+    Ok(())
+}
