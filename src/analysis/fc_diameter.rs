@@ -30,7 +30,7 @@ use crate::analysis::ensemble3d::power_law;
 use crate::analysis::mechanism::mean_se;
 use crate::dem::wall_stream::{fw_stream_of_run, FwBin, Window};
 use crate::error::{Error, Result};
-use crate::fit::ensemble::read_replicate;
+use crate::fit::ensemble::{self, read_replicate, Bins};
 use crate::fit::stats::chi2_sf;
 use crate::io::atomic::write_atomic;
 use std::fmt::Write as _;
@@ -106,6 +106,9 @@ pub struct FcRow {
     /// Its s.e. over seeds (the per-seed predictions' scatter: errors of F_c, n_c and λ
     /// propagated together with their correlations).
     pub predicted_excess_se: f64,
+    /// The measured binned maximum of m_a/m − 1 of the same runs and its s.e. (fit::ensemble's
+    /// definition, 2σ bins from 4σ to 16σ), when known.
+    pub binned_max: Option<(f64, Option<f64>)>,
 }
 
 /// Is F_c constant over D? (rows with D ≥ `min_diameter` and a finite s.e.)
@@ -300,6 +303,7 @@ pub fn fc_study(
             lambda,
             predicted_excess: pe,
             predicted_excess_se: pe_se,
+            binned_max: None,
         });
         seeds.extend(per);
     }
@@ -399,7 +403,18 @@ pub fn fc_job(
             "give a sweep folder with D{D}/seed{S}/ runs made with [output] wall_stream = true",
         ));
     }
-    let study = fc_study(&runs, band, window, min_diameter)?;
+    let mut study = fc_study(&runs, band, window, min_diameter)?;
+    let mut maxima = vec![];
+    for d in sweeps.iter().chain(sets.iter().map(|s| &s.dir)) {
+        for e in ensemble::load_dir(d)? {
+            if let Some(m) = ensemble::binned_curve(&e, &Bins::default()).max() {
+                maxima.push((e.diameter, (m.mean, m.se)));
+            }
+        }
+    }
+    for r in &mut study.rows {
+        r.binned_max = maxima.iter().find(|m| m.0 == r.diameter).map(|m| m.1);
+    }
     let files = vec![out.join("fc_by_diameter.csv"), out.join("fc_by_seed.csv")];
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     write_atomic(&files[0], study.csv().as_bytes())?;
@@ -433,11 +448,11 @@ impl FcStudy {
     /// `fc_by_diameter.csv`: one row per D.
     pub fn csv(&self) -> String {
         let mut t = self.head("F_c(D), the premise of the 1/D law, per diameter");
-        t.push_str("diameter_sigma,band_lo,band_hi,seeds,contacts,f_c,f_c_se,n_c,n_c_se,lambda,predicted_excess,predicted_excess_se\n");
+        t.push_str("diameter_sigma,band_lo,band_hi,seeds,contacts,f_c,f_c_se,n_c,n_c_se,lambda,predicted_excess,predicted_excess_se,binned_max,binned_max_se\n");
         for r in &self.rows {
             let _ = writeln!(
                 t,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 r.diameter,
                 r.band.lo,
                 r.band.hi,
@@ -449,7 +464,9 @@ impl FcStudy {
                 num(r.n_c_se),
                 num(r.lambda),
                 num(r.predicted_excess),
-                num(r.predicted_excess_se)
+                num(r.predicted_excess_se),
+                num(r.binned_max.map(|m| m.0).unwrap_or(f64::NAN)),
+                num(r.binned_max.and_then(|m| m.1).unwrap_or(f64::NAN))
             );
         }
         t
@@ -496,13 +513,16 @@ impl FcStudy {
         for r in &self.rows {
             let _ = writeln!(
                 t,
-                "  {:>5}  {:>8}  {:>5}   {:<18}  {:<15}  {}",
+                "  {:>5}  {:>8}  {:>5}   {:<18}  {:<15}  {:<18}  {}",
                 r.diameter,
                 format!("{}–{}", r.band.lo, r.band.hi),
                 r.seeds,
                 pm(r.f_c, r.f_c_se, 3),
                 pm(r.n_c, r.n_c_se, 2),
-                pm(r.predicted_excess, r.predicted_excess_se, 4)
+                pm(r.predicted_excess, r.predicted_excess_se, 4),
+                r.binned_max
+                    .map(|m| pm(m.0, m.1.unwrap_or(f64::NAN), 4))
+                    .unwrap_or("–".into())
             );
         }
         match &self.test {
@@ -544,6 +564,7 @@ mod tests {
             lambda: 1.0,
             predicted_excess: 0.0,
             predicted_excess_se: 0.0,
+            binned_max: None,
         }
     }
 

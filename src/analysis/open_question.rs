@@ -34,7 +34,7 @@ pub struct Est {
 }
 
 /// One arm of the open question.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ArmRow {
     /// Arm name (its folder name: `single`, `chunk12`, `muwall0.4`, …).
     pub name: String,
@@ -52,13 +52,15 @@ pub struct ArmRow {
     pub f_c_wall: Option<Est>,
     /// The measured band \[σ of depth\].
     pub band: Option<(f64, f64)>,
+    /// The binned curve m_a/m against h.
+    pub curve: ensemble::BinnedCurve,
 }
 
 /// Names of [`ArmRow::fit`], in order.
 pub const FIT_NAMES: [&str; 6] = ["h_a", "h_star", "h_d", "xi", "f_c", "k"];
 
 /// One of the paper's parameter sets at the arms' D.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct PaperRow {
     /// Model file name.
     pub name: String,
@@ -66,10 +68,12 @@ pub struct PaperRow {
     pub values: [Option<f64>; 6],
     /// The model's max(m_a/m) − 1 at D.
     pub excess: f64,
+    /// The parameters at D.
+    pub params: crate::continuum::Params,
 }
 
 /// The study.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct OpenQuestion {
     /// The arms, in the order given.
     pub arms: Vec<ArmRow>,
@@ -134,6 +138,7 @@ pub fn arm(
             se: r.f_c_se.is_finite().then_some(r.f_c_se),
         }),
         band: row.map(|r| (r.band.lo, r.band.hi)),
+        curve,
     })
 }
 
@@ -176,6 +181,7 @@ pub fn paper_row(path: &Path, d: f64) -> Result<PaperRow> {
             Some(p.k),
         ],
         excess: s.excess,
+        params: p,
     })
 }
 

@@ -2,7 +2,7 @@
 //! and `janssen ensemble protocol` (the open question's arms side by side with the paper's
 //! sets).
 
-use janssen::analysis::fc_diameter::{self, Band, BandChoice, SeedSet};
+use janssen::analysis::fc_diameter::{Band, BandChoice, SeedSet};
 use janssen::dem::wall_stream::Window;
 use janssen::error::{Error, Result};
 use std::path::PathBuf;
@@ -60,7 +60,8 @@ pub struct FcArgs {
     /// Smallest diameter in the test of constancy [σ] (below 2σ there is no band: paper Fig. S5).
     #[arg(long, default_value_t = 3.0)]
     pub min_diameter: f64,
-    /// Output folder (fc_by_diameter.csv, fc_by_seed.csv).
+    /// Output folder (fc_by_diameter.csv, fc_by_seed.csv, fc-vs-diameter.svg,
+    /// fc-predicted-excess.svg).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -88,7 +89,7 @@ pub fn run_fc(a: FcArgs, quiet: bool) -> Result<()> {
             dir: PathBuf::from(dir),
         });
     }
-    let (study, files) = fc_diameter::fc_job(
+    let (study, files) = janssen::figures::open_question::write_fc(
         &a.sweeps,
         &sets,
         band(&a.band)?,
@@ -129,7 +130,7 @@ pub struct ProtocolArgs {
     /// Fit options.
     #[command(flatten)]
     pub fit: crate::cli::ensemble_fit::FitOpts,
-    /// Output folder (protocol.csv; default DIR).
+    /// Output folder (protocol.csv, protocol-*.svg; default DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -157,7 +158,7 @@ pub fn run_protocol(a: ProtocolArgs, quiet: bool) -> Result<()> {
             "give DIR or --out FOLDER for protocol.csv",
         )
     })?;
-    let (q, file) = janssen::analysis::open_question::open_question(
+    let (q, files) = janssen::figures::open_question::write_protocol(
         &arms,
         &a.paper,
         &a.bins.bins()?,
@@ -167,7 +168,8 @@ pub fn run_protocol(a: ProtocolArgs, quiet: bool) -> Result<()> {
     )?;
     print!("{}", q.report());
     if !quiet {
-        println!("wrote {}", file.display());
+        let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        println!("wrote {}", names.join(", "));
     }
     Ok(())
 }
@@ -195,14 +197,14 @@ pub struct TallArgs {
     /// Also read the runs still going (`.tmp-seed{S}`).
     #[arg(long)]
     pub unfinished: bool,
-    /// Output folder (tall_*.csv; default DIR).
+    /// Output folder (tall_*.csv, tall-*.svg; default DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
 
 /// Runs `janssen ensemble tall`.
 pub fn run_tall(a: TallArgs, quiet: bool) -> Result<()> {
-    use janssen::analysis::tall_column::{tall_job, TallSpec};
+    use janssen::analysis::tall_column::TallSpec;
     let spec = TallSpec {
         dir: a.dir.clone(),
         diameter: a.diameter,
@@ -213,7 +215,7 @@ pub fn run_tall(a: TallArgs, quiet: bool) -> Result<()> {
         unfinished: a.unfinished,
     };
     let out = a.out.unwrap_or(a.dir);
-    let (study, files) = tall_job(&spec, &out)?;
+    let (study, files) = janssen::figures::open_question::write_tall(&spec, &out)?;
     print!("{}", study.report());
     if !quiet {
         let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
