@@ -49,4 +49,16 @@ if [ "$(ls -d $D/threshold/ke* | wc -l)" -ge 2 ]; then
 else
   echo "threshold study: fewer than two ke{KE} folders yet, skipped"
 fi
+# 7. runs with the wall stream ([output] wall_stream = true, the default equilibrium rule):
+#    F_c(D), the premise of the 1/D law; the open question's arms; the tall columns
+B=$D/sweep-diameter-balanced
+$J --quiet ensemble fc $B --seeds-of 8=$D/tall-D8 --out $B > $B/fc_by_diameter.txt
+[ -e $D/protocol-D8/single ] || ln -s ../tall-D8 $D/protocol-D8/single
+$J --quiet ensemble protocol $D/protocol-D8 --bins 2:24:2 --min-records 1 --fix phi=$PHI \
+  --nc $D/mechanism/nc.csv > $D/protocol-D8/protocol.md
+if [ -e $D/tall-D8/seed1/run.json ]; then
+  $J --quiet ensemble tall $D/tall-D8 > $D/tall-D8/tall.txt
+else
+  echo "tall columns: no finished tall-D8 run yet, skipped"
+fi
 echo "phi = $PHI; derived tables rebuilt under $D"

@@ -406,6 +406,9 @@ pub fn fc_job(
     let mut study = fc_study(&runs, band, window, min_diameter)?;
     let mut maxima = vec![];
     for d in sweeps.iter().chain(sets.iter().map(|s| &s.dir)) {
+        if !runs.iter().any(|r| r.2.starts_with(d)) {
+            continue; // a set with no finished run yet
+        }
         for e in ensemble::load_dir(d)? {
             if let Some(m) = ensemble::binned_curve(&e, &Bins::default()).max() {
                 maxima.push((e.diameter, (m.mean, m.se)));
