@@ -2,6 +2,7 @@
 //! (`ingest`, `plot`: in `lammps_read`) into the fit toolkit's readings format, wall-force
 //! profiles and figures.
 
+use crate::cli::lammps_batch::{self, BatchArgs};
 use crate::cli::lammps_read::{self, IngestArgs, PlotArgs};
 use crate::cli::util::{parse_range, Text};
 use janssen::error::{Error, Result};
@@ -26,6 +27,9 @@ pub enum Sub {
     Ingest(IngestArgs),
     /// Figures of ingested runs: m_a/m vs h, and ⟨F_w⟩ vs depth from the dumps next to each log.
     Plot(PlotArgs),
+    /// An ensemble of depositions for a cluster: one deck per seed, a Slurm job array and a
+    /// sequential script; `janssen lammps ingest DIR` reads the finished tasks back.
+    Batch(BatchArgs),
 }
 
 /// Arguments of `janssen lammps deck`.
@@ -96,6 +100,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Deck(a) => run_deck(a, quiet),
         Sub::Ingest(a) => lammps_read::run_ingest(a, quiet),
         Sub::Plot(a) => lammps_read::run_plot(a, quiet),
+        Sub::Batch(a) => lammps_batch::run_batch(a, quiet),
     }
 }
 

@@ -24,7 +24,8 @@ pub struct PlotArgs {
 /// Arguments of `janssen lammps ingest`.
 #[derive(Debug, clap::Args)]
 pub struct IngestArgs {
-    /// LAMMPS log (or captured screen output) with JANSSEN_RECORD lines.
+    /// LAMMPS log (or captured screen output) with JANSSEN_RECORD lines, or a batch folder
+    /// (`janssen lammps batch`): every finished task into seed{S}/readings.csv + run.json.
     pub log: PathBuf,
     /// Folder holding the wall-force dumps named in the log's JANSSEN_DUMP lines.
     #[arg(long)]
@@ -49,6 +50,9 @@ pub struct IngestArgs {
 
 /// Runs `janssen lammps ingest`.
 pub fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
+    if a.log.is_dir() {
+        return crate::cli::lammps_batch::run_ingest_batch(&a.log);
+    }
     let out = Output::optional("--out", a.out.as_ref())?;
     let profile_out = Output::optional("--profile-out", a.profile_out.as_ref())?;
     let outs: Vec<&Output> = out.iter().chain(profile_out.iter()).collect();

@@ -13,6 +13,7 @@ pub mod figures_cmd;
 pub mod fit;
 pub mod fit_options;
 pub mod lammps;
+pub mod lammps_batch;
 pub mod lammps_read;
 pub mod predict;
 pub mod scaling;

@@ -1,5 +1,7 @@
 //! LAMMPS bridge: input decks out, logs and dumps in.
 //!
+//! - [`batch`]: an ensemble of depositions as a Slurm job array and a sequential script, and
+//!   its finished tasks read back into the ensembles' layout;
 //! - [`rundeck`]: a scene's state run for N steps (2D slot or 3D cylinder), the dump reader
 //!   and the `lmp` runner;
 //! - [`deposit_deck`]: sequential deposition of a DEM `deposit` scene (2D or 3D) with the
@@ -9,6 +11,7 @@
 //!   [`ingest`]: logs and dumps back into readings; [`series`]: the series the LAMMPS figures
 //!   draw, read from logs and dumps.
 
+pub mod batch;
 pub mod deck2d;
 pub mod deck3d;
 pub mod deposit_deck;

@@ -40,6 +40,7 @@ mod force_network_3d_wall_down_by_hand;
 mod hard_cases_stay_stable;
 mod lab_fit_reports_mm_and_g;
 mod labels_are_true_to_the_run;
+mod lammps_batch_runs_and_ingests;
 mod lammps_chunked_deposition_matches_engine;
 mod lammps_deck_cli;
 mod lammps_deposit2d_deck_reruns_deposition;
