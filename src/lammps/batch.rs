@@ -181,7 +181,7 @@ pub fn write_batch(spec: &BatchSpec, out: &Path) -> Result<BatchFiles> {
 #[derive(Debug, Clone, PartialEq)]
 pub enum TaskState {
     /// Ingested now: readings.csv and run.json written.
-    Ingested(BatchRun),
+    Ingested(Box<BatchRun>),
     /// Had a run.json already (left as it is).
     Done,
     /// No finished log yet (not run, running, or failed).
@@ -277,7 +277,7 @@ pub fn ingest_task(dir: &Path, seed: u64, scene: &str, command: &str) -> Result<
         )
     })?;
     write_atomic(dir.join("run.json"), format!("{json}\n").as_bytes())?;
-    Ok(TaskState::Ingested(run))
+    Ok(TaskState::Ingested(Box::new(run)))
 }
 
 /// Ingests every `seed{S}/` of a batch folder (module docs); returns (seed, state) by seed.
