@@ -26,6 +26,7 @@ mod depth_profile_binning;
 mod ensemble_binned_max_by_hand;
 mod ensemble_reads_the_sweep_layout;
 mod equilibrium_rules_say_what_they_mean;
+mod fc_by_diameter_by_hand;
 mod figures_quick_runs_from_anywhere;
 mod fit_bad_inputs_exit_2;
 mod fit_compare_prefers_true_law;
