@@ -250,7 +250,7 @@ pub fn ingest_task(dir: &Path, seed: u64, scene: &str, command: &str) -> Result<
         janssen_version: env!("CARGO_PKG_VERSION").into(),
         scene: scene.into(),
         seed,
-        geometry: log.deck.geometry.clone(),
+        geometry: log.deck.geometry.to_string(),
         diameter_sigma: log.deck.diameter,
         records: s.records,
         records_settled: s.settled,
