@@ -99,7 +99,8 @@ pub fn rotation_study(scene: &Scene, out: &Path) -> Result<RotationStudy> {
     let mut guard = Guard::from_scene(scene);
     let p = RelaxParams::from_scene(scene);
     let settle = rotation::settle(&mut eng, &mut guard, &p)?;
-    let pr = &scene.protocol;
+    // the study runs add-one scenes (another kind: the default additions)
+    let pr = scene.protocol.add_one().cloned().unwrap_or_default();
     let mut rows = vec![];
     let mut reports = vec![settle];
     let w = eng.walls.width;

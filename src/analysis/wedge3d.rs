@@ -458,6 +458,7 @@ pub fn write_study(scene: &Scene, runs: &[PackingRun], out: &Path) -> Result<ser
         .collect();
     let max_noise = runs.iter().map(|r| r.finding.noise).fold(0.0, f64::max);
     let threshold = runs.first().map(|r| r.finding.threshold).unwrap_or(0.0);
+    let add = AddOne::from_scene(scene);
     let summary = serde_json::json!({
         "study": "wedge3d",
         "simulated": "3D DEM, spheres in a cylinder, frictionless, FIRE",
@@ -465,7 +466,7 @@ pub fn write_study(scene: &Scene, runs: &[PackingRun], out: &Path) -> Result<ser
         "diameter_sigma": d,
         "grains": scene.generator.as_ref().map(|g| g.n),
         "polydispersity": scene.generator.as_ref().map(|g| g.polydispersity),
-        "added_at_xy": [scene.protocol.add_x, scene.protocol.add_y],
+        "added_at_xy": [add.x, add.y],
         "seeds": runs.iter().map(|r| r.seed).collect::<Vec<_>>(),
         "rise_threshold_sigma": threshold,
         "max_noise_sigma": max_noise,

@@ -68,7 +68,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     }
     let scene = Scene::load(&args.scene, &args.set)?;
     use janssen::dem::scene::ProtocolKind;
-    let wedge3d = scene.protocol.kind == ProtocolKind::AddOne
+    let wedge3d = scene.protocol.kind() == ProtocolKind::AddOne
         && !scene.effects.friction
         && !scene.effects.wall_friction
         && scene.dimension == janssen::dem::Dimension::Three;
@@ -80,7 +80,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         ));
     }
     std::fs::create_dir_all(&args.out).map_err(|e| Error::io(&args.out, e))?;
-    match scene.protocol.kind {
+    match scene.protocol.kind() {
         ProtocolKind::AddOne if wedge3d => run_wedge3d(&scene, &args, quiet),
         ProtocolKind::AddOne if !scene.effects.friction && !scene.effects.wall_friction => {
             run_wedge(&scene, &args)

@@ -289,10 +289,10 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             }
         }
     }
-    if opts.resume && scene.protocol.kind != ProtocolKind::Deposit {
+    if opts.resume && scene.protocol.kind() != ProtocolKind::Deposit {
         return Err(Error::input(
             "--resume",
-            format!("protocol '{}' does not checkpoint", scene.protocol.kind),
+            format!("protocol '{}' does not checkpoint", scene.protocol.kind()),
             "only kind = \"deposit\" runs can be resumed; drop --resume",
         ));
     }
@@ -371,7 +371,7 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             "{}: {}D, protocol {}, {} grains, {} steps in {} ({:.2} M particle-steps/s, {})",
             scene.name,
             D::N,
-            scene.protocol.kind,
+            scene.protocol.kind(),
             eng.n(),
             eng.step,
             if resumed {
@@ -404,12 +404,12 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
     // Deposition caps each insertion at protocol.max_steps (as the paper's LAMMPS runs do) and
     // records the steps taken; other protocols must reach equilibrium.
     let capped = st.reports.iter().filter(|r| !r.converged).count();
-    if scene.protocol.kind == ProtocolKind::Deposit {
+    if scene.protocol.kind() == ProtocolKind::Deposit {
         if capped > 0 {
             notes.push(format!(
                 "note: {capped} of {} insertions stopped at protocol.max_steps = {} before the thresholds were met",
                 st.reports.len(),
-                scene.protocol.max_steps
+                RelaxParams::from_scene(scene).max_steps
             ));
         }
     } else if let Some(r) = st.reports.iter().find(|r| !r.converged) {
@@ -432,12 +432,12 @@ pub const MAX_START_OVERLAP: f64 = 0.1;
 /// named). Deep overlaps are searched by brute force up to 20 000 grains.
 fn check_start<D: WallGeometry>(scene: &Scene, eng: &EngineN<D>) -> Result<()> {
     let n = eng.n();
-    if n == 0 && scene.protocol.kind != ProtocolKind::Deposit {
+    if n == 0 && scene.protocol.kind() != ProtocolKind::Deposit {
         return Err(Error::input(
             "scene",
             format!(
                 "{} has no grains and protocol '{}' adds none: the run would be empty",
-                scene.name, scene.protocol.kind
+                scene.name, scene.protocol.kind()
             ),
             "give [[particles]], particles_csv or a [generator], or use protocol.kind = \"deposit\"",
         ));
@@ -538,19 +538,20 @@ fn run_protocol<D: WallGeometry>(
     let rp = RelaxParams::from_scene(scene);
     eng.setup();
     guard.check(eng)?;
-    match p.kind {
+    match p.kind() {
         ProtocolKind::Run => {
+            let steps = p.run_steps();
             let every = scene.output.dump_every;
             let mut dump = if every > 0 {
                 Some(DumpWriter::create(&out.join("trajectory.lammpstrj"))?)
             } else {
                 None
             };
-            let pb = bar(p.steps, quiet, "run");
+            let pb = bar(steps, quiet, "run");
             runp::run(
                 eng,
                 guard,
-                p.steps,
+                steps,
                 every,
                 |e| match dump.as_mut() {
                     Some(d) => d.frame(e),
@@ -565,7 +566,7 @@ fn run_protocol<D: WallGeometry>(
         }
         ProtocolKind::Relax | ProtocolKind::Fire => {
             let _spin = Spinner::new(quiet, "relaxing");
-            let r = if p.kind == ProtocolKind::Fire || p.fire {
+            let r = if p.uses_fire() {
                 fire::fire(eng, guard, &rp, &fire::FireParams::default())?
             } else {
                 relax::relax(eng, guard, &rp)?
@@ -933,7 +934,7 @@ fn summary_json<D: WallGeometry>(
     let mut v = serde_json::json!({
         "name": scene.name,
         "dimension": D::N,
-        "protocol": scene.protocol.kind.name(),
+        "protocol": scene.protocol.kind().name(),
         "complete": true,
         "engine": format!("janssen {}", env!("CARGO_PKG_VERSION")),
         "threads": threads,
@@ -950,8 +951,9 @@ fn summary_json<D: WallGeometry>(
         "relaxations": st.reports.len(),
         "relax_converged": st.reports.iter().all(|r| r.converged),
         "capped": st.reports.iter().filter(|r| !r.converged).count(),
-        "equilibrium": scene.protocol.equilibrium.name(),
-        "chunk": scene.protocol.chunk,
+        // every kind states the rule and the chunk (the defaults where it has none)
+        "equilibrium": RelaxParams::from_scene(scene).rule.name(),
+        "chunk": deposit::DepositParams::from_scene(scene).chunk,
         "last_relax": st.reports.last(),
         "terms": eng.terms(),
         "neighbour_builds": eng.list.builds,

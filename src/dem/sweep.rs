@@ -596,7 +596,7 @@ mod tests {
         .unwrap();
         let run = &plan(&params, 1)[0];
         let s = Scene::parse(&text, "deposit3d.toml", &run.overrides()).unwrap();
-        assert_eq!(s.protocol.chunk, 12);
+        assert_eq!(s.protocol.deposit().unwrap().chunk, 12);
         assert_eq!(s.container.size(), 8.0);
         assert_eq!(s.integrator.dt, 2e-4);
         // a fractional value for an integer key is still refused

@@ -112,10 +112,10 @@ impl DepositDeck {
         column_decomposition: bool,
     ) -> Result<DepositDeck> {
         let loc = |k: &str| format!("scene {}: {k}", scene.name);
-        if scene.protocol.kind != ProtocolKind::Deposit {
+        if scene.protocol.kind() != ProtocolKind::Deposit {
             return Err(Error::input(
                 loc("protocol.kind"),
-                format!("'{}' is not a deposit protocol", scene.protocol.kind.name()),
+                format!("'{}' is not a deposit protocol", scene.protocol.kind().name()),
                 "deposition decks need protocol.kind = \"deposit\"; other scenes get a plain run deck",
             ));
         }

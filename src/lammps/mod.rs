@@ -67,9 +67,9 @@ pub fn deck_for_scene(
     } else {
         ""
     };
-    if scene.protocol.kind == crate::dem::scene::ProtocolKind::Deposit {
+    if scene.protocol.kind() == crate::dem::scene::ProtocolKind::Deposit {
         let (path, n) = deposit_deck::write(scene, dir, command, column_decomposition)?;
-        let target = scene.protocol.target_height;
+        let target = crate::dem::protocols::deposit::DepositParams::from_scene(scene).target_height;
         let stop = if target > 0.0 {
             format!(", until the first record with pile top >= {target}")
         } else {
@@ -90,7 +90,7 @@ pub fn deck_for_scene(
             path,
             summary: format!(
                 "{} steps of {}D scene '{}' from its initial state; run: cd {} && lmp -in in.deck{mpi}",
-                scene.protocol.steps,
+                scene.protocol.run_steps(),
                 scene.dimension.n(),
                 scene.name,
                 dir.display()

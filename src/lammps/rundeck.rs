@@ -332,8 +332,8 @@ pub fn write_scene_deck<D: WallGeometry>(
 ) -> Result<PathBuf> {
     let e = EngineN::<D>::from_scene(scene)?;
     let opts = DeckOptions {
-        steps: scene.protocol.steps,
-        dump_every: scene.protocol.steps.max(1),
+        steps: scene.protocol.run_steps(),
+        dump_every: scene.protocol.run_steps().max(1),
         skin: scene.integrator.skin,
         column_decomposition,
         ..Default::default()

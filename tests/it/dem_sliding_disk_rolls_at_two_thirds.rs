@@ -9,7 +9,7 @@ use janssen::dem::Engine;
 fn sliding_disk_ends_rolling_at_two_thirds() {
     let s = janssen::dem::Scene::load("models/scenes/sliding.toml", &[]).unwrap();
     let mut e = Engine::from_scene(&s).unwrap();
-    e.run(s.protocol.steps);
+    e.run(s.protocol.run_steps());
     let v = e.vx[0];
     let w = e.omega[0];
     assert!((v - 2.0 / 3.0).abs() < 1e-4, "final speed {v}");
@@ -31,6 +31,6 @@ fn without_rotation_the_disk_slides_to_rest() {
     .unwrap();
     let mut e = Engine::from_scene(&s).unwrap();
     assert!(e.omega.is_empty());
-    e.run(s.protocol.steps);
+    e.run(s.protocol.run_steps());
     assert!(e.vx[0].abs() < 1e-3, "{}", e.vx[0]);
 }

@@ -13,7 +13,7 @@ use janssen::dem::{Engine3, Scene};
 fn sliding_sphere_ends_rolling_at_five_sevenths() {
     let s = Scene::load("models/scenes/sliding3d.toml", &[]).unwrap();
     let mut e = Engine3::from_scene(&s).unwrap();
-    e.run(s.protocol.steps);
+    e.run(s.protocol.run_steps());
     let v = e.vx[0];
     let rw = e.radius[0] * e.omega[0][1];
     eprintln!(
@@ -35,6 +35,6 @@ fn without_rotation_the_sphere_slides_to_rest() {
     .unwrap();
     let mut e = Engine3::from_scene(&s).unwrap();
     assert!(e.omega.is_empty());
-    e.run(s.protocol.steps);
+    e.run(s.protocol.run_steps());
     assert!(e.vx[0].abs() < 1e-3, "{}", e.vx[0]);
 }

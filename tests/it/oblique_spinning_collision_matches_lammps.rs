@@ -20,7 +20,7 @@ fn oblique_spinning_collision_agrees_with_lmp() {
             &[format!("material.mu={mu}")],
         )
         .unwrap();
-        let c = compare_with_lmp(&s, s.protocol.steps);
+        let c = compare_with_lmp(&s, s.protocol.run_steps());
         let e = &c.engine;
         let sep =
             ((e.x[1] - e.x[0]).powi(2) + (e.y[1] - e.y[0]).powi(2) + (e.z[1] - e.z[0]).powi(2))

@@ -92,7 +92,7 @@ fn oblique_collision_with_rolling_and_sds_twisting_agrees_with_lmp() {
             ],
         )
         .unwrap();
-        let c = compare_with_lmp(&s, s.protocol.steps);
+        let c = compare_with_lmp(&s, s.protocol.run_steps());
         eprintln!(
             "μ = {mu}: max |Δx| = {:e}, |Δv| = {:e}, |Δω| = {:e}; ω_A = {:?}",
             c.dx, c.dv, c.dw, c.engine.omega[0]

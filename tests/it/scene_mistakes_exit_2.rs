@@ -2,7 +2,8 @@
 //! a scene with no grains and a protocol that adds none; two initial grains overlapping by
 //! half a diameter (named, with their positions, instead of a later "runaway kinetic energy");
 //! an output folder below a regular file (the flag is named). A relative `particles_csv` is
-//! read next to the scene file, wherever the command runs from.
+//! read next to the scene file, wherever the command runs from. A `[protocol]` key of another
+//! kind is refused with the keys the kind takes.
 
 use crate::common::janssen;
 
@@ -94,4 +95,47 @@ fn particles_csv_is_read_next_to_the_scene_file() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["grains"], 3);
+}
+
+/// `[protocol]` is one variant per kind: a `run` scene cannot carry a deposition key, and the
+/// error names the keys the kind takes (file and `--set` alike).
+#[test]
+fn a_protocol_key_of_another_kind_is_refused_with_the_allowed_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("run.toml");
+    std::fs::write(
+        &scene,
+        format!("{HEAD}[protocol]\nkind = \"run\"\nsteps = 10\ntarget_height = 3.0\n"),
+    )
+    .unwrap();
+    let out = dir.path().join("o");
+    fails(
+        &[
+            "simulate",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "run.toml",
+            "protocol.target_height is not a key of kind = \"run\"",
+            "allowed keys: kind, steps",
+        ],
+    );
+    fails(
+        &[
+            "simulate",
+            "models/scenes/pile.toml",
+            "--set",
+            "protocol.n_insert=3",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "--set protocol.n_insert",
+            "kind = \"relax\"",
+            "allowed keys: kind, ke_per_disk",
+        ],
+    );
+    assert!(!out.exists());
 }

@@ -30,7 +30,11 @@ fn relaxed_packing_carries_its_weight_on_the_floor() {
     for rep in &f.reports {
         assert!(rep.converged, "{rep:?}");
     }
-    assert!(f.residual() < s.protocol.max_force, "{}", f.residual());
+    assert!(
+        f.residual() < s.protocol.relaxation().unwrap().max_force,
+        "{}",
+        f.residual()
+    );
     assert!(
         f.noise < 0.1 * RISE_THRESHOLD,
         "displacement error {} vs threshold {RISE_THRESHOLD}",
@@ -47,7 +51,7 @@ fn relaxed_packing_carries_its_weight_on_the_floor() {
     let a = janssen::dem::protocols::add_one::AddOne::from_scene(&s1);
     janssen::dem::protocols::add_one::add_one(&mut eng, &mut guard, &p, &a).unwrap();
     eng.setup();
-    assert!(eng.max_net_force() < s.protocol.max_force);
+    assert!(eng.max_net_force() < s.protocol.relaxation().unwrap().max_force);
     let base = eng.wall_totals[BOTTOM].force[2];
     assert!(
         (base - eng.weight()).abs() < 1e-6,

@@ -28,7 +28,8 @@ pub struct AddOne {
 impl AddOne {
     /// From a scene.
     pub fn from_scene(scene: &crate::dem::Scene) -> AddOne {
-        let p = &scene.protocol;
+        // another kind has no addition keys: the defaults
+        let p = scene.protocol.add_one().cloned().unwrap_or_default();
         AddOne {
             x: p.add_x,
             y: p.add_y,

@@ -53,7 +53,8 @@ pub struct DepositParams {
 impl DepositParams {
     /// From a scene.
     pub fn from_scene(scene: &Scene) -> DepositParams {
-        let p = &scene.protocol;
+        // another kind has no insertion keys: the defaults
+        let p = scene.protocol.deposit().cloned().unwrap_or_default();
         DepositParams {
             n_insert: p.n_insert,
             target_height: p.target_height,
@@ -66,7 +67,7 @@ impl DepositParams {
             relax: RelaxParams::from_scene(scene),
             chunk: p.chunk.max(1),
             trace_every: if scene.output.anatomy {
-                (p.check_every / 10).max(1)
+                (p.relaxation.check_every / 10).max(1)
             } else {
                 0
             },

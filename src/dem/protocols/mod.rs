@@ -96,14 +96,15 @@ pub struct RelaxParams {
 impl RelaxParams {
     /// From `[protocol]`.
     pub fn from_scene(scene: &Scene) -> RelaxParams {
-        let p = &scene.protocol;
+        // a `run` scene has no thresholds: the defaults
+        let p = scene.protocol.relaxation().cloned().unwrap_or_default();
         RelaxParams {
             ke_per_disk: p.ke_per_disk,
             max_force: p.max_force,
             check_every: p.check_every,
             max_steps: p.max_steps,
             rule: p.equilibrium,
-            force_tol: p.force_tol.unwrap_or(crate::dem::scene::DEFAULT_FORCE_TOL),
+            force_tol: p.force_tol(),
             new_from: usize::MAX,
         }
     }

@@ -5,6 +5,9 @@ use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+mod protocol;
+pub use protocol::*;
+
 /// A whole scene file.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -388,54 +391,6 @@ pub enum GeneratorKind {
     Random,
 }
 
-/// What a simulation does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ProtocolKind {
-    /// A fixed number of steps.
-    #[default]
-    Run,
-    /// Damped dynamics to equilibrium.
-    Relax,
-    /// FIRE minimisation (frictionless).
-    Fire,
-    /// Sequential deposition.
-    Deposit,
-    /// Relax, add one grain, relax (the wedge test).
-    #[serde(alias = "add-one")]
-    AddOne,
-}
-
-impl ProtocolKind {
-    /// The name in scene files.
-    pub fn name(self) -> &'static str {
-        match self {
-            ProtocolKind::Run => "run",
-            ProtocolKind::Relax => "relax",
-            ProtocolKind::Fire => "fire",
-            ProtocolKind::Deposit => "deposit",
-            ProtocolKind::AddOne => "add_one",
-        }
-    }
-}
-
-impl std::fmt::Display for ProtocolKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// Where a deposited grain is inserted.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum InsertRule {
-    /// 2D: x uniform in [R, W − R]; 3D: centre uniform in the disc of radius D/2 − R.
-    #[default]
-    Uniform,
-    /// On the axis (2D: x = W/2; 3D: x = y = 0).
-    Center,
-}
-
 /// Generated initial packing.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -465,159 +420,6 @@ pub struct Generator {
 fn default_gap() -> f64 {
     0.05
 }
-
-/// What the simulation does.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct Protocol {
-    /// `run`, `relax`, `fire`, `deposit` or `add_one`.
-    pub kind: ProtocolKind,
-    /// run: number of steps.
-    pub steps: u64,
-    /// relax/deposit/add-one: kinetic energy per disk threshold \[Mgσ\].
-    pub ke_per_disk: f64,
-    /// relax/deposit/add-one: max |net force| on a disk threshold \[Mg\] (0 = not checked).
-    pub max_force: f64,
-    /// Check the thresholds every this many steps.
-    pub check_every: u64,
-    /// Give up a relaxation after this many steps (error).
-    pub max_steps: u64,
-    /// Use FIRE instead of damped dynamics in relax / add-one (frictionless scenes only).
-    pub fire: bool,
-    /// deposit: number of disks to insert.
-    pub n_insert: usize,
-    /// deposit: gap between the pile top and the bottom of the new disk \[σ\].
-    pub drop_height: f64,
-    /// deposit: diameter of inserted disks \[σ\].
-    pub insert_diameter: f64,
-    /// deposit: diameters uniform in insert_diameter·[1 − p, 1 + p].
-    pub insert_polydispersity: f64,
-    /// deposit: initial downward speed of an inserted disk [√(gσ)].
-    pub insert_speed: f64,
-    /// deposit: where a grain is inserted (`uniform` or `center`).
-    pub insert_rule: InsertRule,
-    /// deposit: stop at the first settled record whose pile top (max centre height + R)
-    /// reaches this fill height \[σ\] (0 = insert all `n_insert` grains).
-    pub target_height: f64,
-    /// add-one: the disk to add (x, y, diameter) — y is ignored when `add_on_top`.
-    pub add_x: f64,
-    /// add-one: y of the added disk \[σ\].
-    pub add_y: f64,
-
-    /// add-one: diameter of the added disk \[σ\].
-    pub add_diameter: f64,
-    /// add-one: drop it just above the pile top at add_x instead of at add_y.
-    pub add_on_top: bool,
-    /// relax/deposit/add-one: what "mechanical equilibrium" means (`backbone_balance`, the
-    /// default, `force_balance`, `translational_ke` or `mean_ke`, the rule of runs made before
-    /// 2026-12-18).
-    pub equilibrium: Equilibrium,
-    /// force_balance: every grain's |net force| below force_tol · m g and |net torque| below
-    /// force_tol · m g R (filled with the default when the rule is `force_balance`; absent
-    /// otherwise).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub force_tol: Option<f64>,
-    /// deposit: grains inserted together before each relaxation (1 = one grain at a time).
-    pub chunk: usize,
-}
-
-/// The equilibrium rule of a relaxation (see docs/equilibrium.md for how the default was
-/// chosen).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Equilibrium {
-    /// Every grain in force and torque balance against its own weight:
-    /// max_i |F_i|/(m_i g) < force_tol and max_i |T_i|/(m_i g R_i) < force_tol, with F_i, T_i
-    /// the total force and torque (contacts, walls, gravity). A grain spinning freely about a
-    /// contact normal, which exerts no force, is in equilibrium; a falling or bouncing one
-    /// is not.
-    ForceBalance,
-    /// The load-bearing grains in force and torque balance: every grain touches something,
-    /// and every grain with at least as many contacts as the dimension (walls included) has
-    /// |F|/(m g) and |T|/(m g R) below force_tol. Rattlers (fewer contacts: a grain rocking
-    /// or rolling without slip on one or two others, which this law never damps) are left
-    /// out, as jamming studies leave them out of force balance. The default.
-    BackboneBalance,
-    /// `backbone_balance`, and the grains just inserted held to it whatever their contacts:
-    /// each new grain's |F|/(m g) and |T|/(m g R) below force_tol. Under `backbone_balance` a
-    /// new grain sliding down the wall or rolling over the surface on one or two contacts is
-    /// left out (its weight not yet on the pile); under this rule it is not. A new grain
-    /// rolling without slip on the flat floor is in balance and passes. The default.
-    #[default]
-    BackboneAndNew,
-    /// `backbone_and_new`, and each new grain at rest: speed |v|/√(g d) below force_tol too.
-    /// A grain rolling without slip on the floor is never damped by this law, so the rule is
-    /// often out of reach in the floor layer (docs/equilibrium.md).
-    BackboneAndNewAtRest,
-    /// Translational kinetic energy per grain below `ke_per_disk` (LAMMPS `compute ke`).
-    TranslationalKe,
-    /// Kinetic energy per grain, translational + rotational, below `ke_per_disk`: the rule of
-    /// every run made before 2026-12-18. A grain spinning without slip is never damped by
-    /// this law, so the rule can be out of reach.
-    MeanKe,
-}
-
-impl Equilibrium {
-    /// Whether the rule is a force balance (threshold `force_tol`, not `ke_per_disk`).
-    pub fn uses_force_tol(self) -> bool {
-        matches!(
-            self,
-            Equilibrium::ForceBalance
-                | Equilibrium::BackboneBalance
-                | Equilibrium::BackboneAndNew
-                | Equilibrium::BackboneAndNewAtRest
-        )
-    }
-
-    /// The name in scene files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Equilibrium::ForceBalance => "force_balance",
-            Equilibrium::BackboneBalance => "backbone_balance",
-            Equilibrium::BackboneAndNew => "backbone_and_new",
-            Equilibrium::BackboneAndNewAtRest => "backbone_and_new_at_rest",
-            Equilibrium::TranslationalKe => "translational_ke",
-            Equilibrium::MeanKe => "mean_ke",
-        }
-    }
-}
-
-impl std::fmt::Display for Equilibrium {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl Default for Protocol {
-    fn default() -> Self {
-        Protocol {
-            kind: ProtocolKind::Run,
-            steps: 1000,
-            ke_per_disk: 1.0e-8,
-            max_force: 0.0,
-            check_every: 1000,
-            max_steps: 100_000,
-            fire: false,
-            n_insert: 10,
-            drop_height: 0.5,
-            insert_diameter: 1.0,
-            insert_polydispersity: 0.0,
-            insert_speed: 0.0,
-            insert_rule: InsertRule::Uniform,
-            target_height: 0.0,
-            add_x: 0.0,
-            add_y: 0.0,
-            add_diameter: 1.0,
-            add_on_top: true,
-            equilibrium: Equilibrium::default(),
-            force_tol: None,
-            chunk: 1,
-        }
-    }
-}
-
-/// Default `protocol.force_tol` (see docs/equilibrium.md).
-pub const DEFAULT_FORCE_TOL: f64 = 3e-2;
 
 /// Optional outputs.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -741,6 +543,16 @@ impl Scene {
         Ok(scene)
     }
 
+    /// Reads back a run folder's `scene.toml` (the resolved scene, whose `[protocol]` holds
+    /// every key of every kind, see [`Protocol`]).
+    pub fn parse_resolved(text: &str, origin: &str) -> Result<Scene> {
+        let mut t: toml::Table = crate::io::parse_toml(text, origin)?;
+        if let Some(p) = t.get_mut("protocol").and_then(|p| p.as_table_mut()) {
+            Protocol::drop_written_defaults(p);
+        }
+        Scene::parse(&toml::to_string(&t).unwrap_or_default(), origin, &[])
+    }
+
     /// A relative `particles_csv` names a file next to the scene file (as a scene is read from
     /// anywhere); a path that only exists from the current folder is kept as it is.
     fn resolve_particles_csv(&mut self, scene_path: &Path) {
@@ -775,12 +587,28 @@ impl Scene {
             scene.validate(origin, &[])?;
             return Ok(scene);
         }
-        let mut value: toml::Value = toml::Value::try_from(&scene)
-            .map_err(|e| Error::runtime(format!("scene serialisation: {e}")))?;
+        // The overrides apply to the file's own keys (the text parsed above, so it is TOML),
+        // then the whole is read again.
+        let mut value = toml::Value::Table(text.parse::<toml::Table>().unwrap_or_default());
+        if scene.dimension == Dimension::Three {
+            // the density default of the file's dimension, as without overrides
+            let material = value.as_table_mut().and_then(|t| {
+                t.entry("material")
+                    .or_insert_with(|| toml::Value::Table(Default::default()))
+                    .as_table_mut()
+            });
+            if let Some(m) = material {
+                m.entry("density")
+                    .or_insert(toml::Value::Float(scene.material.density));
+            }
+        }
         let mut keys = Vec::new();
         for s in sets {
             let key = apply_set(&mut value, s)?;
             keys.push(key);
+        }
+        if keys.iter().any(|k| k == "protocol.kind") {
+            drop_keys_of_former_kind(&mut value, &keys);
         }
         let mut scene: Scene = value.try_into().map_err(|e: toml::de::Error| {
             Error::input(
@@ -795,101 +623,24 @@ impl Scene {
     }
 
     /// Writes defaults that depend on other keys into the scene, so that the resolved scene
-    /// (`scene.toml` of a run) states them: `protocol.force_tol` under `force_balance`,
-    /// absent under the energy rules.
+    /// (`scene.toml` of a run) states them: `protocol.force_tol` under a force rule, absent
+    /// under the energy rules.
     pub fn resolve_defaults(&mut self) {
-        let p = &mut self.protocol;
-        p.force_tol = if p.equilibrium.uses_force_tol() {
-            Some(p.force_tol.unwrap_or(DEFAULT_FORCE_TOL))
-        } else {
-            None
-        };
+        self.protocol.resolve_defaults();
     }
 
     /// Checks every value; the error location is `--set key` when the key was overridden.
     pub fn validate(&self, origin: &str, overridden: &[String]) -> Result<()> {
-        let loc = |key: &str| {
-            if overridden.iter().any(|k| k == key) {
-                format!("--set {key}")
-            } else {
-                format!("{origin}: {key}")
-            }
-        };
-        let pos = |key: &str, v: f64, hint: &str| -> Result<()> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(Error::input(
-                    loc(key),
-                    format!("{key} = {v} must be a finite number > 0"),
-                    hint,
-                ))
-            }
-        };
-        let nonneg = |key: &str, v: f64, hint: &str| -> Result<()> {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(Error::input(
-                    loc(key),
-                    format!("{key} = {v} must be a finite number >= 0"),
-                    hint,
-                ))
-            }
-        };
-        let c = &self.container;
-        match (self.dimension, c.kind) {
-            (Dimension::Two, ContainerKind::Slot) => pos(
-                "container.width",
-                c.width,
-                "width of the slot in σ, e.g. 10",
-            )?,
-            (Dimension::Three, ContainerKind::Cylinder) => pos(
-                "container.diameter",
-                c.diameter,
-                "inner diameter of the cylinder in σ, e.g. 6",
-            )?,
-            (Dimension::Two, ContainerKind::Cylinder) => {
-                return Err(Error::input(
-                    loc("container.kind"),
-                    "a cylinder needs a 3D scene",
-                    "set dimension = 3 at the top of the scene, or container.kind = \"slot\"",
-                ))
-            }
-            (Dimension::Three, ContainerKind::Slot) => {
-                return Err(Error::input(
-                    loc("container.kind"),
-                    "3D scenes have a cylinder, not a slot",
-                    "set container.kind = \"cylinder\" and container.diameter",
-                ))
-            }
-        }
-        pos("container.escape_height", c.escape_height, "e.g. 1e4")?;
-        let m = &self.material;
-        pos("material.kn", m.kn, "default 2e5 Mg/σ")?;
-        if self.effects.friction || self.effects.wall_friction {
-            pos(
-                "material.kt",
-                m.kt(),
-                "default 2/7 kn; must be > 0 with friction on",
-            )?;
-        }
-        nonneg("material.gamma_n", m.gamma_n, "default 50")?;
-        nonneg("material.gamma_t", m.gamma_t(), "default gamma_n/2")?;
-        nonneg("material.mu", m.mu, "default 0.2")?;
-        nonneg("material.mu_wall", m.mu_wall(), "default mu")?;
-        pos(
-            "material.density",
-            m.density,
-            "default 4/π (2D, areal) or 6/π (3D): unit-diameter grains of mass 1",
-        )?;
-        self.validate_resistance(&loc)?;
+        let ck = Check { origin, overridden };
+        self.validate_container(&ck)?;
+        self.validate_material(&ck)?;
+        self.validate_resistance(&ck)?;
         let it = &self.integrator;
-        pos("integrator.dt", it.dt, "default 1e-4")?;
-        nonneg("integrator.skin", it.skin, "default 0.1 σ")?;
+        ck.pos("integrator.dt", it.dt, "default 1e-4")?;
+        ck.nonneg("integrator.skin", it.skin, "default 0.1 σ")?;
         if !(it.max_dt_fraction > 0.0 && it.max_dt_fraction <= 0.5) {
-            return Err(Error::input(
-                loc("integrator.max_dt_fraction"),
+            return Err(ck.fail(
+                "integrator.max_dt_fraction",
                 format!(
                     "max_dt_fraction = {} must be in (0, 0.5]",
                     it.max_dt_fraction
@@ -897,19 +648,102 @@ impl Scene {
                 "default 0.1 (dt ≤ t_c/10)",
             ));
         }
+        self.validate_particles(&ck)?;
+        self.validate_generator(&ck)?;
+        self.protocol.validate(self, &ck)?;
+        if self.safety.check_every == 0 {
+            return Err(ck.fail(
+                "safety.check_every",
+                "check_every must be >= 1",
+                "e.g. 1000",
+            ));
+        }
+        ck.pos(
+            "safety.max_ke_per_disk",
+            self.safety.max_ke_per_disk,
+            "e.g. 1e3",
+        )?;
+        for (key, hs) in [
+            ("output.wall_contacts_at", &self.output.wall_contacts_at),
+            ("output.contacts_at", &self.output.contacts_at),
+        ] {
+            if let Some(h) = hs.iter().find(|h| !(h.is_finite() && **h > 0.0)) {
+                return Err(ck.fail(
+                    key,
+                    format!("fill height {h} must be a finite number > 0"),
+                    "give fill heights in σ, e.g. [6, 8, 10, 12, 14, 16]",
+                ));
+            }
+        }
+        self.validate_time_step(&ck)
+    }
+
+    fn validate_container(&self, ck: &Check) -> Result<()> {
+        let c = &self.container;
+        match (self.dimension, c.kind) {
+            (Dimension::Two, ContainerKind::Slot) => ck.pos(
+                "container.width",
+                c.width,
+                "width of the slot in σ, e.g. 10",
+            )?,
+            (Dimension::Three, ContainerKind::Cylinder) => ck.pos(
+                "container.diameter",
+                c.diameter,
+                "inner diameter of the cylinder in σ, e.g. 6",
+            )?,
+            (Dimension::Two, ContainerKind::Cylinder) => {
+                return Err(ck.fail(
+                    "container.kind",
+                    "a cylinder needs a 3D scene",
+                    "set dimension = 3 at the top of the scene, or container.kind = \"slot\"",
+                ))
+            }
+            (Dimension::Three, ContainerKind::Slot) => {
+                return Err(ck.fail(
+                    "container.kind",
+                    "3D scenes have a cylinder, not a slot",
+                    "set container.kind = \"cylinder\" and container.diameter",
+                ))
+            }
+        }
+        ck.pos("container.escape_height", c.escape_height, "e.g. 1e4")
+    }
+
+    fn validate_material(&self, ck: &Check) -> Result<()> {
+        let m = &self.material;
+        ck.pos("material.kn", m.kn, "default 2e5 Mg/σ")?;
+        if self.effects.friction || self.effects.wall_friction {
+            ck.pos(
+                "material.kt",
+                m.kt(),
+                "default 2/7 kn; must be > 0 with friction on",
+            )?;
+        }
+        ck.nonneg("material.gamma_n", m.gamma_n, "default 50")?;
+        ck.nonneg("material.gamma_t", m.gamma_t(), "default gamma_n/2")?;
+        ck.nonneg("material.mu", m.mu, "default 0.2")?;
+        ck.nonneg("material.mu_wall", m.mu_wall(), "default mu")?;
+        ck.pos(
+            "material.density",
+            m.density,
+            "default 4/π (2D, areal) or 6/π (3D): unit-diameter grains of mass 1",
+        )
+    }
+
+    fn validate_particles(&self, ck: &Check) -> Result<()> {
         for (k, p) in self.particles.iter().enumerate() {
             let key = format!("particles[{k}]");
             let all = [
                 p.x, p.y, p.z, p.vx, p.vy, p.vz, p.omega_x, p.omega_y, p.omega_z,
             ];
             if !all.iter().all(|v| v.is_finite()) {
-                return Err(Error::input(
-                    loc(&key),
+                return Err(ck.fail(
+                    &key,
                     "non-finite coordinate or velocity",
                     "use finite numbers",
                 ));
             }
-            pos(
+            ck.pos(
                 &format!("{key}.diameter"),
                 p.diameter,
                 "diameter in σ, e.g. 1",
@@ -917,149 +751,56 @@ impl Scene {
             if self.dimension == Dimension::Two
                 && [p.z, p.vz, p.omega_x, p.omega_y].iter().any(|v| *v != 0.0)
             {
-                return Err(Error::input(
-                    loc(&key),
+                return Err(ck.fail(
+                    &key,
                     "z, vz, omega_x and omega_y exist only in 3D scenes",
                     "set dimension = 3 (with a cylinder), or drop those keys",
                 ));
             }
         }
-        if let Some(g) = &self.generator {
-            pos("generator.diameter", g.diameter, "mean diameter in σ")?;
-            if !(0.0..0.9).contains(&g.polydispersity) {
-                return Err(Error::input(
-                    loc("generator.polydispersity"),
-                    format!("polydispersity = {} must be in [0, 0.9)", g.polydispersity),
-                    "e.g. 0.1 for diameters in [0.9, 1.1]·diameter",
-                ));
-            }
-            nonneg("generator.gap", g.gap, "extra lattice spacing, e.g. 0.05")?;
-            if g.diameter * (1.0 + g.polydispersity) >= c.size() {
-                return Err(Error::input(
-                    loc("generator.diameter"),
-                    "generated grains do not fit in the container",
-                    format!("largest diameter must be < {} = {}", c.size_key(), c.size()),
-                ));
-            }
-        }
-        let p = &self.protocol;
-        nonneg("protocol.ke_per_disk", p.ke_per_disk, "e.g. 1e-8")?;
-        nonneg(
-            "protocol.max_force",
-            p.max_force,
-            "e.g. 1e-4 (0 = not checked)",
-        )?;
-        if p.check_every == 0 {
-            return Err(Error::input(
-                loc("protocol.check_every"),
-                "check_every must be >= 1",
-                "e.g. 1000",
-            ))?;
-        }
-        if self.safety.check_every == 0 {
-            return Err(Error::input(
-                loc("safety.check_every"),
-                "check_every must be >= 1",
-                "e.g. 1000",
-            ))?;
-        }
-        pos(
-            "safety.max_ke_per_disk",
-            self.safety.max_ke_per_disk,
-            "e.g. 1e3",
-        )?;
-        nonneg(
-            "protocol.drop_height",
-            p.drop_height,
-            "gap above the pile top in σ, e.g. 0.5",
-        )?;
-        pos("protocol.insert_diameter", p.insert_diameter, "e.g. 1")?;
-        pos("protocol.add_diameter", p.add_diameter, "e.g. 1")?;
-        if !(0.0..0.9).contains(&p.insert_polydispersity) {
-            return Err(Error::input(
-                loc("protocol.insert_polydispersity"),
-                "insert_polydispersity must be in [0, 0.9)",
-                "e.g. 0.1",
+        Ok(())
+    }
+
+    fn validate_generator(&self, ck: &Check) -> Result<()> {
+        let Some(g) = &self.generator else {
+            return Ok(());
+        };
+        let c = &self.container;
+        ck.pos("generator.diameter", g.diameter, "mean diameter in σ")?;
+        if !(0.0..0.9).contains(&g.polydispersity) {
+            return Err(ck.fail(
+                "generator.polydispersity",
+                format!("polydispersity = {} must be in [0, 0.9)", g.polydispersity),
+                "e.g. 0.1 for diameters in [0.9, 1.1]·diameter",
             ));
         }
-        if p.kind == ProtocolKind::Deposit
-            && p.insert_diameter * (1.0 + p.insert_polydispersity) >= c.size()
-        {
-            return Err(Error::input(
-                loc("protocol.insert_diameter"),
-                "inserted grains do not fit in the container",
-                format!("must be < {} = {}", c.size_key(), c.size()),
+        ck.nonneg("generator.gap", g.gap, "extra lattice spacing, e.g. 0.05")?;
+        if g.diameter * (1.0 + g.polydispersity) >= c.size() {
+            return Err(ck.fail(
+                "generator.diameter",
+                "generated grains do not fit in the container",
+                format!("largest diameter must be < {} = {}", c.size_key(), c.size()),
             ));
         }
-        if p.equilibrium.uses_force_tol()
-            && matches!(
-                p.kind,
-                ProtocolKind::Relax | ProtocolKind::Deposit | ProtocolKind::AddOne
-            )
-        {
-            let tol = p.force_tol.unwrap_or(DEFAULT_FORCE_TOL);
-            if !(tol.is_finite() && tol > 0.0) {
-                return Err(Error::input(
-                    loc("protocol.force_tol"),
-                    format!("force_tol = {tol} must be a finite number > 0"),
-                    format!("a fraction of each grain's weight, e.g. {DEFAULT_FORCE_TOL}"),
-                ));
-            }
-            if !self.effects.gravity {
-                return Err(Error::input(
-                    loc("protocol.equilibrium"),
-                    format!("equilibrium = \"{}\" measures each grain's net force against its weight, and this scene has no gravity", p.equilibrium),
-                    "use equilibrium = \"translational_ke\" or \"mean_ke\" with ke_per_disk, or turn gravity on",
-                ));
-            }
-        }
-        if p.chunk == 0 {
-            return Err(Error::input(
-                loc("protocol.chunk"),
-                "chunk must be >= 1",
-                "grains inserted together before each relaxation, e.g. 1 (one at a time) or 12",
-            ));
-        }
-        nonneg(
-            "protocol.target_height",
-            p.target_height,
-            "fill height in σ at which deposition stops, e.g. 16 (0 = insert n_insert grains)",
-        )?;
-        for (key, hs) in [
-            ("output.wall_contacts_at", &self.output.wall_contacts_at),
-            ("output.contacts_at", &self.output.contacts_at),
-        ] {
-            if let Some(h) = hs.iter().find(|h| !(h.is_finite() && **h > 0.0)) {
-                return Err(Error::input(
-                    loc(key),
-                    format!("fill height {h} must be a finite number > 0"),
-                    "give fill heights in σ, e.g. [6, 8, 10, 12, 14, 16]",
-                ));
-            }
-        }
-        if (p.kind == ProtocolKind::Fire || p.fire)
-            && (self.effects.friction || self.effects.wall_friction)
-        {
-            return Err(Error::input(
-                loc("protocol.kind"),
-                "FIRE minimisation needs a frictionless scene (friction history is not an energy)",
-                "set effects.friction = false and effects.wall_friction = false, or use kind = \"relax\"",
-            ));
-        }
-        // Time step against the collision time of the lightest pair.
+        Ok(())
+    }
+
+    /// The time step against the collision time of the lightest pair.
+    fn validate_time_step(&self, ck: &Check) -> Result<()> {
+        let it = &self.integrator;
         let dmin = self.min_diameter();
         let tc = self.collision_time(dmin);
         if tc.is_nan() {
-            return Err(Error::input(
-                loc("material.gamma_n"),
+            return Err(ck.fail(
+                "material.gamma_n",
                 "overdamped contact: kn/m_eff − γn²/4 ≤ 0, no collision time",
                 "lower gamma_n or raise kn",
             ));
         }
         let limit = it.max_dt_fraction * tc;
         if it.dt > limit {
-            return Err(Error::input(
-                loc("integrator.dt"),
+            return Err(ck.fail(
+                "integrator.dt",
                 format!(
                     "dt = {} exceeds {} t_c = {limit:.4e} (t_c = {tc:.4e} for two disks of diameter {dmin})",
                     it.dt, it.max_dt_fraction
@@ -1072,7 +813,8 @@ impl Scene {
 
     /// Rolling and twisting resistance: 3D only, with friction and rotation, and their
     /// parameters.
-    fn validate_resistance(&self, loc: &dyn Fn(&str) -> String) -> Result<()> {
+    fn validate_resistance(&self, ck: &Check) -> Result<()> {
+        let loc = |key: &str| ck.loc(key);
         let (e, m) = (&self.effects, &self.material);
         let stray = [
             ("material.kr", m.kr.is_some(), e.rolling),
@@ -1203,12 +945,10 @@ impl Scene {
         if let Some(g) = &self.generator {
             d = d.min(g.diameter * (1.0 - g.polydispersity));
         }
-        let p = &self.protocol;
-        if p.kind == ProtocolKind::Deposit {
-            d = d.min(p.insert_diameter * (1.0 - p.insert_polydispersity));
-        }
-        if p.kind == ProtocolKind::AddOne {
-            d = d.min(p.add_diameter);
+        match &self.protocol {
+            Protocol::Deposit(p) => d = d.min(p.insert_diameter * (1.0 - p.insert_polydispersity)),
+            Protocol::AddOne(p) => d = d.min(p.add_diameter),
+            _ => {}
         }
         if d.is_finite() {
             d
@@ -1228,6 +968,76 @@ impl Scene {
         };
         std::f64::consts::PI / (self.material.kn / meff - 0.25 * g * g).sqrt()
     }
+}
+
+/// Names the offending key of a scene: `--set key` when it was overridden, else `origin: key`.
+pub(crate) struct Check<'a> {
+    origin: &'a str,
+    overridden: &'a [String],
+}
+
+impl Check<'_> {
+    fn loc(&self, key: &str) -> String {
+        if self.overridden.iter().any(|k| k == key) {
+            format!("--set {key}")
+        } else {
+            format!("{}: {key}", self.origin)
+        }
+    }
+
+    /// An input error at `key`.
+    pub(crate) fn fail(
+        &self,
+        key: &str,
+        message: impl Into<String>,
+        hint: impl Into<String>,
+    ) -> Error {
+        Error::input(self.loc(key), message, hint)
+    }
+
+    /// `v` must be finite and > 0.
+    pub(crate) fn pos(&self, key: &str, v: f64, hint: &str) -> Result<()> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(self.fail(
+                key,
+                format!("{key} = {v} must be a finite number > 0"),
+                hint,
+            ))
+        }
+    }
+
+    /// `v` must be finite and >= 0.
+    pub(crate) fn nonneg(&self, key: &str, v: f64, hint: &str) -> Result<()> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.fail(
+                key,
+                format!("{key} = {v} must be a finite number >= 0"),
+                hint,
+            ))
+        }
+    }
+}
+
+/// `--set protocol.kind=…` switches the protocol: the file's `[protocol]` keys that the new kind
+/// does not take are dropped (keys given with `--set` are kept, and refused if foreign).
+fn drop_keys_of_former_kind(root: &mut toml::Value, keys: &[String]) {
+    let Some(p) = root.get_mut("protocol").and_then(|p| p.as_table_mut()) else {
+        return;
+    };
+    let Some(kind) = p
+        .get("kind")
+        .and_then(|k| ProtocolKind::deserialize(k.clone()).ok())
+    else {
+        return;
+    };
+    let allowed = kind.keys();
+    p.retain(|k, _| {
+        k == "kind" || allowed.contains(&k) || keys.contains(&format!("protocol.{k}"))
+    });
 }
 
 /// Applies one `section.key=value` to a TOML value tree; returns the key.
@@ -1338,6 +1148,59 @@ mod tests {
         ] {
             let e = Scene::parse(bad, "t.toml", &[]).unwrap_err();
             assert_eq!(e.exit_code(), 2, "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_protocol_key_of_another_kind_names_the_allowed_keys() {
+        let text = "[protocol]\nkind = \"run\"\nsteps = 10\ntarget_height = 3.0\n";
+        let e = Scene::parse(text, "t.toml", &[]).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("t.toml:1:1"), "{msg}");
+        assert!(
+            msg.contains(
+                "protocol.target_height is not a key of kind = \"run\"; allowed keys: kind, steps"
+            ),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        let e = Scene::parse(
+            "[protocol]\nkind = \"run\"\n",
+            "t.toml",
+            &["protocol.chunk=2".into()],
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("--set protocol.chunk"), "{e}");
+        assert!(e.to_string().contains("allowed keys: kind, steps"), "{e}");
+    }
+
+    #[test]
+    fn set_kind_drops_the_keys_of_the_former_kind() {
+        let text = "[protocol]\nkind = \"relax\"\nke_per_disk = 1e-10\nmax_steps = 5\n";
+        let s = Scene::parse(
+            text,
+            "t.toml",
+            &["protocol.kind=\"run\"".into(), "protocol.steps=7".into()],
+        )
+        .unwrap();
+        assert_eq!(s.protocol, Protocol::Run(RunProtocol { steps: 7 }));
+    }
+
+    #[test]
+    fn a_run_folder_scene_toml_reads_back() {
+        for scene in [
+            "deposit3d-balanced",
+            "wedge",
+            "pile",
+            "collision",
+            "channel300",
+        ] {
+            let path = format!("{}/models/scenes/{scene}.toml", env!("CARGO_MANIFEST_DIR"));
+            let s = Scene::load(&path, &[]).unwrap();
+            let text = toml::to_string(&s).unwrap();
+            let back = Scene::parse_resolved(&text, "scene.toml").unwrap();
+            assert_eq!(back, s, "{scene}");
+            assert_eq!(toml::to_string(&back).unwrap(), text, "{scene}");
         }
     }
 }
