@@ -11,7 +11,7 @@
 use crate::dem::dim::Two;
 use crate::dem::engine::Engine;
 use crate::dem::protocols::{relax::relax, Guard, RelaxParams, RelaxReport};
-use crate::dem::walls::{LEFT, NAMES, RIGHT};
+use crate::dem::walls::{Wall, LEFT, RIGHT};
 use crate::error::{Error, Result};
 
 /// One wall contact across an addition.
@@ -21,8 +21,8 @@ pub struct WallSlip {
     pub addition: usize,
     /// Disk id.
     pub disk: usize,
-    /// `"left"` or `"right"`.
-    pub wall: &'static str,
+    /// `left` or `right`.
+    pub wall: Wall,
     /// Depth below the pile top before the addition \[σ\].
     pub depth: f64,
     /// Translational part Δy of the tangential displacement growth \[σ\].
@@ -147,7 +147,7 @@ pub fn add_and_decompose(
             out.push(WallSlip {
                 addition,
                 disk: i,
-                wall: NAMES[wall],
+                wall: Wall::of_slot(wall),
                 depth: top - y0[i],
                 translational: eng.y[i] - y0[i],
                 rotational: sign * eng.radius[i] * theta[i],

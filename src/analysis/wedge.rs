@@ -12,7 +12,7 @@ use crate::dem::dim::Two;
 use crate::dem::engine::{ContactRecord, Engine};
 use crate::dem::protocols::add_one::{add_one, AddOne, AddOneResult};
 use crate::dem::protocols::{Guard, RelaxParams};
-use crate::dem::walls::WallGeometry;
+use crate::dem::walls::{Wall, WallGeometry};
 use crate::error::Result;
 
 /// One disk of the wedge test.
@@ -30,8 +30,9 @@ pub struct WedgeDisk {
     pub dx: f64,
     /// Displacement \[σ\].
     pub dy: f64,
-    /// Wall touched before the addition (`"left"`, `"right"` or `""`).
-    pub wall: &'static str,
+    /// Wall touched before the addition (written `"left"`, `"right"` or `""`).
+    #[serde(serialize_with = "Wall::serialize_or_empty")]
+    pub wall: Option<Wall>,
 }
 
 /// A risen wall grain (disk or sphere) and its wedge.
@@ -39,8 +40,8 @@ pub struct WedgeDisk {
 pub struct Rise {
     /// The wall grain b that moved up.
     pub disk: usize,
-    /// Its wall (`"left"`, `"right"`; 3D: `"side"`).
-    pub wall: &'static str,
+    /// Its wall (`left`, `right`; 3D: `side`).
+    pub wall: Wall,
     /// Its upward displacement (y in 2D, z in 3D) \[σ\].
     pub dy: f64,
     /// Height of b (before the addition) below the pile top after it \[σ\].
@@ -75,13 +76,13 @@ pub struct WedgeFinding {
 }
 
 /// Which side wall a disk at `x` with radius `r` touches in a slot of width `w`.
-pub fn touching_wall(x: f64, r: f64, w: f64) -> &'static str {
+pub fn touching_wall(x: f64, r: f64, w: f64) -> Option<Wall> {
     if x < r {
-        "left"
+        Some(Wall::Left)
     } else if x > w - r {
-        "right"
+        Some(Wall::Right)
     } else {
-        ""
+        None
     }
 }
 
@@ -125,8 +126,8 @@ pub fn analyse(
             pos: [d.x, d.y, 0.0],
             disp: [d.dx, d.dy, 0.0],
             outward: match d.wall {
-                "left" => Some([-1.0, 0.0, 0.0]),
-                "right" => Some([1.0, 0.0, 0.0]),
+                Some(Wall::Left) => Some([-1.0, 0.0, 0.0]),
+                Some(Wall::Right) => Some([1.0, 0.0, 0.0]),
                 _ => None,
             },
             wall: d.wall,
@@ -137,7 +138,7 @@ pub fn analyse(
         added: disks.len(),
         disks: disks.to_vec(),
         risen,
-        wall_disks: disks.iter().filter(|d| !d.wall.is_empty()).count(),
+        wall_disks: disks.iter().filter(|d| d.wall.is_some()).count(),
         threshold,
         max_displacement: disks.iter().map(|d| d.dx.hypot(d.dy)).fold(0.0, f64::max),
         residual_before: res.before.max_force,
@@ -158,8 +159,8 @@ pub struct Moved {
     /// Unit vector from the centre towards its side-wall contact before the addition (2D:
     /// ∓x̂ for the left/right wall; 3D: the radial unit vector), `None` off the wall.
     pub outward: Option<[f64; 3]>,
-    /// Name of that wall (`"left"`, `"right"`, `"side"` or `""`).
-    pub wall: &'static str,
+    /// That wall (`None` off the wall).
+    pub wall: Option<Wall>,
 }
 
 /// Component of `d` along the unit vector `u` (only u's nonzero components enter, so that in
@@ -183,7 +184,9 @@ pub fn find_rises<D: WallGeometry>(
     let up = D::UP;
     let mut risen = vec![];
     for b in grains.iter().filter(|g| g.disp[up] > threshold) {
-        let Some(ob) = b.outward else { continue };
+        let (Some(ob), Some(wall)) = (b.outward, b.wall) else {
+            continue;
+        };
         let outward = |c: &Moved| along(&c.disp, &ob);
         let mut best: Option<(usize, f64, f64)> = None;
         for ct in contacts {
@@ -208,7 +211,7 @@ pub fn find_rises<D: WallGeometry>(
         }
         risen.push(Rise {
             disk: b.id,
-            wall: b.wall,
+            wall,
             dy: b.disp[up],
             depth: top - b.pos[up],
             wedge: best.map(|b| b.0),
@@ -235,7 +238,14 @@ pub fn csv(f: &WedgeFinding, added_xy: (f64, f64, f64), width: f64) -> String {
         };
         s.push_str(&format!(
             "{},{:.12},{:.12},{:.6},{:.9e},{:.9e},{},{}\n",
-            d.id, d.x, d.y, d.r, d.dx, d.dy, d.wall, role
+            d.id,
+            d.x,
+            d.y,
+            d.r,
+            d.dx,
+            d.dy,
+            Wall::name_or_empty(d.wall),
+            role
         ));
     }
     s.push_str(&format!(

@@ -126,7 +126,7 @@ pub fn moved_grains(pos: &[[f64; 3]], disp: &[[f64; 3]], radius: &[f64], cyl: f6
                 pos: pos[i],
                 disp: disp[i],
                 outward,
-                wall: if outward.is_some() { "side" } else { "" },
+                wall: outward.map(|_| crate::dem::walls::Wall::Side),
             }
         })
         .collect()
@@ -239,7 +239,7 @@ pub fn csv(f: &Wedge3Finding, seed: u64, diameter: f64) -> String {
             u[1],
             u[2],
             d_rho,
-            g.wall,
+            crate::dem::walls::Wall::name_or_empty(g.wall),
             role,
             rise.and_then(|r| r.wedge)
                 .map(|c| c.to_string())

@@ -53,7 +53,12 @@ pub fn read_rows(path: &Path) -> Result<Vec<Row>> {
                 )
             };
             Ok(Row {
-                study: r.fields[col("study")].clone(),
+                study: r.fields[col("study")].parse().map_err(|e| match e {
+                    Error::Input { message, hint, .. } => {
+                        Error::input(format!("{}, column 'study'", t.at(r.line)), message, hint)
+                    }
+                    e => e,
+                })?,
                 x_name: r.fields[col("x_name")].clone(),
                 x: num("x")?,
                 quantity: r.fields[col("quantity")].clone(),

@@ -61,8 +61,8 @@ pub struct TwinArgs {
 pub struct NcArgs {
     /// CSV with diameter_sigma,n_c_per_sigma,n_c_se.
     pub file: PathBuf,
-    /// Geometry (sets the perimeter P in σ n_c = a P/(1 + b/D)): cylinder, slot, square.
-    #[arg(long, default_value = "cylinder")]
+    /// Geometry (sets the perimeter P in σ n_c = a P/(1 + b/D)).
+    #[arg(long, value_enum, ignore_case = true, default_value_t = Geometry::Cylinder)]
     pub geometry: Geometry,
 }
 

@@ -1,10 +1,11 @@
 //! The options of `janssen fit` and the [`FitJob`] they describe ([`job`]).
 
-use crate::cli::util::{grain_from, need_grain, parse_assignment, parse_geometry, parse_range};
-use janssen::continuum::ModelFile;
+use crate::cli::util::{grain_from, need_grain, parse_assignment, parse_range};
+use janssen::continuum::{Geometry, ModelFile};
 use janssen::error::Result;
 use janssen::fit::job::FitJob;
 use janssen::fit::loss::{Loss, LossKind};
+use janssen::fit::models::LawKind;
 use janssen::fit::problem::{Choices, Weights};
 use janssen::fit::readings::Reduce;
 use janssen::fit::solvers::SolverSettings;
@@ -17,9 +18,9 @@ pub struct Options {
     /// unless their series/diameter columns say otherwise.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Law to fit: hydrostatic, janssen, janssen-offset, reverse.
-    #[arg(long, default_value = "reverse")]
-    pub law: String,
+    /// Law to fit.
+    #[arg(long, value_enum, default_value_t = LawKind::Reverse)]
+    pub law: LawKind,
     /// Fit all four laws and compare them by χ², AIC, BIC and ΔAIC.
     #[arg(long)]
     pub compare: bool,
@@ -30,11 +31,11 @@ pub struct Options {
     /// Residual weights: relative (residual / the reading expected from the fit), absolute
     /// (equal weights) or column (the apparent_mass_std column). Default: column when every reading has a std, else
     /// relative.
-    #[arg(long, value_name = "relative|absolute|column")]
-    pub weights: Option<String>,
-    /// Geometry of files that do not say (cylinder, slot, square).
-    #[arg(long)]
-    pub geometry: Option<String>,
+    #[arg(long, value_enum)]
+    pub weights: Option<Weights>,
+    /// Geometry of files that do not say.
+    #[arg(long, value_enum, ignore_case = true)]
+    pub geometry: Option<Geometry>,
     /// Column size in σ for files with no diameter column or comment.
     #[arg(long, conflicts_with = "diameter_mm", allow_negative_numbers = true)]
     pub diameter: Option<f64>,
@@ -60,9 +61,9 @@ pub struct Options {
     /// Repeatable.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Robust loss: linear, soft_l1, huber, cauchy.
-    #[arg(long, default_value = "linear")]
-    pub loss: String,
+    /// Robust loss.
+    #[arg(long, value_enum, default_value_t = LossKind::Linear)]
+    pub loss: LossKind,
     /// Residual scale of the robust loss (in units of the weighted residual).
     #[arg(long, default_value = "1")]
     pub f_scale: f64,
@@ -156,10 +157,10 @@ pub fn job(o: &Options) -> Result<FitJob> {
     };
     Ok(FitJob {
         files: o.files.clone(),
-        law: o.law.parse()?,
+        law: o.law,
         compare: o.compare,
         model,
-        geometry: parse_geometry(o.geometry.as_deref())?,
+        geometry: o.geometry,
         diameter,
         grain,
         choices: Choices {
@@ -172,13 +173,9 @@ pub fn job(o: &Options) -> Result<FitJob> {
             .iter()
             .map(|s| parse_assignment(s, "--set"))
             .collect::<Result<_>>()?,
-        weights: o
-            .weights
-            .as_deref()
-            .map(str::parse::<Weights>)
-            .transpose()?,
+        weights: o.weights,
         loss: Loss {
-            kind: o.loss.parse::<LossKind>()?,
+            kind: o.loss,
             f_scale: o.f_scale,
         },
         solver: SolverSettings {

@@ -1,8 +1,6 @@
 //! `janssen predict`: m_a/m(h) and the characteristic heights of one column from a model file.
 
-use crate::cli::util::{
-    grain_from, parse_geometry, parse_overrides, parse_range, sizes_sigma, Text, RANGE_FORMS,
-};
+use crate::cli::util::{grain_from, parse_overrides, parse_range, sizes_sigma, Text, RANGE_FORMS};
 use janssen::continuum::{build, Built, Geometry, ModelFile, ModelSpec, Solver, SolverKind};
 use janssen::error::{Error, Result};
 use janssen::fit::prediction;
@@ -49,16 +47,16 @@ pub struct Args {
 /// The flags `predict` and `scaling` share: geometry, `--set` overrides and the solver.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ModelArgs {
-    /// Column geometry: cylinder, slot or square (default: the model file's).
-    #[arg(long)]
-    pub geometry: Option<String>,
+    /// Column geometry (default: the model file's).
+    #[arg(long, value_enum, ignore_case = true)]
+    pub geometry: Option<Geometry>,
     /// Override a model parameter: NAME=VALUE (xi, h_a, h_star, f_c, k, phi, a, b,
     /// anomaly_min_diameter). Repeatable.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Solver: exact, dopri5, dop853, rk4.
-    #[arg(long, default_value = "exact")]
-    pub solver: String,
+    /// Solver of Σ(z).
+    #[arg(long, value_enum, default_value_t = SolverKind::Exact)]
+    pub solver: SolverKind,
     /// Relative tolerance (exact, dopri5, dop853).
     #[arg(long, default_value = "1e-12")]
     pub rtol: f64,
@@ -73,11 +71,11 @@ pub struct ModelArgs {
 impl ModelArgs {
     /// The solver these flags choose.
     pub fn solver(&self) -> Result<Solver> {
-        parse_solver(&self.solver, self.rtol, self.atol, self.steps)
+        parse_solver(self.solver, self.rtol, self.atol, self.steps)
     }
     /// The geometry flag.
     pub fn geometry(&self) -> Result<Option<Geometry>> {
-        parse_geometry(self.geometry.as_deref())
+        Ok(self.geometry)
     }
     /// The `--set` overrides.
     pub fn overrides(&self) -> Result<Vec<(String, f64)>> {
@@ -121,8 +119,8 @@ pub fn build_for(
 }
 
 /// Parses `--solver` with its knobs.
-pub fn parse_solver(name: &str, rtol: f64, atol: f64, steps: usize) -> Result<Solver> {
-    let s = name.parse::<SolverKind>()?.with(rtol, atol, steps);
+pub fn parse_solver(kind: SolverKind, rtol: f64, atol: f64, steps: usize) -> Result<Solver> {
+    let s = kind.with(rtol, atol, steps);
     s.validate()?;
     Ok(s)
 }

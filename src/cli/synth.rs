@@ -2,10 +2,8 @@
 //! file's first comment line (noise model in `fit::synth`), in reduced units or, with
 //! `--diameters-mm` (or `--units lab`), in mm and g like a lab's scale readings.
 
-use crate::cli::util::{
-    grain_from, need_grain, parse_assignment, parse_geometry, parse_range, sizes_sigma, Text,
-};
-use janssen::continuum::{ModelFile, Params};
+use crate::cli::util::{grain_from, need_grain, parse_assignment, parse_range, sizes_sigma, Text};
+use janssen::continuum::{Geometry, ModelFile, Params};
 use janssen::error::{Error, Result};
 use janssen::fit::models::LawKind;
 use janssen::fit::synth::{generate, to_csv, to_csv_lab, SynthSpec};
@@ -18,9 +16,9 @@ pub struct Args {
     /// Model file (models/*.toml): parameters, φ, k per diameter.
     #[arg(long)]
     pub model: PathBuf,
-    /// Law that makes the data: reverse, janssen, janssen-offset, hydrostatic.
-    #[arg(long, default_value = "reverse")]
-    pub law: String,
+    /// Law that makes the data.
+    #[arg(long, value_enum, default_value_t = LawKind::Reverse)]
+    pub law: LawKind,
     /// Column sizes in σ: a list 8.27,16,28.96 or START:STOP:n=N.
     #[arg(long, conflicts_with = "diameters_mm")]
     pub diameters: Option<String>,
@@ -60,8 +58,8 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Geometry (default: the model file's).
-    #[arg(long)]
-    pub geometry: Option<String>,
+    #[arg(long, value_enum, ignore_case = true)]
+    pub geometry: Option<Geometry>,
     /// Override a parameter: NAME=VALUE (model parameters, or z0 for janssen-offset).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -74,8 +72,8 @@ pub struct Args {
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     let out = Output::file("--out", &args.out)?;
     let file = ModelFile::load(&args.model)?;
-    let law: LawKind = args.law.parse()?;
-    let geometry = parse_geometry(args.geometry.as_deref())?.unwrap_or(file.geometry());
+    let law = args.law;
+    let geometry = args.geometry.unwrap_or(file.geometry());
     let grain = grain_from(args.grain_diameter_mm, args.grain_mass_mg, Some(&file))?;
     let (diameters, lab_sizes) = sizes_sigma(
         args.diameters.as_deref(),

@@ -3,24 +3,10 @@
 //! `NAME=VALUE` overrides, the grain and lab sizes, and where text goes. Errors name the flag
 //! and show the expected form.
 
-use janssen::continuum::{Geometry, ModelFile};
+use janssen::continuum::ModelFile;
 use janssen::error::{Error, Result};
 pub use janssen::ranges::{parse_assignment, parse_range, parse_step_range, RANGE_FORMS};
 use janssen::units::Grain;
-
-/// `--geometry` value, if given.
-pub fn parse_geometry(text: Option<&str>) -> Result<Option<Geometry>> {
-    text.map(|g| {
-        g.parse().map_err(|_| {
-            Error::input(
-                "--geometry",
-                format!("unknown geometry '{g}'"),
-                "allowed values: cylinder, slot, square",
-            )
-        })
-    })
-    .transpose()
-}
 
 /// `--set NAME=VALUE` overrides, in order.
 pub fn parse_overrides(sets: &[String]) -> Result<Vec<(String, f64)>> {

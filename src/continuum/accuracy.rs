@@ -12,7 +12,7 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Entry {
     /// exact, dopri5, dop853 or rk4.
-    pub solver: String,
+    pub solver: super::SolverKind,
     /// rtol (exact, dopri5, dop853) or the step count (rk4).
     pub setting: f64,
     /// max over the curve of |m_a/m − reference| / reference.
@@ -96,7 +96,7 @@ pub fn measure(
         Solver::Rk4 { steps } => steps as f64,
     };
     Ok(Entry {
-        solver: solver.name().into(),
+        solver: solver.kind(),
         setting,
         max_rel_error,
         evaluations: sol.work.evaluations,
@@ -154,7 +154,14 @@ pub fn read_table(path: &std::path::Path) -> Result<Vec<Entry>> {
                 )
             };
             Ok(Entry {
-                solver: r.fields[col("solver")].clone(),
+                solver: r.fields[col("solver")].parse().map_err(|e| match e {
+                    crate::error::Error::Input { message, hint, .. } => crate::error::Error::input(
+                        format!("{}, column 'solver'", t.at(r.line)),
+                        message,
+                        hint,
+                    ),
+                    e => e,
+                })?,
                 setting: num("setting")?,
                 max_rel_error: num("max_rel_error")?,
                 evaluations: num("evaluations")? as u64,

@@ -9,7 +9,7 @@ use std::fmt;
 use std::str::FromStr;
 
 /// The shape of the column's cross-section.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Geometry {
     /// Circular cylinder of diameter D (3D; the paper).

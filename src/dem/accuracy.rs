@@ -16,11 +16,56 @@ use crate::dem::scene::Equilibrium;
 use crate::error::Result;
 use std::time::Instant;
 
+/// Which study a row of the report belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Study {
+    /// The time-step study.
+    Dt,
+    /// The threshold study with damped dynamics.
+    Relax,
+    /// The threshold study with FIRE.
+    Fire,
+}
+
+impl Study {
+    /// The name in the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Study::Dt => "dt",
+            Study::Relax => "relax",
+            Study::Fire => "fire",
+        }
+    }
+}
+
+impl std::fmt::Display for Study {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Study {
+    type Err = crate::error::Error;
+    fn from_str(s: &str) -> Result<Study> {
+        match s {
+            "dt" => Ok(Study::Dt),
+            "relax" => Ok(Study::Relax),
+            "fire" => Ok(Study::Fire),
+            other => Err(crate::error::Error::input(
+                "study",
+                format!("unknown study '{other}'"),
+                "allowed values: dt, relax, fire",
+            )),
+        }
+    }
+}
+
 /// One row of the report.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Row {
-    /// "dt", "relax" or "fire".
-    pub study: String,
+    /// `dt`, `relax` or `fire`.
+    pub study: Study,
     /// Name of the controlled parameter.
     pub x_name: String,
     /// Its value.
@@ -103,7 +148,7 @@ pub fn dt_study(fractions: &[f64], mut progress: impl FnMut()) -> Result<Vec<Row
         let (e, a) = restitution(f * tc)?;
         let secs = t.elapsed().as_secs_f64();
         rows.push(Row {
-            study: "dt".into(),
+            study: Study::Dt,
             x_name: "dt_over_tc".into(),
             x: f,
             quantity: "restitution".into(),
@@ -123,7 +168,7 @@ pub fn dt_study(fractions: &[f64], mut progress: impl FnMut()) -> Result<Vec<Row
     let w = Engine::from_scene(&sp)?.weight();
     for (f, base, bal, secs) in piles {
         rows.push(Row {
-            study: "dt".into(),
+            study: Study::Dt,
             x_name: "dt_over_tc".into(),
             x: f,
             quantity: "base_force_vs_finest".into(),
@@ -132,7 +177,7 @@ pub fn dt_study(fractions: &[f64], mut progress: impl FnMut()) -> Result<Vec<Row
             seconds: secs,
         });
         rows.push(Row {
-            study: "dt".into(),
+            study: Study::Dt,
             x_name: "dt_over_tc".into(),
             x: f,
             quantity: "base_force_balance".into(),
@@ -148,7 +193,7 @@ pub fn dt_study(fractions: &[f64], mut progress: impl FnMut()) -> Result<Vec<Row
 pub fn threshold_study(max_forces: &[f64], mut progress: impl FnMut()) -> Result<Vec<Row>> {
     let s = pile_scene(false, 1e-4)?;
     let mut rows = vec![];
-    for method in ["relax", "fire"] {
+    for method in [Study::Relax, Study::Fire] {
         for &mf in max_forces {
             let mut e = Engine::from_scene(&s)?;
             let mut g = Guard::from_scene(&s);
@@ -162,7 +207,7 @@ pub fn threshold_study(max_forces: &[f64], mut progress: impl FnMut()) -> Result
                 new_from: usize::MAX,
             };
             let t = Instant::now();
-            if method == "fire" {
+            if method == Study::Fire {
                 fire::fire(&mut e, &mut g, &p, &fire::FireParams::default())?;
             } else {
                 relax::relax(&mut e, &mut g, &p)?;
@@ -171,7 +216,7 @@ pub fn threshold_study(max_forces: &[f64], mut progress: impl FnMut()) -> Result
             let base = e.wall_totals[BOTTOM].force[1];
             let w = e.weight();
             rows.push(Row {
-                study: method.into(),
+                study: method,
                 x_name: "max_force".into(),
                 x: mf,
                 quantity: "base_force".into(),

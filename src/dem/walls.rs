@@ -14,6 +14,56 @@ pub const BOTTOM: usize = 2;
 /// Names used in outputs.
 pub const NAMES: [&str; 3] = ["left", "right", "bottom"];
 
+/// A wall of the container, by name (as outputs write it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Wall {
+    /// 2D: the side wall x = 0.
+    Left,
+    /// 2D: the side wall x = width.
+    Right,
+    /// 3D: the cylinder's side wall.
+    Side,
+    /// The floor.
+    Bottom,
+}
+
+impl Wall {
+    /// The name in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Wall::Left => "left",
+            Wall::Right => "right",
+            Wall::Side => "side",
+            Wall::Bottom => "bottom",
+        }
+    }
+
+    /// The 2D wall of index [`LEFT`], [`RIGHT`] or [`BOTTOM`].
+    pub fn of_slot(index: usize) -> Wall {
+        [Wall::Left, Wall::Right, Wall::Bottom][index]
+    }
+
+    /// The name of an optional wall, `""` for none (CSV and JSON fields of grains off the wall).
+    pub fn name_or_empty(w: Option<Wall>) -> &'static str {
+        w.map_or("", Wall::name)
+    }
+
+    /// Serializes an optional wall as its name or `""`.
+    pub fn serialize_or_empty<S: serde::Serializer>(
+        w: &Option<Wall>,
+        s: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(Wall::name_or_empty(*w))
+    }
+}
+
+impl std::fmt::Display for Wall {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The container's walls.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Walls {

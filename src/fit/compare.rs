@@ -11,8 +11,8 @@ use serde::Serialize;
 /// One row of the comparison table.
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
-    /// Law name.
-    pub law: String,
+    /// The law.
+    pub law: crate::fit::models::LawKind,
     /// Readings n.
     pub n: usize,
     /// Free parameters p.
@@ -43,13 +43,16 @@ pub fn information(chi2: f64, n: usize, p: usize, weighted: bool) -> (f64, f64) 
 
 /// The table for fits given as (law, χ², n, p); fills ΔAIC. Returns the rows (input order)
 /// and the index of the preferred (smallest AIC) law.
-pub fn table(fits: &[(String, f64, usize, usize)], weighted: bool) -> (Vec<Row>, usize) {
+pub fn table(
+    fits: &[(crate::fit::models::LawKind, f64, usize, usize)],
+    weighted: bool,
+) -> (Vec<Row>, usize) {
     let mut rows: Vec<Row> = fits
         .iter()
         .map(|(law, chi2, n, p)| {
             let (aic, bic) = information(*chi2, *n, *p, weighted);
             Row {
-                law: law.clone(),
+                law: *law,
                 n: *n,
                 p: *p,
                 chi2: *chi2,
@@ -80,13 +83,19 @@ mod tests {
     #[test]
     fn aic_penalises_parameters_and_prefers_lower_chi2() {
         let (rows, best) = table(
-            &[("a".into(), 100.0, 50, 1), ("b".into(), 99.0, 50, 5)],
+            &[
+                (crate::fit::models::LawKind::Janssen, 100.0, 50, 1),
+                (crate::fit::models::LawKind::Reverse, 99.0, 50, 5),
+            ],
             true,
         );
         assert_eq!(best, 0);
         assert!((rows[1].delta_aic - 7.0).abs() < 1e-12);
         let (rows, best) = table(
-            &[("a".into(), 100.0, 50, 1), ("b".into(), 50.0, 50, 5)],
+            &[
+                (crate::fit::models::LawKind::Janssen, 100.0, 50, 1),
+                (crate::fit::models::LawKind::Reverse, 50.0, 50, 5),
+            ],
             true,
         );
         assert_eq!(best, 1);

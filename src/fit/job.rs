@@ -279,9 +279,9 @@ impl FitJob {
             vec![fitter::fit(self.law, &readings.series, &config)?]
         };
         let comparison = self.compare.then(|| {
-            let rows: Vec<(String, f64, usize, usize)> = fits
+            let rows: Vec<_> = fits
                 .iter()
-                .map(|f| (f.law.name().to_string(), f.outcome.chi2, f.n, f.p))
+                .map(|f| (f.law, f.outcome.chi2, f.n, f.p))
                 .collect();
             let absolute = fits.first().map(|f| f.weighted).unwrap_or(false);
             let (rows, best) = compare::table(&rows, absolute);
@@ -292,16 +292,13 @@ impl FitJob {
                 .map(|(_, r)| r.delta_aic)
                 .fold(f64::INFINITY, f64::min);
             Comparison {
-                preferred: rows[best].law.clone(),
+                preferred: rows[best].law,
                 delta_aic_next: next,
                 rows,
             }
         });
         let main = match &comparison {
-            Some(c) => fits
-                .iter()
-                .position(|f| f.law.name() == c.preferred)
-                .unwrap_or(0),
+            Some(c) => fits.iter().position(|f| f.law == c.preferred).unwrap_or(0),
             None => 0,
         };
         Ok(FitRun {

@@ -5,12 +5,13 @@ use crate::error::{Error, Result};
 use std::str::FromStr;
 
 /// The shape ρ(z) of the loss (z = r²).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum LossKind {
     /// ρ(z) = z: ordinary least squares.
     Linear,
     /// ρ(z) = 2(√(1+z) − 1): smooth approximation of the l1 loss.
+    #[value(name = "soft_l1")]
     SoftL1,
     /// ρ(z) = z for z ≤ 1, 2√z − 1 otherwise.
     Huber,

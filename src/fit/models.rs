@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use std::str::FromStr;
 
 /// Which law to fit (`--law`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum LawKind {
     /// m_a = m.
@@ -52,6 +52,12 @@ impl LawKind {
             LawKind::JanssenOffset => Box::new(JanssenOffset),
             LawKind::Reverse => Box::new(super::reverse::Reverse::new(rtol)),
         }
+    }
+}
+
+impl std::fmt::Display for LawKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -25,7 +25,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// else `relative`: the twin experiments in `tests/fit_weights_cover_the_truth.rs` show that
 /// these give intervals that cover the truth at the stated rate on realistic lab noise, and
 /// `absolute` does not (docs/fitting.md, "Weights").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Weights {
     /// Residuals divided by the reading, relative errors. The divisor is the reading the fit

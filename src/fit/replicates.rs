@@ -104,7 +104,7 @@ pub struct Group {
     /// Label of the pooled series (`D=4`).
     pub name: String,
     /// Geometry.
-    pub geometry: String,
+    pub geometry: crate::continuum::Geometry,
     /// Size (σ).
     pub size: f64,
     /// Names of the replicate series.
@@ -594,7 +594,7 @@ pub fn fit_replicates(
         .zip(&pooled)
         .map(|(m, p)| Group {
             name: p.name.clone(),
-            geometry: p.column.geometry.to_string(),
+            geometry: p.column.geometry,
             size: p.column.size,
             replicates: m.iter().map(|&i| series[i].name.clone()).collect(),
             n: p.points.len(),

@@ -15,7 +15,7 @@ pub struct SeriesInfo {
     /// Name.
     pub name: String,
     /// Geometry.
-    pub geometry: String,
+    pub geometry: crate::continuum::Geometry,
     /// Size (σ).
     pub size: f64,
     /// Size in mm (lab-unit readings only).
@@ -35,7 +35,7 @@ pub struct Comparison {
     /// One row per law.
     pub rows: Vec<Row>,
     /// The preferred law (smallest AIC).
-    pub preferred: String,
+    pub preferred: crate::fit::models::LawKind,
     /// ΔAIC of the second-best law (how strongly the preferred one wins).
     pub delta_aic_next: f64,
 }
@@ -89,7 +89,7 @@ impl Report {
             .iter()
             .map(|s| SeriesInfo {
                 name: s.name.clone(),
-                geometry: s.column.geometry.to_string(),
+                geometry: s.column.geometry,
                 size: s.column.size,
                 size_mm: s.grain.map(|g| g.sigma_to_mm(s.column.size)),
                 n: s.points.len(),

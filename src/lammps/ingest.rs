@@ -15,6 +15,7 @@
 //! force the wall exerts, + = up = supportive, as in docs/physics.md §3) and the mean mobilisation
 //! f_t/(μ f_n) with f_t = √(F_z² + F_φ²) and f_n the inward normal force.
 
+use crate::continuum::Geometry;
 use crate::error::{Error, Result};
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -24,7 +25,7 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeckInfo {
     /// `cylinder` (3D decks) or `slot` (2D deposition decks from a DEM scene).
-    pub geometry: String,
+    pub geometry: Geometry,
     /// Cylinder diameter D, or slot width W (σ).
     pub diameter: f64,
     /// Target fill height (σ).
@@ -175,10 +176,15 @@ pub fn parse_log(text: &str, name: &str) -> Result<Log> {
         } else if let Some(rest) = line.strip_prefix("JANSSEN_DECK ") {
             let m = fields(rest, &loc)?;
             deck = Some(DeckInfo {
-                geometry: m
-                    .get("geometry")
-                    .map(|g| g.to_string())
-                    .unwrap_or_else(|| "cylinder".into()),
+                geometry: match m.get("geometry") {
+                    None => Geometry::Cylinder,
+                    Some(g) => g.parse().map_err(|e: Error| match e {
+                        Error::Input { message, hint, .. } => {
+                            Error::input(&loc, format!("JANSSEN_DECK {message}"), hint)
+                        }
+                        e => e,
+                    })?,
+                },
                 diameter: finite(get(&m, "diameter", &loc)?, "diameter", &loc)?,
                 height: finite(get(&m, "height", &loc)?, "height", &loc)?,
                 mu: finite(get(&m, "mu", &loc)?, "mu", &loc)?,
@@ -259,7 +265,7 @@ pub fn parse_log_file(path: &Path) -> Result<Log> {
 
 /// Default series name: `lammps3d_D<D>_seed<S>`.
 pub fn default_series(log: &Log) -> String {
-    if log.deck.geometry == "slot" {
+    if log.deck.geometry == Geometry::Slot {
         format!("lammps2d_W{}_seed{}", log.deck.diameter, log.deck.seed)
     } else {
         format!("lammps3d_D{}_seed{}", log.deck.diameter, log.deck.seed)
@@ -346,7 +352,7 @@ pub fn readings_csv(log: &Log, source: &str, series: &str) -> Result<String> {
     let d = &log.deck;
     let s = summary(log);
     let mut o = String::new();
-    let what = if d.geometry == "slot" {
+    let what = if d.geometry == Geometry::Slot {
         "LAMMPS 2D sequential deposition in a slot (deck from a DEM scene)"
     } else {
         "LAMMPS 3D sequential deposition in a cylinder"
@@ -369,7 +375,7 @@ pub fn readings_csv(log: &Log, source: &str, series: &str) -> Result<String> {
     let _ = writeln!(
         o,
         "{}",
-        if d.geometry == "slot" {
+        if d.geometry == Geometry::Slot {
             "# height_sigma = pile top = max disk-centre y + 0.5; added_mass_M = total disk mass; apparent_mass_M = floor force / g at the end of each insertion's run"
         } else {
             "# height_sigma = pile top = max grain-centre z + 0.5; added_mass_M = grains; apparent_mass_M = floor force / g at the end of each insertion's run"

@@ -29,13 +29,14 @@ pub fn work_precision(
     );
     p.x_log = true;
     p.y_log = true;
-    for (i, name) in ["exact", "dopri5", "dop853", "rk4"].iter().enumerate() {
+    for (i, kind) in crate::continuum::SolverKind::ALL.iter().enumerate() {
+        let name = kind.name();
         let pts: Vec<(f64, f64)> = entries
             .iter()
-            .filter(|e| e.solver == *name)
+            .filter(|e| e.solver == *kind)
             .map(|e| (e.seconds_per_curve, e.max_rel_error.max(1e-16)))
             .collect();
-        p.series.push(Series::new(*name, pts, Mark::LinePoints, i));
+        p.series.push(Series::new(name, pts, Mark::LinePoints, i));
     }
     p
 }

@@ -174,7 +174,8 @@ pub fn accuracy(rows: &[crate::dem::accuracy::Row], path: &Path) -> Result<()> {
 pub fn accuracy_svg(rows: &[crate::dem::accuracy::Row], source: &str) -> Result<String> {
     use crate::plot::xy::{Mark, Series, XyPlot};
     let floor = 1e-16; // errors at round-off are drawn at this floor
-    let series = |study: &str, q: &str, by_time: bool| -> Vec<(f64, f64)> {
+    use crate::dem::accuracy::Study;
+    let series = |study: Study, q: &str, by_time: bool| -> Vec<(f64, f64)> {
         rows.iter()
             .filter(|r| r.study == study && r.quantity == q)
             .filter(|r| !(r.quantity == "base_force_vs_finest" && r.error == 0.0))
@@ -206,7 +207,7 @@ pub fn accuracy_svg(rows: &[crate::dem::accuracy::Row], source: &str) -> Result<
     {
         top.series.push(Series::new(
             *label,
-            series("dt", q, false),
+            series(Study::Dt, q, false),
             Mark::LinePoints,
             k,
         ));
@@ -222,13 +223,16 @@ pub fn accuracy_svg(rows: &[crate::dem::accuracy::Row], source: &str) -> Result<
     );
     bottom.x_log = true;
     bottom.y_log = true;
-    for (k, (study, label)) in [("relax", "damped dynamics (relax)"), ("fire", "FIRE")]
-        .iter()
-        .enumerate()
+    for (k, (study, label)) in [
+        (Study::Relax, "damped dynamics (relax)"),
+        (Study::Fire, "FIRE"),
+    ]
+    .iter()
+    .enumerate()
     {
         bottom.series.push(Series::new(
             format!("{label}, max force 1e-2 … 1e-8"),
-            series(study, "base_force", true),
+            series(*study, "base_force", true),
             Mark::LinePoints,
             k + 3,
         ));

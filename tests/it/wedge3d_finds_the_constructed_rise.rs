@@ -71,7 +71,10 @@ fn the_wedge_under_a_risen_wall_sphere_is_found_through_a_rigid_rotation() {
     let risen = find_rises(&contacts, &grains, 3.35, 1e-7);
     assert_eq!(risen.len(), 1, "{risen:?}");
     let b = &risen[0];
-    assert_eq!((b.disk, b.wall, b.wedge), (0, "side", Some(1)));
+    assert_eq!(
+        (b.disk, b.wall, b.wedge),
+        (0, janssen::dem::walls::Wall::Side, Some(1))
+    );
     assert!((b.dy - 2e-5).abs() < 1e-15);
     assert!((b.depth - 1.35).abs() < 1e-12);
     assert!((b.wedge_outward - 3e-5).abs() < 1e-15);

@@ -27,7 +27,11 @@ fn a_wall_disk_rises_and_a_wedge_pushes_it() {
     assert!(top.dy > 1e3 * err, "rise {} vs error {err}", top.dy);
     let c = top.wedge.expect("the largest rise has a wedge");
     let cd = &f.disks[c];
-    let outward = if top.wall == "left" { -cd.dx } else { cd.dx };
+    let outward = if top.wall == janssen::dem::walls::Wall::Left {
+        -cd.dx
+    } else {
+        cd.dx
+    };
     assert!(outward > 0.0 && top.wedge_push_up > 0.0);
     assert!(cd.y < f.disks[top.disk].y);
     // Frictionless: the floor carries the whole weight, including the added disk's.

@@ -54,8 +54,9 @@ impl Default for Solver {
     }
 }
 
-/// Solver names for flags.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Solver names for flags (`--solver`) and tables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
 pub enum SolverKind {
     /// [`Solver::Exact`].
     Exact,
@@ -79,6 +80,32 @@ impl SolverKind {
     }
 }
 
+impl SolverKind {
+    /// Every solver, in the order of the tables.
+    pub const ALL: [SolverKind; 4] = [
+        SolverKind::Exact,
+        SolverKind::Dopri5,
+        SolverKind::Dop853,
+        SolverKind::Rk4,
+    ];
+
+    /// The name in flags and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverKind::Exact => "exact",
+            SolverKind::Dopri5 => "dopri5",
+            SolverKind::Dop853 => "dop853",
+            SolverKind::Rk4 => "rk4",
+        }
+    }
+}
+
+impl std::fmt::Display for SolverKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl FromStr for SolverKind {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
@@ -97,6 +124,16 @@ impl FromStr for SolverKind {
 }
 
 impl Solver {
+    /// The solver's kind.
+    pub fn kind(&self) -> SolverKind {
+        match self {
+            Solver::Exact { .. } => SolverKind::Exact,
+            Solver::Dopri5 { .. } => SolverKind::Dopri5,
+            Solver::Dop853 { .. } => SolverKind::Dop853,
+            Solver::Rk4 { .. } => SolverKind::Rk4,
+        }
+    }
+
     /// The solver's name.
     pub fn name(&self) -> &'static str {
         match self {

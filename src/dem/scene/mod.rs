@@ -1035,9 +1035,7 @@ fn drop_keys_of_former_kind(root: &mut toml::Value, keys: &[String]) {
         return;
     };
     let allowed = kind.keys();
-    p.retain(|k, _| {
-        k == "kind" || allowed.contains(&k) || keys.contains(&format!("protocol.{k}"))
-    });
+    p.retain(|k, _| k == "kind" || allowed.contains(&k) || keys.contains(&format!("protocol.{k}")));
 }
 
 /// Applies one `section.key=value` to a TOML value tree; returns the key.
