@@ -44,6 +44,7 @@ pub mod io;
 pub mod lammps;
 pub mod plot;
 pub mod ranges;
+pub mod stats;
 pub mod units;
 
 pub use error::{Error, Result};

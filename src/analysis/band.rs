@@ -11,20 +11,10 @@
 use crate::analysis::ensemble3d::model_wall_force;
 use crate::analysis::mechanism::{ensemble_runs, read_wall_snapshot, seed_profile};
 use crate::continuum::params::Params;
-use crate::dem::metrics::mean_std;
 use crate::error::Result;
+use crate::stats::mean_se_or_nan as mean_se;
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// Mean and s.e. over seeds (NaN s.e. for one seed).
-fn mean_se(v: &[f64]) -> (f64, f64) {
-    let (m, s) = mean_std(v);
-    if v.len() > 1 {
-        (m, s / (v.len() as f64).sqrt())
-    } else {
-        (m, f64::NAN)
-    }
-}
 
 /// Mean of the model's ⟨F_w⟩ over depths in [lo, hi).
 fn model_mean(line: &[(f64, f64)], lo: f64, hi: f64) -> f64 {

@@ -525,12 +525,7 @@ pub fn rotation_rows(runs: &[SeedAdditions]) -> String {
 /// two), and how many there were.
 pub fn mean_se(v: &[f64]) -> (f64, f64, usize) {
     let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    let (m, sd) = mean_std(&f);
-    let se = if f.len() > 1 {
-        sd / (f.len() as f64).sqrt()
-    } else {
-        f64::NAN
-    };
+    let (m, se) = crate::stats::mean_se_or_nan(&f);
     (m, se, f.len())
 }
 

@@ -11,6 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::fit::ensemble::{self, BinnedCurve, Bins};
+use crate::stats::mean_se_or_nan as mean_se;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -36,17 +37,6 @@ pub struct Change {
     pub delta_sd: f64,
     /// s.e.(Δ) / s.
     pub noise_sd: f64,
-}
-
-/// Mean and standard error.
-fn mean_se(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    if v.len() < 2 {
-        return (m, f64::NAN);
-    }
-    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
-    (m, (var / n).sqrt())
 }
 
 /// The `ke{KE}` folders of `dir`, loosest first.

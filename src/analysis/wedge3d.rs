@@ -22,6 +22,7 @@ use crate::dem::protocols::{not_converged, Guard, RelaxParams, RelaxReport};
 use crate::dem::scene::Scene;
 use crate::error::Result;
 use crate::io::write_atomic;
+use crate::stats::mean;
 use std::path::Path;
 
 /// A packing whose largest displacement (rotation removed) exceeds this has rearranged
@@ -412,10 +413,6 @@ fn stats(runs: &[&PackingRun]) -> serde_json::Value {
         "largest_rise_seed": best.map(|b| b.0),
         "largest_rise_depth_sigma": best.map(|b| b.1.depth),
     })
-}
-
-fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
 fn median(v: &[f64]) -> Option<f64> {

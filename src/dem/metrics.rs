@@ -160,19 +160,10 @@ pub fn cylinder_nc(dir: &Path, height: f64) -> Option<f64> {
     Some(touching as f64 / height)
 }
 
-/// Mean and sample standard deviation (0 for one value).
+/// Mean and the s.d. column of the seed tables ([`crate::stats::sd_or_zero_for_one`]: 0 for one
+/// value).
 pub fn mean_std(x: &[f64]) -> (f64, f64) {
-    let n = x.len() as f64;
-    if x.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    let m = x.iter().sum::<f64>() / n;
-    let v = if x.len() > 1 {
-        x.iter().map(|a| (a - m) * (a - m)).sum::<f64>() / (n - 1.0)
-    } else {
-        0.0
-    };
-    (m, v.sqrt())
+    (crate::stats::mean(x), crate::stats::sd_or_zero_for_one(x))
 }
 
 /// Seed average of the runs' binned curves: (height, mean, std, runs with that bin).

@@ -131,33 +131,23 @@ pub struct Bin {
 /// bins in order. Samples with a negative coordinate go to bin 0 (a disk's centre can sit a
 /// hair above the pile top by round-off).
 pub fn bin_profile(samples: &[(f64, f64)], width: f64) -> Vec<Bin> {
-    let mut acc: Vec<(f64, f64, usize)> = vec![];
+    let mut acc: Vec<crate::stats::Moments> = vec![];
     for &(z, v) in samples {
         let k = (z.max(0.0) / width).floor() as usize;
         if acc.len() <= k {
-            acc.resize(k + 1, (0.0, 0.0, 0));
+            acc.resize(k + 1, Default::default());
         }
-        acc[k].0 += v;
-        acc[k].1 += v * v;
-        acc[k].2 += 1;
+        acc[k].push(v);
     }
     acc.iter()
         .enumerate()
-        .filter(|(_, a)| a.2 > 0)
-        .map(|(k, a)| {
-            let n = a.2 as f64;
-            let mean = a.0 / n;
-            let var = if a.2 > 1 {
-                ((a.1 - n * mean * mean) / (n - 1.0)).max(0.0)
-            } else {
-                0.0
-            };
-            Bin {
-                center: (k as f64 + 0.5) * width,
-                mean,
-                sem: (var / n).sqrt(),
-                n: a.2,
-            }
+        .filter(|(_, a)| a.n > 0)
+        .map(|(k, a)| Bin {
+            center: (k as f64 + 0.5) * width,
+            mean: a.mean(),
+            // profile tables write the undefined s.e. of one value as 0
+            sem: a.se().unwrap_or(0.0),
+            n: a.n as usize,
         })
         .collect()
 }

@@ -1,32 +1,11 @@
 //! Small-sample statistics for ensembles of replicate runs: mean, standard deviation and
-//! standard error over seeds, and Student-t quantiles (for intervals from a handful of seeds).
+//! standard error over seeds ([`crate::stats`], re-exported), medians and Student-t quantiles (for intervals from a handful of seeds).
 //!
 //! The t quantile inverts the t distribution's CDF, F(t) = 1 − ½ I_{ν/(ν+t²)}(ν/2, ½) for t ≥ 0,
 //! with the regularized incomplete beta function from its continued fraction (Numerical
 //! Recipes, 3rd ed., §6.4) and ln Γ from Lanczos' approximation (§6.1).
 
-/// Arithmetic mean (NaN for no values).
-pub fn mean(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.iter().sum::<f64>() / v.len() as f64
-}
-
-/// Sample standard deviation with the n − 1 divisor (None for fewer than 2 values).
-pub fn sd(v: &[f64]) -> Option<f64> {
-    if v.len() < 2 {
-        return None;
-    }
-    let m = mean(v);
-    let ss: f64 = v.iter().map(|x| (x - m).powi(2)).sum();
-    Some((ss / (v.len() - 1) as f64).sqrt())
-}
-
-/// Standard error of the mean, sd/√n (None for fewer than 2 values).
-pub fn se(v: &[f64]) -> Option<f64> {
-    sd(v).map(|s| s / (v.len() as f64).sqrt())
-}
+pub use crate::stats::{mean, sd, se};
 
 /// Median (NaN for no values).
 pub fn median(v: &[f64]) -> f64 {

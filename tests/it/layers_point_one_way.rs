@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 /// The layers, bottom first; folders in the same entry may use each other.
 const LAYERS: [&[&str]; 9] = [
-    &["io", "units", "error", "ranges"],
+    &["io", "units", "error", "ranges", "stats"],
     &["continuum"],
     &["dem"],
     &["lammps"],
