@@ -52,21 +52,8 @@ pub fn load_prefix(dir: &Path, prefix: &str, bins: &Bins) -> Result<Vec<Threshol
         let curve = ensemble::binned_curve(&ens, bins);
         let mut costs = Vec::new();
         for r in &ens.replicates {
-            let run = p.join(&r.label).join("run.json");
-            let text = std::fs::read_to_string(&run).map_err(|e| Error::io(&run, e))?;
-            let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-                Error::input(
-                    run.display().to_string(),
-                    e.to_string(),
-                    "a sweep's run.json",
-                )
-            })?;
-            let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
-            costs.push((
-                f("steps_per_grain"),
-                f("cpu_seconds"),
-                f("settled_fraction"),
-            ));
+            let run = crate::dem::run_files::RunRecord::read(&p.join(&r.label))?;
+            costs.push((run.steps_per_grain, run.cpu_seconds, run.settled_fraction));
         }
         out.push(Threshold {
             ke,

@@ -128,10 +128,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         },
     )?;
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rep.summary).unwrap_or_default()
-        );
+        print!("{}", rep.summary.text()?);
     } else {
         for l in &rep.lines {
             println!("{l}");

@@ -98,11 +98,15 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
             }
         },
     );
-    let wall_seconds = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["timings_seconds"]["total"].as_f64())
-        .unwrap_or(f64::NAN);
+    // an unfinished run has no summary.json, and no wall time (NaN); a summary without the
+    // key is an error
+    let wall_seconds = if dir.join("summary.json").exists() {
+        crate::dem::run_files::RunSummary::read(dir)?
+            .timings_seconds
+            .total
+    } else {
+        f64::NAN
+    };
     let n = ins.len().max(1) as f64;
     Ok(RunMetrics {
         width,

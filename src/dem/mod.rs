@@ -12,6 +12,7 @@
 //! - [`observe`]: contacts, energies, forces, safety checks;
 //! - [`protocols`]: run, relax, FIRE, deposit, add-one;
 //! - [`simulate`], [`sweep`]: a scene run to completion with its outputs; parameter sweeps;
+//! - [`run_files`]: the run-folder files read back, one serde struct each;
 //! - [`output`], [`snapshots`]: final.csv, summary.json, contacts, LAMMPS dumps, checkpoints,
 //!   readings and per-contact snapshots of a deposition;
 //! - [`profiles`], [`metrics`]: a deposition run folder read back (deposit.csv, wall contacts)
@@ -47,6 +48,7 @@ pub mod observe;
 pub mod output;
 pub mod profiles;
 pub mod protocols;
+pub mod run_files;
 pub mod scene;
 pub mod simulate;
 pub mod snapshot_view;

@@ -11,6 +11,7 @@ use super::engine::EngineN;
 use super::output::{self, Checkpoint, DumpWriter, RunTotals};
 use super::protocols::RelaxReport;
 use super::protocols::{self, add_one, deposit, fire, relax, run as runp, Guard, RelaxParams};
+use super::run_files::summary::{RunSummary, StageSeconds};
 use super::scene::{Dimension, ProtocolKind, Scene};
 use super::snapshot_view::{DrawSnapshot, SnapshotView};
 use super::snapshots;
@@ -47,7 +48,7 @@ pub struct SimOptions {
 #[derive(Debug, Clone)]
 pub struct SimReport {
     /// The summary also written to `summary.json`.
-    pub summary: serde_json::Value,
+    pub summary: RunSummary,
     /// Human-readable result lines.
     pub lines: Vec<String>,
     /// Notes (e.g. insertions that hit the step cap).
@@ -272,9 +273,10 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
                     "resume with the same scene file and --set flags, or use a new --out folder",
                 ));
             }
-            if let Ok(s) = std::fs::read_to_string(out.join("summary.json")) {
-                if let Ok(v) = serde_json::from_str::<serde_json::Value>(&s) {
-                    if v.get("complete").and_then(|c| c.as_bool()) == Some(true) {
+            if out.join("summary.json").exists() {
+                let v = RunSummary::read(&out)?;
+                {
+                    if v.is_complete() {
                         return Ok(SimReport {
                             summary: v,
                             lines: vec![format!(
@@ -354,16 +356,11 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
     };
     let this_process = st.t0.elapsed().as_secs_f64();
     let resumed = st.prior.1 > 0.0;
-    let mut summary = summary_json(scene, &eng, &st, wall, cpu, used);
-    if let Some(m) = summary.as_object_mut() {
-        m.insert("threads_requested".into(), opts.threads.into());
-        m.insert("resumed".into(), resumed.into());
-        m.insert("wall_seconds_this_process".into(), this_process.into());
-    }
-    write_atomic(
-        out.join("summary.json"),
-        (serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n").as_bytes(),
-    )?;
+    let mut summary = run_summary(scene, &eng, &st, wall, cpu, used);
+    summary.threads_requested = Some(opts.threads);
+    summary.resumed = Some(resumed);
+    summary.wall_seconds_this_process = Some(this_process);
+    write_atomic(out.join("summary.json"), summary.text()?.as_bytes())?;
     let _ = std::fs::remove_file(out.join("checkpoint.bin"));
     let wt = &eng.wall_totals;
     let lines = vec![
@@ -919,68 +916,79 @@ fn anatomy_row<D: crate::dem::dim::Dim>(rec: &deposit::InsertionRecord<D>) -> Op
     Some(s)
 }
 
-fn summary_json<D: WallGeometry>(
+fn run_summary<D: WallGeometry>(
     scene: &Scene,
     eng: &EngineN<D>,
     st: &RunState,
     wall: f64,
     cpu: f64,
     threads: usize,
-) -> serde_json::Value {
+) -> RunSummary {
     let wt = &eng.wall_totals;
     let t = eng.timers;
     let steps_total: u64 = eng.step;
     let settled = st.reports.iter().filter(|r| r.converged).count();
-    let mut v = serde_json::json!({
-        "name": scene.name,
-        "dimension": D::N,
-        "protocol": scene.protocol.kind().name(),
-        "complete": true,
-        "engine": format!("janssen {}", env!("CARGO_PKG_VERSION")),
-        "threads": threads,
-        "grains": eng.n(),
-        "steps": steps_total,
-        "kinetic_energy": eng.kinetic_energy(),
-        "base_force": wt[BOTTOM].force,
-        "wall_friction_vertical": eng.wall_vertical_force(),
-        "weight": eng.weight(),
-        "max_net_force": eng.max_net_force(),
-        "insertions": st.insertions,
-        "steps_per_grain": if st.insertions > 0 { steps_total as f64 / st.insertions as f64 } else { 0.0 },
-        "settled_fraction": if st.reports.is_empty() { 1.0 } else { settled as f64 / st.reports.len() as f64 },
-        "relaxations": st.reports.len(),
-        "relax_converged": st.reports.iter().all(|r| r.converged),
-        "capped": st.reports.iter().filter(|r| !r.converged).count(),
-        // every kind states the rule and the chunk (the defaults where it has none)
-        "equilibrium": RelaxParams::from_scene(scene).rule.name(),
-        "chunk": deposit::DepositParams::from_scene(scene).chunk,
-        "last_relax": st.reports.last(),
-        "terms": eng.terms(),
-        "neighbour_builds": eng.list.builds,
-        "cpu_seconds": cpu,
-        "wall_seconds": wall,
-        "timings_seconds": {
-            "neighbours": t.neighbours,
-            "forces": t.forces,
-            "integrate": t.integrate,
-            "sync": t.sync,
-            "observe": t.observe,
-            "total": wall,
-        },
-        "particle_steps_per_second": if wall > 0.0 { eng.particle_steps as f64 / wall } else { 0.0 },
-    });
-    // the walls as they are: two side walls of a slot (disks), one cylinder wall (spheres)
-    if let Some(m) = v.as_object_mut() {
-        if D::N == 2 {
-            m.insert("disks".into(), eng.n().into());
-            m.insert("left_wall_force".into(), serde_json::json!(wt[0].force));
-            m.insert("right_wall_force".into(), serde_json::json!(wt[1].force));
+    let force = |k: usize| (0..D::N).map(|i| wt[k].force[i]).collect::<Vec<f64>>();
+    let two = D::N == 2;
+    RunSummary {
+        name: scene.name.clone(),
+        dimension: Some(D::N),
+        protocol: scene.protocol.kind(),
+        complete: Some(true),
+        engine: Some(format!("janssen {}", env!("CARGO_PKG_VERSION"))),
+        threads: Some(threads),
+        threads_requested: None,
+        resumed: None,
+        grains: Some(eng.n()),
+        // the walls as they are: two side walls of a slot (disks), one cylinder wall (spheres)
+        disks: two.then(|| eng.n()),
+        spheres: (!two).then(|| eng.n()),
+        steps: steps_total,
+        kinetic_energy: eng.kinetic_energy(),
+        base_force: force(BOTTOM),
+        left_wall_force: two.then(|| force(0)),
+        right_wall_force: two.then(|| force(1)),
+        cylinder_wall_force: (!two).then(|| force(0)),
+        wall_friction_vertical: eng.wall_vertical_force(),
+        weight: eng.weight(),
+        max_net_force: eng.max_net_force(),
+        insertions: st.insertions,
+        steps_per_grain: Some(if st.insertions > 0 {
+            steps_total as f64 / st.insertions as f64
         } else {
-            m.insert("spheres".into(), eng.n().into());
-            m.insert("cylinder_wall_force".into(), serde_json::json!(wt[0].force));
-        }
+            0.0
+        }),
+        settled_fraction: Some(if st.reports.is_empty() {
+            1.0
+        } else {
+            settled as f64 / st.reports.len() as f64
+        }),
+        relaxations: st.reports.len(),
+        relax_converged: st.reports.iter().all(|r| r.converged),
+        capped: Some(st.reports.iter().filter(|r| !r.converged).count()),
+        // every kind states the rule and the chunk (the defaults where it has none)
+        equilibrium: Some(RelaxParams::from_scene(scene).rule),
+        chunk: Some(deposit::DepositParams::from_scene(scene).chunk),
+        last_relax: st.reports.last().copied(),
+        terms: eng.terms(),
+        neighbour_builds: eng.list.builds,
+        cpu_seconds: Some(cpu),
+        wall_seconds: Some(wall),
+        wall_seconds_this_process: None,
+        timings_seconds: StageSeconds {
+            neighbours: t.neighbours,
+            forces: t.forces,
+            integrate: t.integrate,
+            sync: Some(t.sync),
+            observe: t.observe,
+            total: wall,
+        },
+        particle_steps_per_second: if wall > 0.0 {
+            eng.particle_steps as f64 / wall
+        } else {
+            0.0
+        },
     }
-    v
 }
 
 /// CPU seconds (user + system) of the calling thread when the engine runs serially (a sweep

@@ -195,26 +195,23 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
     let m = metrics::run_metrics(&tmp)?;
     write_atomic(tmp.join("metrics.json"), m.to_json().as_bytes())?;
     let s = &rep.summary;
-    let run = serde_json::json!({
-        "engine": s["engine"],
-        "dimension": s["dimension"],
-        "threads": s["threads"],
-        "threads_requested": cfg.threads,
-        "cpu_seconds": s["cpu_seconds"],
-        "wall_seconds": s["wall_seconds"],
-        "steps_per_grain": s["steps_per_grain"],
-        "settled_fraction": s["settled_fraction"],
-        "grains": s["grains"],
-        "steps": s["steps"],
-        "values": spec.values.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
-        "seed": spec.seed,
-        "command": format!("{} (run {rel})", cfg.command),
-        "simulated": true,
-    });
-    write_atomic(
-        tmp.join("run.json"),
-        (serde_json::to_string_pretty(&run).unwrap_or_default() + "\n").as_bytes(),
-    )?;
+    let run = crate::dem::run_files::RunRecord {
+        engine: s.engine.clone().unwrap_or_default(),
+        dimension: s.dimension.unwrap_or_default(),
+        threads: s.threads.unwrap_or_default(),
+        threads_requested: Some(cfg.threads),
+        cpu_seconds: s.cpu_seconds.unwrap_or_default(),
+        wall_seconds: s.wall_seconds.unwrap_or_default(),
+        steps_per_grain: s.steps_per_grain.unwrap_or_default(),
+        settled_fraction: s.settled_fraction.unwrap_or_default(),
+        grains: s.grains.unwrap_or_default(),
+        steps: s.steps,
+        values: spec.values.iter().cloned().collect(),
+        seed: spec.seed,
+        command: format!("{} (run {rel})", cfg.command),
+        simulated: true,
+    };
+    write_atomic(tmp.join("run.json"), run.text()?.as_bytes())?;
     if fin.exists() {
         // --force: the old run goes aside, the new one in, then the old one is removed
         let old = parent.join(format!(".old-{leaf}"));
@@ -504,12 +501,12 @@ pub fn write_summaries(out: &Path) -> Result<()> {
     }
     let names = RunMetrics::scalar_names();
     // the runs say what they are: 2D disks in a slot or 3D spheres in a cylinder
-    let dimension = found
-        .first()
-        .and_then(|r| std::fs::read_to_string(out.join(r.name()).join("summary.json")).ok())
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["dimension"].as_u64())
-        .unwrap_or(2);
+    let dimension = match found.first() {
+        Some(r) => crate::dem::run_files::RunSummary::read(&out.join(r.name()))?
+            .dimension
+            .unwrap_or(2),
+        None => 2,
+    };
     let mut csv = format!(
         "# janssen sweep summary (simulated, {dimension}D DEM): mean and sample std across seeds\n"
     );

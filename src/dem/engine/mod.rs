@@ -44,7 +44,7 @@ const TIMER_EVERY: u64 = 16;
 pub const MIN_GRAINS_PER_THREAD: usize = 150;
 
 /// The closed set of terms an engine may contain.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Term {
     /// Hooke normal spring between grains.
     NormalSpring,

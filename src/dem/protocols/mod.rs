@@ -136,7 +136,7 @@ impl RelaxParams {
 }
 
 /// Outcome of a relaxation.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RelaxReport {
     /// Steps taken.
     pub steps: u64,

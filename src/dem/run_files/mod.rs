@@ -1,0 +1,12 @@
+//! The files of a run folder that another part of the project reads back, one serde struct
+//! each, written and read through the same type ([`crate::io::typed`]): a missing or renamed
+//! key or column is an input error naming the file and the key.
+//!
+//! - [`summary`]: `summary.json`, what a run did (written by `janssen simulate` and sweeps);
+//! - [`record`]: `run.json`, what made a sweep's run and what it cost.
+
+pub mod record;
+pub mod summary;
+
+pub use record::RunRecord;
+pub use summary::RunSummary;

@@ -1,0 +1,127 @@
+//! Typed files: a JSON or CSV file read into, and written from, one serde struct, so that a
+//! missing or renamed key or column is an input error naming the file and the key (never a
+//! NaN). The structs themselves live with the layer that owns the file (the run folder's in
+//! `dem::run_files`).
+
+use crate::error::{Error, Result};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use std::path::Path;
+
+/// Reads `path` as JSON into `T`; a missing key, a wrong type or a broken file is an input
+/// error at the path that names the key.
+pub fn read_json<T: DeserializeOwned>(path: &Path, hint: &str) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_json(&text, &path.display().to_string(), hint)
+}
+
+/// [`read_json`] of text named `origin`.
+pub fn parse_json<T: DeserializeOwned>(text: &str, origin: &str, hint: &str) -> Result<T> {
+    serde_json::from_str(text).map_err(|e| {
+        Error::input(
+            format!("{origin}:{}", e.line()),
+            format!("{e}").replace(&format!(" at line {} column {}", e.line(), e.column()), ""),
+            hint,
+        )
+    })
+}
+
+/// JSON text of `v` as every JSON output of the project is written: pretty, with the keys of
+/// every object in sorted order (serde_json's map order), whatever the struct's field order.
+pub fn json_text<T: Serialize>(v: &T) -> Result<String> {
+    let value = serde_json::to_value(v)
+        .map_err(|e| Error::runtime(format!("cannot serialise to JSON: {e}")))?;
+    serde_json::to_string_pretty(&value)
+        .map_err(|e| Error::runtime(format!("cannot serialise to JSON: {e}")))
+}
+
+/// Reads the rows of CSV text named `origin` into `T` by column name (lines starting with `#`
+/// are comments); a missing column or an unreadable cell is an input error naming the file,
+/// the line and the column.
+pub fn parse_csv<T: DeserializeOwned>(text: &str, origin: &str, hint: &str) -> Result<Vec<T>> {
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header = r
+        .headers()
+        .map_err(|e| Error::input(origin, format!("unreadable header: {e}"), hint))?
+        .clone();
+    let mut rows = vec![];
+    for rec in r.deserialize::<T>() {
+        rows.push(rec.map_err(|e| csv_error(&e, origin, &header, hint))?);
+    }
+    Ok(rows)
+}
+
+/// Reads the CSV file `path` into rows of `T` ([`parse_csv`]).
+pub fn read_csv<T: DeserializeOwned>(path: &Path, hint: &str) -> Result<Vec<T>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_csv(&text, &path.display().to_string(), hint)
+}
+
+fn csv_error(e: &csv::Error, origin: &str, header: &csv::StringRecord, hint: &str) -> Error {
+    let line = e.position().map(|p| p.line()).unwrap_or(0);
+    let at = format!("{origin}:{line}");
+    match e.kind() {
+        csv::ErrorKind::Deserialize { err, .. } => {
+            let column = err
+                .field()
+                .and_then(|k| header.get(k as usize))
+                .map(|c| format!(", column '{c}'"))
+                .unwrap_or_default();
+            let what = match err.kind() {
+                csv::DeserializeErrorKind::Message(m) if m.starts_with("missing field") => {
+                    format!(
+                        "{m} (the columns are: {})",
+                        header.iter().collect::<Vec<_>>().join(",")
+                    )
+                }
+                k => format!("{k}"),
+            };
+            Error::input(format!("{at}{column}"), what, hint)
+        }
+        _ => Error::input(at, e.to_string(), hint),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, serde::Deserialize, serde::Serialize, PartialEq)]
+    struct R {
+        a: f64,
+        b: u32,
+    }
+
+    #[test]
+    fn a_missing_column_names_the_file_and_the_column() {
+        let rows: Vec<R> = parse_csv("# c\na,b\n1.5,2\n", "t.csv", "h").unwrap();
+        assert_eq!(rows, vec![R { a: 1.5, b: 2 }]);
+        let e = parse_csv::<R>("a,c\n1.5,2\n", "t.csv", "h").unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("t.csv") && msg.contains("missing field `b`"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        let e = parse_csv::<R>("a,b\nx,2\n", "t.csv", "h").unwrap_err();
+        assert!(e.to_string().contains("t.csv:2, column 'a'"), "{e}");
+    }
+
+    #[test]
+    fn a_missing_key_names_the_file_and_the_key() {
+        let e = parse_json::<R>("{\"a\": 1.0}", "s.json", "h").unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("s.json") && msg.contains("missing field `b`"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        assert_eq!(
+            json_text(&R { a: 1.0, b: 2 }).unwrap(),
+            "{\n  \"a\": 1.0,\n  \"b\": 2\n}"
+        );
+    }
+}
