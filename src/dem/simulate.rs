@@ -818,7 +818,7 @@ fn deposit_protocol<D: WallGeometry>(
                         .into_iter()
                         .collect::<Vec<_>>(),
                 )?,
-                "deposit_wall_contacts.csv" => f.append(&rec.wall_rows(mu_wall, &D::WALL_NAMES))?,
+                "deposit_wall_contacts.csv" => f.append(&rec.wall_rows(mu_wall))?,
                 "fw_bins.csv" => f.append(&wall_stream::bins_rows(rec))?,
                 "wall_track.csv" => f.append(&wall_stream::track_rows(rec, track))?,
                 _ => f.append(&anatomy_row(rec).into_iter().collect::<Vec<_>>())?,

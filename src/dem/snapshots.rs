@@ -39,15 +39,20 @@ pub fn readings_row<D: Dim>(scene: &Scene, rec: &InsertionRecord<D>) -> Option<S
     if !rec.relax.converged {
         return None;
     }
-    let geometry = if D::N == 2 { "slot" } else { "cylinder" };
-    Some(format!(
-        "{},{geometry},{},{:.10},{:.10},{:.12}",
-        series_name(scene),
-        scene.container.size(),
-        rec.height,
-        rec.added_mass,
-        rec.apparent_mass
-    ))
+    use crate::continuum::Geometry;
+    let row = crate::dem::run_files::deposit::ReadingRow {
+        series: series_name(scene),
+        geometry: if D::N == 2 {
+            Geometry::Slot
+        } else {
+            Geometry::Cylinder
+        },
+        diameter: scene.container.size(),
+        height: rec.height,
+        added_mass: rec.added_mass,
+        apparent_mass: rec.apparent_mass,
+    };
+    crate::io::typed::csv_line(&row).ok()
 }
 
 /// The whole `readings.csv` from its rows.

@@ -15,7 +15,7 @@ pub const BOTTOM: usize = 2;
 pub const NAMES: [&str; 3] = ["left", "right", "bottom"];
 
 /// A wall of the container, by name (as outputs write it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Wall {
     /// 2D: the side wall x = 0.

@@ -60,6 +60,63 @@ pub fn read_csv<T: DeserializeOwned>(path: &Path, hint: &str) -> Result<Vec<T>> 
     parse_csv(&text, &path.display().to_string(), hint)
 }
 
+/// One CSV line of `row` (no header, no line end), written by the csv crate.
+pub fn csv_line<T: Serialize>(row: &T) -> Result<String> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(vec![]);
+    w.serialize(row)
+        .map_err(|e| Error::runtime(format!("cannot write a CSV row: {e}")))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::runtime(format!("cannot write a CSV row: {e}")))?;
+    let mut s = String::from_utf8(bytes).map_err(|e| Error::runtime(e.to_string()))?;
+    s.pop(); // the terminator
+    Ok(s)
+}
+
+/// The header line `row`'s struct writes (its column names), for checking a file's layout
+/// constant against the struct.
+pub fn csv_header<T: Serialize>(row: &T) -> Result<String> {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(vec![]);
+    w.serialize(row)
+        .map_err(|e| Error::runtime(format!("cannot write a CSV header: {e}")))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::runtime(format!("cannot write a CSV header: {e}")))?;
+    let s = String::from_utf8(bytes).map_err(|e| Error::runtime(e.to_string()))?;
+    Ok(s.lines().next().unwrap_or_default().to_string())
+}
+
+/// Number formats of CSV columns (`#[serde(serialize_with = "fmt::f6")]`): the fixed
+/// precision each file has always been written with.
+pub mod fmt {
+    use serde::Serializer;
+
+    macro_rules! format_fn {
+        ($name:ident, $f:literal, $doc:literal) => {
+            #[doc = $doc]
+            pub fn $name<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+                s.collect_str(&format_args!($f, v))
+            }
+        };
+    }
+    format_fn!(f6, "{:.6}", "6 decimals.");
+    format_fn!(f9, "{:.9}", "9 decimals.");
+    format_fn!(f10, "{:.10}", "10 decimals.");
+    format_fn!(f12, "{:.12}", "12 decimals.");
+    format_fn!(e6, "{:.6e}", "Scientific, 6 decimals.");
+    format_fn!(e9, "{:.9e}", "Scientific, 9 decimals.");
+    format_fn!(
+        shortest,
+        "{}",
+        "Rust's shortest round-trip form (`8`, not `8.0`)."
+    );
+}
+
 fn csv_error(e: &csv::Error, origin: &str, header: &csv::StringRecord, hint: &str) -> Error {
     let line = e.position().map(|p| p.line()).unwrap_or(0);
     let at = format!("{origin}:{line}");

@@ -25,6 +25,8 @@ fn n_c_counts_contacts_per_unit_height() {
     let row = |disk| WallRow {
         n: 1,
         disk,
+        wall: janssen::dem::walls::Wall::Left,
+        x: 0.5,
         y: 0.0,
         depth: 0.0,
         f_n: 1.0,

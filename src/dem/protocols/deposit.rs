@@ -120,20 +120,20 @@ pub struct InsertionRecord<D: Dim> {
 impl<D: Dim> InsertionRecord<D> {
     /// The CSV row (fixed formatting: same state, same bytes).
     pub fn csv_row(&self) -> String {
-        format!(
-            "{},{:.6},{:.6},{:.9},{:.9},{:.6e},{}",
-            self.n,
-            self.height,
-            self.added_mass,
-            self.apparent_mass,
-            self.wall_friction,
-            self.kinetic_energy,
-            self.steps
-        )
+        let row = crate::dem::run_files::deposit::DepositRow {
+            n: self.n,
+            height: self.height,
+            added_mass: self.added_mass,
+            apparent_mass: self.apparent_mass,
+            wall_friction: self.wall_friction,
+            kinetic_energy: self.kinetic_energy,
+            steps: self.steps,
+        };
+        crate::io::typed::csv_line(&row).unwrap_or_default()
     }
 
     /// Wall-contact CSV rows (2D layout); `mu_wall` scales the mobilisation column.
-    pub fn wall_rows(&self, mu_wall: f64, names: &[&str; 3]) -> Vec<String> {
+    pub fn wall_rows(&self, mu_wall: f64) -> Vec<String> {
         self.wall_contacts
             .iter()
             .map(|c| {
@@ -142,10 +142,18 @@ impl<D: Dim> InsertionRecord<D> {
                 } else {
                     0.0
                 };
-                format!(
-                    "{},{},{},{:.6},{:.6},{:.6},{:.9e},{:.9e},{:.6}",
-                    self.n, c.disk, names[c.wall], c.pos[0], c.pos[1], c.depth, c.f_n, c.f_t, mob
-                )
+                let row = crate::dem::run_files::deposit::WallContactRow {
+                    n: self.n,
+                    disk: c.disk,
+                    wall: crate::dem::walls::Wall::of_slot(c.wall),
+                    x: c.pos[0],
+                    y: c.pos[1],
+                    depth: c.depth,
+                    f_n: c.f_n,
+                    f_t: c.f_t,
+                    mobilisation: mob,
+                };
+                crate::io::typed::csv_line(&row).unwrap_or_default()
             })
             .collect()
     }

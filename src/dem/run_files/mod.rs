@@ -3,8 +3,11 @@
 //! key or column is an input error naming the file and the key.
 //!
 //! - [`summary`]: `summary.json`, what a run did (written by `janssen simulate` and sweeps);
-//! - [`record`]: `run.json`, what made a sweep's run and what it cost.
+//! - [`record`]: `run.json`, what made a sweep's run and what it cost;
+//! - [`deposit`]: `deposit.csv`, `deposit_wall_contacts.csv`, `readings.csv`, one row per
+//!   insertion (per wall contact, per settled record).
 
+pub mod deposit;
 pub mod record;
 pub mod summary;
 
