@@ -13,7 +13,8 @@
 use crate::dem::dim::Dim;
 use crate::dem::protocols::deposit::InsertionRecord;
 use crate::error::{Error, Result};
-use std::fmt::Write;
+use crate::io::typed;
+use crate::stats::Moments;
 use std::path::Path;
 
 /// Column line of `fw_bins.csv`.
@@ -57,18 +58,18 @@ pub fn bins_rows<D: Dim>(rec: &InsertionRecord<D>) -> Vec<String> {
         .enumerate()
         .filter(|(_, b)| b.0 > 0)
         .map(|(k, b)| {
-            format!(
-                "{},{:.6},{},{},{},{},{:.9e},{:.9e},{:.9e}",
-                rec.n,
-                rec.height,
-                rec.relax.converged as u8,
-                k,
-                k + 1,
-                b.0,
-                b.1,
-                b.2,
-                b.3
-            )
+            let row = FwBinsRow {
+                n: rec.n,
+                height: rec.height,
+                settled: rec.relax.converged as u8,
+                depth_lo: k,
+                depth_hi: k + 1,
+                contacts: b.0 as u64,
+                sum_ft_up: b.1,
+                sum_ft_up_sq: b.2,
+                sum_fn: b.3,
+            };
+            typed::csv_line(&row).unwrap_or_default()
         })
         .collect()
 }
@@ -82,40 +83,22 @@ pub fn track_rows<D: Dim>(rec: &InsertionRecord<D>, every: usize) -> Vec<String>
         .iter()
         .filter(|c| c.disk % every == 0)
         .map(|c| {
-            format!(
-                "{},{:.6},{},{},{:.6},{:.6},{:.6e},{:.6e}",
-                rec.n,
-                rec.height,
-                rec.relax.converged as u8,
-                c.disk,
-                c.pos[D::UP],
-                c.depth,
-                c.f_n,
-                c.f_t
-            )
+            let row = TrackRow {
+                n: rec.n,
+                height: rec.height,
+                settled: rec.relax.converged as u8,
+                id: c.disk,
+                z: c.pos[D::UP],
+                depth: c.depth,
+                f_n: c.f_n,
+                ft_up: c.f_t,
+            };
+            typed::csv_line(&row).unwrap_or_default()
         })
         .collect()
 }
 
-/// One depth bin of `fw_stream.csv`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FwBin {
-    /// Depth range \[σ\].
-    pub depth_lo: f64,
-    /// Upper end of the range \[σ\].
-    pub depth_hi: f64,
-    /// Wall contacts summed over the records.
-    pub contacts: u64,
-    /// Records that had a contact in the bin.
-    pub records: u64,
-    /// ⟨f_t,up⟩ per contact \[Mg\].
-    pub fw_mean: f64,
-    /// Standard deviation of f_t,up over the contacts \[Mg\] (contacts of one run are
-    /// correlated from record to record: seed-to-seed scatter is the honest error).
-    pub fw_sd: f64,
-    /// ⟨f_n⟩ per contact \[Mg\].
-    pub fn_mean: f64,
-}
+pub use crate::dem::run_files::wall_stream::{FwBin, FwBinsRow, TrackRow};
 
 /// A fill-height window `[lo, hi)` \[σ\] of the records summed by [`fw_stream`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,71 +120,54 @@ impl Window {
 /// Sums `fw_bins.csv` text over the settled records whose fill height is in `window`.
 /// `origin` names the file in errors.
 pub fn fw_stream(text: &str, origin: &str, window: Window) -> Result<Vec<FwBin>> {
-    let mut acc: Vec<(u64, u64, f64, f64, f64)> = vec![];
-    let mut seen_columns = false;
-    for (k, line) in text.lines().enumerate() {
-        if line.starts_with('#') || line.trim().is_empty() {
-            continue;
-        }
-        if !seen_columns {
-            if line != BINS_COLUMNS {
-                return Err(Error::input(
-                    format!("{origin}:{}", k + 1),
-                    format!("expected the columns {BINS_COLUMNS}, found {line}"),
-                    "give the fw_bins.csv of a run made with [output] wall_stream = true",
-                ));
-            }
-            seen_columns = true;
-            continue;
-        }
-        let bad = |what: &str| {
-            Error::input(
+    // the columns say which file this is
+    if let Some((k, line)) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| !l.starts_with('#') && !l.trim().is_empty())
+    {
+        if line != BINS_COLUMNS {
+            return Err(Error::input(
                 format!("{origin}:{}", k + 1),
-                format!("{what} in row {line}"),
-                "the file is damaged: rerun the run or restore it from git",
-            )
-        };
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 9 {
-            return Err(bad("9 fields expected"));
+                format!("expected the columns {BINS_COLUMNS}, found {line}"),
+                "give the fw_bins.csv of a run made with [output] wall_stream = true",
+            ));
         }
-        let num = |i: usize| f[i].parse::<f64>().map_err(|_| bad("a number expected"));
-        let (h, settled, lo) = (num(1)?, f[2] == "1", num(3)?);
-        if !settled || h < window.lo || h >= window.hi {
+    }
+    let rows: Vec<FwBinsRow> = typed::parse_csv(
+        text,
+        origin,
+        "the file is damaged: rerun the run or restore it from git",
+    )?;
+    // per depth bin: the contacts' one-pass sums, the records, Σ f_n
+    let mut acc: Vec<(Moments, u64, f64)> = vec![];
+    for r in rows {
+        if r.settled != 1 || r.height < window.lo || r.height >= window.hi {
             continue;
         }
-        let b = lo as usize;
+        let b = r.depth_lo;
         if acc.len() <= b {
-            acc.resize(b + 1, (0, 0, 0.0, 0.0, 0.0));
+            acc.resize(b + 1, Default::default());
         }
         let a = &mut acc[b];
-        a.0 += num(5)? as u64;
+        a.0.n += r.contacts;
+        a.0.sum += r.sum_ft_up;
+        a.0.sum_sq += r.sum_ft_up_sq;
         a.1 += 1;
-        a.2 += num(6)?;
-        a.3 += num(7)?;
-        a.4 += num(8)?;
+        a.2 += r.sum_fn;
     }
     Ok(acc
         .iter()
         .enumerate()
-        .filter(|(_, a)| a.0 > 0)
-        .map(|(b, a)| {
-            let n = a.0 as f64;
-            let mean = a.2 / n;
-            let var = if a.0 > 1 {
-                ((a.3 - n * mean * mean) / (n - 1.0)).max(0.0)
-            } else {
-                f64::NAN
-            };
-            FwBin {
-                depth_lo: b as f64,
-                depth_hi: b as f64 + 1.0,
-                contacts: a.0,
-                records: a.1,
-                fw_mean: mean,
-                fw_sd: var.sqrt(),
-                fn_mean: a.4 / n,
-            }
+        .filter(|(_, a)| a.0.n > 0)
+        .map(|(b, a)| FwBin {
+            depth_lo: b as f64,
+            depth_hi: b as f64 + 1.0,
+            contacts: a.0.n,
+            records: a.1,
+            fw_mean: a.0.mean(),
+            fw_sd: a.0.sd().unwrap_or(f64::NAN),
+            fn_mean: a.2 / a.0.n as f64,
         })
         .collect())
 }
@@ -213,11 +179,8 @@ pub fn fw_stream_csv(bins: &[FwBin], what: &str, window: Window) -> String {
         window.lo, window.hi
     );
     for b in bins {
-        let _ = writeln!(
-            t,
-            "{},{},{},{},{:.6e},{:.6e},{:.6e}",
-            b.depth_lo, b.depth_hi, b.contacts, b.records, b.fw_mean, b.fw_sd, b.fn_mean
-        );
+        t.push_str(&typed::csv_line(b).unwrap_or_default());
+        t.push('\n');
     }
     t
 }
@@ -260,6 +223,43 @@ mod tests {
         let w = fw_stream(&t, "t", Window { lo: 6.0, hi: 8.0 }).unwrap();
         assert_eq!(w[0].contacts, 1);
         assert!((w[0].fw_mean + 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_structs_write_the_files_columns() {
+        let h = |line: &str| line.to_string();
+        let bins = FwBinsRow {
+            n: 1,
+            height: 1.0,
+            settled: 1,
+            depth_lo: 0,
+            depth_hi: 1,
+            contacts: 1,
+            sum_ft_up: 0.0,
+            sum_ft_up_sq: 0.0,
+            sum_fn: 0.0,
+        };
+        assert_eq!(typed::csv_header(&bins).unwrap(), h(BINS_COLUMNS));
+        let track = TrackRow {
+            n: 1,
+            height: 1.0,
+            settled: 1,
+            id: 0,
+            z: 0.5,
+            depth: 0.5,
+            f_n: 1.0,
+            ft_up: 0.0,
+        };
+        assert_eq!(typed::csv_header(&track).unwrap(), h(TRACK_COLUMNS));
+        let bin = fw_stream(&text(&["1,5.0,1,0,1,2,4.0,10.0,6.0"]), "t", Window::ALL).unwrap();
+        let csv = fw_stream_csv(&bin, "t", Window::ALL);
+        let rows: Vec<FwBin> = typed::parse_csv(&csv, "fw_stream.csv", "").unwrap();
+        // fw_stream.csv reads back through FwBin (to its 7 significant digits)
+        assert_eq!(
+            (rows[0].contacts, rows[0].records),
+            (bin[0].contacts, bin[0].records)
+        );
+        assert!((rows[0].fw_sd - bin[0].fw_sd).abs() < 1e-6 * bin[0].fw_sd);
     }
 
     #[test]

@@ -5,11 +5,13 @@
 //! - [`summary`]: `summary.json`, what a run did (written by `janssen simulate` and sweeps);
 //! - [`record`]: `run.json`, what made a sweep's run and what it cost;
 //! - [`deposit`]: `deposit.csv`, `deposit_wall_contacts.csv`, `readings.csv`, one row per
-//!   insertion (per wall contact, per settled record).
+//!   insertion (per wall contact, per settled record);
+//! - [`wall_stream`]: `fw_bins.csv`, `wall_track.csv`, `fw_stream.csv`.
 
 pub mod deposit;
 pub mod record;
 pub mod summary;
+pub mod wall_stream;
 
 pub use record::RunRecord;
 pub use summary::RunSummary;
