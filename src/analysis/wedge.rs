@@ -36,7 +36,7 @@ pub struct WedgeDisk {
 }
 
 /// A risen wall grain (disk or sphere) and its wedge.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rise {
     /// The wall grain b that moved up.
     pub disk: usize,

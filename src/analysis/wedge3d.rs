@@ -23,6 +23,7 @@ use crate::dem::scene::Scene;
 use crate::error::Result;
 use crate::io::write_atomic;
 use crate::stats::mean;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// A packing whose largest displacement (rotation removed) exceeds this has rearranged
@@ -350,8 +351,55 @@ pub fn figure_packing(runs: &[PackingRun]) -> Option<&PackingRun> {
     pool.into_iter().max_by(|a, b| rise(a).total_cmp(&rise(b)))
 }
 
-/// Statistics over a set of packings (as JSON).
-fn stats(runs: &[&PackingRun]) -> serde_json::Value {
+/// Statistics over a set of packings (`all` and `elastic` in the study's `summary.json`).
+/// Over no packings (every one rearranged) the counts, fractions and means are 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PackingStats {
+    /// Packings.
+    pub packings: usize,
+    /// Packings whose largest rise has a wedge.
+    pub largest_rise_has_wedge: usize,
+    /// Packings with a risen wall sphere.
+    pub with_risen_wall_sphere: usize,
+    /// Their share.
+    pub fraction_with_risen_wall_sphere: f64,
+    /// Packings with a wedge found.
+    pub with_wedge: usize,
+    /// Their share.
+    pub fraction_with_wedge: f64,
+    /// Mean number of wall spheres.
+    pub mean_wall_spheres: f64,
+    /// Mean number of risen wall spheres per addition.
+    pub mean_risen_per_addition: f64,
+    /// Fewest risen per addition (None over no packings).
+    pub min_risen_per_addition: Option<f64>,
+    /// Most risen per addition.
+    pub max_risen_per_addition: f64,
+    /// Share of the risen spheres with a wedge.
+    pub risen_with_wedge_fraction: f64,
+    /// Share of the sunk spheres (the control) with a wedge.
+    pub control_sunk_with_wedge_fraction: f64,
+    /// Mean number of sunk wall spheres per addition.
+    pub mean_sunk_per_addition: f64,
+    /// Largest rise per packing ×1e5 \[σ\].
+    pub largest_rise_per_packing_e5: Vec<f64>,
+    /// Its depth below the pile top \[σ\].
+    pub its_depth_sigma: Vec<f64>,
+    /// Median of the largest rises ×1e5 \[σ\].
+    pub median_largest_rise_e5: Option<f64>,
+    /// Median of their depths \[σ\].
+    pub median_depth_of_largest_sigma: Option<f64>,
+    /// The largest rise ×1e5 \[σ\].
+    pub largest_rise_e5: Option<f64>,
+    /// Its packing's seed.
+    pub largest_rise_seed: Option<u64>,
+    /// Its depth \[σ\].
+    pub largest_rise_depth_sigma: Option<f64>,
+}
+
+/// [`PackingStats`] of `runs`.
+fn stats(runs: &[&PackingRun]) -> PackingStats {
+    let mean = |v: &[f64]| if v.is_empty() { 0.0 } else { mean(v) };
     let n = runs.len().max(1) as f64;
     let with_rise = runs.iter().filter(|r| !r.finding.risen.is_empty()).count();
     let with_wedge = runs.iter().filter(|r| r.finding.wedge_found()).count();
@@ -391,28 +439,36 @@ fn stats(runs: &[&PackingRun]) -> serde_json::Value {
                 .unwrap_or(false)
         })
         .count();
-    serde_json::json!({
-        "packings": runs.len(),
-        "largest_rise_has_wedge": largest_wedged,
-        "with_risen_wall_sphere": with_rise,
-        "fraction_with_risen_wall_sphere": with_rise as f64 / n,
-        "with_wedge": with_wedge,
-        "fraction_with_wedge": with_wedge as f64 / n,
-        "mean_wall_spheres": mean(&wall),
-        "mean_risen_per_addition": mean(&risen),
-        "min_risen_per_addition": risen.iter().cloned().fold(f64::INFINITY, f64::min),
-        "max_risen_per_addition": risen.iter().cloned().fold(0.0, f64::max),
-        "risen_with_wedge_fraction": if all_risen > 0 { all_wedged as f64 / all_risen as f64 } else { 0.0 },
-        "control_sunk_with_wedge_fraction": if all_sunk > 0 { sunk_wedged as f64 / all_sunk as f64 } else { 0.0 },
-        "mean_sunk_per_addition": all_sunk as f64 / n,
-        "largest_rise_per_packing_e5": rises_e5,
-        "its_depth_sigma": depths,
-        "median_largest_rise_e5": median(&rises_e5),
-        "median_depth_of_largest_sigma": median(&depths),
-        "largest_rise_e5": best.map(|b| 1e5 * b.1.dy),
-        "largest_rise_seed": best.map(|b| b.0),
-        "largest_rise_depth_sigma": best.map(|b| b.1.depth),
-    })
+    PackingStats {
+        packings: runs.len(),
+        largest_rise_has_wedge: largest_wedged,
+        with_risen_wall_sphere: with_rise,
+        fraction_with_risen_wall_sphere: with_rise as f64 / n,
+        with_wedge,
+        fraction_with_wedge: with_wedge as f64 / n,
+        mean_wall_spheres: mean(&wall),
+        mean_risen_per_addition: mean(&risen),
+        min_risen_per_addition: risen.iter().cloned().reduce(f64::min),
+        max_risen_per_addition: risen.iter().cloned().fold(0.0, f64::max),
+        risen_with_wedge_fraction: if all_risen > 0 {
+            all_wedged as f64 / all_risen as f64
+        } else {
+            0.0
+        },
+        control_sunk_with_wedge_fraction: if all_sunk > 0 {
+            sunk_wedged as f64 / all_sunk as f64
+        } else {
+            0.0
+        },
+        mean_sunk_per_addition: all_sunk as f64 / n,
+        median_largest_rise_e5: median(&rises_e5),
+        median_depth_of_largest_sigma: median(&depths),
+        largest_rise_per_packing_e5: rises_e5,
+        its_depth_sigma: depths,
+        largest_rise_e5: best.map(|b| 1e5 * b.1.dy),
+        largest_rise_seed: best.map(|b| b.0),
+        largest_rise_depth_sigma: best.map(|b| b.1.depth),
+    }
 }
 
 fn median(v: &[f64]) -> Option<f64> {
@@ -429,9 +485,86 @@ fn median(v: &[f64]) -> Option<f64> {
     })
 }
 
+/// One packing in the study's `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PackingSummary {
+    /// Seed.
+    pub seed: u64,
+    /// Whether the packing rearranged (a displacement above `rearranged_above_sigma`).
+    pub rearranged: bool,
+    /// Rigid rotation of the packing \[rad\].
+    pub rotation_rad: f64,
+    /// Largest displacement \[σ\].
+    pub max_displacement_sigma: f64,
+    /// Measured displacement error \[σ\].
+    pub noise_sigma: f64,
+    /// The relaxations.
+    pub relaxations: Vec<RelaxReport>,
+    /// Risen wall spheres.
+    pub n_risen: usize,
+    /// The five largest rises.
+    pub largest_five_risen: Vec<crate::analysis::wedge::Rise>,
+}
+
+/// The 3D wedge study's `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wedge3dSummary {
+    /// `wedge3d`.
+    pub study: String,
+    /// What was simulated.
+    pub simulated: String,
+    /// Scene name.
+    pub scene: String,
+    /// Cylinder diameter \[σ\].
+    pub diameter_sigma: f64,
+    /// Generated grains.
+    pub grains: Option<usize>,
+    /// Their polydispersity.
+    pub polydispersity: Option<f64>,
+    /// Where the grain was added (x, y) \[σ\].
+    pub added_at_xy: [f64; 2],
+    /// Seeds (packings).
+    pub seeds: Vec<u64>,
+    /// Smallest rise that counts \[σ\].
+    pub rise_threshold_sigma: f64,
+    /// Largest measured displacement error \[σ\].
+    pub max_noise_sigma: f64,
+    /// rise_threshold / max_noise (None without noise).
+    pub threshold_over_noise: Option<f64>,
+    /// Largest net force left \[Mg\].
+    #[serde(rename = "max_residual_Mg")]
+    pub max_residual: f64,
+    /// A packing with a larger displacement rearranged \[σ\].
+    pub rearranged_above_sigma: f64,
+    /// Packings that rearranged.
+    pub rearranged_packings: usize,
+    /// Statistics over every packing.
+    pub all: PackingStats,
+    /// Statistics over the packings that did not rearrange.
+    pub elastic: PackingStats,
+    /// Wall time per packing \[s\] (a timing).
+    pub seconds_per_packing_mean: f64,
+    /// Steps per packing.
+    pub steps_per_packing_mean: f64,
+    /// The packing table the figure draws (None without packings).
+    pub figure_csv: Option<String>,
+    /// Per packing.
+    pub per_packing: Vec<PackingSummary>,
+}
+
+/// What to do about a damaged study summary.
+pub const SUMMARY_HINT: &str = "regenerate it with janssen study models/scenes/wedge3d.toml";
+
+impl Wedge3dSummary {
+    /// Reads `dir/summary.json`.
+    pub fn read(dir: &Path) -> Result<Wedge3dSummary> {
+        crate::io::typed::read_json(&dir.join("summary.json"), SUMMARY_HINT)
+    }
+}
+
 /// Writes one packing table per seed, `packings.csv` and `summary.json` into `out`; returns
 /// the summary.
-pub fn write_study(scene: &Scene, runs: &[PackingRun], out: &Path) -> Result<serde_json::Value> {
+pub fn write_study(scene: &Scene, runs: &[PackingRun], out: &Path) -> Result<Wedge3dSummary> {
     let d = scene.container.diameter;
     let mut table = format!(
         "# simulated: 3D DEM wedge test (frictionless spheres in a cylinder of diameter {d} sigma, FIRE), one row per packing (seed); max_rise_e5 = largest rise of a wall sphere x 1e5 [sigma], depth_of_max [sigma] below the pile top, residual = largest net force left [Mg], noise_sigma = measured displacement error, seconds = wall time (a timing)\n{PACKINGS_HEADER}\n"
@@ -456,42 +589,68 @@ pub fn write_study(scene: &Scene, runs: &[PackingRun], out: &Path) -> Result<ser
     let max_noise = runs.iter().map(|r| r.finding.noise).fold(0.0, f64::max);
     let threshold = runs.first().map(|r| r.finding.threshold).unwrap_or(0.0);
     let add = AddOne::from_scene(scene);
-    let summary = serde_json::json!({
-        "study": "wedge3d",
-        "simulated": "3D DEM, spheres in a cylinder, frictionless, FIRE",
-        "scene": scene.name,
-        "diameter_sigma": d,
-        "grains": scene.generator.as_ref().map(|g| g.n),
-        "polydispersity": scene.generator.as_ref().map(|g| g.polydispersity),
-        "added_at_xy": [add.x, add.y],
-        "seeds": runs.iter().map(|r| r.seed).collect::<Vec<_>>(),
-        "rise_threshold_sigma": threshold,
-        "max_noise_sigma": max_noise,
-        "threshold_over_noise": if max_noise > 0.0 { threshold / max_noise } else { f64::INFINITY },
-        "max_residual_Mg": runs.iter().map(|r| r.finding.residual()).fold(0.0, f64::max),
-        "rearranged_above_sigma": REARRANGED,
-        "rearranged_packings": runs.len() - elastic.len(),
-        "all": stats(&all),
-        "elastic": stats(&elastic),
-        "seconds_per_packing_mean": mean(&seconds),
-        "steps_per_packing_mean": mean(&steps),
-        "figure_csv": fig.map(|r| packing_file(r.seed)),
-        "per_packing": runs.iter().map(|r| serde_json::json!({
-            "seed": r.seed,
-            "rearranged": r.finding.rearranged(),
-            "rotation_rad": r.finding.rotation,
-            "max_displacement_sigma": r.finding.max_displacement,
-            "noise_sigma": r.finding.noise,
-            "relaxations": r.finding.reports,
-            "n_risen": r.finding.risen.len(),
-            "largest_five_risen": &r.finding.risen[..r.finding.risen.len().min(5)],
-        })).collect::<Vec<_>>(),
-    });
+    let summary = Wedge3dSummary {
+        study: "wedge3d".into(),
+        simulated: "3D DEM, spheres in a cylinder, frictionless, FIRE".into(),
+        scene: scene.name.clone(),
+        diameter_sigma: d,
+        grains: scene.generator.as_ref().map(|g| g.n),
+        polydispersity: scene.generator.as_ref().map(|g| g.polydispersity),
+        added_at_xy: [add.x, add.y],
+        seeds: runs.iter().map(|r| r.seed).collect(),
+        rise_threshold_sigma: threshold,
+        max_noise_sigma: max_noise,
+        // written null without noise, as the infinite ratio always was
+        threshold_over_noise: (max_noise > 0.0).then(|| threshold / max_noise),
+        max_residual: runs
+            .iter()
+            .map(|r| r.finding.residual())
+            .fold(0.0, f64::max),
+        rearranged_above_sigma: REARRANGED,
+        rearranged_packings: runs.len() - elastic.len(),
+        all: stats(&all),
+        elastic: stats(&elastic),
+        seconds_per_packing_mean: mean(&seconds),
+        steps_per_packing_mean: mean(&steps),
+        figure_csv: fig.map(|r| packing_file(r.seed)),
+        per_packing: runs
+            .iter()
+            .map(|r| PackingSummary {
+                seed: r.seed,
+                rearranged: r.finding.rearranged(),
+                rotation_rad: r.finding.rotation,
+                max_displacement_sigma: r.finding.max_displacement,
+                noise_sigma: r.finding.noise,
+                relaxations: r.finding.reports.to_vec(),
+                n_risen: r.finding.risen.len(),
+                largest_five_risen: r.finding.risen[..r.finding.risen.len().min(5)].to_vec(),
+            })
+            .collect(),
+    };
     write_atomic(
         out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)
-            .unwrap_or_default()
-            .as_bytes(),
+        crate::io::typed::json_text(&summary)?.as_bytes(),
     )?;
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_study_summaries_read_through_the_struct() {
+        for dir in ["data/dem3d/wedge", "data/dem3d/wedge/add-d0.5"] {
+            let d = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+            let s = Wedge3dSummary::read(&d).unwrap();
+            assert!(s.figure_csv.is_some() && !s.per_packing.is_empty());
+            let text = crate::io::typed::json_text(&s).unwrap();
+            let keys = |t: &str| {
+                let v: serde_json::Value = serde_json::from_str(t).unwrap();
+                v.as_object().unwrap().keys().cloned().collect::<Vec<_>>()
+            };
+            let file = std::fs::read_to_string(d.join("summary.json")).unwrap();
+            assert_eq!(keys(&text), keys(&file), "{dir}");
+        }
+    }
 }

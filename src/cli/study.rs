@@ -136,17 +136,16 @@ fn run_wedge3d(scene: &Scene, args: &Args, quiet: bool) -> Result<()> {
     }
     let sum = wedge3d::write_study(scene, &runs, &args.out)?;
     janssen::figures::wedge3d::wedge3d_figures(&args.out, &args.out)?;
-    let g = |k: &str, q: &str| sum[k][q].as_f64().unwrap_or(f64::NAN);
     println!(
         "wedge3d: {} packings ({} rearranged): a wall sphere rose in {:.0} % ({:.0} % of the elastic ones), {:.1} risen per addition, largest rise {:.3} ×1e-5 σ; wedge found in {:.0} %; {:.1} s per packing; wrote {}",
         runs.len(),
-        sum["rearranged_packings"],
-        100.0 * g("all", "fraction_with_risen_wall_sphere"),
-        100.0 * g("elastic", "fraction_with_risen_wall_sphere"),
-        g("all", "mean_risen_per_addition"),
-        g("all", "largest_rise_e5"),
-        100.0 * g("all", "fraction_with_wedge"),
-        sum["seconds_per_packing_mean"].as_f64().unwrap_or(0.0),
+        sum.rearranged_packings,
+        100.0 * sum.all.fraction_with_risen_wall_sphere,
+        100.0 * sum.elastic.fraction_with_risen_wall_sphere,
+        sum.all.mean_risen_per_addition,
+        sum.all.largest_rise_e5.unwrap_or(f64::NAN),
+        100.0 * sum.all.fraction_with_wedge,
+        sum.seconds_per_packing_mean,
         args.out.display()
     );
     Ok(())

@@ -353,20 +353,13 @@ pub fn wedge3d_figure(csv: &Path, svg: &Path, window: f64) -> Result<()> {
 /// The 3D wedge figure of a study folder (`packings.csv`, `summary.json` naming the packing
 /// to draw in `figure_csv`) as `OUT/dem3d-fig4b-wedge.svg`.
 pub fn wedge3d_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
+    use crate::analysis::wedge3d::{Wedge3dSummary, SUMMARY_HINT};
     let sp = data_dir.join("summary.json");
-    let text = std::fs::read_to_string(&sp).map_err(|e| Error::io(&sp, e))?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+    let file = Wedge3dSummary::read(data_dir)?.figure_csv.ok_or_else(|| {
         Error::input(
             sp.display().to_string(),
-            e.to_string(),
-            "regenerate it with janssen study models/scenes/wedge3d.toml",
-        )
-    })?;
-    let file = v["figure_csv"].as_str().ok_or_else(|| {
-        Error::input(
-            sp.display().to_string(),
-            "no figure_csv",
-            "regenerate it with janssen study models/scenes/wedge3d.toml",
+            "figure_csv is null: the study has no packing to draw",
+            SUMMARY_HINT,
         )
     })?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
