@@ -191,6 +191,55 @@ pub fn deposit_study(
     })
 }
 
+/// One width of `nc_fit.json`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct NcFitPoint {
+    /// Slot width W \[σ\].
+    pub width: f64,
+    /// Seeds.
+    pub seeds: usize,
+    /// Wall contacts per unit height, mean over seeds \[1/σ\].
+    pub n_c: f64,
+    /// Their s.d. over seeds (0 for one seed, as the seed tables write it; null when
+    /// undefined).
+    pub n_c_std: Option<f64>,
+    /// Packing fraction φ (null when undefined).
+    pub phi: Option<f64>,
+}
+
+/// `nc_fit.json` of the closing-the-loop study: n_c(W) and its fit σ n_c = 2a/(1 + b σ/W).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct NcFitFile {
+    /// What was simulated.
+    pub simulated: String,
+    /// The fitted law.
+    pub law: String,
+    /// Widths that entered the fit \[σ\].
+    pub fitted_widths: Vec<f64>,
+    /// How n_c was measured.
+    pub note: String,
+    /// a.
+    pub a: f64,
+    /// Its standard error (null when undefined).
+    pub a_se: Option<f64>,
+    /// b.
+    pub b: f64,
+    /// Its standard error (null when undefined).
+    pub b_se: Option<f64>,
+    /// Every width.
+    pub points: Vec<NcFitPoint>,
+}
+
+impl NcFitFile {
+    /// Reads `nc_fit.json` at `path`.
+    pub fn read(path: &Path) -> Result<NcFitFile> {
+        crate::io::typed::read_json(
+            path,
+            "regenerate it with janssen study data/dem2d/sweep-width --out DIR",
+        )
+    }
+}
+
 /// Closing the loop on a width sweep (`fits.csv`, `nc_fit.json`, per width `readings-W=…csv`,
 /// `fit-W=…json`, `fit-curve-W=…csv`).
 #[derive(Debug, Clone)]
@@ -237,19 +286,30 @@ pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
         per_w.push((w, runs.len(), phi, nc, nc_sd, file));
     }
     let (a, b, sa, sb) = closing::fit_nc(&nc_pts);
-    let nc_json = serde_json::json!({
-        "simulated": "2D DEM width sweep",
-        "law": "sigma n_c = 2a/(1 + b sigma/W)",
-        "fitted_widths": nc_pts.iter().map(|p| p.0).collect::<Vec<_>>(),
-        "note": "n_c = side-wall contacts of the final pile / its height; only columns >= 25 sigma tall are fitted (shorter ones have a larger share of sparse top layers)",
-        "a": a, "a_se": sa, "b": b, "b_se": sb,
-        "points": per_w.iter().map(|p| serde_json::json!({"width": p.0, "seeds": p.1, "n_c": p.3, "n_c_std": p.4, "phi": p.2})).collect::<Vec<_>>(),
-    });
+    let nc_file = NcFitFile {
+        simulated: "2D DEM width sweep".into(),
+        law: "sigma n_c = 2a/(1 + b sigma/W)".into(),
+        fitted_widths: nc_pts.iter().map(|p| p.0).collect(),
+        note: "n_c = side-wall contacts of the final pile / its height; only columns >= 25 sigma tall are fitted (shorter ones have a larger share of sparse top layers)".into(),
+        // a NaN is written null, as serde_json always wrote it
+        a,
+        a_se: Some(sa),
+        b,
+        b_se: Some(sb),
+        points: per_w
+            .iter()
+            .map(|p| NcFitPoint {
+                width: p.0,
+                seeds: p.1,
+                n_c: p.3,
+                n_c_std: Some(p.4),
+                phi: Some(p.2),
+            })
+            .collect(),
+    };
     write_atomic(
         out.join("nc_fit.json"),
-        serde_json::to_string_pretty(&nc_json)
-            .unwrap_or_default()
-            .as_bytes(),
+        crate::io::typed::json_text(&nc_file)?.as_bytes(),
     )?;
     let mut rows_out = vec![];
     let mut notes = vec![];
@@ -319,4 +379,26 @@ pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
         rows: rows_out,
         notes,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_nc_fit_reads_and_a_missing_key_is_named() {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dem2d/fit/nc_fit.json");
+        let f = NcFitFile::read(&p).unwrap();
+        assert!(f.a > 0.0 && !f.points.is_empty());
+        let text = crate::io::typed::json_text(&f).unwrap();
+        let back: NcFitFile = crate::io::typed::parse_json(&text, "nc_fit.json", "").unwrap();
+        assert_eq!(back.points.len(), f.points.len());
+        let e = crate::io::typed::parse_json::<NcFitFile>(
+            &text.replace("\"b\":", "\"beta\":"),
+            "nc_fit.json",
+            "",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("missing field `b`"), "{e}");
+    }
 }

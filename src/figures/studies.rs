@@ -591,28 +591,13 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         // SM: n_c(W) with its fit.
         let ncf = data_dir.join("fit/nc_fit.json");
         if ncf.exists() {
-            let v: serde_json::Value = serde_json::from_str(
-                &std::fs::read_to_string(&ncf).map_err(|e| Error::io(&ncf, e))?,
-            )
-            .map_err(|e| Error::runtime(e.to_string()))?;
-            let pts: Vec<(f64, f64, f64)> = v["points"]
-                .as_array()
-                .map(|a| {
-                    a.iter()
-                        .map(|p| {
-                            (
-                                p["width"].as_f64().unwrap_or(f64::NAN),
-                                p["n_c"].as_f64().unwrap_or(f64::NAN),
-                                p["n_c_std"].as_f64().unwrap_or(0.0),
-                            )
-                        })
-                        .collect()
-                })
-                .unwrap_or_default();
-            let (a, b) = (
-                v["a"].as_f64().unwrap_or(f64::NAN),
-                v["b"].as_f64().unwrap_or(f64::NAN),
-            );
+            let v = crate::analysis::study2d::NcFitFile::read(&ncf)?;
+            let pts: Vec<(f64, f64, f64)> = v
+                .points
+                .iter()
+                .map(|p| (p.width, p.n_c, p.n_c_std.unwrap_or(0.0)))
+                .collect();
+            let (a, b) = (v.a, v.b);
             let mut p = XyPlot::new(
                 "wall contacts per unit height vs slot width (simulated 2D DEM)",
                 "slot width W [σ]",
