@@ -16,6 +16,7 @@
 
 use crate::dem::metrics::mean_std;
 use crate::error::{Error, Result};
+use crate::io::typed::fmt;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -179,7 +180,56 @@ const FW_COLUMNS: &str = "diameter_sigma,fill_height_sigma,depth_lo,depth_hi,see
 
 /// Rows of one ensemble (runs of one column and friction) at fill height `h`, each starting
 /// with `lead` (the leading columns).
-fn profile_rows(t: &mut String, lead: &str, runs: &[&PathBuf], h: f64, mu: f64) -> Result<()> {
+/// One row of `fw_profile.csv` (and, after its leading `mu`, of `fw_profile_mu.csv`): a 1σ
+/// depth bin of one diameter at one fill height, over seeds.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FwProfileRow {
+    /// Column diameter D \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::shortest")]
+    pub diameter: f64,
+    /// Fill height \[σ\].
+    #[serde(rename = "fill_height_sigma", serialize_with = "fmt::shortest")]
+    pub fill_height: f64,
+    /// Depth bin \[depth_lo, depth_hi) below the pile top \[σ\].
+    pub depth_lo: usize,
+    /// Upper end of the bin \[σ\].
+    pub depth_hi: usize,
+    /// Seeds with a wall contact in the bin.
+    pub seeds: usize,
+    /// Wall contacts over those seeds.
+    pub contacts: usize,
+    /// Mean over seeds of the per-seed mean vertical wall friction \[Mg\] (+ = up).
+    #[serde(serialize_with = "fmt::e6")]
+    pub fw_mean: f64,
+    /// Its standard error over seeds (NaN for one seed).
+    #[serde(serialize_with = "fmt::e6")]
+    pub fw_se: f64,
+    /// Mean mobilisation |f_t|/(μ |f_n|).
+    #[serde(serialize_with = "fmt::f6")]
+    pub mobilisation_mean: f64,
+    /// Its standard error over seeds (NaN for one seed).
+    #[serde(serialize_with = "fmt::f6")]
+    pub mobilisation_se: f64,
+}
+
+/// What to do about a damaged `fw_profile.csv`.
+pub const FW_PROFILE_HINT: &str = "regenerate it with `janssen ensemble mechanism`";
+
+/// Reads `fw_profile.csv` through [`FwProfileRow`].
+pub fn read_fw_profile(path: &Path) -> Result<Vec<FwProfileRow>> {
+    crate::io::typed::read_csv(path, FW_PROFILE_HINT)
+}
+
+/// Appends the rows of one diameter at fill height `h` to `t`, each after `lead` (`""`, or
+/// `"{mu},"` in `fw_profile_mu.csv`).
+fn profile_rows(
+    t: &mut String,
+    lead: &str,
+    diameter: f64,
+    runs: &[&PathBuf],
+    h: f64,
+    mu: f64,
+) -> Result<()> {
     let nb = h.ceil() as usize + 1;
     let mut per: Vec<Vec<(usize, f64, f64)>> = vec![];
     for p in runs {
@@ -206,14 +256,21 @@ fn profile_rows(t: &mut String, lead: &str, runs: &[&PathBuf], h: f64, mu: f64) 
                 f64::NAN
             }
         };
-        t.push_str(&format!(
-            "{lead}{h},{b},{},{},{},{fm:.6e},{:.6e},{mm:.6},{:.6}\n",
-            b + 1,
-            seeds.len(),
-            seeds.iter().map(|c| c.0).sum::<usize>(),
-            se(fs),
-            se(ms)
-        ));
+        let row = FwProfileRow {
+            diameter,
+            fill_height: h,
+            depth_lo: b,
+            depth_hi: b + 1,
+            seeds: seeds.len(),
+            contacts: seeds.iter().map(|c| c.0).sum::<usize>(),
+            fw_mean: fm,
+            fw_se: se(fs),
+            mobilisation_mean: mm,
+            mobilisation_se: se(ms),
+        };
+        t.push_str(lead);
+        t.push_str(&crate::io::typed::csv_line(&row)?);
+        t.push('\n');
     }
     Ok(())
 }
@@ -228,7 +285,7 @@ pub fn fw_profile(dir: &Path, heights: &[f64], mu: f64) -> Result<String> {
     for d in ds {
         let of_d: Vec<&PathBuf> = runs.iter().filter(|r| r.0 == d).map(|r| &r.2).collect();
         for &h in heights {
-            profile_rows(&mut t, &format!("{d},"), &of_d, h, mu)?;
+            profile_rows(&mut t, "", d, &of_d, h, mu)?;
         }
     }
     Ok(t)
@@ -244,7 +301,7 @@ pub fn fw_profile_mu(dir: &Path, diameter: f64, heights: &[f64]) -> Result<Strin
     for mu in mus {
         let of_mu: Vec<&PathBuf> = runs.iter().filter(|r| r.0 == mu).map(|r| &r.2).collect();
         for &h in heights {
-            profile_rows(&mut t, &format!("{mu},{diameter},"), &of_mu, h, mu)?;
+            profile_rows(&mut t, &format!("{mu},"), diameter, &of_mu, h, mu)?;
         }
     }
     Ok(t)
@@ -745,4 +802,34 @@ pub fn ensemble_runs_with(dir: &Path, unfinished: bool) -> Result<Vec<RunDir>> {
     // A finished run wins over a stale working folder of the same seed.
     out.dedup_by(|b, a| a.diameter == b.diameter && a.seed == b.seed);
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fw_profile_rows_write_the_columns_and_the_shipped_table_reads() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dem3d/mechanism");
+        let rows = read_fw_profile(&dir.join("fw_profile.csv")).unwrap();
+        assert!(!rows.is_empty());
+        assert_eq!(crate::io::typed::csv_header(&rows[0]).unwrap(), FW_COLUMNS);
+        // every shipped row writes back to its own bytes
+        let text = std::fs::read_to_string(dir.join("fw_profile.csv")).unwrap();
+        let data: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .collect();
+        for (r, line) in rows.iter().zip(&data) {
+            assert_eq!(crate::io::typed::csv_line(r).unwrap(), *line);
+        }
+        let e = crate::io::typed::parse_csv::<FwProfileRow>(
+            &text.replace("fw_se", "fw_sem"),
+            "fw_profile.csv",
+            FW_PROFILE_HINT,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("missing field `fw_se`"), "{e}");
+    }
 }

@@ -44,23 +44,14 @@ pub fn read_binned(path: &Path, source: &str) -> Result<Vec<BinnedCurve>> {
 
 /// Rows of `fw_profile.csv` at one fill height: per D, (depth bin centre, mean, se).
 pub fn read_fw(fw: &Path, fill_height: f64) -> Result<Vec<dem3d::DepthProfile>> {
-    let (h, rows) = table(fw)?;
-    let (cd, ch, clo, chi, cm, cs) = (
-        col(&h, "diameter_sigma", fw)?,
-        col(&h, "fill_height_sigma", fw)?,
-        col(&h, "depth_lo", fw)?,
-        col(&h, "depth_hi", fw)?,
-        col(&h, "fw_mean", fw)?,
-        col(&h, "fw_se", fw)?,
-    );
+    let rows = crate::analysis::mechanism::read_fw_profile(fw)?;
     let mut profiles: Vec<dem3d::DepthProfile> = vec![];
-    for r in rows.iter().filter(|r| num(&r[ch]) == fill_height) {
-        let d = num(&r[cd]);
-        let se = num(&r[cs]);
+    for r in rows.iter().filter(|r| r.fill_height == fill_height) {
+        let d = r.diameter;
         let p = (
-            0.5 * (num(&r[clo]) + num(&r[chi])),
-            num(&r[cm]),
-            if se.is_finite() { se } else { 0.0 },
+            0.5 * (r.depth_lo as f64 + r.depth_hi as f64),
+            r.fw_mean,
+            if r.fw_se.is_finite() { r.fw_se } else { 0.0 },
         );
         match profiles.iter_mut().find(|x| x.0 == d) {
             Some(x) => x.1.push(p),

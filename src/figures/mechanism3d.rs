@@ -278,12 +278,10 @@ fn panels(plots: &[XyPlot], path: &Path) -> Result<()> {
 /// against depth below the pile top (bin centres), one series per D with the s.e. over seeds,
 /// one panel per fill height in `heights` (heights absent from the table are left out).
 pub fn mobilisation_figure(fw_profile: &Path, heights: &[f64], path: &Path) -> Result<()> {
-    let t = Numbers::read(fw_profile)?;
-    let (cd, ch, cs) = (
-        t.col("diameter_sigma")?,
-        t.col("fill_height_sigma")?,
-        t.col("seeds")?,
-    );
+    let rows = crate::analysis::mechanism::read_fw_profile(fw_profile)?;
+    let mut diameters: Vec<f64> = rows.iter().map(|r| r.diameter).collect();
+    diameters.sort_by(f64::total_cmp);
+    diameters.dedup();
     let mut plots = vec![];
     for &h in heights {
         let mut p = XyPlot::new(
@@ -291,20 +289,25 @@ pub fn mobilisation_figure(fw_profile: &Path, heights: &[f64], path: &Path) -> R
             "depth below the pile top [σ]",
             "|f_t| / (μ |f_n|), mean ± s.e. over seeds",
         );
-        for (k, d) in t.distinct("diameter_sigma")?.into_iter().enumerate() {
-            let rows = t.xye("depth_lo", "mobilisation_mean", "mobilisation_se", |r| {
-                r[cd] == d && r[ch] == h
-            })?;
-            if rows.is_empty() {
+        for (k, &d) in diameters.iter().enumerate() {
+            let sel: Vec<_> = rows
+                .iter()
+                .filter(|r| r.diameter == d && r.fill_height == h)
+                .collect();
+            if sel.is_empty() {
                 continue;
             }
-            let seeds = t
-                .rows
+            let seeds = sel.iter().map(|r| r.seeds).max().unwrap_or(0);
+            let pts: Vec<(f64, f64, f64)> = sel
                 .iter()
-                .filter(|r| r[cd] == d && r[ch] == h)
-                .map(|r| r[cs])
-                .fold(0.0, f64::max);
-            let pts: Vec<(f64, f64, f64)> = rows.iter().map(|r| (r.0 + 0.5, r.1, r.2)).collect();
+                .map(|r| {
+                    (
+                        r.depth_lo as f64 + 0.5,
+                        r.mobilisation_mean,
+                        r.mobilisation_se,
+                    )
+                })
+                .collect();
             p.series
                 .push(series(format!("D = {d}σ ({seeds} seeds)"), &pts, k));
         }
