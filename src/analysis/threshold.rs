@@ -11,6 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::fit::ensemble::{self, BinnedCurve, Bins};
+use crate::stats::mean_se_or_nan as mean_se;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -38,17 +39,6 @@ pub struct Change {
     pub noise_sd: f64,
 }
 
-/// Mean and standard error.
-fn mean_se(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    if v.len() < 2 {
-        return (m, f64::NAN);
-    }
-    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
-    (m, (var / n).sqrt())
-}
-
 /// The `ke{KE}` folders of `dir`, loosest first.
 pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
     load_prefix(dir, "ke", bins)
@@ -62,21 +52,8 @@ pub fn load_prefix(dir: &Path, prefix: &str, bins: &Bins) -> Result<Vec<Threshol
         let curve = ensemble::binned_curve(&ens, bins);
         let mut costs = Vec::new();
         for r in &ens.replicates {
-            let run = p.join(&r.label).join("run.json");
-            let text = std::fs::read_to_string(&run).map_err(|e| Error::io(&run, e))?;
-            let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-                Error::input(
-                    run.display().to_string(),
-                    e.to_string(),
-                    "a sweep's run.json",
-                )
-            })?;
-            let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
-            costs.push((
-                f("steps_per_grain"),
-                f("cpu_seconds"),
-                f("settled_fraction"),
-            ));
+            let run = crate::dem::run_files::RunRecord::read(&p.join(&r.label))?;
+            costs.push((run.steps_per_grain, run.cpu_seconds, run.settled_fraction));
         }
         out.push(Threshold {
             ke,

@@ -98,11 +98,15 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
             }
         },
     );
-    let wall_seconds = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["timings_seconds"]["total"].as_f64())
-        .unwrap_or(f64::NAN);
+    // an unfinished run has no summary.json, and no wall time (NaN); a summary without the
+    // key is an error
+    let wall_seconds = if dir.join("summary.json").exists() {
+        crate::dem::run_files::RunSummary::read(dir)?
+            .timings_seconds
+            .total
+    } else {
+        f64::NAN
+    };
     let n = ins.len().max(1) as f64;
     Ok(RunMetrics {
         width,
@@ -160,19 +164,10 @@ pub fn cylinder_nc(dir: &Path, height: f64) -> Option<f64> {
     Some(touching as f64 / height)
 }
 
-/// Mean and sample standard deviation (0 for one value).
+/// Mean and the s.d. column of the seed tables ([`crate::stats::sd_or_zero_for_one`]: 0 for one
+/// value).
 pub fn mean_std(x: &[f64]) -> (f64, f64) {
-    let n = x.len() as f64;
-    if x.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    let m = x.iter().sum::<f64>() / n;
-    let v = if x.len() > 1 {
-        x.iter().map(|a| (a - m) * (a - m)).sum::<f64>() / (n - 1.0)
-    } else {
-        0.0
-    };
-    (m, v.sqrt())
+    (crate::stats::mean(x), crate::stats::sd_or_zero_for_one(x))
 }
 
 /// Seed average of the runs' binned curves: (height, mean, std, runs with that bin).
