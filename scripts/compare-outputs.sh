@@ -86,6 +86,10 @@ EOF
   esac
 }
 
+# Each side writes into its own folder, and some outputs name it (figures/README.md, fit
+# reports): the two folders' paths are replaced by one placeholder before comparing.
+norm_side() { sed -E "s#$WORK/(ref|new)/(out|repo)#<side>/\2#g"; }
+
 # ONLY=ref or ONLY=new runs one side (into the same WORK_DIR) and stops; a later call with
 # SKIP=ref (or SKIP=new) runs the other side and compares.
 [ "${SKIP:-}" = ref ] || run_side ref "$REF_BIN"
@@ -111,15 +115,15 @@ while read -r f; do
   [ -e "$b" ] || continue
   if cmp -s "$a" "$b"; then
     n_same=$((n_same + 1))
-  elif cmp -s <(strip_timing "$a") <(strip_timing "$b"); then
+  elif cmp -s <(strip_timing "$a" | norm_side) <(strip_timing "$b" | norm_side); then
     n_timing=$((n_timing + 1))
-    echo "same but timing: $f" >> "$report"
+    echo "same but timing or the side's folder name: $f" >> "$report"
   else
     echo "DIFFERENT: $f" | tee -a "$report"
-    diff <(strip_timing "$a") <(strip_timing "$b") | head -20 | tee -a "$report" || true
+    diff <(strip_timing "$a" | norm_side) <(strip_timing "$b" | norm_side) | head -20 | tee -a "$report" || true
     status=1
   fi
 done < "$WORK/ref.files"
-echo "byte-identical: $n_same files; identical but for timing fields: $n_timing files" | tee -a "$report"
+echo "byte-identical: $n_same files; identical but for timing fields and the side's folder name: $n_timing files" | tee -a "$report"
 echo "report: $report"
 exit $status
