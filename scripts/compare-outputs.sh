@@ -91,10 +91,10 @@ EOF
 norm_side() { sed -E "s#$WORK/(ref|new)/(out|repo)#<side>/\2#g"; }
 
 # ONLY=ref or ONLY=new runs one side (into the same WORK_DIR) and stops; a later call with
-# SKIP=ref (or SKIP=new) runs the other side and compares.
-[ "${SKIP:-}" = ref ] || run_side ref "$REF_BIN"
+# SKIP=ref (or SKIP=new) runs the other side and compares; SKIP=both only compares.
+[ "${SKIP:-}" = ref ] || [ "${SKIP:-}" = both ] || run_side ref "$REF_BIN"
 [ "${ONLY:-}" = ref ] && { echo "ref side done in $WORK"; exit 0; }
-[ "${SKIP:-}" = new ] || run_side new "$NEW_BIN"
+[ "${SKIP:-}" = new ] || [ "${SKIP:-}" = both ] || run_side new "$NEW_BIN"
 [ "${ONLY:-}" = new ] && { echo "new side done in $WORK"; exit 0; }
 
 status=0
