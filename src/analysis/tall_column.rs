@@ -22,10 +22,11 @@
 use crate::analysis::fc_diameter::{measured_band, Band};
 use crate::analysis::mechanism::{mean_se, read_wall_snapshot, WallSnapshot};
 use crate::analysis::network3d::{read_pair_contacts, strongest, PairContact, TOP_FRACTION};
+use crate::dem::run_files::wall_stream::TrackRow;
 use crate::dem::wall_stream::FwBin;
 use crate::error::{Error, Result};
 use crate::io::atomic::write_atomic;
-use crate::io::csv::{self, Layout};
+use crate::io::typed::read_csv;
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -369,23 +370,6 @@ pub fn network_below(run: &SeedRun, h: f64, z_max: f64) -> Result<Option<Network
     }))
 }
 
-/// Columns of `wall_track.csv`.
-pub const WALL_TRACK: Layout = Layout {
-    name: "tracked wall contacts",
-    required: &[
-        "n",
-        "height_sigma",
-        "settled",
-        "id",
-        "z",
-        "depth",
-        "fn",
-        "ft_up",
-    ],
-    one_of: &[],
-    optional: &[],
-};
-
 /// One tracked grain's wall force as it is buried: (fill height, depth, f_t,up) of its settled
 /// records, in order; a grain with two wall contacts in one record has their sum.
 #[derive(Debug, Clone, PartialEq)]
@@ -398,25 +382,20 @@ pub struct Track {
     pub points: Vec<(f64, f64, f64)>,
 }
 
-/// The tracks of one run's `wall_track.csv`.
+/// The tracks of one run's `wall_track.csv` (read through its row struct,
+/// [`crate::dem::run_files::wall_stream::TrackRow`]).
 pub fn read_tracks(run: &SeedRun) -> Result<Vec<Track>> {
     let p = run.path.join("wall_track.csv");
-    let t = csv::read_floats(
+    let rows: Vec<TrackRow> = read_csv(
         &p,
-        &[WALL_TRACK],
         "expected a wall_track.csv written by a 3D deposition with output.wall_track_every",
     )?;
-    let mut by: BTreeMap<usize, Vec<(f64, f64, f64, f64)>> = BTreeMap::new();
-    for r in 0..t.rows.len() {
-        let g = |n: &str| t.get(r, n).unwrap_or(f64::NAN);
-        if g("settled") != 1.0 {
-            continue;
-        }
-        let v = by.entry(g("id") as usize).or_default();
-        let n = g("n");
+    let mut by: BTreeMap<usize, Vec<(usize, f64, f64, f64)>> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.settled == 1) {
+        let v = by.entry(r.id).or_default();
         match v.last_mut() {
-            Some(last) if last.0 == n => last.3 += g("ft_up"),
-            _ => v.push((n, g("height_sigma"), g("depth"), g("ft_up"))),
+            Some(last) if last.0 == r.n => last.3 += r.ft_up,
+            _ => v.push((r.n, r.height, r.depth, r.ft_up)),
         }
     }
     Ok(by
@@ -541,25 +520,22 @@ pub struct UnrolledWall {
 /// The wall of one snapshot unrolled: one arrow per contact, R the radius of the grain centres'
 /// circle (column radius − grain radius), and the compressive share by 1σ height bin.
 pub fn unrolled_wall(path: &Path, radius: f64, seed: u64) -> Result<UnrolledWall> {
+    /// The columns of a `wall_contacts_h*.csv` row the unrolled wall needs.
+    #[derive(serde::Deserialize)]
+    struct Row {
+        x: f64,
+        y: f64,
+        z: f64,
+        ft_z: f64,
+    }
     let snap = read_wall_snapshot(path)?;
-    let t = csv::read_floats(
-        path,
-        &[Layout {
-            name: "wall contacts",
-            required: &["id", "x", "y", "z", "ft_z"],
-            one_of: &[],
-            optional: &[],
-        }],
-        "expected a wall_contacts_h*.csv",
-    )?;
-    let arrows: Vec<WallArrow> = (0..t.rows.len())
-        .map(|r| {
-            let g = |n: &str| t.get(r, n).unwrap_or(f64::NAN);
-            WallArrow {
-                s: radius * g("y").atan2(g("x")),
-                z: g("z"),
-                ft_z: g("ft_z"),
-            }
+    let rows: Vec<Row> = read_csv(path, "expected a wall_contacts_h*.csv of a 3D deposition")?;
+    let arrows: Vec<WallArrow> = rows
+        .iter()
+        .map(|r| WallArrow {
+            s: radius * r.y.atan2(r.x),
+            z: r.z,
+            ft_z: r.ft_z,
         })
         .collect();
     let nb = snap.top.ceil().max(1.0) as usize;
