@@ -2,35 +2,50 @@
 
 use super::profiles::{self, Insertion};
 use crate::error::Result;
+use crate::io::typed;
 use std::path::Path;
+
+/// The file name of a run's metrics.
+pub const FILE: &str = "metrics.json";
 
 /// Heights below this are left out of the maximum of m_a/m \[σ\]: in the first layers the base
 /// force of a few disks is dominated by single-disk transients (insertions capped at
 /// max_steps), not by the pile's wall friction.
 pub const MIN_HEIGHT_FOR_MAX: f64 = 5.0;
 
-/// Numbers of one deposition run.
-#[derive(Debug, Clone, serde::Serialize)]
+/// Numbers of one deposition run: `metrics.json`, written and read through this struct (a NaN
+/// is written as `null` and read back as NaN).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunMetrics {
     /// Slot width \[σ\].
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub width: f64,
     /// Insertions.
     pub n_insert: usize,
     /// Final pile height \[σ\].
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub final_height: f64,
     /// m_a/m at the end.
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub final_ratio: f64,
     /// Max of the 1σ-binned m_a/m over heights ≥ [`MIN_HEIGHT_FOR_MAX`].
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub max_ratio: f64,
     /// Height of that maximum \[σ\].
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub h_at_max: f64,
     /// Wall contacts per unit height at the end [1/σ].
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub n_c: f64,
     /// Mean steps per insertion.
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub steps_per_insertion: f64,
     /// Fraction of insertions stopped at max_steps.
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub capped_fraction: f64,
     /// Wall time of the run \[s\] (from summary.json).
+    #[serde(deserialize_with = "typed::null_as_nan")]
     pub wall_seconds: f64,
     /// 1σ-binned m_a/m curve (bin centre, ratio).
     pub curve: Vec<(f64, f64)>,
@@ -65,9 +80,19 @@ impl RunMetrics {
         ]
     }
 
-    /// JSON text.
+    /// JSON text (`metrics.json`; keys in field order, as it has always been written).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Reads the `metrics.json` of run folder `dir`; a missing key is an input error naming the
+    /// file and the key.
+    pub fn read(dir: &Path) -> Result<RunMetrics> {
+        typed::read_json(
+            &dir.join(FILE),
+            "metrics.json is written when a run finishes (RunMetrics); a file without one of \
+             its keys was not written by janssen",
+        )
     }
 }
 
@@ -77,12 +102,13 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
     // Shipped sweep runs may keep only deposit.csv + metrics.json (the wall-contact file is
     // large): n_c then comes from the metrics written when the run finished.
     let wall_path = dir.join("deposit_wall_contacts.csv");
-    let stored_nc = || -> f64 {
-        std::fs::read_to_string(dir.join("metrics.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .and_then(|v| v["n_c"].as_f64())
-            .unwrap_or(f64::NAN)
+    // no metrics.json yet: n_c unknown (NaN); one without the key is an error
+    let stored_nc = || -> Result<f64> {
+        if dir.join(FILE).exists() {
+            Ok(RunMetrics::read(dir)?.n_c)
+        } else {
+            Ok(f64::NAN)
+        }
     };
     let max_steps = ins.iter().map(|r| r.steps).max().unwrap_or(0);
     let last: Option<&Insertion> = ins.last();
@@ -123,7 +149,10 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
                 final_height,
             )
         } else {
-            cylinder_nc(dir, final_height).unwrap_or_else(stored_nc)
+            match cylinder_nc(dir, final_height) {
+                Some(n) => n,
+                None => stored_nc()?,
+            }
         },
         steps_per_insertion: ins.iter().map(|r| r.steps as f64).sum::<f64>() / n,
         // A run whose every insertion converged early has max < cap; count those at the cap.
@@ -188,4 +217,43 @@ pub fn average_curves(ms: &[RunMetrics]) -> Vec<(f64, f64, f64, usize)> {
             (h, a, s, v.len())
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_json_reads_back_through_its_struct_and_a_missing_key_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let m = RunMetrics {
+            width: 8.0,
+            n_insert: 3,
+            final_height: 2.5,
+            final_ratio: 0.9,
+            max_ratio: 1.0,
+            h_at_max: 2.0,
+            n_c: f64::NAN,
+            steps_per_insertion: 10.0,
+            capped_fraction: 0.0,
+            wall_seconds: 1.5,
+            curve: vec![(0.5, 1.0)],
+        };
+        std::fs::write(dir.path().join(FILE), m.to_json()).unwrap();
+        let back = RunMetrics::read(dir.path()).unwrap();
+        assert!(
+            back.n_c.is_nan(),
+            "a NaN is written as null and read back as NaN"
+        );
+        assert_eq!(back.to_json(), m.to_json());
+        let without = m.to_json().replace("  \"n_c\": null,\n", "");
+        std::fs::write(dir.path().join(FILE), without).unwrap();
+        let e = RunMetrics::read(dir.path()).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("metrics.json") && msg.contains("missing field `n_c`"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+    }
 }

@@ -117,6 +117,14 @@ pub mod fmt {
     );
 }
 
+/// Reads a number that JSON may hold as `null`: serde_json writes a NaN as `null`, so a file
+/// written from an `f64` that was NaN reads back as NaN (`#[serde(deserialize_with =
+/// "typed::null_as_nan")]`); a missing key is still an error.
+pub fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
 fn csv_error(e: &csv::Error, origin: &str, header: &csv::StringRecord, hint: &str) -> Error {
     let line = e.position().map(|p| p.line()).unwrap_or(0);
     let at = format!("{origin}:{line}");
