@@ -149,7 +149,7 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
                 final_height,
             )
         } else {
-            match cylinder_nc(dir, final_height) {
+            match cylinder_nc(dir, final_height)? {
                 Some(n) => n,
                 None => stored_nc()?,
             }
@@ -166,31 +166,42 @@ pub fn run_metrics(dir: &Path) -> Result<RunMetrics> {
     })
 }
 
+/// The columns of a run's `final.csv` that [`cylinder_nc`] reads (the file has more; they are
+/// read by name).
+#[derive(Debug, serde::Deserialize)]
+struct GrainXyd {
+    x: f64,
+    y: f64,
+    diameter: f64,
+}
+
 /// n_c of a cylinder run (3D): grains overlapping the side wall in `final.csv`
 /// (distance from the axis + radius > D/2) per unit of the final height; None when the run is
-/// not a cylinder or the files are missing.
-pub fn cylinder_nc(dir: &Path, height: f64) -> Option<f64> {
-    let scene: toml::Table = std::fs::read_to_string(dir.join("scene.toml"))
-        .ok()?
-        .parse()
-        .ok()?;
-    let c = scene.get("container")?.as_table()?;
-    if c.get("kind")?.as_str()? != "cylinder" || height.is_nan() || height <= 0.0 {
-        return None;
+/// not a cylinder, or has no `scene.toml` or `final.csv` (shipped runs may keep neither). A
+/// scene that does not parse, or a `final.csv` without the x, y or diameter column, is an
+/// input error naming the file.
+pub fn cylinder_nc(dir: &Path, height: f64) -> Result<Option<f64>> {
+    let scene_path = dir.join("scene.toml");
+    let final_path = dir.join("final.csv");
+    if !scene_path.exists() || height.is_nan() || height <= 0.0 {
+        return Ok(None);
     }
-    let radius = 0.5 * c.get("diameter")?.as_float()?;
-    let t = crate::io::csv::read(&dir.join("final.csv")).ok()?;
-    let col = |n: &str| t.header.iter().position(|h| h == n);
-    let (x, y, d) = (col("x")?, col("y")?, col("diameter")?);
-    let num = |r: &crate::io::csv::Row, j: usize| r.fields.get(j)?.parse::<f64>().ok();
-    let mut touching = 0usize;
-    for r in &t.rows {
-        let (px, py, pd) = (num(r, x)?, num(r, y)?, num(r, d)?);
-        if px.hypot(py) + 0.5 * pd > radius {
-            touching += 1;
-        }
+    let text = std::fs::read_to_string(&scene_path)
+        .map_err(|e| crate::error::Error::io(&scene_path, e))?;
+    let scene = crate::dem::scene::Scene::parse_resolved(&text, &scene_path.display().to_string())?;
+    if scene.container.kind != crate::dem::scene::ContainerKind::Cylinder || !final_path.exists() {
+        return Ok(None);
     }
-    Some(touching as f64 / height)
+    let radius = 0.5 * scene.container.diameter;
+    let grains: Vec<GrainXyd> = typed::read_csv(
+        &final_path,
+        "final.csv is the run's last state (id,x,y,z,...,diameter,mass)",
+    )?;
+    let touching = grains
+        .iter()
+        .filter(|g| g.x.hypot(g.y) + 0.5 * g.diameter > radius)
+        .count();
+    Ok(Some(touching as f64 / height))
 }
 
 /// Mean and the s.d. column of the seed tables ([`crate::stats::sd_or_zero_for_one`]: 0 for one
@@ -222,6 +233,31 @@ pub fn average_curves(ms: &[RunMetrics]) -> Vec<(f64, f64, f64, usize)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cylinder_nc_reads_the_scene_and_names_a_missing_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let shipped =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dem3d/protocol-D8/chunk12/seed1");
+        std::fs::copy(shipped.join("scene.toml"), dir.path().join("scene.toml")).unwrap();
+        // D = 8: the first grain touches the wall (3.6 + 0.5 > 4), the second does not
+        let header = "id,x,y,z,vx,vy,vz,omega_x,omega_y,omega_z,diameter,mass";
+        let rows = "0,3.6,0,0.5,0,0,0,0,0,0,1,0.5\n1,0,0,0.5,0,0,0,0,0,0,1,0.5\n";
+        std::fs::write(dir.path().join("final.csv"), format!("{header}\n{rows}")).unwrap();
+        assert_eq!(cylinder_nc(dir.path(), 2.0).unwrap(), Some(0.5));
+        let no_d = header.replace(",diameter", ",d");
+        std::fs::write(dir.path().join("final.csv"), format!("{no_d}\n{rows}")).unwrap();
+        let e = cylinder_nc(dir.path(), 2.0).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("final.csv") && msg.contains("missing field `diameter`"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        // no scene.toml: not known to be a cylinder
+        std::fs::remove_file(dir.path().join("scene.toml")).unwrap();
+        assert_eq!(cylinder_nc(dir.path(), 2.0).unwrap(), None);
+    }
 
     #[test]
     fn metrics_json_reads_back_through_its_struct_and_a_missing_key_is_named() {
