@@ -15,7 +15,7 @@
 
 use crate::analysis::mechanism::{ensemble_runs_with, mean_se, read_wall_snapshot, RunDir};
 use crate::error::{Error, Result};
-use crate::io::csv::{self, Layout};
+use crate::io::typed;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
@@ -53,32 +53,40 @@ impl PairContact {
     }
 }
 
-/// Columns of `contacts_h{H}.csv` (3D).
-pub const PAIR_CONTACTS_3D: Layout = Layout {
-    name: "3D grain-grain contacts",
-    required: &[
-        "i", "j", "fn", "ft", "i_x", "i_y", "i_z", "j_x", "j_y", "j_z",
-    ],
-    one_of: &[],
-    optional: &[],
-};
+/// One row of a 3D `contacts_h{H}.csv`, read by column name (the writer is
+/// `dem::snapshots::pair_contacts_csv`).
+#[derive(Debug, Clone, Copy, serde::Deserialize)]
+struct PairContactRow {
+    i: usize,
+    j: usize,
+    #[serde(rename = "fn")]
+    f_n: f64,
+    #[serde(rename = "ft")]
+    f_t: f64,
+    i_x: f64,
+    i_y: f64,
+    i_z: f64,
+    j_x: f64,
+    j_y: f64,
+    j_z: f64,
+}
 
-/// Reads a 3D `contacts_h{H}.csv` (written by `janssen simulate` with `output.contacts_at`).
+/// Reads a 3D `contacts_h{H}.csv` (written by `janssen simulate` with `output.contacts_at`); a
+/// missing column or an unreadable cell is an input error naming the file, line and column.
 pub fn read_pair_contacts(path: &Path) -> Result<Vec<PairContact>> {
-    let t = csv::read_floats(
+    let rows: Vec<PairContactRow> = typed::read_csv(
         path,
-        &[PAIR_CONTACTS_3D],
         "expected a 3D contacts_h*.csv (i,j,fn,ft,i_x,i_y,i_z,j_x,j_y,j_z) written by `janssen simulate` with output.contacts_at",
     )?;
-    let g = |r: usize, n: &str| t.get(r, n).unwrap_or(f64::NAN);
-    Ok((0..t.rows.len())
+    Ok(rows
+        .into_iter()
         .map(|r| PairContact {
-            i: g(r, "i") as usize,
-            j: g(r, "j") as usize,
-            f_n: g(r, "fn"),
-            f_t: g(r, "ft"),
-            pos_i: [g(r, "i_x"), g(r, "i_y"), g(r, "i_z")],
-            pos_j: [g(r, "j_x"), g(r, "j_y"), g(r, "j_z")],
+            i: r.i,
+            j: r.j,
+            f_n: r.f_n,
+            f_t: r.f_t,
+            pos_i: [r.i_x, r.i_y, r.i_z],
+            pos_j: [r.j_x, r.j_y, r.j_z],
         })
         .collect())
 }
@@ -515,6 +523,29 @@ pub struct NetworkOutput {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pair_contacts_read_by_name_and_a_missing_column_names_file_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("contacts_h10.csv");
+        let rows = "0,4,2.5e0,1.0e-1,1.0,2.0,0.5,1.5,2.5,0.4\n";
+        std::fs::write(
+            &path,
+            format!("# pile top\ni,j,fn,ft,i_x,i_y,i_z,j_x,j_y,j_z\n{rows}"),
+        )
+        .unwrap();
+        let c = read_pair_contacts(&path).unwrap();
+        assert_eq!(c.len(), 1);
+        assert_eq!((c[0].i, c[0].j, c[0].f_n, c[0].pos_j[2]), (0, 4, 2.5, 0.4));
+        std::fs::write(&path, format!("i,j,fn,ft,i_x,i_y,i_z,j_x,j_y,z\n{rows}")).unwrap();
+        let e = read_pair_contacts(&path).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("contacts_h10.csv") && msg.contains("missing field `j_z`"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+    }
 
     fn c(i: usize, j: usize, f: f64, zi: f64, zj: f64) -> PairContact {
         PairContact {
