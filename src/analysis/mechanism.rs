@@ -16,7 +16,7 @@
 
 use crate::dem::metrics::mean_std;
 use crate::error::{Error, Result};
-use crate::io::typed::fmt;
+use crate::io::typed::{self, fmt};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -56,13 +56,33 @@ fn bad(path: &Path, line: usize, msg: impl Into<String>) -> Error {
     )
 }
 
-/// Reads a 3D `wall_contacts_h{H}.csv`.
+/// One row of a 3D `wall_contacts_h{H}.csv`, the columns [`read_wall_snapshot`] reads, by
+/// name (the writer is `dem::snapshots::wall_contacts_csv`; x, y and radius are not read).
+#[derive(Debug, Clone, Copy, serde::Deserialize)]
+struct WallContactRow {
+    id: usize,
+    z: f64,
+    fn_x: f64,
+    fn_y: f64,
+    fn_z: f64,
+    ft_x: f64,
+    ft_y: f64,
+    ft_z: f64,
+    slip_t_x: f64,
+    slip_t_y: f64,
+    slip_t_z: f64,
+    slip_r_x: f64,
+    slip_r_y: f64,
+    slip_r_z: f64,
+}
+
+/// Reads a 3D `wall_contacts_h{H}.csv`: the pile top from the header comment
+/// (`pile top 10.194605 sigma`), the rows by column name; a missing column or an unreadable
+/// cell is an input error naming the file, line and column.
 pub fn read_wall_snapshot(path: &Path) -> Result<WallSnapshot> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let mut top = f64::NAN;
-    let mut cols: Vec<String> = vec![];
-    let mut rows = vec![];
-    for (k, line) in text.lines().enumerate() {
+    for line in text.lines() {
         if let Some(c) = line.strip_prefix('#') {
             if let Some(rest) = c.split("pile top ").nth(1) {
                 top = rest
@@ -71,39 +91,26 @@ pub fn read_wall_snapshot(path: &Path) -> Result<WallSnapshot> {
                     .and_then(|v| v.parse().ok())
                     .unwrap_or(f64::NAN);
             }
-            continue;
         }
-        if cols.is_empty() {
-            cols = line.split(',').map(|s| s.trim().to_string()).collect();
-            continue;
-        }
-        let v: Vec<f64> = line
-            .split(',')
-            .map(|s| s.trim().parse::<f64>())
-            .collect::<std::result::Result<_, _>>()
-            .map_err(|_| bad(path, k + 1, "not a row of numbers"))?;
-        let get = |name: &str| -> Result<f64> {
-            cols.iter()
-                .position(|c| c == name)
-                .and_then(|i| v.get(i).copied())
-                .ok_or_else(|| bad(path, k + 1, format!("no column '{name}'")))
-        };
-        let n3 = |p: &str| -> Result<f64> {
-            Ok((get(&format!("{p}x"))?.powi(2)
-                + get(&format!("{p}y"))?.powi(2)
-                + get(&format!("{p}z"))?.powi(2))
-            .sqrt())
-        };
-        rows.push(WallRow {
-            id: get("id")? as usize,
-            z: get("z")?,
-            f_n: n3("fn_")?,
-            ft_z: get("ft_z")?,
-            f_t: n3("ft_")?,
-            slip_t: n3("slip_t_")?,
-            slip_r: n3("slip_r_")?,
-        });
     }
+    let n3 = |x: f64, y: f64, z: f64| (x.powi(2) + y.powi(2) + z.powi(2)).sqrt();
+    let rows: Vec<WallContactRow> = typed::parse_csv(
+        &text,
+        &path.display().to_string(),
+        "expected a wall_contacts_h*.csv written by a 3D `janssen simulate` deposition",
+    )?;
+    let rows = rows
+        .into_iter()
+        .map(|r| WallRow {
+            id: r.id,
+            z: r.z,
+            f_n: n3(r.fn_x, r.fn_y, r.fn_z),
+            ft_z: r.ft_z,
+            f_t: n3(r.ft_x, r.ft_y, r.ft_z),
+            slip_t: n3(r.slip_t_x, r.slip_t_y, r.slip_t_z),
+            slip_r: n3(r.slip_r_x, r.slip_r_y, r.slip_r_z),
+        })
+        .collect();
     if !top.is_finite() {
         return Err(bad(path, 1, "no 'pile top' in the header comment"));
     }
@@ -807,6 +814,40 @@ pub fn ensemble_runs_with(dir: &Path, unfinished: bool) -> Result<Vec<RunDir>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wall_snapshot_keeps_the_pile_top_and_names_a_missing_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("wall_contacts_h10.csv");
+        let head = "id,x,y,z,radius,fn_x,fn_y,fn_z,ft_x,ft_y,ft_z,slip_t_x,slip_t_y,slip_t_z,slip_r_x,slip_r_y,slip_r_z";
+        let row = "3,-1.0,1.0,0.5,0.5,3.0,4.0,0.0,0.0,0.0,-0.5,0,0,0,0,0,0\n";
+        let comment =
+            "# simulated (3D DEM): side-wall contacts (pile top 10.194605 sigma, 1 grains)\n";
+        std::fs::write(&path, format!("{comment}{head}\n{row}")).unwrap();
+        let s = read_wall_snapshot(&path).unwrap();
+        assert_eq!(s.top, 10.194605);
+        assert_eq!(
+            (s.rows[0].id, s.rows[0].f_n, s.rows[0].ft_z),
+            (3, 5.0, -0.5)
+        );
+        std::fs::write(
+            &path,
+            format!("{comment}{}\n{row}", head.replace("ft_z", "ftz")),
+        )
+        .unwrap();
+        let e = read_wall_snapshot(&path).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("wall_contacts_h10.csv") && msg.contains("missing field `ft_z`"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        std::fs::write(&path, format!("# no top\n{head}\n{row}")).unwrap();
+        assert!(read_wall_snapshot(&path)
+            .unwrap_err()
+            .to_string()
+            .contains("pile top"));
+    }
 
     #[test]
     fn fw_profile_rows_write_the_columns_and_the_shipped_table_reads() {
