@@ -6,6 +6,7 @@
 
 use crate::continuum::{Geometry, ModelFile};
 use crate::error::{Error, Result};
+use crate::io::typed;
 use crate::units::Grain;
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -23,22 +24,77 @@ pub fn load_model(path: &Path) -> Result<ModelFile> {
     })?;
     if text.trim_start().starts_with('{') {
         let origin = path.display().to_string();
-        let v: Value = serde_json::from_str(&text).map_err(|e| {
+        // a missing key is named (serde's "missing field `fits`") at the file and line
+        let r: FitReportIn = serde_json::from_str(&text).map_err(|e| {
             Error::input(
                 format!("{origin}:{}", e.line()),
-                format!("not a valid JSON fit report: {e}"),
+                format!("not a fit report: {e}"),
                 "give the report written by janssen fit --out FILE.json, or a TOML model file",
             )
         })?;
-        from_fit_report(&v, &origin)
+        model_from_report(&r, &origin)
     } else {
         ModelFile::load(path)
     }
 }
 
+/// The keys of a fit report (`fit::report::Report`, written by `janssen fit --out`) that a
+/// model is built from, read by name: a missing key is an input error naming it.
+#[derive(Debug, Clone, serde::Deserialize)]
+struct FitReportIn {
+    program: String,
+    files: Vec<String>,
+    series: Vec<SeriesIn>,
+    fits: Vec<FitIn>,
+    comparison: Option<ComparisonIn>,
+}
+
+/// A series of the report (`fit::report::SeriesInfo`).
+#[derive(Debug, Clone, serde::Deserialize)]
+struct SeriesIn {
+    name: String,
+    #[serde(deserialize_with = "typed::null_as_nan")]
+    size: f64,
+    geometry: String,
+}
+
+/// A fit of the report (`fit::fitter::FitResult`).
+#[derive(Debug, Clone, serde::Deserialize)]
+struct FitIn {
+    law: String,
+    params: Vec<ParamIn>,
+    fixed: Vec<(String, f64)>,
+    grain: Option<Grain>,
+}
+
+/// A fitted parameter (`fit::fitter::Estimate`).
+#[derive(Debug, Clone, serde::Deserialize)]
+struct ParamIn {
+    name: String,
+    series: Option<String>,
+    value: f64,
+}
+
+/// The comparison part of the report (`fit::report::Comparison`).
+#[derive(Debug, Clone, serde::Deserialize)]
+struct ComparisonIn {
+    preferred: String,
+}
+
 /// The model a fit report describes (the preferred law with `--compare`, which must be the
 /// reverse law).
 pub fn from_fit_report(v: &Value, origin: &str) -> Result<ModelFile> {
+    let r: FitReportIn = serde_json::from_value(v.clone()).map_err(|e| {
+        Error::input(
+            origin,
+            format!("not a fit report: {e}"),
+            "give the report written by janssen fit --out FILE.json",
+        )
+    })?;
+    model_from_report(&r, origin)
+}
+
+fn model_from_report(v: &FitReportIn, origin: &str) -> Result<ModelFile> {
     let bad = |what: &str| {
         Error::input(
             origin,
@@ -46,22 +102,12 @@ pub fn from_fit_report(v: &Value, origin: &str) -> Result<ModelFile> {
             "give the report written by janssen fit --out FILE.json",
         )
     };
-    let fits = v
-        .get("fits")
-        .and_then(Value::as_array)
-        .ok_or_else(|| bad("no `fits` list"))?;
-    let preferred = v
-        .get("comparison")
-        .and_then(|c| c.get("preferred"))
-        .and_then(Value::as_str);
-    let fit = match preferred {
-        Some(law) => fits
-            .iter()
-            .find(|f| f.get("law").and_then(Value::as_str) == Some(law)),
-        None => fits.first(),
+    let fit = match &v.comparison {
+        Some(c) => v.fits.iter().find(|f| f.law == c.preferred),
+        None => v.fits.first(),
     }
     .ok_or_else(|| bad("the `fits` list is empty"))?;
-    let law = fit.get("law").and_then(Value::as_str).unwrap_or("?");
+    let law = fit.law.as_str();
     if law != "reverse" {
         return Err(Error::input(
             format!("{origin}: law"),
@@ -70,17 +116,9 @@ pub fn from_fit_report(v: &Value, origin: &str) -> Result<ModelFile> {
         ));
     }
     let series: Vec<(String, f64, String)> = v
-        .get("series")
-        .and_then(Value::as_array)
-        .ok_or_else(|| bad("no `series` list"))?
+        .series
         .iter()
-        .map(|s| {
-            (
-                s["name"].as_str().unwrap_or_default().to_string(),
-                s["size"].as_f64().unwrap_or(f64::NAN),
-                s["geometry"].as_str().unwrap_or("cylinder").to_string(),
-            )
-        })
+        .map(|s| (s.name.clone(), s.size, s.geometry.clone()))
         .collect();
     let geometry: Geometry = series
         .first()
@@ -89,25 +127,12 @@ pub fn from_fit_report(v: &Value, origin: &str) -> Result<ModelFile> {
         .unwrap_or_default();
     let mut global: BTreeMap<String, f64> = BTreeMap::new();
     let mut per_series: BTreeMap<String, BTreeMap<String, f64>> = BTreeMap::new();
-    for (name, value) in fit
-        .get("fixed")
-        .and_then(Value::as_array)
-        .into_iter()
-        .flatten()
-        .filter_map(|p| Some((p.get(0)?.as_str()?.to_string(), p.get(1)?.as_f64()?)))
-    {
-        global.insert(name, value);
+    for (name, value) in &fit.fixed {
+        global.insert(name.clone(), *value);
     }
-    for p in fit
-        .get("params")
-        .and_then(Value::as_array)
-        .ok_or_else(|| bad("no `params` in the fit"))?
-    {
-        let name = p["name"].as_str().unwrap_or_default().to_string();
-        let value = p["value"]
-            .as_f64()
-            .ok_or_else(|| bad("a parameter without a value"))?;
-        match p.get("series").and_then(Value::as_str) {
+    for p in &fit.params {
+        let (name, value) = (p.name.clone(), p.value);
+        match p.series.as_deref() {
             Some(s) => {
                 let size = series
                     .iter()
@@ -140,26 +165,15 @@ pub fn from_fit_report(v: &Value, origin: &str) -> Result<ModelFile> {
             )
         })
     };
-    let grain: Option<Grain> = fit
-        .get("grain")
-        .filter(|g| !g.is_null())
-        .map(|g| serde_json::from_value(g.clone()))
-        .transpose()
-        .map_err(|e| bad(&format!("unreadable grain: {e}")))?;
-    let files: Vec<String> = v
-        .get("files")
-        .and_then(Value::as_array)
-        .into_iter()
-        .flatten()
-        .filter_map(|f| f.as_str().map(String::from))
-        .collect();
+    let grain: Option<Grain> = fit.grain;
+    let files = &v.files;
     let k_by_diameter = per_series.remove("k");
     let m = ModelFile {
         name: format!("fit of {}", files.join(", ")),
         description: format!(
             "reverse law fitted by janssen fit to {} ({}); read from the fit report {origin}",
             files.join(", "),
-            v.get("program").and_then(Value::as_str).unwrap_or("janssen")
+            v.program
         ),
         geometry,
         xi: need("xi")?,
@@ -186,4 +200,27 @@ pub fn from_fit_report(v: &Value, origin: &str) -> Result<ModelFile> {
     let text =
         toml::to_string(&m).map_err(|e| Error::runtime(format!("model from {origin}: {e}")))?;
     ModelFile::parse(&text, origin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_fit_report_without_a_key_names_the_key() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("fit.json");
+        let report = r#"{"program": "janssen", "files": ["r.csv"],
+            "series": [{"name": "D8", "size": 8.0}],
+            "fits": [{"law": "reverse", "params": [], "fixed": [], "grain": null}],
+            "comparison": null}"#;
+        std::fs::write(&path, report).unwrap();
+        let e = load_model(&path).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("fit.json") && msg.contains("missing field `geometry`"),
+            "{msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+    }
 }
