@@ -190,10 +190,15 @@ pub fn network_figure_of(run: &RunDir, diameter: f64, heights: &[f64], path: &Pa
     network_figure(&panels, diameter, run.seed, path)
 }
 
-/// A study table: its header and rows as numbers (empty cells and NaN: NaN).
+/// A study table: its header and rows as numbers (an empty cell and `NaN` read as NaN). A cell
+/// that is not a number (the text column `fill_heights_sigma`) is kept as an error that the
+/// first use of its column returns, naming the file, line and column: a column read as numbers
+/// never hides text as a NaN.
 struct Numbers {
     head: Vec<String>,
     rows: Vec<Vec<f64>>,
+    /// The first cell of each column that is not a number: (column, line, text).
+    not_numbers: Vec<(usize, usize, String)>,
     path: PathBuf,
 }
 
@@ -201,30 +206,50 @@ impl Numbers {
     fn read(path: &Path) -> Result<Numbers> {
         let t = crate::io::csv::read(path)?;
         t.check_field_counts()?;
+        let mut not_numbers: Vec<(usize, usize, String)> = vec![];
+        let mut rows = vec![];
+        for r in &t.rows {
+            let mut v = vec![];
+            for (c, f) in r.fields.iter().enumerate() {
+                // an empty cell is a value the table leaves out (one seed: no s.e.)
+                let x = if f.trim().is_empty() {
+                    Ok(f64::NAN)
+                } else {
+                    f.trim().parse::<f64>()
+                };
+                v.push(x.unwrap_or_else(|_| {
+                    if !not_numbers.iter().any(|b| b.0 == c) {
+                        not_numbers.push((c, r.line, f.clone()));
+                    }
+                    f64::NAN
+                }));
+            }
+            rows.push(v);
+        }
         Ok(Numbers {
             head: t.header.clone(),
-            rows: t
-                .rows
-                .iter()
-                .map(|r| {
-                    r.fields
-                        .iter()
-                        .map(|f| f.trim().parse().unwrap_or(f64::NAN))
-                        .collect()
-                })
-                .collect(),
+            rows,
+            not_numbers,
             path: path.to_path_buf(),
         })
     }
 
     fn col(&self, name: &str) -> Result<usize> {
-        self.head.iter().position(|h| h == name).ok_or_else(|| {
+        let c = self.head.iter().position(|h| h == name).ok_or_else(|| {
             Error::input(
                 self.path.display().to_string(),
                 format!("no column '{name}'"),
                 "regenerate it with `janssen ensemble mechanism`",
             )
-        })
+        })?;
+        match self.not_numbers.iter().find(|b| b.0 == c) {
+            Some((_, line, f)) => Err(Error::input(
+                format!("{}:{line}, column '{name}'", self.path.display()),
+                format!("'{f}' is not a number"),
+                "regenerate it with `janssen ensemble mechanism`",
+            )),
+            None => Ok(c),
+        }
     }
 
     /// (x, y, y_err) of the rows that pass `keep`.
@@ -494,4 +519,26 @@ pub fn mechanism_figures(root: &Path, out: &Path) -> Vec<Made> {
         status,
     });
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_study_table_cell_that_is_not_a_number_names_file_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rotation_bins.csv");
+        std::fs::write(&path, "# c\ndiameter_sigma,seeds\n8,NaN\n,1\n").unwrap();
+        let t = Numbers::read(&path).unwrap();
+        assert!(t.rows[0][1].is_nan() && t.rows[1][0].is_nan());
+        assert_eq!(t.col("seeds").unwrap(), 1);
+        std::fs::write(&path, "# c\ndiameter_sigma,seeds\n8,x\n").unwrap();
+        let t = Numbers::read(&path).unwrap();
+        assert_eq!(t.col("diameter_sigma").unwrap(), 0);
+        let e = t.col("seeds").unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("rotation_bins.csv:3, column 'seeds'"), "{msg}");
+        assert_eq!(e.exit_code(), 2);
+    }
 }
