@@ -361,22 +361,13 @@ pub struct SeedSet {
     pub dir: PathBuf,
 }
 
-/// The finished runs (with a run.json) in `dir/seed{S}/`, sorted by seed.
+/// The finished runs (with a run.json) in `dir/seed{S}/` with the set's diameter, sorted by
+/// seed ([`crate::analysis::mechanism::seed_runs`]).
 pub fn seed_runs(set: &SeedSet) -> Result<Vec<(f64, u64, PathBuf)>> {
-    let rd = std::fs::read_dir(&set.dir).map_err(|e| Error::io(&set.dir, e))?;
-    let mut out: Vec<(f64, u64, PathBuf)> = rd
-        .flatten()
-        .filter_map(|e| {
-            let name = e.file_name().to_string_lossy().to_string();
-            let seed = name.strip_prefix("seed")?.parse::<u64>().ok()?;
-            e.path()
-                .join("run.json")
-                .exists()
-                .then(|| (set.diameter, seed, e.path()))
-        })
-        .collect();
-    out.sort_by_key(|r| r.1);
-    Ok(out)
+    Ok(crate::analysis::mechanism::seed_runs(&set.dir, false)?
+        .into_iter()
+        .map(|r| (set.diameter, r.seed, r.path))
+        .collect())
 }
 
 /// `janssen ensemble fc`: the study over the diameter sweeps `sweeps` (`D{D}/seed{S}/`) and the

@@ -17,7 +17,7 @@
 use crate::dem::metrics::mean_std;
 use crate::error::{Error, Result};
 use crate::io::typed::{self, fmt};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 /// One side-wall contact of a snapshot.
@@ -809,6 +809,55 @@ pub fn ensemble_runs_with(dir: &Path, unfinished: bool) -> Result<Vec<RunDir>> {
     // A finished run wins over a stale working folder of the same seed.
     out.dedup_by(|b, a| a.diameter == b.diameter && a.seed == b.seed);
     Ok(out)
+}
+
+/// A run of the column: seed and folder (finished, or still going with `unfinished`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeedRun {
+    /// Seed.
+    pub seed: u64,
+    /// Folder.
+    pub path: PathBuf,
+    /// Still going (`.tmp-seed{S}`): the snapshots so far are final, later ones missing.
+    pub unfinished: bool,
+}
+
+/// The runs `dir/seed{S}/` with a run.json, and with `unfinished` also `dir/.tmp-seed{S}/`
+/// (a finished run wins over a working folder of the same seed); sorted by seed.
+pub fn seed_runs(dir: &Path, unfinished: bool) -> Result<Vec<SeedRun>> {
+    let mut v: BTreeMap<u64, SeedRun> = BTreeMap::new();
+    for e in std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .flatten()
+    {
+        let name = e.file_name().to_string_lossy().to_string();
+        let (tmp, rest) = match name.strip_prefix(".tmp-") {
+            Some(r) => (true, r.to_string()),
+            None => (false, name.clone()),
+        };
+        let Some(seed) = rest
+            .strip_prefix("seed")
+            .and_then(|s| s.parse::<u64>().ok())
+        else {
+            continue;
+        };
+        let keep = if tmp {
+            unfinished
+        } else {
+            e.path().join("run.json").exists()
+        };
+        if keep && !(tmp && v.get(&seed).is_some_and(|r| !r.unfinished)) {
+            v.insert(
+                seed,
+                SeedRun {
+                    seed,
+                    path: e.path(),
+                    unfinished: tmp,
+                },
+            );
+        }
+    }
+    Ok(v.into_values().collect())
 }
 
 #[cfg(test)]
