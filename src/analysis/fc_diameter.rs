@@ -416,7 +416,8 @@ pub fn fc_job(
     Ok((study, files))
 }
 
-fn num(x: f64) -> String {
+/// A table cell: six decimals, empty for a value that is not finite (unknown or undefined).
+pub fn fixed6(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.6}")
     } else {
@@ -452,15 +453,15 @@ impl FcStudy {
                 r.band.hi,
                 r.seeds,
                 r.contacts,
-                num(r.f_c),
-                num(r.f_c_se),
-                num(r.n_c),
-                num(r.n_c_se),
-                num(r.lambda),
-                num(r.predicted_excess),
-                num(r.predicted_excess_se),
-                num(r.binned_max.map(|m| m.0).unwrap_or(f64::NAN)),
-                num(r.binned_max.and_then(|m| m.1).unwrap_or(f64::NAN))
+                fixed6(r.f_c),
+                fixed6(r.f_c_se),
+                fixed6(r.n_c),
+                fixed6(r.n_c_se),
+                fixed6(r.lambda),
+                fixed6(r.predicted_excess),
+                fixed6(r.predicted_excess_se),
+                fixed6(r.binned_max.map(|m| m.0).unwrap_or(f64::NAN)),
+                fixed6(r.binned_max.and_then(|m| m.1).unwrap_or(f64::NAN))
             );
         }
         t
@@ -477,10 +478,10 @@ impl FcStudy {
                 s.diameter,
                 s.seed,
                 s.contacts,
-                num(s.f_c),
-                num(s.n_c),
-                num(s.lambda),
-                num(s.predicted_excess)
+                fixed6(s.f_c),
+                fixed6(s.n_c),
+                fixed6(s.lambda),
+                fixed6(s.predicted_excess)
             );
         }
         t

@@ -12,7 +12,7 @@
 //! - and the paper's two parameter sets (model files) with their predicted maximum at the
 //!   arm's D, so that "which suspect moves the result toward the experiment" is a number.
 
-use crate::analysis::fc_diameter::{fc_study, seed_runs, BandChoice, SeedSet};
+use crate::analysis::fc_diameter::{fc_study, fixed6, seed_runs, BandChoice, SeedSet};
 use crate::continuum::{Column, Geometry, Model, ModelFile, Solver};
 use crate::dem::wall_stream::Window;
 use crate::error::{Error, Result};
@@ -212,9 +212,7 @@ pub fn open_question(
 }
 
 fn cell(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite())
-        .map(|x| format!("{x:.6}"))
-        .unwrap_or_default()
+    fixed6(v.unwrap_or(f64::NAN))
 }
 
 fn pm(e: Option<Est>, p: usize) -> String {

@@ -19,7 +19,7 @@
 //!
 //! Signs: f_t,z > 0 is up on the grain (supportive), as in the continuum model's ⟨F_w⟩.
 
-use crate::analysis::fc_diameter::{measured_band, Band};
+use crate::analysis::fc_diameter::{fixed6, measured_band, Band};
 use crate::analysis::mechanism::{mean_se, read_wall_snapshot, WallSnapshot};
 pub use crate::analysis::mechanism::{seed_runs, SeedRun};
 use crate::analysis::network3d::{read_pair_contacts, strongest, PairContact, TOP_FRACTION};
@@ -519,13 +519,7 @@ pub fn unrolled_wall(path: &Path, radius: f64, seed: u64) -> Result<UnrolledWall
 /// `depth_profile` rows as CSV text.
 pub fn profile_csv(h: f64, bins: &[DepthBin], mu: f64) -> String {
     let mut t = format!("# simulated (3D DEM): side-wall friction by depth at fill height {h} sigma; per seed the contact mean in each 1 sigma bin, then mean and s.e. over seeds; fw = vertical wall friction on the grain [Mg] (+ = up, supportive); ratio = f_t,z/(mu |f_n|), mu = {mu}\ndepth_lo,depth_hi,seeds,contacts,fw_mean,fw_se,ratio_mean,ratio_se\n");
-    let c = |x: f64| {
-        if x.is_finite() {
-            format!("{x:.6}")
-        } else {
-            String::new()
-        }
-    };
+    let c = fixed6;
     for b in bins {
         let _ = writeln!(
             t,
@@ -696,14 +690,6 @@ pub fn tall_job(spec: &TallSpec, out: &Path) -> Result<(TallStudy, Vec<PathBuf>)
     Ok((study, written))
 }
 
-fn c6(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.6}")
-    } else {
-        String::new()
-    }
-}
-
 impl TallStudy {
     fn head(&self, what: &str) -> String {
         format!(
@@ -723,7 +709,14 @@ impl TallStudy {
         let mut t = self.head(&format!("decay length xi of the ratio f_t,z/(mu |f_n|) at fill height {} sigma, r = r_inf (1 - exp(-(z - z0)/xi)) for depth z >= z0 (the measured band's lower end), weighted least squares per seed (contacts as weights)", self.spec.height));
         t.push_str("seed,z0,r_inf,xi,rss\n");
         for (s, f) in &self.xi {
-            let _ = writeln!(t, "{s},{},{},{},{}", f.z0, c6(f.r_inf), c6(f.xi), c6(f.rss));
+            let _ = writeln!(
+                t,
+                "{s},{},{},{},{}",
+                f.z0,
+                fixed6(f.r_inf),
+                fixed6(f.xi),
+                fixed6(f.rss)
+            );
         }
         t
     }
@@ -733,7 +726,7 @@ impl TallStudy {
         let mut t = self.head(&format!("strongest {} % of the grain-grain forces |F| among the contacts whose contact point is below {} sigma, at fill height {} sigma; a contact touches the wall when one grain is in that snapshot's wall contacts, it points up (down) from the wall when the other grain's centre is above (below) the wall grain's", TOP_FRACTION * 100.0, self.spec.below, self.spec.height));
         t.push_str("seed,contacts,top,top_up,all_up,top_down,all_down,frac_top_up,frac_all_up,frac_top_down,frac_all_down\n");
         for n in &self.network {
-            let f = |a: usize, b: usize| c6(a as f64 / b.max(1) as f64);
+            let f = |a: usize, b: usize| fixed6(a as f64 / b.max(1) as f64);
             let _ = writeln!(
                 t,
                 "{},{},{},{},{},{},{},{},{},{},{}",
@@ -771,7 +764,7 @@ impl TallStudy {
                 (one.changes_mean * one.tracks as f64).round(),
                 one.ever_compressive,
                 one.compressive_at_end,
-                c6(one.turn_depths.first().copied().unwrap_or(f64::NAN))
+                fixed6(one.turn_depths.first().copied().unwrap_or(f64::NAN))
             );
         }
         t
@@ -783,7 +776,15 @@ impl TallStudy {
         t.push_str("seed,id,height_sigma,depth,ft_up\n");
         for tr in &self.tracks {
             for p in &tr.points {
-                let _ = writeln!(t, "{},{},{},{},{}", tr.seed, tr.id, c6(p.0), c6(p.1), p.2);
+                let _ = writeln!(
+                    t,
+                    "{},{},{},{},{}",
+                    tr.seed,
+                    tr.id,
+                    fixed6(p.0),
+                    fixed6(p.1),
+                    p.2
+                );
             }
         }
         t
@@ -795,7 +796,7 @@ impl TallStudy {
         t.push_str("seed,s,z,ft_z\n");
         if let Some(w) = &self.wall {
             for a in &w.arrows {
-                let _ = writeln!(t, "{},{},{},{}", w.seed, c6(a.s), c6(a.z), a.ft_z);
+                let _ = writeln!(t, "{},{},{},{}", w.seed, fixed6(a.s), fixed6(a.z), a.ft_z);
             }
         }
         t
@@ -812,7 +813,7 @@ impl TallStudy {
                 f.z_lo,
                 f.z_lo + 1.0,
                 f.contacts,
-                c6(f.compressive)
+                fixed6(f.compressive)
             );
         }
         t
