@@ -942,8 +942,7 @@ fn fmt_num(v: f64) -> String {
 
 /// A column size for names and messages: at most 3 decimals, no trailing zeros.
 pub fn fmt_size(s: f64) -> String {
-    let t = format!("{s:.3}");
-    t.trim_end_matches('0').trim_end_matches('.').to_string()
+    crate::io::typed::fmt::size_text(s)
 }
 
 /// Seed number at the end of a series name such as `lammps3d_D4_seed3`.
