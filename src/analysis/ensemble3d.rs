@@ -7,55 +7,23 @@ use crate::continuum::model::Model;
 use crate::continuum::params::Params;
 use crate::continuum::solve::Solver;
 use crate::continuum::{Column, Geometry};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use std::path::Path;
 
-/// Reads a CSV with a header into rows of named fields (`#` comments skipped).
-pub fn table(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let mut lines = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
-    let head: Vec<String> = lines
-        .next()
-        .unwrap_or("")
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|s| s.trim().to_string()).collect())
-        .collect();
-    Ok((head, rows))
-}
-
-/// The index of column `name` of `path` (an input error naming the columns there are).
-pub fn col(head: &[String], name: &str, path: &Path) -> Result<usize> {
-    head.iter().position(|h| h == name).ok_or_else(|| {
-        Error::input(
-            format!("{}:1", path.display()),
-            format!("no column '{name}' (columns: {})", head.join(",")),
-            "give a table written by janssen ensemble summary / mechanism",
-        )
-    })
-}
-
-/// A table cell as a number (NaN when empty or not a number).
-pub fn num(s: &str) -> f64 {
-    s.parse().unwrap_or(f64::NAN)
-}
-
-/// (D, binned_max_mean, binned_max_se, seeds) from `summary.csv`.
+/// (D, binned_max_mean, binned_max_se, seeds) from `summary.csv` (an empty cell, a value the
+/// table does not know, is NaN).
 pub fn read_maxima(path: &Path) -> Result<Vec<(f64, f64, f64, usize)>> {
-    let (h, rows) = table(path)?;
-    let (cd, cm, cs, cn) = (
-        col(&h, "diameter_sigma", path)?,
-        col(&h, "binned_max_mean", path)?,
-        col(&h, "binned_max_se", path)?,
-        col(&h, "seeds", path)?,
-    );
-    Ok(rows
+    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    Ok(crate::fit::ensemble::read_summary(path)?
         .iter()
-        .map(|r| (num(&r[cd]), num(&r[cm]), num(&r[cs]), num(&r[cn]) as usize))
+        .map(|r| {
+            (
+                r.diameter_sigma,
+                nan(r.binned_max_mean),
+                nan(r.binned_max_se),
+                r.seeds,
+            )
+        })
         .collect())
 }
 
@@ -94,50 +62,27 @@ pub fn power_law(points: &[(f64, f64, f64)]) -> Option<(f64, f64, f64, usize)> {
 }
 
 /// Model parameters per column of a replicate-fit JSON report (`janssen ensemble fit --out`,
-/// `janssen ensemble summary --json`; one fit or a list): (D, parameters), the shared values
-/// with each column's own per-series values.
+/// `janssen ensemble summary --json`; one fit or a list, read through
+/// [`crate::fit::replicates::ReplicateReportIn`]): (D, parameters), the shared values with each
+/// column's own per-series values.
 pub fn fitted_params(path: &Path) -> Result<Vec<(f64, Params)>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-        Error::input(
-            path.display().to_string(),
-            format!("not JSON: {e}"),
-            "give the JSON report of janssen ensemble fit --out",
-        )
-    })?;
-    let fits: Vec<&serde_json::Value> = match &v {
-        serde_json::Value::Array(a) => a.iter().collect(),
-        o => vec![o],
-    };
-    let bad = |what: &str| {
-        Error::input(
-            path.display().to_string(),
-            format!("no {what} in the fit report"),
-            "give the JSON report of janssen ensemble fit --out",
-        )
-    };
     let mut out = Vec::new();
-    for f in fits {
-        let groups = f["groups"].as_array().ok_or_else(|| bad("groups"))?;
-        let pooled = &f["pooled"];
-        for g in groups {
-            let name = g["name"].as_str().ok_or_else(|| bad("group name"))?;
-            let d = g["size"].as_f64().ok_or_else(|| bad("group size"))?;
+    for f in crate::fit::replicates::read_reports(path)? {
+        for g in &f.groups {
             let mut p = Params::default();
-            for fx in pooled["fixed"].as_array().ok_or_else(|| bad("fixed"))? {
-                if let (Some(n), Some(x)) = (fx[0].as_str(), fx[1].as_f64()) {
-                    p.set(n, x)?;
+            for (n, x) in &f.pooled.fixed {
+                if let Some(x) = x {
+                    p.set(n, *x)?;
                 }
             }
-            for q in pooled["params"].as_array().ok_or_else(|| bad("params"))? {
-                let series = q["series"].as_str();
-                if series.is_none() || series == Some(name) {
-                    if let (Some(n), Some(x)) = (q["name"].as_str(), q["value"].as_f64()) {
-                        p.set(n, x)?;
+            for q in &f.pooled.params {
+                if q.series.is_none() || q.series.as_deref() == Some(g.name.as_str()) {
+                    if let Some(x) = q.value {
+                        p.set(&q.name, x)?;
                     }
                 }
             }
-            out.push((d, p));
+            out.push((g.size, p));
         }
     }
     Ok(out)

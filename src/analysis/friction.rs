@@ -4,7 +4,8 @@
 
 use crate::error::{Error, Result};
 use crate::fit::ensemble::{self, BinnedCurve, Bins};
-use std::fmt::Write as _;
+use crate::io::typed::{self, fmt};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The binned curve of every `mu{μ}` folder of `dir`, by increasing μ.
@@ -24,47 +25,115 @@ pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<(f64, BinnedCurve)>> {
     Ok(out)
 }
 
-/// `summary.csv` and `summary_bins.csv` of a friction sweep.
-pub fn tables(curves: &[(f64, BinnedCurve)]) -> (String, String) {
-    let mut a = String::from(
-        "# simulated (3D DEM): friction sweep, grain-grain = grain-wall mu; binned maximum of m_a/m - 1 over the bins every seed has, s.e. over seeds\nmu,diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max\n",
+/// What to do about a damaged friction-sweep table.
+pub const HINT: &str = "regenerate it with janssen ensemble friction (or restore it from git)";
+
+/// One row of a friction sweep's `summary.csv`: the binned maximum at one μ.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct FrictionRow {
+    /// Grain–grain = grain–wall friction coefficient μ.
+    #[serde(serialize_with = "fmt::shortest")]
+    pub mu: f64,
+    /// Column diameter \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::shortest")]
+    pub diameter: f64,
+    /// Seeds.
+    pub seeds: usize,
+    /// Binned maximum of m_a/m − 1 (empty without a bin every seed has).
+    #[serde(serialize_with = "fmt::opt_f6", deserialize_with = "typed::present")]
+    pub binned_max_mean: Option<f64>,
+    /// Its standard error over seeds (empty with one seed).
+    #[serde(serialize_with = "fmt::opt_f6", deserialize_with = "typed::present")]
+    pub binned_max_se: Option<f64>,
+    /// Centre of the maximum's bin \[σ\].
+    #[serde(
+        serialize_with = "fmt::opt_shortest",
+        deserialize_with = "typed::present"
+    )]
+    pub h_at_max: Option<f64>,
+}
+
+/// One row of a friction sweep's `summary_bins.csv`: one bin of the seed-mean curve at one μ.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct FrictionBinRow {
+    /// Friction coefficient μ.
+    #[serde(serialize_with = "fmt::shortest")]
+    pub mu: f64,
+    /// Column diameter \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::shortest")]
+    pub diameter: f64,
+    /// Lower edge \[σ\].
+    #[serde(rename = "bin_lo_sigma", serialize_with = "fmt::shortest")]
+    pub lo: f64,
+    /// Upper edge \[σ\].
+    #[serde(rename = "bin_hi_sigma", serialize_with = "fmt::shortest")]
+    pub hi: f64,
+    /// Centre \[σ\].
+    #[serde(rename = "bin_centre_sigma", serialize_with = "fmt::shortest")]
+    pub centre: f64,
+    /// Seeds with the bin.
+    pub seeds: usize,
+    /// Records over those seeds.
+    pub records: usize,
+    /// Seed-mean m_a/m.
+    #[serde(rename = "mean_ratio", serialize_with = "fmt::f6")]
+    pub mean: f64,
+    /// Its standard error over seeds (empty with one seed).
+    #[serde(
+        rename = "se_ratio",
+        serialize_with = "fmt::opt_f6",
+        deserialize_with = "typed::present"
+    )]
+    pub se: Option<f64>,
+    /// Every seed has the bin (`1` / `0`).
+    #[serde(serialize_with = "fmt::bit", deserialize_with = "typed::bit")]
+    pub in_every_seed: bool,
+}
+
+/// Reads a friction sweep's `summary_bins.csv` through [`FrictionBinRow`].
+pub fn read_bins(path: &Path) -> Result<Vec<FrictionBinRow>> {
+    typed::read_csv(path, HINT)
+}
+
+/// `summary.csv` and `summary_bins.csv` of a friction sweep (rows [`FrictionRow`],
+/// [`FrictionBinRow`]).
+pub fn tables(curves: &[(f64, BinnedCurve)]) -> Result<(String, String)> {
+    let mut a = format!(
+        "# simulated (3D DEM): friction sweep, grain-grain = grain-wall mu; binned maximum of m_a/m - 1 over the bins every seed has, s.e. over seeds\n{}\n",
+        typed::csv_header(&FrictionRow::default())?
     );
-    let mut b = String::from(
-        "# simulated (3D DEM): friction sweep, seed-mean m_a/m per 2 sigma bin (seeds with >= min records in the bin)\nmu,diameter_sigma,bin_lo_sigma,bin_hi_sigma,bin_centre_sigma,seeds,records,mean_ratio,se_ratio,in_every_seed\n",
+    let mut b = format!(
+        "# simulated (3D DEM): friction sweep, seed-mean m_a/m per 2 sigma bin (seeds with >= min records in the bin)\n{}\n",
+        typed::csv_header(&FrictionBinRow::default())?
     );
     for (mu, c) in curves {
         let m = c.max();
-        let _ = writeln!(
-            a,
-            "{mu},{},{},{},{},{}",
-            c.diameter,
-            c.seeds,
-            m.as_ref()
-                .map(|m| format!("{:.6}", m.mean))
-                .unwrap_or_default(),
-            m.as_ref()
-                .and_then(|m| m.se)
-                .map(|s| format!("{s:.6}"))
-                .unwrap_or_default(),
-            m.as_ref()
-                .map(|m| format!("{}", m.h_at_max))
-                .unwrap_or_default(),
-        );
+        let row = FrictionRow {
+            mu: *mu,
+            diameter: c.diameter,
+            seeds: c.seeds,
+            binned_max_mean: m.map(|m| m.mean),
+            binned_max_se: m.and_then(|m| m.se),
+            h_at_max: m.map(|m| m.h_at_max),
+        };
+        a.push_str(&typed::csv_line(&row)?);
+        a.push('\n');
         for s in c.stats.iter().filter(|s| s.seeds > 0) {
-            let _ = writeln!(
-                b,
-                "{mu},{},{},{},{},{},{},{:.6},{},{}",
-                c.diameter,
-                s.lo,
-                s.hi,
-                s.centre,
-                s.seeds,
-                s.records,
-                s.mean,
-                s.se.map(|x| format!("{x:.6}")).unwrap_or_default(),
-                u8::from(s.in_every_seed)
-            );
+            let row = FrictionBinRow {
+                mu: *mu,
+                diameter: c.diameter,
+                lo: s.lo,
+                hi: s.hi,
+                centre: s.centre,
+                seeds: s.seeds,
+                records: s.records,
+                mean: s.mean,
+                se: s.se,
+                in_every_seed: s.in_every_seed,
+            };
+            b.push_str(&typed::csv_line(&row)?);
+            b.push('\n');
         }
     }
-    (a, b)
+    Ok((a, b))
 }

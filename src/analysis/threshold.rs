@@ -11,8 +11,9 @@
 
 use crate::error::{Error, Result};
 use crate::fit::ensemble::{self, BinnedCurve, Bins};
+use crate::io::typed::{self, fmt};
 use crate::stats::mean_se_or_nan as mean_se;
-use std::fmt::Write as _;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The cost and the curve of one threshold.
@@ -93,24 +94,125 @@ pub fn changes(t: &BinnedCurve, reference: &BinnedCurve) -> Vec<Change> {
         .collect()
 }
 
+/// What to do about a damaged threshold table.
+pub const HINT: &str = "regenerate it with janssen ensemble threshold (or restore it from git)";
+
+/// One row of `threshold.csv`: the cost of one threshold and the change of its curve against
+/// the reference. The first column is `ke_per_grain` for the energy rules and `force_tol` for
+/// the force-balance rules (either is read).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ThresholdRow {
+    /// The threshold (kinetic energy per grain \[Mgσ\], or the force tolerance).
+    #[serde(
+        rename = "ke_per_grain",
+        alias = "force_tol",
+        serialize_with = "fmt::e"
+    )]
+    pub threshold: f64,
+    /// Seeds.
+    pub seeds: usize,
+    /// Mean steps per inserted grain over seeds.
+    #[serde(serialize_with = "fmt::f1")]
+    pub steps_per_grain_mean: f64,
+    /// Its standard error.
+    #[serde(serialize_with = "fmt::f1")]
+    pub steps_per_grain_se: f64,
+    /// Mean CPU seconds of a run (a timing).
+    #[serde(serialize_with = "fmt::f2")]
+    pub cpu_seconds_mean: f64,
+    /// Its standard error.
+    #[serde(serialize_with = "fmt::f2")]
+    pub cpu_seconds_se: f64,
+    /// Mean share of settled relaxations.
+    #[serde(serialize_with = "fmt::f4")]
+    pub settled_fraction_mean: f64,
+    /// Steps per grain over the reference's.
+    #[serde(serialize_with = "fmt::f4")]
+    pub cost_vs_reference: f64,
+    /// Bins compared with the reference.
+    pub bins_compared: usize,
+    /// Largest |Δ|/s over the bins.
+    #[serde(serialize_with = "fmt::f4")]
+    pub max_abs_change_sd: f64,
+    /// RMS Δ/s over the bins (NaN without bins).
+    #[serde(serialize_with = "fmt::f4")]
+    pub rms_change_sd: f64,
+    /// s.e.(Δ)/s (NaN without bins).
+    #[serde(serialize_with = "fmt::f4")]
+    pub noise_sd: f64,
+    /// Binned maximum of m_a/m − 1 (empty without one).
+    #[serde(serialize_with = "fmt::opt_f6", deserialize_with = "typed::present")]
+    pub binned_max_mean: Option<f64>,
+    /// Its standard error (empty with one seed).
+    #[serde(serialize_with = "fmt::opt_f6", deserialize_with = "typed::present")]
+    pub binned_max_se: Option<f64>,
+}
+
+/// One row of `threshold_bins.csv`: one threshold's bin against the reference.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ThresholdBinRow {
+    /// The threshold (first column named as in [`ThresholdRow`]).
+    #[serde(
+        rename = "ke_per_grain",
+        alias = "force_tol",
+        serialize_with = "fmt::e"
+    )]
+    pub threshold: f64,
+    /// Bin centre \[σ\].
+    #[serde(rename = "bin_centre_sigma", serialize_with = "fmt::shortest")]
+    pub centre: f64,
+    /// Seeds with the bin.
+    pub seeds: usize,
+    /// Seed-mean m_a/m.
+    #[serde(rename = "mean_ratio", serialize_with = "fmt::f6")]
+    pub mean: f64,
+    /// Its standard error (empty with one seed).
+    #[serde(
+        rename = "se_ratio",
+        serialize_with = "fmt::opt_f6",
+        deserialize_with = "typed::present"
+    )]
+    pub se: Option<f64>,
+    /// Δ/s (empty when the bin is not compared).
+    #[serde(
+        rename = "change_sd",
+        serialize_with = "fmt::opt_f4",
+        deserialize_with = "typed::present"
+    )]
+    pub change: Option<f64>,
+    /// s.e.(Δ)/s (empty when the bin is not compared).
+    #[serde(
+        rename = "noise_sd",
+        serialize_with = "fmt::opt_f4",
+        deserialize_with = "typed::present"
+    )]
+    pub noise: Option<f64>,
+}
+
+/// Reads `threshold.csv` through [`ThresholdRow`].
+pub fn read_table(path: &Path) -> Result<Vec<ThresholdRow>> {
+    typed::read_csv(path, HINT)
+}
+
 /// The study's tables: `threshold.csv` (one row per threshold) and `threshold_bins.csv`
 /// (one row per threshold and bin).
-pub fn tables(ts: &[Threshold]) -> (String, String) {
+pub fn tables(ts: &[Threshold]) -> Result<(String, String)> {
     tables_named(ts, "ke_per_grain")
 }
 
 /// [`tables`] with `name` for the threshold column (`ke_per_grain` for the energy rules,
 /// `force_tol` for the force-balance rules).
-pub fn tables_named(ts: &[Threshold], name: &str) -> (String, String) {
+pub fn tables_named(ts: &[Threshold], name: &str) -> Result<(String, String)> {
     let reference = ts.last().expect("two or more thresholds");
     let mut a = format!(
-        "# simulated (3D DEM, D = {}σ): cost of the equilibrium threshold and the change of the binned m_a/m curve against the tightest threshold ({:e}), in units of the between-seed standard deviation s; noise_sd = s.e. of the change in the same units\n",
-        reference.curve.diameter, reference.ke
+        "# simulated (3D DEM, D = {}σ): cost of the equilibrium threshold and the change of the binned m_a/m curve against the tightest threshold ({:e}), in units of the between-seed standard deviation s; noise_sd = s.e. of the change in the same units\n{}\n",
+        reference.curve.diameter,
+        reference.ke,
+        typed::csv_header_renamed(&ThresholdRow::default(), name)?
     );
-    a.push_str(name);
-    a.push_str(",seeds,steps_per_grain_mean,steps_per_grain_se,cpu_seconds_mean,cpu_seconds_se,settled_fraction_mean,cost_vs_reference,bins_compared,max_abs_change_sd,rms_change_sd,noise_sd,binned_max_mean,binned_max_se\n");
     let mut b = format!(
-        "# simulated (3D DEM): per-bin change against the tightest threshold in units of the between-seed s.d.\n{name},bin_centre_sigma,seeds,mean_ratio,se_ratio,change_sd,noise_sd\n",
+        "# simulated (3D DEM): per-bin change against the tightest threshold in units of the between-seed s.d.\n{}\n",
+        typed::csv_header_renamed(&ThresholdBinRow::default(), name)?
     );
     let ref_steps = mean_se(&reference.costs.iter().map(|c| c.0).collect::<Vec<_>>()).0;
     for t in ts {
@@ -129,45 +231,40 @@ pub fn tables_named(ts: &[Threshold], name: &str) -> (String, String) {
         };
         let noise = ch.first().map(|c| c.noise_sd).unwrap_or(f64::NAN);
         let mx = t.curve.max();
-        let _ = writeln!(
-            a,
-            "{:e},{},{:.1},{:.1},{:.2},{:.2},{:.4},{:.4},{},{:.4},{:.4},{:.4},{},{}",
-            t.ke,
-            t.curve.seeds,
-            sm,
-            ss,
-            cm,
-            cs,
-            mean_se(&settled).0,
-            sm / ref_steps,
-            n,
-            max_abs,
-            rms,
-            noise,
-            mx.as_ref()
-                .map(|m| format!("{:.6}", m.mean))
-                .unwrap_or_default(),
-            mx.as_ref()
-                .and_then(|m| m.se)
-                .map(|s| format!("{s:.6}"))
-                .unwrap_or_default(),
-        );
+        let row = ThresholdRow {
+            threshold: t.ke,
+            seeds: t.curve.seeds,
+            steps_per_grain_mean: sm,
+            steps_per_grain_se: ss,
+            cpu_seconds_mean: cm,
+            cpu_seconds_se: cs,
+            settled_fraction_mean: mean_se(&settled).0,
+            cost_vs_reference: sm / ref_steps,
+            bins_compared: n,
+            max_abs_change_sd: max_abs,
+            rms_change_sd: rms,
+            noise_sd: noise,
+            binned_max_mean: mx.map(|m| m.mean),
+            binned_max_se: mx.and_then(|m| m.se),
+        };
+        a.push_str(&typed::csv_line(&row)?);
+        a.push('\n');
         for s in &t.curve.stats {
             let c = ch.iter().find(|c| c.centre == s.centre);
-            let _ = writeln!(
-                b,
-                "{:e},{},{},{:.6},{},{},{}",
-                t.ke,
-                s.centre,
-                s.seeds,
-                s.mean,
-                s.se.map(|x| format!("{x:.6}")).unwrap_or_default(),
-                c.map(|c| format!("{:.4}", c.delta_sd)).unwrap_or_default(),
-                c.map(|c| format!("{:.4}", c.noise_sd)).unwrap_or_default(),
-            );
+            let row = ThresholdBinRow {
+                threshold: t.ke,
+                centre: s.centre,
+                seeds: s.seeds,
+                mean: s.mean,
+                se: s.se,
+                change: c.map(|c| c.delta_sd),
+                noise: c.map(|c| c.noise_sd),
+            };
+            b.push_str(&typed::csv_line(&row)?);
+            b.push('\n');
         }
     }
-    (a, b)
+    Ok((a, b))
 }
 
 #[cfg(test)]

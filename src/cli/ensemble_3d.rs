@@ -220,7 +220,7 @@ pub fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
     } else {
         "ke_per_grain"
     };
-    let tables = threshold::tables_named(&threshold::load_prefix(&a.dir, &a.prefix, &bins)?, name);
+    let tables = threshold::tables_named(&threshold::load_prefix(&a.dir, &a.prefix, &bins)?, name)?;
     write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
 }
 
@@ -228,7 +228,7 @@ pub fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
 pub fn run_friction(a: ThresholdArgs, quiet: bool) -> Result<()> {
     use janssen::analysis::friction;
     let bins = a.bins.bins()?;
-    let tables = friction::tables(&friction::load(&a.dir, &bins)?);
+    let tables = friction::tables(&friction::load(&a.dir, &bins)?)?;
     write_tables(&a, ["summary.csv", "summary_bins.csv"], tables, quiet)
 }
 

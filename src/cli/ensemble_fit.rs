@@ -162,7 +162,7 @@ pub fn summary(a: SummaryArgs, quiet: bool) -> Result<()> {
         print!("{}", s.nc_report.as_deref().unwrap_or(""));
         print!("{}", s.details());
     }
-    print!("{}", s.table());
+    print!("{}", s.table()?);
     if !quiet {
         let names: Vec<String> = s.files.iter().map(|f| f.display().to_string()).collect();
         println!("wrote {}", names.join(", "));

@@ -3,7 +3,7 @@
 //! and draws them with [`crate::plot::dem3d`].
 
 use crate::analysis::ensemble3d::{
-    col, fitted_params, model_curve, model_wall_force, num, power_law, read_maxima, table,
+    fitted_params, model_curve, model_wall_force, power_law, read_maxima,
 };
 use crate::continuum::model::Model;
 use crate::continuum::{Column, Geometry};
@@ -11,29 +11,24 @@ use crate::error::{Error, Result};
 use crate::plot::dem3d::{self, BinnedCurve};
 use std::path::{Path, PathBuf};
 
+/// An empty cell (a value the table does not know) as NaN.
+fn nan(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
+}
+
 /// Binned curves per diameter from `summary_bins.csv` (bins every seed has).
 pub fn read_binned(path: &Path, source: &str) -> Result<Vec<BinnedCurve>> {
-    let (h, rows) = table(path)?;
-    let (cd, cc, cm, cs, cn, ce) = (
-        col(&h, "diameter_sigma", path)?,
-        col(&h, "bin_centre_sigma", path)?,
-        col(&h, "mean_ratio", path)?,
-        col(&h, "se_ratio", path)?,
-        col(&h, "seeds", path)?,
-        col(&h, "in_every_seed", path)?,
-    );
     let mut out: Vec<BinnedCurve> = vec![];
-    for r in rows {
-        if num(&r[ce]) != 1.0 {
+    for r in crate::fit::ensemble::read_bins(path)? {
+        if !r.in_every_seed {
             continue;
         }
-        let d = num(&r[cd]);
-        let b = (num(&r[cc]), num(&r[cm]), num(&r[cs]));
-        match out.iter_mut().find(|c| c.diameter == d) {
+        let b = (r.centre, nan(r.mean), nan(r.se));
+        match out.iter_mut().find(|c| c.diameter == r.diameter) {
             Some(c) => c.bins.push(b),
             None => out.push(BinnedCurve {
-                diameter: d,
-                seeds: num(&r[cn]) as usize,
+                diameter: r.diameter,
+                seeds: r.seeds,
                 bins: vec![b],
                 source: source.into(),
             }),
@@ -131,27 +126,20 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
         &maxan,
         &out.join("dem3d-fig4-excess-vs-diameter.svg"),
     )?;
-    let (h, rows) = table(&dir.join("summary.csv"))?;
-    let s_path = dir.join("summary.csv");
-    let cols = [
-        "diameter_sigma",
-        "h_a",
-        "h_a_se",
-        "h_star",
-        "h_star_se",
-        "h_d",
-        "h_d_se",
-    ]
-    .iter()
-    .map(|c| col(&h, c, &s_path))
-    .collect::<Result<Vec<usize>>>()?;
-    let hrows: Vec<(f64, [(f64, f64); 3])> = rows
-        .iter()
-        .map(|r| {
-            let v = |i: usize| num(&r[cols[i]]);
-            (v(0), [(v(1), v(2)), (v(3), v(4)), (v(5), v(6))])
-        })
-        .collect();
+    let hrows: Vec<(f64, [(f64, f64); 3])> =
+        crate::fit::ensemble::read_summary(&dir.join("summary.csv"))?
+            .iter()
+            .map(|r| {
+                (
+                    r.diameter_sigma,
+                    [
+                        (nan(r.h_a), nan(r.h_a_se)),
+                        (nan(r.h_star), nan(r.h_star_se)),
+                        (nan(r.h_d), nan(r.h_d_se)),
+                    ],
+                )
+            })
+            .collect();
     let mut shared = vec![];
     if let Some((_, p)) = params.first() {
         shared.push((p.h_a, format!("joint fit h_a = {:.2}σ", p.h_a)));
@@ -192,26 +180,20 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
         .map(|f| f.join("summary_bins.csv"))
         .filter(|p| p.exists())
     {
-        let (h, rows) = table(&path)?;
-        let (cm, cc, cmean, cse, cn, ce) = (
-            col(&h, "mu", &path)?,
-            col(&h, "bin_centre_sigma", &path)?,
-            col(&h, "mean_ratio", &path)?,
-            col(&h, "se_ratio", &path)?,
-            col(&h, "seeds", &path)?,
-            col(&h, "in_every_seed", &path)?,
-        );
         let mut curves: Vec<(f64, BinnedCurve)> = vec![];
-        for r in rows.iter().filter(|r| num(&r[ce]) == 1.0) {
-            let mu = num(&r[cm]);
-            let b = (num(&r[cc]), num(&r[cmean]), num(&r[cse]));
+        for r in crate::analysis::friction::read_bins(&path)?
+            .iter()
+            .filter(|r| r.in_every_seed)
+        {
+            let mu = r.mu;
+            let b = (r.centre, r.mean, nan(r.se));
             match curves.iter_mut().find(|c| c.0 == mu) {
                 Some(c) => c.1.bins.push(b),
                 None => curves.push((
                     mu,
                     BinnedCurve {
                         diameter: 4.0,
-                        seeds: num(&r[cn]) as usize,
+                        seeds: r.seeds,
                         bins: vec![b],
                         source: format!("μ = {mu},"),
                     },
@@ -227,25 +209,23 @@ pub fn figures(inp: &Inputs, out: &Path) -> Result<Option<(f64, f64, f64, usize)
         )?;
     }
     if let Some(th) = inp.threshold.as_ref().filter(|p| p.exists()) {
-        let (h, rows) = table(th)?;
-        let (ck, cs, cx, cn) = (
-            col(&h, "ke_per_grain", th)?,
-            col(&h, "steps_per_grain_mean", th)?,
-            col(&h, "max_abs_change_sd", th)?,
-            col(&h, "noise_sd", th)?,
-        );
+        let rows = crate::analysis::threshold::read_table(th)?;
         let pts: Vec<(String, f64, f64)> = rows
             .iter()
             .map(|r| {
-                let change = num(&r[cx]);
+                let change = r.max_abs_change_sd;
                 // the tightest threshold is the reference: its change is 0 by definition
                 let tag = if change == 0.0 { " (reference)" } else { "" };
-                (format!("KE/grain < {}{tag}", r[ck]), num(&r[cs]), change)
+                (
+                    format!("KE/grain < {:e}{tag}", r.threshold),
+                    r.steps_per_grain_mean,
+                    change,
+                )
             })
             .collect();
         let noise = rows
             .iter()
-            .map(|r| num(&r[cn]))
+            .map(|r| r.noise_sd)
             .find(|x| x.is_finite())
             .unwrap_or(f64::NAN);
         dem3d::threshold_cost(&pts, noise, &out.join("dem3d-threshold.svg"))?;

@@ -19,7 +19,8 @@ use super::readings::{self, fmt_size, ReadOptions, Series};
 use super::stats;
 use crate::continuum::Geometry;
 use crate::error::{Error, Result};
-use serde::Serialize;
+use crate::io::typed::{self, fmt};
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// One replicate run: a seed's settled readings.
@@ -617,34 +618,80 @@ pub fn compare_curves(a: &BinnedCurve, b: &BinnedCurve, z_max: f64) -> Result<Ve
 }
 
 /// One row of `summary.csv`: the binned maximum and the replicate-aware fit's heights of one
-/// ensemble. Errors are None when unknown (a single seed, or no fit).
-#[derive(Debug, Clone, Serialize)]
+/// ensemble, written and read back through this struct. Errors are None when unknown (a
+/// single seed, or no fit); an unknown or undetermined value is an empty cell.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SummaryRow {
     /// Column size (σ).
+    #[serde(serialize_with = "fmt::size")]
     pub diameter_sigma: f64,
     /// Seeds.
     pub seeds: usize,
     /// Binned maximum − 1 (module docs).
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub binned_max_mean: Option<f64>,
     /// Its standard error over seeds.
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub binned_max_se: Option<f64>,
     /// Centre of the maximum's bin (σ).
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub h_at_max: Option<f64>,
     /// h_a from the replicate-aware fit (σ).
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub h_a: Option<f64>,
     /// Its between-seed standard error.
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub h_a_se: Option<f64>,
     /// h* (σ).
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub h_star: Option<f64>,
     /// Its between-seed standard error.
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub h_star_se: Option<f64>,
     /// h_d (σ).
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub h_d: Option<f64>,
     /// Its between-seed standard error.
+    #[serde(serialize_with = "fmt::fin_f6", deserialize_with = "typed::present")]
     pub h_d_se: Option<f64>,
     /// Why a height is left empty: `h_a: at bound`, `h_star: not determined …` (`; `-joined
-    /// in the CSV). An undetermined value is never written as a number.
+    /// and quoted in the CSV). An undetermined value is never written as a number.
+    #[serde(serialize_with = "flags_cell", deserialize_with = "flags_of_cell")]
     pub flags: Vec<String>,
+}
+
+/// The `flags` cell: empty, or the flags `; `-joined in double quotes (a `"` in a flag becomes
+/// `'`), as the file has always been written (the row is written verbatim).
+fn flags_cell<S: serde::Serializer>(
+    flags: &[String],
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    if flags.is_empty() {
+        s.serialize_str("")
+    } else {
+        s.collect_str(&format_args!("\"{}\"", flags.join("; ").replace('"', "'")))
+    }
+}
+
+/// The flags of a `flags` cell (the reader has removed the quotes).
+fn flags_of_cell<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Vec<String>, D::Error> {
+    let cell = String::deserialize(d)?;
+    Ok(cell
+        .split("; ")
+        .filter(|f| !f.is_empty())
+        .map(String::from)
+        .collect())
+}
+
+/// What to do about a damaged ensemble table.
+pub const TABLE_HINT: &str =
+    "regenerate the table with janssen ensemble summary (or restore it from git)";
+
+/// Reads `summary.csv` through [`SummaryRow`].
+pub fn read_summary(path: &Path) -> Result<Vec<SummaryRow>> {
+    typed::read_csv(path, TABLE_HINT)
 }
 
 /// A fitted value the data do not determine (at a bound, near-singular, or a between-seed
@@ -691,90 +738,144 @@ pub fn summary_row(
     }
 }
 
-fn cell(v: Option<f64>) -> String {
-    match v {
-        Some(x) if x.is_finite() => format!("{x:.6}"),
-        _ => String::new(),
-    }
-}
-
 /// `summary.csv` text: header `diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,
 /// h_a_se,h_star,h_star_se,h_d,h_d_se,flags`; unknown and undetermined values are empty cells,
 /// `flags` says why (quoted, `; `-separated).
-pub fn summary_csv(rows: &[SummaryRow]) -> String {
-    let mut s = String::from(
-        "diameter_sigma,seeds,binned_max_mean,binned_max_se,h_at_max,h_a,h_a_se,h_star,h_star_se,h_d,h_d_se,flags\n",
-    );
+pub fn summary_csv(rows: &[SummaryRow]) -> Result<String> {
+    let mut s = typed::csv_header(&SummaryRow::default())? + "\n";
     for r in rows {
-        let flags = if r.flags.is_empty() {
-            String::new()
-        } else {
-            format!("\"{}\"", r.flags.join("; ").replace('"', "'"))
-        };
-        s.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{flags}\n",
-            fmt_size(r.diameter_sigma),
-            r.seeds,
-            cell(r.binned_max_mean),
-            cell(r.binned_max_se),
-            cell(r.h_at_max),
-            cell(r.h_a),
-            cell(r.h_a_se),
-            cell(r.h_star),
-            cell(r.h_star_se),
-            cell(r.h_d),
-            cell(r.h_d_se)
-        ));
+        s.push_str(&typed::csv_line_verbatim(r)?);
+        s.push('\n');
     }
-    s
+    Ok(s)
 }
 
-/// Per-bin table of the seed-mean curves: `diameter_sigma,bin_lo_sigma,bin_hi_sigma,
-/// bin_centre_sigma,seeds,records,mean_ratio,sd_ratio,se_ratio,in_every_seed`.
-pub fn bins_csv(curves: &[BinnedCurve]) -> String {
-    let mut s = String::from("diameter_sigma,bin_lo_sigma,bin_hi_sigma,bin_centre_sigma,seeds,records,mean_ratio,sd_ratio,se_ratio,in_every_seed\n");
+/// One row of `summary_bins.csv`: one bin of one ensemble's seed-mean curve
+/// ([`BinStat`]), written and read back through this struct.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct BinRow {
+    /// Column size (σ).
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::size")]
+    pub diameter: f64,
+    /// Lower edge (σ).
+    #[serde(rename = "bin_lo_sigma", serialize_with = "fmt::size")]
+    pub lo: f64,
+    /// Upper edge (σ).
+    #[serde(rename = "bin_hi_sigma", serialize_with = "fmt::size")]
+    pub hi: f64,
+    /// Centre (σ).
+    #[serde(rename = "bin_centre_sigma", serialize_with = "fmt::size")]
+    pub centre: f64,
+    /// Seeds with this bin.
+    pub seeds: usize,
+    /// Records in the bin over those seeds.
+    pub records: usize,
+    /// Seed-mean m_a/m (None when no seed has the bin: an empty cell).
+    #[serde(
+        rename = "mean_ratio",
+        serialize_with = "fmt::fin_f6",
+        deserialize_with = "typed::present"
+    )]
+    pub mean: Option<f64>,
+    /// Standard deviation over seeds.
+    #[serde(
+        rename = "sd_ratio",
+        serialize_with = "fmt::fin_f6",
+        deserialize_with = "typed::present"
+    )]
+    pub sd: Option<f64>,
+    /// Standard error over seeds.
+    #[serde(
+        rename = "se_ratio",
+        serialize_with = "fmt::fin_f6",
+        deserialize_with = "typed::present"
+    )]
+    pub se: Option<f64>,
+    /// Every seed has this bin (`1` / `0`).
+    #[serde(serialize_with = "fmt::bit", deserialize_with = "typed::bit")]
+    pub in_every_seed: bool,
+}
+
+/// Reads `summary_bins.csv` through [`BinRow`].
+pub fn read_bins(path: &Path) -> Result<Vec<BinRow>> {
+    typed::read_csv(path, TABLE_HINT)
+}
+
+/// Per-bin table of the seed-mean curves (`summary_bins.csv`, rows [`BinRow`]):
+/// `diameter_sigma,bin_lo_sigma,bin_hi_sigma,bin_centre_sigma,seeds,records,mean_ratio,
+/// sd_ratio,se_ratio,in_every_seed`.
+pub fn bins_csv(curves: &[BinnedCurve]) -> Result<String> {
+    let mut s = typed::csv_header(&BinRow::default())? + "\n";
     for c in curves {
         for b in &c.stats {
-            s.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{}\n",
-                fmt_size(c.diameter),
-                fmt_size(b.lo),
-                fmt_size(b.hi),
-                fmt_size(b.centre),
-                b.seeds,
-                b.records,
-                cell(Some(b.mean)),
-                cell(b.sd),
-                cell(b.se),
-                u8::from(b.in_every_seed)
-            ));
+            let row = BinRow {
+                diameter: c.diameter,
+                lo: b.lo,
+                hi: b.hi,
+                centre: b.centre,
+                seeds: b.seeds,
+                records: b.records,
+                mean: Some(b.mean),
+                sd: b.sd,
+                se: b.se,
+                in_every_seed: b.in_every_seed,
+            };
+            s.push_str(&typed::csv_line(&row)?);
+            s.push('\n');
         }
     }
-    s
+    Ok(s)
 }
 
-/// Per-seed, per-bin means: `diameter_sigma,seed,bin_lo_sigma,bin_hi_sigma,records,mean_ratio`
-/// (mean empty when the bin has too few records).
-pub fn seed_bins_csv(curves: &[BinnedCurve]) -> String {
-    let mut s = String::from("diameter_sigma,seed,bin_lo_sigma,bin_hi_sigma,records,mean_ratio\n");
+/// One row of `summary_seeds.csv`: one seed's mean in one bin.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SeedBinRow {
+    /// Column size (σ).
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::size")]
+    pub diameter: f64,
+    /// The seed number, or the replicate's label when it has none.
+    pub seed: String,
+    /// Lower edge (σ).
+    #[serde(rename = "bin_lo_sigma", serialize_with = "fmt::size")]
+    pub lo: f64,
+    /// Upper edge (σ).
+    #[serde(rename = "bin_hi_sigma", serialize_with = "fmt::size")]
+    pub hi: f64,
+    /// Records of the seed in the bin.
+    pub records: usize,
+    /// Their mean m_a/m (empty when the bin has too few records).
+    #[serde(
+        rename = "mean_ratio",
+        serialize_with = "fmt::fin_f6",
+        deserialize_with = "typed::present"
+    )]
+    pub mean: Option<f64>,
+}
+
+/// Per-seed, per-bin means (`summary_seeds.csv`, rows [`SeedBinRow`]):
+/// `diameter_sigma,seed,bin_lo_sigma,bin_hi_sigma,records,mean_ratio`.
+pub fn seed_bins_csv(curves: &[BinnedCurve]) -> Result<String> {
+    let mut s = typed::csv_header(&SeedBinRow::default())? + "\n";
     for c in curves {
         for p in &c.per_seed {
             for i in 0..c.bins.len() {
-                s.push_str(&format!(
-                    "{},{},{},{},{},{}\n",
-                    fmt_size(c.diameter),
-                    p.seed
+                let row = SeedBinRow {
+                    diameter: c.diameter,
+                    seed: p
+                        .seed
                         .map(|x| x.to_string())
                         .unwrap_or_else(|| p.label.clone()),
-                    fmt_size(c.bins.lo(i)),
-                    fmt_size(c.bins.hi(i)),
-                    p.counts[i],
-                    cell(p.means[i])
-                ));
+                    lo: c.bins.lo(i),
+                    hi: c.bins.hi(i),
+                    records: p.counts[i],
+                    mean: p.means[i],
+                };
+                s.push_str(&typed::csv_line(&row)?);
+                s.push('\n');
             }
         }
     }
-    s
+    Ok(s)
 }
 
 /// The readable table of a binned curve and its maximum.
@@ -900,13 +1001,15 @@ mod tests {
             h_d_se: None,
             flags: vec!["h_a: at bound".into()],
         };
-        let csv = summary_csv(&[row]);
+        let csv = summary_csv(std::slice::from_ref(&row)).unwrap();
         let line = csv.lines().nth(1).unwrap();
         assert_eq!(
             line,
             "4,3,0.030000,0.010000,9.000000,,,10.500000,0.500000,,,\"h_a: at bound\""
         );
         assert!(!csv.contains("0.000000"));
+        let back: Vec<SummaryRow> = typed::parse_csv(&csv, "summary.csv", "").unwrap();
+        assert_eq!(back, vec![row]);
         assert!(undetermined(&["at bound".into()]));
         assert!(!undetermined(&["relative error > 100%".into()]));
     }

@@ -190,7 +190,7 @@ impl Summary {
     }
 
     /// The summary table (the CSV as written).
-    pub fn table(&self) -> String {
+    pub fn table(&self) -> Result<String> {
         ensemble::summary_csv(&self.rows)
     }
 }
@@ -231,11 +231,11 @@ pub fn summarise(
         fits.extend(f);
         curves.push(c);
     }
-    write_atomic(out, ensemble::summary_csv(&rows).as_bytes())?;
+    write_atomic(out, ensemble::summary_csv(&rows)?.as_bytes())?;
     let bins_out = sibling(out, "bins");
-    write_atomic(&bins_out, ensemble::bins_csv(&curves).as_bytes())?;
+    write_atomic(&bins_out, ensemble::bins_csv(&curves)?.as_bytes())?;
     let seeds_out = sibling(out, "seeds");
-    write_atomic(&seeds_out, ensemble::seed_bins_csv(&curves).as_bytes())?;
+    write_atomic(&seeds_out, ensemble::seed_bins_csv(&curves)?.as_bytes())?;
     let mut files = vec![out.to_path_buf(), bins_out, seeds_out];
     if let Some(j) = json {
         write_json(j, &fits)?;

@@ -204,6 +204,66 @@ pub struct ReplicateFit {
     pub warnings: Vec<String>,
 }
 
+/// The keys of a replicate fit's JSON report (a [`ReplicateFit`], or a list of them, as
+/// `janssen ensemble fit --out` and `janssen ensemble summary --json` write it) that a model is
+/// built from, read by name: a missing key is an input error naming it.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+pub struct ReplicateReportIn {
+    /// The columns ([`Group`]).
+    pub groups: Vec<GroupIn>,
+    /// The pooled fit ([`FitResult`]).
+    pub pooled: PooledIn,
+}
+
+/// A column of the report ([`Group`]).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+pub struct GroupIn {
+    /// Label of the pooled series (`D=4`).
+    pub name: String,
+    /// Size (σ).
+    pub size: f64,
+}
+
+/// The pooled fit of the report ([`FitResult`]): its fixed and fitted parameters.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+pub struct PooledIn {
+    /// Fixed parameters (name, value; a NaN was written `null`).
+    pub fixed: Vec<(String, Option<f64>)>,
+    /// Fitted parameters.
+    pub params: Vec<PooledParamIn>,
+}
+
+/// A fitted parameter of the report ([`fitter::Estimate`]).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+pub struct PooledParamIn {
+    /// Parameter name.
+    pub name: String,
+    /// Series of a per-series entry (None for a shared parameter).
+    #[serde(default)]
+    pub series: Option<String>,
+    /// Best value (a NaN was written `null`).
+    #[serde(deserialize_with = "crate::io::typed::present")]
+    pub value: Option<f64>,
+}
+
+/// What to do about a damaged replicate-fit report.
+pub const REPORT_HINT: &str = "give the JSON report of janssen ensemble fit --out";
+
+/// Reads a replicate fit's JSON report: one fit, or a list of fits.
+pub fn read_reports(path: &std::path::Path) -> Result<Vec<ReplicateReportIn>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let origin = path.display().to_string();
+    if text.trim_start().starts_with('[') {
+        crate::io::typed::parse_json(&text, &origin, REPORT_HINT)
+    } else {
+        Ok(vec![crate::io::typed::parse_json(
+            &text,
+            &origin,
+            REPORT_HINT,
+        )?])
+    }
+}
+
 impl ReplicateFit {
     /// The quantity `name` of column `group` (a shared parameter matches every column).
     pub fn get(&self, name: &str, group: &str) -> Option<&Quantity> {
