@@ -13,6 +13,8 @@ use crate::dem::engine::Engine;
 use crate::dem::protocols::{relax::relax, Guard, RelaxParams, RelaxReport};
 use crate::dem::walls::{Wall, LEFT, RIGHT};
 use crate::error::{Error, Result};
+use crate::io::typed::{self, fmt};
+use serde::{Deserialize, Serialize};
 
 /// One wall contact across an addition.
 #[derive(Debug, Clone, Copy, serde::Serialize)]
@@ -226,28 +228,89 @@ pub fn summarise(rows: &[WallSlip]) -> RotationFinding {
     }
 }
 
-/// CSV of the decomposition.
-pub fn csv(rows: &[WallSlip]) -> String {
-    let mut s = String::from("# rotation study: wall-contact slip split per addition (simulated, 2D DEM, frictional)\naddition,disk,wall,depth_sigma,translational_sigma,rotational_sigma,total_sigma,history_growth_sigma,f_t_before,f_t_after,f_n_after,rotation_dominates,continuous\n");
-    for r in rows {
-        s.push_str(&format!(
-            "{},{},{},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{}\n",
-            r.addition,
-            r.disk,
-            r.wall,
-            r.depth,
-            r.translational,
-            r.rotational,
-            r.total(),
-            r.history_growth,
-            r.f_t_before,
-            r.f_t_after,
-            r.f_n_after,
-            r.rotation_dominates(),
-            r.continuous
-        ));
+/// One row of `rotation.csv` (2D): a persisting wall contact's slip over one addition,
+/// written and read back through this struct.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RotationRow {
+    /// Which addition (1-based).
+    pub addition: usize,
+    /// Disk id.
+    pub disk: usize,
+    /// `left` or `right`.
+    pub wall: Wall,
+    /// Depth below the pile top before the addition \[σ\].
+    #[serde(rename = "depth_sigma", serialize_with = "fmt::f6")]
+    pub depth: f64,
+    /// Translational part Δy \[σ\].
+    #[serde(rename = "translational_sigma", serialize_with = "fmt::e9")]
+    pub translational: f64,
+    /// Rotational part ∓R Δθ \[σ\].
+    #[serde(rename = "rotational_sigma", serialize_with = "fmt::e9")]
+    pub rotational: f64,
+    /// Their sum \[σ\].
+    #[serde(rename = "total_sigma", serialize_with = "fmt::e9")]
+    pub total: f64,
+    /// Growth of the stored shear history \[σ\].
+    #[serde(rename = "history_growth_sigma", serialize_with = "fmt::e9")]
+    pub history_growth: f64,
+    /// Vertical wall friction before \[Mg\] (+ = up).
+    #[serde(serialize_with = "fmt::e9")]
+    pub f_t_before: f64,
+    /// After \[Mg\].
+    #[serde(serialize_with = "fmt::e9")]
+    pub f_t_after: f64,
+    /// Normal force after \[Mg\].
+    #[serde(serialize_with = "fmt::e9")]
+    pub f_n_after: f64,
+    /// |rotational| > |translational|.
+    pub rotation_dominates: bool,
+    /// The contact never opened during the relaxation.
+    pub continuous: bool,
+}
+
+impl RotationRow {
+    /// The row of one decomposed contact.
+    pub fn of(r: &WallSlip) -> RotationRow {
+        RotationRow {
+            addition: r.addition,
+            disk: r.disk,
+            wall: r.wall,
+            depth: r.depth,
+            translational: r.translational,
+            rotational: r.rotational,
+            total: r.total(),
+            history_growth: r.history_growth,
+            f_t_before: r.f_t_before,
+            f_t_after: r.f_t_after,
+            f_n_after: r.f_n_after,
+            rotation_dominates: r.rotation_dominates(),
+            continuous: r.continuous,
+        }
     }
-    s
+}
+
+/// What to do about a damaged `rotation.csv`.
+pub const HINT: &str =
+    "regenerate it with janssen study models/scenes/rotation.toml (or restore it from git)";
+
+/// The columns of `rotation.csv` ([`RotationRow`]'s, checked by a test).
+pub const COLUMNS: &str = "addition,disk,wall,depth_sigma,translational_sigma,rotational_sigma,total_sigma,history_growth_sigma,f_t_before,f_t_after,f_n_after,rotation_dominates,continuous";
+
+/// CSV of the decomposition (`rotation.csv`, rows [`RotationRow`]).
+pub fn csv(rows: &[WallSlip]) -> Result<String> {
+    let mut s = format!(
+        "# rotation study: wall-contact slip split per addition (simulated, 2D DEM, frictional)\n{COLUMNS}\n"
+    );
+    for r in rows {
+        s.push_str(&typed::csv_line(&RotationRow::of(r))?);
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+/// Reads `rotation.csv` through [`RotationRow`].
+pub fn read_csv(path: &std::path::Path) -> Result<Vec<RotationRow>> {
+    typed::read_csv(path, HINT)
 }
 
 /// Runs `relax` first (the packing's own settling), for callers that start from a generator.

@@ -18,6 +18,7 @@ use crate::dem::snapshot_view::DrawSnapshot;
 use crate::error::{Error, Result};
 use crate::fit::job::FitJob;
 use crate::fit::problem::Choices;
+use crate::io::typed::fmt;
 use crate::io::write_atomic;
 use rand::Rng;
 use std::path::Path;
@@ -49,7 +50,7 @@ pub fn wedge_study(scene: &Scene, out: &Path) -> Result<WedgeStudy> {
     let added = (eng.x[k], eng.y[k], eng.radius[k]);
     write_atomic(
         out.join("wedge.csv"),
-        wedge::csv(&f, added, eng.walls.width).as_bytes(),
+        wedge::csv(&f, added, eng.walls.width)?.as_bytes(),
     )?;
     let summary = serde_json::json!({
         "study": "wedge",
@@ -118,7 +119,7 @@ pub fn rotation_study(scene: &Scene, out: &Path) -> Result<RotationStudy> {
         rows.extend(r);
     }
     let f = rotation::summarise(&rows);
-    write_atomic(out.join("rotation.csv"), rotation::csv(&rows).as_bytes())?;
+    write_atomic(out.join("rotation.csv"), rotation::csv(&rows)?.as_bytes())?;
     let unconverged = reports.iter().filter(|r| !r.converged).count();
     let summary = serde_json::json!({
         "study": "rotation",
@@ -300,6 +301,119 @@ pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
             .iter()
             .map(|p| NcFitPoint {
                 width: p.0,
+/// One row of `fits.csv` of the 2D closing-the-loop study: the continuum model fitted at one
+/// slot width, written and read back through this struct. A quantity that does not exist (h_d
+/// when m_a/m never returns to 1) or an error that cannot be propagated is an empty cell.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FitsRow {
+    /// Slot width W \[σ\].
+    #[serde(rename = "width_sigma", serialize_with = "fmt::shortest")]
+    pub width: f64,
+    /// Seeds.
+    pub seeds: usize,
+    /// Measured packing fraction φ (fixed in the fit).
+    #[serde(serialize_with = "fmt::f5")]
+    pub phi: f64,
+    /// Measured wall contacts per unit height \[1/σ\].
+    #[serde(serialize_with = "fmt::f5")]
+    pub n_c: f64,
+    /// ξ \[σ\].
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub xi: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub xi_se: Option<f64>,
+    /// h_a \[σ\].
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub h_a: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub h_a_se: Option<f64>,
+    /// h* \[σ\].
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub h_star: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub h_star_se: Option<f64>,
+    /// F_c \[Mg\].
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub f_c: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub f_c_se: Option<f64>,
+    /// k.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub k: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub k_se: Option<f64>,
+    /// h_d \[σ\] (empty when m_a/m never returns to 1).
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub h_d: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub h_d_se: Option<f64>,
+    /// max(m_a/m) − 1 of the fitted model.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub excess: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        serialize_with = "fmt::opt_e6",
+        deserialize_with = "crate::io::typed::present"
+    )]
+    pub excess_se: Option<f64>,
+    /// Reduced χ² of the fit.
+    #[serde(serialize_with = "fmt::f4")]
+    pub reduced_chi2: f64,
+}
+
+/// What to do about a damaged `fits.csv`.
+pub const FITS_HINT: &str = "regenerate it with janssen study data/dem2d/sweep-width";
+
+/// Reads `fits.csv` through [`FitsRow`].
+pub fn read_fits(path: &Path) -> Result<Vec<FitsRow>> {
+    crate::io::typed::read_csv(path, FITS_HINT)
+}
+
                 seeds: p.1,
                 n_c: p.3,
                 n_c_std: Some(p.4),
@@ -313,8 +427,7 @@ pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
     )?;
     let mut rows_out = vec![];
     let mut notes = vec![];
-    let names = ["xi", "h_a", "h_star", "f_c", "k"];
-    let mut csv = String::from("# continuum model (slot) fitted to the seed-averaged 2D DEM depositions (simulated); phi, a, b fixed at the measured values; weighted by the standard error across seeds per 1σ bin (absolute errors)\nwidth_sigma,seeds,phi,n_c,xi,xi_se,h_a,h_a_se,h_star,h_star_se,f_c,f_c_se,k,k_se,h_d,h_d_se,excess,excess_se,reduced_chi2\n");
+    let mut csv = format!("# continuum model (slot) fitted to the seed-averaged 2D DEM depositions (simulated); phi, a, b fixed at the measured values; weighted by the standard error across seeds per 1σ bin (absolute errors)\n{}\n", crate::io::typed::csv_header(&FitsRow::default())?);
     for (w, seeds, phi, nc, _, file) in &per_w {
         let job = FitJob {
             files: vec![file.clone()],
@@ -349,29 +462,34 @@ pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
         )?;
         // A quantity that does not exist (h_d when m_a/m never returns to 1) or an error that
         // cannot be propagated is an empty cell, not a number.
-        let cell = |v: Option<f64>| v.map(|x| format!("{x:.6e}")).unwrap_or_default();
         let series = run.readings.series[0].name.clone();
-        let mut row = format!("{w},{seeds},{phi:.5},{nc:.5}");
-        for n in names {
-            let e = run.estimate(n, Some(&series));
-            row.push_str(&format!(
-                ",{},{}",
-                cell(e.map(|x| x.0)),
-                cell(e.map(|x| x.1))
-            ));
-        }
-        for n in ["h_d", "excess"] {
-            let d = run.derived(n, &series);
-            row.push_str(&format!(
-                ",{},{}",
-                cell(d.map(|x| x.0)),
-                cell(d.and_then(|x| x.1))
-            ));
-        }
-        row.push_str(&format!(",{:.4}", run.main_fit().reduced_chi2));
-        csv.push_str(&row);
+        let est = |n: &str| run.estimate(n, Some(&series));
+        let der = |n: &str| run.derived(n, &series);
+        let row = FitsRow {
+            width: *w,
+            seeds: *seeds,
+            phi: *phi,
+            n_c: *nc,
+            xi: est("xi").map(|x| x.0),
+            xi_se: est("xi").map(|x| x.1),
+            h_a: est("h_a").map(|x| x.0),
+            h_a_se: est("h_a").map(|x| x.1),
+            h_star: est("h_star").map(|x| x.0),
+            h_star_se: est("h_star").map(|x| x.1),
+            f_c: est("f_c").map(|x| x.0),
+            f_c_se: est("f_c").map(|x| x.1),
+            k: est("k").map(|x| x.0),
+            k_se: est("k").map(|x| x.1),
+            h_d: der("h_d").map(|x| x.0),
+            h_d_se: der("h_d").and_then(|x| x.1),
+            excess: der("excess").map(|x| x.0),
+            excess_se: der("excess").and_then(|x| x.1),
+            reduced_chi2: run.main_fit().reduced_chi2,
+        };
+        let line = crate::io::typed::csv_line(&row)?;
+        csv.push_str(&line);
         csv.push('\n');
-        rows_out.push((*w, row));
+        rows_out.push((*w, line));
     }
     write_atomic(out.join("fits.csv"), csv.as_bytes())?;
     Ok(ClosingStudy {

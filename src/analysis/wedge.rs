@@ -14,6 +14,8 @@ use crate::dem::protocols::add_one::{add_one, AddOne, AddOneResult};
 use crate::dem::protocols::{Guard, RelaxParams};
 use crate::dem::walls::{Wall, WallGeometry};
 use crate::error::Result;
+use crate::io::typed::{self, fmt};
+use serde::{Deserialize, Serialize};
 
 /// One disk of the wedge test.
 #[derive(Debug, Clone, Copy, serde::Serialize)]
@@ -223,36 +225,132 @@ pub fn find_rises<D: WallGeometry>(
     risen
 }
 
-/// CSV of the displacements: `id,x,y,r,dx,dy,wall,role` (role: risen / wedge / added / "").
-pub fn csv(f: &WedgeFinding, added_xy: (f64, f64, f64), width: f64) -> String {
-    let mut s = format!(
-        "# wedge test (simulated, 2D DEM, frictionless, FIRE)\n# width_sigma={width}\nid,x,y,r,dx,dy,wall,role\n"
-    );
-    for d in &f.disks {
-        let role = if f.risen.iter().any(|r| r.disk == d.id) {
-            "risen"
-        } else if f.risen.iter().any(|r| r.wedge == Some(d.id)) {
-            "wedge"
-        } else {
-            ""
-        };
-        s.push_str(&format!(
-            "{},{:.12},{:.12},{:.6},{:.9e},{:.9e},{},{}\n",
-            d.id,
-            d.x,
-            d.y,
-            d.r,
-            d.dx,
-            d.dy,
-            Wall::name_or_empty(d.wall),
-            role
-        ));
+/// One row of `wedge.csv` (2D): a disk before the addition and its displacement, written and
+/// read back through this struct.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WedgeRow {
+    /// Disk id.
+    pub id: usize,
+    /// Centre x \[σ\].
+    #[serde(serialize_with = "fmt::f12")]
+    pub x: f64,
+    /// Centre y \[σ\].
+    #[serde(serialize_with = "fmt::f12")]
+    pub y: f64,
+    /// Radius \[σ\].
+    #[serde(serialize_with = "fmt::f6")]
+    pub r: f64,
+    /// Displacement x \[σ\] (None for the added disk, written `0`).
+    #[serde(serialize_with = "disp_e9", deserialize_with = "disp_of_cell")]
+    pub dx: Option<f64>,
+    /// Displacement y \[σ\] (None for the added disk).
+    #[serde(serialize_with = "disp_e9", deserialize_with = "disp_of_cell")]
+    pub dy: Option<f64>,
+    /// The wall it touches (empty for none).
+    #[serde(deserialize_with = "typed::present")]
+    pub wall: Option<Wall>,
+    /// `risen`, `wedge`, `added` or empty.
+    pub role: String,
+}
+
+/// A displacement cell: `{:.9e}`, or a bare `0` for the added grain (which has none).
+pub(crate) fn disp_e9<S: serde::Serializer>(
+    v: &Option<f64>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => s.collect_str(&format_args!("{x:.9e}")),
+        None => s.serialize_str("0"),
     }
-    s.push_str(&format!(
-        "{},{:.12},{:.12},{:.6},0,0,,added\n",
-        f.added, added_xy.0, added_xy.1, added_xy.2
-    ));
-    s
+}
+
+/// [`disp_e9`] with 6 decimals (the 3D table).
+pub(crate) fn disp_e6<S: serde::Serializer>(
+    v: &Option<f64>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => s.collect_str(&format_args!("{x:.6e}")),
+        None => s.serialize_str("0"),
+    }
+}
+
+/// A displacement cell read back: a bare `0` is the added grain's (a measured displacement
+/// is always written in scientific form), anything else must be a number.
+pub(crate) fn disp_of_cell<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<f64>, D::Error> {
+    let cell = String::deserialize(d)?;
+    if cell == "0" {
+        return Ok(None);
+    }
+    cell.parse()
+        .map(Some)
+        .map_err(|_| serde::de::Error::custom(format!("'{cell}' is not a number")))
+}
+
+/// What to do about a damaged wedge table.
+pub const HINT: &str =
+    "regenerate it with janssen study models/scenes/wedge.toml (or restore it from git)";
+
+/// The columns of `wedge.csv` ([`WedgeRow`]'s, checked by a test).
+pub const COLUMNS: &str = "id,x,y,r,dx,dy,wall,role";
+
+/// CSV of the displacements (`wedge.csv`, rows [`WedgeRow`]; role: risen / wedge / added /
+/// ""), after a `# width_sigma=W` line.
+pub fn csv(f: &WedgeFinding, added_xy: (f64, f64, f64), width: f64) -> Result<String> {
+    let mut s = format!(
+        "# wedge test (simulated, 2D DEM, frictionless, FIRE)\n# width_sigma={width}\n{COLUMNS}\n"
+    );
+    let mut rows: Vec<WedgeRow> = f
+        .disks
+        .iter()
+        .map(|d| WedgeRow {
+            id: d.id,
+            x: d.x,
+            y: d.y,
+            r: d.r,
+            dx: Some(d.dx),
+            dy: Some(d.dy),
+            wall: d.wall,
+            role: if f.risen.iter().any(|r| r.disk == d.id) {
+                "risen"
+            } else if f.risen.iter().any(|r| r.wedge == Some(d.id)) {
+                "wedge"
+            } else {
+                ""
+            }
+            .into(),
+        })
+        .collect();
+    rows.push(WedgeRow {
+        id: f.added,
+        x: added_xy.0,
+        y: added_xy.1,
+        r: added_xy.2,
+        dx: None,
+        dy: None,
+        wall: None,
+        role: "added".into(),
+    });
+    for r in &rows {
+        s.push_str(&typed::csv_line(r)?);
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+/// Reads `wedge.csv`: the slot width from its `# width_sigma=W` line (None without one) and
+/// the rows through [`WedgeRow`].
+pub fn read_csv(path: &std::path::Path) -> Result<(Option<f64>, Vec<WedgeRow>)> {
+    let text = std::fs::read_to_string(path).map_err(|e| crate::error::Error::io(path, e))?;
+    let width = text
+        .lines()
+        .filter_map(|l| l.strip_prefix('#'))
+        .find_map(|c| c.trim().strip_prefix("width_sigma="))
+        .and_then(|v| v.trim().parse::<f64>().ok());
+    let rows = typed::parse_csv(&text, &path.display().to_string(), HINT)?;
+    Ok((width, rows))
 }
 
 /// Smallest upward displacement that counts as a rise in the 2D wedge finding \[σ\]; the FIRE
@@ -291,4 +389,24 @@ pub fn finding_text(f: &WedgeFinding) -> String {
         f.wall_disks,
         parts.join("\n  ")
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_wedge_table_reads_and_round_trips() {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dem2d/wedge/wedge.csv");
+        let (w, rows) = read_csv(&p).unwrap();
+        assert_eq!(w, Some(6.0));
+        assert_eq!(typed::csv_header(&rows[0]).unwrap(), COLUMNS);
+        let added: Vec<&WedgeRow> = rows.iter().filter(|r| r.role == "added").collect();
+        assert_eq!(added.len(), 1);
+        assert_eq!(added[0].dx, None);
+        let text = std::fs::read_to_string(&p).unwrap();
+        for (row, line) in rows.iter().zip(text.lines().skip(3)) {
+            assert_eq!(typed::csv_line(row).unwrap(), line);
+        }
+    }
 }

@@ -10,9 +10,11 @@
 
 use crate::dem::metrics::{self, RunMetrics};
 use crate::error::{Error, Result};
+use crate::io::typed::{self, fmt};
 use crate::io::write_atomic;
 use crate::ranges::parse_list;
 use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -462,8 +464,184 @@ pub fn parse_name(name: &str) -> Option<RunSpec> {
     })
 }
 
-/// Writes `summary.csv` (mean, std across seeds per parameter value) and `curves.csv` over
-/// every finished run in `out` (whichever invocation or shard made it), sorted by value.
+/// What to do about a damaged sweep table.
+pub const TABLE_HINT: &str =
+    "regenerate it with janssen sweep (the summary is rewritten from the finished runs), or restore it from git";
+
+/// `None` as `nan`, a value with `$f`: the sweep tables' way of writing a curve maximum that
+/// does not exist.
+macro_rules! nan_or {
+    ($name:ident, $f:literal) => {
+        fn $name<S: serde::Serializer>(
+            v: &Option<f64>,
+            s: S,
+        ) -> std::result::Result<S::Ok, S::Error> {
+            match v {
+                Some(x) => s.collect_str(&format_args!($f, x)),
+                None => s.serialize_str("nan"),
+            }
+        }
+    };
+}
+nan_or!(nan_or_f6, "{:.6}");
+nan_or!(nan_or_f2, "{:.2}");
+
+/// A `nan` cell (or a NaN) as `None`.
+fn none_if_nan<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<f64>, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.filter(|x| !x.is_nan()))
+}
+
+/// One row of a sweep's `summary.csv`, after its leading columns (the swept parameters'
+/// values, one column per key, named by the key): mean and sample std across seeds of each
+/// run metric ([`RunMetrics`]) and the maximum of the seed-averaged curve. Written and read
+/// back through this struct ([`read_summary`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct SweepSummaryRow {
+    /// Seeds (finished runs) of the parameter values.
+    pub n_seeds: usize,
+    /// Final pile height \[σ\]: mean over seeds.
+    #[serde(serialize_with = "fmt::f6")]
+    pub final_height_mean: f64,
+    /// Its sample std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub final_height_std: f64,
+    /// Final m_a/m: mean.
+    #[serde(serialize_with = "fmt::f6")]
+    pub final_ratio_mean: f64,
+    /// Its std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub final_ratio_std: f64,
+    /// Each run's max m_a/m: mean.
+    #[serde(serialize_with = "fmt::f6")]
+    pub max_ratio_mean: f64,
+    /// Its std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub max_ratio_std: f64,
+    /// Height of each run's max \[σ\]: mean.
+    #[serde(serialize_with = "fmt::f6")]
+    pub h_at_max_mean: f64,
+    /// Its std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub h_at_max_std: f64,
+    /// Wall contacts per unit height \[1/σ\]: mean.
+    #[serde(serialize_with = "fmt::f6")]
+    pub n_c_mean: f64,
+    /// Its std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub n_c_std: f64,
+    /// Steps per insertion: mean.
+    #[serde(serialize_with = "fmt::f6")]
+    pub steps_per_insertion_mean: f64,
+    /// Its std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub steps_per_insertion_std: f64,
+    /// Share of relaxations stopped at the step cap: mean.
+    #[serde(serialize_with = "fmt::f6")]
+    pub capped_fraction_mean: f64,
+    /// Its std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub capped_fraction_std: f64,
+    /// Wall seconds of a run (a timing): mean.
+    #[serde(serialize_with = "fmt::f6")]
+    pub wall_seconds_mean: f64,
+    /// Its std.
+    #[serde(serialize_with = "fmt::f6")]
+    pub wall_seconds_std: f64,
+    /// Max of the seed-averaged curve over the bins every seed has (`nan` without one).
+    #[serde(serialize_with = "nan_or_f6", deserialize_with = "none_if_nan")]
+    pub curve_max_ratio: Option<f64>,
+    /// Its standard error, std/√seeds.
+    #[serde(serialize_with = "nan_or_f6", deserialize_with = "none_if_nan")]
+    pub curve_max_ratio_sem: Option<f64>,
+    /// Height of that bin \[σ\].
+    #[serde(serialize_with = "nan_or_f2", deserialize_with = "none_if_nan")]
+    pub curve_h_at_max: Option<f64>,
+}
+
+impl SweepSummaryRow {
+    /// The row of the runs `ms` of one parameter value.
+    pub fn of(ms: &[RunMetrics]) -> SweepSummaryRow {
+        let stat =
+            |f: fn(&RunMetrics) -> f64| metrics::mean_std(&ms.iter().map(f).collect::<Vec<_>>());
+        let (final_height_mean, final_height_std) = stat(|m| m.final_height);
+        let (final_ratio_mean, final_ratio_std) = stat(|m| m.final_ratio);
+        let (max_ratio_mean, max_ratio_std) = stat(|m| m.max_ratio);
+        let (h_at_max_mean, h_at_max_std) = stat(|m| m.h_at_max);
+        let (n_c_mean, n_c_std) = stat(|m| m.n_c);
+        let (steps_per_insertion_mean, steps_per_insertion_std) = stat(|m| m.steps_per_insertion);
+        let (capped_fraction_mean, capped_fraction_std) = stat(|m| m.capped_fraction);
+        let (wall_seconds_mean, wall_seconds_std) = stat(|m| m.wall_seconds);
+        let best = metrics::average_curves(ms)
+            .into_iter()
+            .filter(|c| c.0 >= metrics::MIN_HEIGHT_FOR_MAX && c.3 == ms.len())
+            .fold(None::<(f64, f64, f64, usize)>, |b, c| match b {
+                Some(b) if b.1 >= c.1 => Some(b),
+                _ => Some(c),
+            });
+        SweepSummaryRow {
+            n_seeds: ms.len(),
+            final_height_mean,
+            final_height_std,
+            final_ratio_mean,
+            final_ratio_std,
+            max_ratio_mean,
+            max_ratio_std,
+            h_at_max_mean,
+            h_at_max_std,
+            n_c_mean,
+            n_c_std,
+            steps_per_insertion_mean,
+            steps_per_insertion_std,
+            capped_fraction_mean,
+            capped_fraction_std,
+            wall_seconds_mean,
+            wall_seconds_std,
+            curve_max_ratio: best.map(|b| b.1),
+            curve_max_ratio_sem: best.map(|b| b.2 / (b.3 as f64).sqrt()),
+            curve_h_at_max: best.map(|b| b.0),
+        }
+    }
+}
+
+/// One row of a sweep's `curves.csv`, after its leading swept-parameter columns: one 1σ height
+/// bin of the seed-averaged m_a/m.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct CurveRow {
+    /// Bin centre \[σ\].
+    #[serde(rename = "height_sigma", serialize_with = "fmt::f2")]
+    pub height: f64,
+    /// Mean m_a/m over the seeds with the bin.
+    #[serde(rename = "ratio_mean", serialize_with = "fmt::f6")]
+    pub mean: f64,
+    /// Its sample std.
+    #[serde(rename = "ratio_std", serialize_with = "fmt::f6")]
+    pub std: f64,
+    /// Seeds with the bin.
+    pub n_seeds: usize,
+}
+
+/// Rows of a sweep's `summary.csv`: the swept (key, value) pairs and the row.
+pub fn read_summary(path: &Path) -> Result<Vec<typed::Led<SweepSummaryRow>>> {
+    typed::read_csv_led(path, "n_seeds", TABLE_HINT)
+}
+
+/// Rows of a sweep's `curves.csv`: the swept (key, value) pairs and the row.
+pub fn read_curves(path: &Path) -> Result<Vec<typed::Led<CurveRow>>> {
+    typed::read_csv_led(path, "height_sigma", TABLE_HINT)
+}
+
+/// `lead` (the swept parameters' cells) then `line` (a row's cells), comma-joined.
+fn led(lead: &[String], line: String) -> String {
+    let mut cells = lead.to_vec();
+    cells.push(line);
+    cells.join(",") + "\n"
+}
+
+/// Writes `summary.csv` (mean, std across seeds per parameter value, [`SweepSummaryRow`]) and
+/// `curves.csv` ([`CurveRow`]) over every finished run in `out` (whichever invocation or shard
+/// made it), sorted by value.
 pub fn write_summaries(out: &Path) -> Result<()> {
     let mut found: Vec<RunSpec> = vec![];
     for e in std::fs::read_dir(out).map_err(|e| Error::io(out, e))? {
@@ -499,7 +677,6 @@ pub fn write_summaries(out: &Path) -> Result<()> {
             None => groups.push((r.values.clone(), vec![m])),
         }
     }
-    let names = RunMetrics::scalar_names();
     // the runs say what they are: 2D disks in a slot or 3D spheres in a cylinder
     let dimension = match found.first() {
         Some(r) => crate::dem::run_files::RunSummary::read(&out.join(r.name()))?
@@ -510,62 +687,21 @@ pub fn write_summaries(out: &Path) -> Result<()> {
     let mut csv = format!(
         "# janssen sweep summary (simulated, {dimension}D DEM): mean and sample std across seeds\n"
     );
-    let mut head: Vec<String> = keys.clone();
-    head.push("n_seeds".into());
-    for n in &names {
-        head.push(format!("{n}_mean"));
-        head.push(format!("{n}_std"));
-    }
-    head.push("curve_max_ratio".into());
-    head.push("curve_max_ratio_sem".into());
-    head.push("curve_h_at_max".into());
-    csv.push_str(&head.join(","));
-    csv.push('\n');
+    csv.push_str(&led(&keys, typed::csv_header(&SweepSummaryRow::default())?));
     let mut curves =
         format!("# seed-averaged m_a/m in 1σ height bins (simulated, {dimension}D DEM)\n");
-    let mut ch = keys.clone();
-    ch.extend(
-        ["height_sigma", "ratio_mean", "ratio_std", "n_seeds"]
-            .iter()
-            .map(|s| s.to_string()),
-    );
-    curves.push_str(&ch.join(","));
-    curves.push('\n');
+    curves.push_str(&led(&keys, typed::csv_header(&CurveRow::default())?));
     for (vals, ms) in &groups {
-        let mut row: Vec<String> = vals.iter().map(|v| format!("{}", v.1)).collect();
-        row.push(ms.len().to_string());
-        for (k, _) in names.iter().enumerate() {
-            let xs: Vec<f64> = ms.iter().map(|m| m.scalars()[k]).collect();
-            let (mu, sd) = metrics::mean_std(&xs);
-            row.push(format!("{mu:.6}"));
-            row.push(format!("{sd:.6}"));
-        }
-        let curve = metrics::average_curves(ms);
-        let best = curve
-            .iter()
-            .filter(|c| c.0 >= metrics::MIN_HEIGHT_FOR_MAX && c.3 == ms.len())
-            .fold(None::<(f64, f64, f64, usize)>, |b, c| match b {
-                Some(b) if b.1 >= c.1 => Some(b),
-                _ => Some(*c),
-            });
-        match best {
-            Some(b) => {
-                row.push(format!("{:.6}", b.1));
-                row.push(format!("{:.6}", b.2 / (b.3 as f64).sqrt()));
-                row.push(format!("{:.2}", b.0));
-            }
-            None => row.extend(["nan".into(), "nan".into(), "nan".into()]),
-        }
-        csv.push_str(&row.join(","));
-        csv.push('\n');
-        for c in curve {
-            let mut r: Vec<String> = vals.iter().map(|v| format!("{}", v.1)).collect();
-            r.push(format!("{:.2}", c.0));
-            r.push(format!("{:.6}", c.1));
-            r.push(format!("{:.6}", c.2));
-            r.push(c.3.to_string());
-            curves.push_str(&r.join(","));
-            curves.push('\n');
+        let lead: Vec<String> = vals.iter().map(|v| format!("{}", v.1)).collect();
+        csv.push_str(&led(&lead, typed::csv_line(&SweepSummaryRow::of(ms))?));
+        for c in metrics::average_curves(ms) {
+            let row = CurveRow {
+                height: c.0,
+                mean: c.1,
+                std: c.2,
+                n_seeds: c.3,
+            };
+            curves.push_str(&led(&lead, typed::csv_line(&row)?));
         }
     }
     write_atomic(out.join("summary.csv"), csv.as_bytes())?;
@@ -577,6 +713,51 @@ pub fn write_summaries(out: &Path) -> Result<()> {
 mod tests {
     use super::*;
     use crate::dem::Scene;
+
+    #[test]
+    fn the_summary_row_has_a_mean_and_std_column_per_run_metric() {
+        let mut want = vec!["n_seeds".to_string()];
+        for n in RunMetrics::scalar_names() {
+            want.push(format!("{n}_mean"));
+            want.push(format!("{n}_std"));
+        }
+        want.extend(["curve_max_ratio", "curve_max_ratio_sem", "curve_h_at_max"].map(String::from));
+        assert_eq!(
+            typed::csv_header(&SweepSummaryRow::default()).unwrap(),
+            want.join(",")
+        );
+    }
+
+    #[test]
+    fn every_shipped_sweep_table_reads_and_a_missing_column_is_named() {
+        let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dem2d");
+        for d in ["sweep-width", "sweep-mu", "sweep-drop"] {
+            let s = read_summary(&data.join(d).join("summary.csv")).unwrap();
+            assert!(!s.is_empty() && s.iter().all(|r| r.0.len() == 1 && r.1.n_seeds > 0));
+            let c = read_curves(&data.join(d).join("curves.csv")).unwrap();
+            assert!(c.iter().all(|r| r.1.n_seeds > 0));
+        }
+        let e = typed::parse_csv_led::<CurveRow>(
+            "container.width,height_sigma,ratio_mean,ratio_sd,n_seeds\n4,0.50,1.0,0.1,3\n",
+            "curves.csv",
+            "height_sigma",
+            TABLE_HINT,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("curves.csv") && e.to_string().contains("ratio_std"),
+            "{e}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        let e = typed::parse_csv_led::<CurveRow>(
+            "container.width,ratio_mean\n4,1.0\n",
+            "curves.csv",
+            "height_sigma",
+            TABLE_HINT,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("no column 'height_sigma'"), "{e}");
+    }
 
     #[test]
     fn swept_whole_numbers_set_integer_and_float_keys_alike() {

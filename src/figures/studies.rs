@@ -11,67 +11,24 @@ use crate::plot::xy::{Mark, Series, XyPlot};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// Header and rows of a study CSV, through the crate's CSV reader (every row has as many
-/// fields as the header).
-fn csv_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
-    let t = csv_table(path)?;
-    Ok((t.header, t.rows.into_iter().map(|r| r.fields).collect()))
-}
-
-fn csv_table(path: &Path) -> Result<crate::io::csv::Table> {
-    let t = crate::io::csv::read(path)?;
-    t.check_field_counts()?;
-    Ok(t)
-}
-
-fn col(head: &[String], name: &str, path: &Path) -> Result<usize> {
-    head.iter().position(|h| h == name).ok_or_else(|| {
-        Error::input(
-            path.display().to_string(),
-            format!("no column '{name}'"),
-            "regenerate the data with janssen study / sweep",
-        )
-    })
-}
-
-fn f(s: &str) -> f64 {
-    s.trim().parse().unwrap_or(f64::NAN)
-}
-
 /// The wedge test: disks to scale, the added one shaded, displacement arrows ×10⁵; risen wall
 /// disks and their wedges outlined (paper Figs. 3b/4b).
 pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
-    let table = csv_table(csv)?;
-    let (h, rows) = (&table.header, &table.rows);
-    let ix = |n: &str| col(h, n, csv);
-    let (cx, cy, cr, cdx, cdy, crole) = (
-        ix("x")?,
-        ix("y")?,
-        ix("r")?,
-        ix("dx")?,
-        ix("dy")?,
-        ix("role")?,
-    );
+    let (width, rows) = crate::analysis::wedge::read_csv(csv)?;
     let disks: Vec<(f64, f64, f64, f64, f64, String)> = rows
-        .iter()
-        .map(|r| &r.fields)
+        .into_iter()
         .map(|r| {
             (
-                f(&r[cx]),
-                f(&r[cy]),
-                f(&r[cr]),
-                f(&r[cdx]),
-                f(&r[cdy]),
-                r.get(crole).cloned().unwrap_or_default(),
+                r.x,
+                r.y,
+                r.r,
+                r.dx.unwrap_or(0.0),
+                r.dy.unwrap_or(0.0),
+                r.role,
             )
         })
         .collect();
-    let w = table
-        .comments
-        .iter()
-        .find_map(|c| c.text.strip_prefix("width_sigma="))
-        .and_then(|v| v.trim().parse::<f64>().ok())
-        .unwrap_or_else(|| disks.iter().map(|d| d.0 + d.2).fold(0.0, f64::max));
+    let w = width.unwrap_or_else(|| disks.iter().map(|d| d.0 + d.2).fold(0.0, f64::max));
     let top = disks.iter().map(|d| d.1 + d.2).fold(0.0, f64::max);
     let (x0, x1, y0, y1) = (-0.5, w + 0.5, -0.5, top + 2.5);
     let pw = 520.0;
@@ -206,6 +163,11 @@ pub fn wedge_figure(csv: &Path, svg: &Path) -> Result<()> {
     })
 }
 
+/// An empty cell (a value the table does not know) as NaN.
+fn nan(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
+}
+
 /// `k` in Unicode superscript digits (`5` → `⁵`, `-3` → `⁻³`).
 fn superscript(k: i32) -> String {
     const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
@@ -223,17 +185,17 @@ fn superscript(k: i32) -> String {
 /// (log–log, the diagonal separates the regimes), coloured by the sign of the wall friction
 /// after the addition.
 pub fn rotation_figure(csv: &Path, svg: &Path) -> Result<()> {
-    let (h, rows) = csv_rows(csv)?;
-    let (ct, cr, cf) = (
-        col(&h, "translational_sigma", csv)?,
-        col(&h, "rotational_sigma", csv)?,
-        col(&h, "f_t_after", csv)?,
-    );
+    let rows = crate::analysis::rotation::read_csv(csv)?;
     let floor = 1e-12;
     let pts = |down: bool| -> Vec<(f64, f64)> {
         rows.iter()
-            .filter(|r| (f(&r[cf]) < 0.0) == down)
-            .map(|r| (f(&r[ct]).abs().max(floor), f(&r[cr]).abs().max(floor)))
+            .filter(|r| (r.f_t_after < 0.0) == down)
+            .map(|r| {
+                (
+                    r.translational.abs().max(floor),
+                    r.rotational.abs().max(floor),
+                )
+            })
             .collect()
     };
     let all: Vec<f64> = pts(true)
@@ -276,18 +238,12 @@ pub fn rotation_figure(csv: &Path, svg: &Path) -> Result<()> {
 /// `curves.csv` of a sweep grouped by parameter value: (value, [(h, mean, std, seeds)]).
 type Curve = Vec<(f64, f64, f64, usize)>;
 
+/// The curves of a sweep's `curves.csv` by the value of its first swept parameter.
 fn read_curves(path: &Path) -> Result<Vec<(f64, Curve)>> {
-    let (h, rows) = csv_rows(path)?;
-    let (ch, cm, cs, cn) = (
-        col(&h, "height_sigma", path)?,
-        col(&h, "ratio_mean", path)?,
-        col(&h, "ratio_std", path)?,
-        col(&h, "n_seeds", path)?,
-    );
     let mut out: Vec<(f64, Curve)> = vec![];
-    for r in &rows {
-        let v = f(&r[0]);
-        let p = (f(&r[ch]), f(&r[cm]), f(&r[cs]), f(&r[cn]) as usize);
+    for (lead, r) in crate::dem::sweep::read_curves(path)? {
+        let v = first_value(&lead);
+        let p = (r.height, r.mean, r.std, r.n_seeds);
         match out.iter_mut().find(|g| g.0 == v) {
             Some(g) => g.1.push(p),
             None => out.push((v, vec![p])),
@@ -296,30 +252,37 @@ fn read_curves(path: &Path) -> Result<Vec<(f64, Curve)>> {
     Ok(out)
 }
 
-/// `summary.csv` rows as (parameter value, column lookup).
-fn read_summary(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
-    let (h, rows) = csv_rows(path)?;
-    Ok((
-        h,
-        rows.iter()
-            .map(|r| r.iter().map(|x| f(x)).collect())
-            .collect(),
-    ))
+/// The value of a row's first swept parameter (NaN for a table without one).
+fn first_value(lead: &[(String, f64)]) -> f64 {
+    lead.first().map(|l| l.1).unwrap_or(f64::NAN)
 }
 
-/// (parameter value, column `value` − 1, column `err`) for every summary row with a finite value.
-fn excess_rows(h: &[String], rows: &[Vec<f64>], value: &str, err: &str) -> Vec<(f64, f64, f64)> {
+/// (first swept value, `value` − 1, `err`) of every row of a sweep's `summary.csv` with a
+/// finite value.
+fn excess_rows(
+    rows: &[crate::io::typed::Led<crate::dem::sweep::SweepSummaryRow>],
+    pick: impl Fn(&crate::dem::sweep::SweepSummaryRow) -> (f64, f64),
+) -> Vec<(f64, f64, f64)> {
     rows.iter()
-        .map(|r| (r[0], sval(h, r, value) - 1.0, sval(h, r, err)))
+        .map(|(lead, r)| {
+            let (v, e) = pick(r);
+            (first_value(lead), v - 1.0, e)
+        })
         .filter(|p| p.1.is_finite())
         .collect()
 }
 
-fn sval(h: &[String], row: &[f64], name: &str) -> f64 {
-    h.iter()
-        .position(|x| x == name)
-        .and_then(|i| row.get(i).copied())
-        .unwrap_or(f64::NAN)
+/// The maximum of the seed-averaged curve and its standard error (NaN without one).
+fn curve_max(r: &crate::dem::sweep::SweepSummaryRow) -> (f64, f64) {
+    (
+        r.curve_max_ratio.unwrap_or(f64::NAN),
+        r.curve_max_ratio_sem.unwrap_or(f64::NAN),
+    )
+}
+
+/// The mean over seeds of each run's maximum and its std.
+fn run_max(r: &crate::dem::sweep::SweepSummaryRow) -> (f64, f64) {
+    (r.max_ratio_mean, r.max_ratio_std)
 }
 
 /// Points of a curve with full seed count, above 1σ, with standard errors.
@@ -336,15 +299,19 @@ fn ratio_plot(title: &str) -> XyPlot {
     p
 }
 
-/// Fitted model curve of one width from `fit/fit-curve-W=…csv`.
-fn fit_curve(dir: &Path, w: f64) -> Option<Vec<(f64, f64)>> {
+/// Fitted model curve of one width from `fit/fit-curve-W=…csv` (None when the file is
+/// missing).
+fn fit_curve(dir: &Path, w: f64) -> Result<Option<Vec<(f64, f64)>>> {
     let p = dir.join(format!("fit/fit-curve-W={w}.csv"));
-    let (h, rows) = csv_rows(&p).ok()?;
-    let (ch, cr) = (
-        col(&h, "height_sigma", &p).ok()?,
-        col(&h, "ratio", &p).ok()?,
-    );
-    Some(rows.iter().map(|r| (f(&r[ch]), f(&r[cr]))).collect())
+    if !p.exists() {
+        return Ok(None);
+    }
+    Ok(Some(
+        crate::fit::job::read_curves(&p)?
+            .iter()
+            .map(|r| (r.height, r.ratio))
+            .collect(),
+    ))
 }
 
 /// A force network: disks, disk–disk links with width ∝ |F|, the strongest 5 % in red.
@@ -506,7 +473,7 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         for (k, (w, c)) in curves.iter().filter(|c| show.contains(&c.0)).enumerate() {
             p.series
                 .push(curve_series(format!("W = {w} σ"), c, Mark::Points, k));
-            if let Some(fc) = fit_curve(data_dir, *w) {
+            if let Some(fc) = fit_curve(data_dir, *w)? {
                 p.series
                     .push(Series::new(format!("model, W = {w} σ"), fc, Mark::Line, k));
             }
@@ -523,11 +490,9 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         p.y_range = Some((0.75, 1.25));
         save(&p, "dem2d-sm-narrow-slots.svg", &mut out)?;
         // Fig. 4: excess vs W with the 1/W law.
-        let (h, rows) = read_summary(&sw.join("summary.csv"))?;
-        let pts: Vec<(f64, f64, f64)> =
-            excess_rows(&h, &rows, "curve_max_ratio", "curve_max_ratio_sem");
-        let per_run: Vec<(f64, f64, f64)> =
-            excess_rows(&h, &rows, "max_ratio_mean", "max_ratio_std");
+        let rows = crate::dem::sweep::read_summary(&sw.join("summary.csv"))?;
+        let pts: Vec<(f64, f64, f64)> = excess_rows(&rows, curve_max);
+        let per_run: Vec<(f64, f64, f64)> = excess_rows(&rows, run_max);
         // c/W through the W ≥ 2σ points, weighted by 1/se² (study code).
         let c = closing::fit_inverse_width(&pts, 2.0);
         let mut p = XyPlot::new(
@@ -565,10 +530,10 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         ));
         let fits = data_dir.join("fit/fits.csv");
         if fits.exists() {
-            let (fh, frows) = read_summary(&fits)?;
+            let frows = crate::analysis::study2d::read_fits(&fits)?;
             let m: Vec<(f64, f64, f64)> = frows
                 .iter()
-                .map(|r| (r[0], sval(&fh, r, "excess"), sval(&fh, r, "excess_se")))
+                .map(|r| (r.width, nan(r.excess), nan(r.excess_se)))
                 .filter(|p| p.1.is_finite() && p.2.is_finite() && p.2 < 1.0)
                 .collect();
             p.series.push(
@@ -626,19 +591,25 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         }
         // Fig. 2b: characteristic heights vs W from the fits.
         if fits.exists() {
-            let (fh, frows) = read_summary(&fits)?;
+            let frows = crate::analysis::study2d::read_fits(&fits)?;
             let mut p = XyPlot::new(
                 "fitted characteristic heights vs slot width (simulated 2D DEM; determined values only)",
                 "slot width W [σ]",
                 "height [σ]",
             );
-            for (k, (n, label)) in [("h_a", "h_a"), ("h_star", "h*"), ("h_d", "h_d")]
-                .iter()
-                .enumerate()
-            {
+            type Pick = fn(&crate::analysis::study2d::FitsRow) -> (Option<f64>, Option<f64>);
+            let heights: [(Pick, &str); 3] = [
+                (|r| (r.h_a, r.h_a_se), "h_a"),
+                (|r| (r.h_star, r.h_star_se), "h*"),
+                (|r| (r.h_d, r.h_d_se), "h_d"),
+            ];
+            for (k, (pick, label)) in heights.iter().enumerate() {
                 let pts: Vec<(f64, f64, f64)> = frows
                     .iter()
-                    .map(|r| (r[0], sval(&fh, r, n), sval(&fh, r, &format!("{n}_se"))))
+                    .map(|r| {
+                        let (v, e) = pick(r);
+                        (r.width, nan(v), nan(e))
+                    })
                     .filter(|p| p.1.is_finite() && p.2.is_finite() && p.2 < p.1.abs())
                     .collect();
                 p.series.push(
@@ -795,7 +766,7 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
         }
         p.y_range = Some((0.7, 1.3));
         save(&p, &format!("{name}-curves.svg"), &mut out)?;
-        let (h, rows) = read_summary(&d.join("summary.csv"))?;
+        let rows = crate::dem::sweep::read_summary(&d.join("summary.csv"))?;
         let mut p = XyPlot::new(
             &format!("strength of the anomaly vs {title} (simulated 2D DEM)"),
             &if key == "μ" {
@@ -806,8 +777,7 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
             "max(m_a/m) − 1",
         );
         p.x_log = key == "μ";
-        let pts: Vec<(f64, f64, f64)> =
-            excess_rows(&h, &rows, "curve_max_ratio", "curve_max_ratio_sem");
+        let pts: Vec<(f64, f64, f64)> = excess_rows(&rows, curve_max);
         p.series.push(
             Series::new(
                 "max of the seed-averaged curve (± s.e.)",
@@ -817,7 +787,7 @@ pub fn study_figures(data_dir: &Path, out_dir: &Path) -> Result<Vec<PathBuf>> {
             )
             .with_errors(pts.iter().map(|p| p.2).collect()),
         );
-        let pr: Vec<(f64, f64, f64)> = excess_rows(&h, &rows, "max_ratio_mean", "max_ratio_std");
+        let pr: Vec<(f64, f64, f64)> = excess_rows(&rows, run_max);
         p.series.push(
             Series::new(
                 "mean over seeds of each run's max (± std)",

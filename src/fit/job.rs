@@ -14,8 +14,8 @@ use super::report::{Comparison, Report};
 use super::solvers::SolverSettings;
 use crate::continuum::{Geometry, ModelFile, Params};
 use crate::error::{Error, Result};
+use crate::io::typed::{self, fmt};
 use crate::units::Grain;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -432,50 +432,43 @@ impl FitRun {
         })
     }
 
-    /// The fitted curves as CSV (σ and M; with lab readings also mm and g).
+    /// The fitted curves as CSV (rows [`FitCurveRow`]: σ and M; with lab readings also mm
+    /// and g).
     pub fn curves_csv(&self) -> Result<String> {
         let fit = self.main_fit();
         let grain = self.readings.grain();
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "# janssen fit: fitted {} curves ({}; m = ρAh with φ of the fit)",
+        let lab = grain.map(|_| 0.0);
+        let template = FitCurveRow {
+            diameter_mm: lab,
+            height_mm: lab,
+            added_mass_g: lab,
+            apparent_mass_g: lab,
+            ..FitCurveRow::default()
+        };
+        let mut s = format!(
+            "# janssen fit: fitted {} curves ({}; m = ρAh with φ of the fit)\n{}\n",
             fit.law.name(),
-            fit.weights.describe()
+            fit.weights.describe(),
+            typed::csv_header(&template)?
         );
-        s.push_str(
-            "series,geometry,diameter_sigma,height_sigma,ratio,added_mass_M,apparent_mass_M",
-        );
-        s.push_str(if grain.is_some() {
-            ",diameter_mm,height_mm,added_mass_g,apparent_mass_g\n"
-        } else {
-            "\n"
-        });
         for (i, ser) in self.readings.series.iter().enumerate() {
             let phi = self.config.starts.per_series[i].phi;
             let rho_a = ser.column.bulk_density(phi) * ser.column.area();
             for (h, r) in self.curve(i)?.points {
-                let _ = write!(
-                    s,
-                    "{},{},{},{:.6},{:.8},{:.6},{:.6}",
-                    ser.name,
-                    ser.column.geometry,
-                    fmt_size(ser.column.size),
-                    h,
-                    r,
-                    rho_a * h,
-                    rho_a * h * r
-                );
-                if let Some(g) = grain {
-                    let _ = write!(
-                        s,
-                        ",{},{:.4},{:.6},{:.6}",
-                        fmt_size(g.sigma_to_mm(ser.column.size)),
-                        g.sigma_to_mm(h),
-                        g.m_to_g(rho_a * h),
-                        g.m_to_g(rho_a * h * r)
-                    );
-                }
+                let row = FitCurveRow {
+                    series: ser.name.clone(),
+                    geometry: ser.column.geometry,
+                    diameter: ser.column.size,
+                    height: h,
+                    ratio: r,
+                    added_mass: rho_a * h,
+                    apparent_mass: rho_a * h * r,
+                    diameter_mm: grain.map(|g| g.sigma_to_mm(ser.column.size)),
+                    height_mm: grain.map(|g| g.sigma_to_mm(h)),
+                    added_mass_g: grain.map(|g| g.m_to_g(rho_a * h)),
+                    apparent_mass_g: grain.map(|g| g.m_to_g(rho_a * h * r)),
+                };
+                s.push_str(&typed::csv_line(&row)?);
                 s.push('\n');
             }
         }
@@ -566,4 +559,75 @@ pub fn series_label(s: &readings::Series) -> String {
         ),
         _ => s.name.clone(),
     }
+}
+
+/// One row of the fitted curves' CSV (`janssen fit --curves`, `fit-curve-W=….csv` of the 2D
+/// study): a point of one series' fitted m_a/m, written and read back through this struct.
+/// The lab columns are written only for lab readings.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FitCurveRow {
+    /// Series name.
+    pub series: String,
+    /// Geometry of its column.
+    pub geometry: Geometry,
+    /// Column size \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::size")]
+    pub diameter: f64,
+    /// Fill height \[σ\].
+    #[serde(rename = "height_sigma", serialize_with = "fmt::f6")]
+    pub height: f64,
+    /// Fitted m_a/m.
+    #[serde(serialize_with = "fmt::f8")]
+    pub ratio: f64,
+    /// Added mass m = ρAh \[M\].
+    #[serde(rename = "added_mass_M", serialize_with = "fmt::f6")]
+    pub added_mass: f64,
+    /// Apparent mass \[M\].
+    #[serde(rename = "apparent_mass_M", serialize_with = "fmt::f6")]
+    pub apparent_mass: f64,
+    /// Column size \[mm\] (lab readings).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "size_opt"
+    )]
+    pub diameter_mm: Option<f64>,
+    /// Fill height \[mm\].
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "fmt::opt_f4"
+    )]
+    pub height_mm: Option<f64>,
+    /// Added mass \[g\].
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "fmt::opt_f6"
+    )]
+    pub added_mass_g: Option<f64>,
+    /// Apparent mass \[g\].
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "fmt::opt_f6"
+    )]
+    pub apparent_mass_g: Option<f64>,
+}
+
+/// An optional size cell ([`fmt::size`]).
+fn size_opt<S: serde::Serializer>(v: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => fmt::size(x, s),
+        None => s.serialize_str(""),
+    }
+}
+
+/// What to do about a damaged fitted-curves file.
+pub const CURVES_HINT: &str =
+    "regenerate it with janssen fit --curves (or janssen study for the 2D fits)";
+
+/// Reads a fitted-curves CSV through [`FitCurveRow`].
+pub fn read_curves(path: &std::path::Path) -> Result<Vec<FitCurveRow>> {
+    typed::read_csv(path, CURVES_HINT)
 }
