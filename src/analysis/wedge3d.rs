@@ -14,13 +14,15 @@
 //!   relaxation FIRE is run on to tolerances 100× tighter, and the largest change of any
 //!   grain (rotation removed) is the `noise` the rise threshold must stand well above.
 
-use super::wedge::{find_rises, Moved, Rise};
+use super::wedge::{disp_e6, disp_of_cell, find_rises, Moved, Rise};
 use crate::dem::engine::Engine3;
 use crate::dem::protocols::add_one::{add_one, AddOne};
 use crate::dem::protocols::fire::{fire, FireParams};
 use crate::dem::protocols::{not_converged, Guard, RelaxParams, RelaxReport};
 use crate::dem::scene::Scene;
+use crate::dem::walls::Wall;
 use crate::error::Result;
+use crate::io::typed::{self, fmt};
 use crate::io::write_atomic;
 use crate::stats::mean;
 use serde::{Deserialize, Serialize};
@@ -201,16 +203,65 @@ pub fn wedge3d_test(
     })
 }
 
-/// CSV of one packing: `id,x,y,z,r,rho,dx,dy,dz,d_rho,wall,role,wedge` (positions before the
-/// addition, displacements with the rotation removed, d_rho the radial part; role: risen /
-/// wedge / added / ""; wedge: a risen sphere's wedge c), with `#` lines saying it is
-/// simulated and giving the cylinder.
-pub fn csv(f: &Wedge3Finding, seed: u64, diameter: f64) -> String {
+/// One row of a packing's `seedS.csv`: a sphere before the addition and its displacement
+/// (rigid rotation removed), written and read back through this struct.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Wedge3Row {
+    /// Sphere id.
+    pub id: usize,
+    /// Centre x \[σ\].
+    #[serde(serialize_with = "fmt::f9")]
+    pub x: f64,
+    /// Centre y \[σ\].
+    #[serde(serialize_with = "fmt::f9")]
+    pub y: f64,
+    /// Centre height z \[σ\].
+    #[serde(serialize_with = "fmt::f9")]
+    pub z: f64,
+    /// Radius \[σ\].
+    #[serde(serialize_with = "fmt::f6")]
+    pub r: f64,
+    /// Distance from the axis \[σ\].
+    #[serde(serialize_with = "fmt::f9")]
+    pub rho: f64,
+    /// Displacement x \[σ\] (None for the added sphere, written `0`).
+    #[serde(serialize_with = "disp_e6", deserialize_with = "disp_of_cell")]
+    pub dx: Option<f64>,
+    /// Displacement y \[σ\].
+    #[serde(serialize_with = "disp_e6", deserialize_with = "disp_of_cell")]
+    pub dy: Option<f64>,
+    /// Displacement z \[σ\].
+    #[serde(serialize_with = "disp_e6", deserialize_with = "disp_of_cell")]
+    pub dz: Option<f64>,
+    /// Radial part of the displacement \[σ\].
+    #[serde(serialize_with = "disp_e6", deserialize_with = "disp_of_cell")]
+    pub d_rho: Option<f64>,
+    /// The wall it touches (empty for none).
+    #[serde(deserialize_with = "typed::present")]
+    pub wall: Option<Wall>,
+    /// `risen`, `wedge`, `added` or empty.
+    pub role: String,
+    /// A risen sphere's wedge c (empty otherwise).
+    #[serde(deserialize_with = "typed::present")]
+    pub wedge: Option<usize>,
+}
+
+/// The columns of a packing's table ([`Wedge3Row`]'s, checked by a test).
+pub const COLUMNS: &str = "id,x,y,z,r,rho,dx,dy,dz,d_rho,wall,role,wedge";
+
+/// What to do about a damaged packing table.
+pub const TABLE_HINT: &str =
+    "regenerate it with janssen study models/scenes/wedge3d.toml (or restore it from git)";
+
+/// CSV of one packing: rows [`Wedge3Row`] (positions before the addition, displacements with
+/// the rotation removed, d_rho the radial part; role: risen / wedge / added / ""; wedge: a
+/// risen sphere's wedge c), with `#` lines saying it is simulated and giving the cylinder.
+pub fn csv(f: &Wedge3Finding, seed: u64, diameter: f64) -> Result<String> {
     let mut s = format!(
         "# wedge test in 3D (simulated, 3D DEM spheres in a cylinder, frictionless, FIRE)\n\
          # seed={seed}\n# diameter_sigma={diameter}\n# top_sigma={:.9}\n\
          # rotation_removed_rad={:.6e}\n# displacements: final state minus the state before the addition, rigid rotation about the axis removed\n\
-         id,x,y,z,r,rho,dx,dy,dz,d_rho,wall,role,wedge\n",
+         {COLUMNS}\n",
         f.top, f.rotation
     );
     for g in &f.grains {
@@ -229,36 +280,70 @@ pub fn csv(f: &Wedge3Finding, seed: u64, diameter: f64) -> String {
         } else {
             0.0
         };
-        s.push_str(&format!(
-            "{},{:.9},{:.9},{:.9},{:.6},{:.9},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{}\n",
-            g.id,
-            p[0],
-            p[1],
-            p[2],
-            f.radius[g.id],
+        let row = Wedge3Row {
+            id: g.id,
+            x: p[0],
+            y: p[1],
+            z: p[2],
+            r: f.radius[g.id],
             rho,
-            u[0],
-            u[1],
-            u[2],
-            d_rho,
-            crate::dem::walls::Wall::name_or_empty(g.wall),
-            role,
-            rise.and_then(|r| r.wedge)
-                .map(|c| c.to_string())
-                .unwrap_or_default()
-        ));
+            dx: Some(u[0]),
+            dy: Some(u[1]),
+            dz: Some(u[2]),
+            d_rho: Some(d_rho),
+            wall: g.wall,
+            role: role.into(),
+            wedge: rise.and_then(|r| r.wedge),
+        };
+        s.push_str(&typed::csv_line(&row)?);
+        s.push('\n');
     }
     let (p, r) = f.added;
-    s.push_str(&format!(
-        "{},{:.9},{:.9},{:.9},{:.6},{:.9},0,0,0,0,,added,\n",
-        f.grains.len(),
-        p[0],
-        p[1],
-        p[2],
+    let row = Wedge3Row {
+        id: f.grains.len(),
+        x: p[0],
+        y: p[1],
+        z: p[2],
         r,
-        p[0].hypot(p[1])
-    ));
-    s
+        rho: p[0].hypot(p[1]),
+        dx: None,
+        dy: None,
+        dz: None,
+        d_rho: None,
+        wall: None,
+        role: "added".into(),
+        wedge: None,
+    };
+    s.push_str(&typed::csv_line(&row)?);
+    s.push('\n');
+    Ok(s)
+}
+
+/// A packing's table read back: its rows, the cylinder diameter and the seed from its `#`
+/// lines (None when a line is missing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wedge3Table {
+    /// The rows.
+    pub rows: Vec<Wedge3Row>,
+    /// `# diameter_sigma=D`.
+    pub diameter: Option<f64>,
+    /// `# seed=S`.
+    pub seed: Option<String>,
+}
+
+/// Reads a packing's `seedS.csv` through [`Wedge3Row`].
+pub fn read_csv(path: &Path) -> Result<Wedge3Table> {
+    let text = std::fs::read_to_string(path).map_err(|e| crate::error::Error::io(path, e))?;
+    let comment = |k: &str| {
+        text.lines()
+            .filter_map(|l| l.strip_prefix('#'))
+            .find_map(|c| c.trim().strip_prefix(k).map(|v| v.trim().to_string()))
+    };
+    Ok(Wedge3Table {
+        diameter: comment("diameter_sigma=").and_then(|v| v.parse().ok()),
+        seed: comment("seed="),
+        rows: typed::parse_csv(&text, &path.display().to_string(), TABLE_HINT)?,
+    })
 }
 
 /// Header of `packings.csv`.
@@ -572,7 +657,7 @@ pub fn write_study(scene: &Scene, runs: &[PackingRun], out: &Path) -> Result<Wed
     for r in runs {
         write_atomic(
             out.join(packing_file(r.seed)),
-            csv(&r.finding, r.seed, d).as_bytes(),
+            csv(&r.finding, r.seed, d)?.as_bytes(),
         )?;
         table.push_str(&packing_row(r.seed, &r.finding, r.seconds));
         table.push('\n');

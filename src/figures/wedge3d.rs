@@ -24,53 +24,31 @@ struct Row {
     wedge: Option<usize>,
 }
 
+/// The table's rows (read through [`crate::analysis::wedge3d::Wedge3Row`]), its diameter (NaN
+/// without its `#` line) and seed.
 fn read(csv: &Path) -> Result<(Vec<Row>, f64, String)> {
-    let t = crate::io::csv::read(csv)?;
-    t.check_field_counts()?;
-    let ix = |n: &str| {
-        t.header.iter().position(|h| h == n).ok_or_else(|| {
-            Error::input(
-                csv.display().to_string(),
-                format!("no column '{n}'"),
-                "regenerate it with janssen study models/scenes/wedge3d.toml",
-            )
-        })
-    };
-    let c: Vec<usize> = [
-        "id", "x", "y", "z", "r", "rho", "dx", "dy", "dz", "d_rho", "wall", "role", "wedge",
-    ]
-    .iter()
-    .map(|n| ix(n))
-    .collect::<Result<_>>()?;
-    let f = |s: &str| s.trim().parse::<f64>().unwrap_or(f64::NAN);
+    let t = crate::analysis::wedge3d::read_csv(csv)?;
+    let z = |v: Option<f64>| v.unwrap_or(0.0);
     let rows = t
         .rows
-        .iter()
-        .map(|r| {
-            let r = &r.fields;
-            Row {
-                id: r[c[0]].trim().parse().unwrap_or(usize::MAX),
-                p: [f(&r[c[1]]), f(&r[c[2]]), f(&r[c[3]])],
-                r: f(&r[c[4]]),
-                rho: f(&r[c[5]]),
-                u: [f(&r[c[6]]), f(&r[c[7]]), f(&r[c[8]])],
-                d_rho: f(&r[c[9]]),
-                wall: !r[c[10]].trim().is_empty(),
-                role: r[c[11]].trim().to_string(),
-                wedge: r[c[12]].trim().parse().ok(),
-            }
+        .into_iter()
+        .map(|r| Row {
+            id: r.id,
+            p: [r.x, r.y, r.z],
+            r: r.r,
+            rho: r.rho,
+            u: [z(r.dx), z(r.dy), z(r.dz)],
+            d_rho: z(r.d_rho),
+            wall: r.wall.is_some(),
+            role: r.role,
+            wedge: r.wedge,
         })
         .collect();
-    let comment = |k: &str| {
-        t.comments
-            .iter()
-            .find_map(|c| c.text.trim().strip_prefix(k).map(|v| v.trim().to_string()))
-    };
-    let d = comment("diameter_sigma=")
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(f64::NAN);
-    let seed = comment("seed=").unwrap_or_default();
-    Ok((rows, d, seed))
+    Ok((
+        rows,
+        t.diameter.unwrap_or(f64::NAN),
+        t.seed.unwrap_or_default(),
+    ))
 }
 
 /// Risen wall spheres highlighted (largest rises first).

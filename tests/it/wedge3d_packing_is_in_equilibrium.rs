@@ -68,9 +68,9 @@ fn the_finding_is_a_function_of_the_seed() {
     let b = run_packing(&s, 5, RISE_THRESHOLD).unwrap();
     let c = run_packing(&s, 6, RISE_THRESHOLD).unwrap();
     let (ta, tb, tc) = (
-        csv(&a.finding, 5, 3.5),
-        csv(&b.finding, 5, 3.5),
-        csv(&c.finding, 6, 3.5),
+        csv(&a.finding, 5, 3.5).unwrap(),
+        csv(&b.finding, 5, 3.5).unwrap(),
+        csv(&c.finding, 6, 3.5).unwrap(),
     );
     assert_eq!(ta, tb);
     assert_eq!(a.finding.risen, b.finding.risen);
