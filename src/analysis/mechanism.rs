@@ -15,6 +15,7 @@
 //! Signs: f_t,z > 0 is up on the grain (supportive), as in the continuum model's ⟨F_w⟩.
 
 use crate::dem::metrics::mean_std;
+use crate::dem::run_files::snapshot::WallSnapshotRow;
 use crate::error::{Error, Result};
 use crate::io::typed::{self, fmt};
 use std::collections::{BTreeMap, HashMap};
@@ -56,26 +57,6 @@ fn bad(path: &Path, line: usize, msg: impl Into<String>) -> Error {
     )
 }
 
-/// One row of a 3D `wall_contacts_h{H}.csv`, the columns [`read_wall_snapshot`] reads, by
-/// name (the writer is `dem::snapshots::wall_contacts_csv`; x, y and radius are not read).
-#[derive(Debug, Clone, Copy, serde::Deserialize)]
-struct WallContactRow {
-    id: usize,
-    z: f64,
-    fn_x: f64,
-    fn_y: f64,
-    fn_z: f64,
-    ft_x: f64,
-    ft_y: f64,
-    ft_z: f64,
-    slip_t_x: f64,
-    slip_t_y: f64,
-    slip_t_z: f64,
-    slip_r_x: f64,
-    slip_r_y: f64,
-    slip_r_z: f64,
-}
-
 /// Reads a 3D `wall_contacts_h{H}.csv`: the pile top from the header comment
 /// (`pile top 10.194605 sigma`), the rows by column name; a missing column or an unreadable
 /// cell is an input error naming the file, line and column.
@@ -94,23 +75,31 @@ pub fn read_wall_snapshot(path: &Path) -> Result<WallSnapshot> {
         }
     }
     let n3 = |x: f64, y: f64, z: f64| (x.powi(2) + y.powi(2) + z.powi(2)).sqrt();
-    let rows: Vec<WallContactRow> = typed::parse_csv(
+    let rows: Vec<WallSnapshotRow> = typed::parse_csv(
         &text,
         &path.display().to_string(),
         "expected a wall_contacts_h*.csv written by a 3D `janssen simulate` deposition",
     )?;
     let rows = rows
         .into_iter()
-        .map(|r| WallRow {
-            id: r.id,
-            z: r.z,
-            f_n: n3(r.fn_x, r.fn_y, r.fn_z),
-            ft_z: r.ft_z,
-            f_t: n3(r.ft_x, r.ft_y, r.ft_z),
-            slip_t: n3(r.slip_t_x, r.slip_t_y, r.slip_t_z),
-            slip_r: n3(r.slip_r_x, r.slip_r_y, r.slip_r_z),
+        .map(|r| {
+            // a 2D snapshot has no z columns: name the first one missing
+            let z3 = |v: Option<f64>, column: &str| {
+                v.ok_or_else(|| bad(path, 1, format!("no column '{column}': not a 3D snapshot")))
+            };
+            let (z, fn_z, ft_z) = (z3(r.z, "z")?, z3(r.fn_z, "fn_z")?, z3(r.ft_z, "ft_z")?);
+            let (st_z, sr_z) = (z3(r.slip_t_z, "slip_t_z")?, z3(r.slip_r_z, "slip_r_z")?);
+            Ok(WallRow {
+                id: r.id,
+                z,
+                f_n: n3(r.fn_x, r.fn_y, fn_z),
+                ft_z,
+                f_t: n3(r.ft_x, r.ft_y, ft_z),
+                slip_t: n3(r.slip_t_x, r.slip_t_y, st_z),
+                slip_r: n3(r.slip_r_x, r.slip_r_y, sr_z),
+            })
         })
-        .collect();
+        .collect::<Result<Vec<_>>>()?;
     if !top.is_finite() {
         return Err(bad(path, 1, "no 'pile top' in the header comment"));
     }
@@ -887,7 +876,7 @@ mod tests {
         let e = read_wall_snapshot(&path).unwrap_err();
         let msg = e.to_string();
         assert!(
-            msg.contains("wall_contacts_h10.csv") && msg.contains("missing field `ft_z`"),
+            msg.contains("wall_contacts_h10.csv") && msg.contains("no column 'ft_z'"),
             "{msg}"
         );
         assert_eq!(e.exit_code(), 2);

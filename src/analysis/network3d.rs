@@ -14,6 +14,7 @@
 //! two wall grains at different heights counts (it points down from the upper one).
 
 use crate::analysis::mechanism::{ensemble_runs_with, mean_se, read_wall_snapshot, RunDir};
+use crate::dem::run_files::snapshot::PairContactRow;
 use crate::error::{Error, Result};
 use crate::io::typed;
 use std::collections::HashSet;
@@ -53,42 +54,34 @@ impl PairContact {
     }
 }
 
-/// One row of a 3D `contacts_h{H}.csv`, read by column name (the writer is
-/// `dem::snapshots::pair_contacts_csv`).
-#[derive(Debug, Clone, Copy, serde::Deserialize)]
-struct PairContactRow {
-    i: usize,
-    j: usize,
-    #[serde(rename = "fn")]
-    f_n: f64,
-    #[serde(rename = "ft")]
-    f_t: f64,
-    i_x: f64,
-    i_y: f64,
-    i_z: f64,
-    j_x: f64,
-    j_y: f64,
-    j_z: f64,
-}
-
 /// Reads a 3D `contacts_h{H}.csv` (written by `janssen simulate` with `output.contacts_at`); a
 /// missing column or an unreadable cell is an input error naming the file, line and column.
 pub fn read_pair_contacts(path: &Path) -> Result<Vec<PairContact>> {
-    let rows: Vec<PairContactRow> = typed::read_csv(
-        path,
-        "expected a 3D contacts_h*.csv (i,j,fn,ft,i_x,i_y,i_z,j_x,j_y,j_z) written by `janssen simulate` with output.contacts_at",
-    )?;
-    Ok(rows
-        .into_iter()
-        .map(|r| PairContact {
-            i: r.i,
-            j: r.j,
-            f_n: r.f_n,
-            f_t: r.f_t,
-            pos_i: [r.i_x, r.i_y, r.i_z],
-            pos_j: [r.j_x, r.j_y, r.j_z],
+    const HINT: &str = "expected a 3D contacts_h*.csv (i,j,fn,ft,i_x,i_y,i_z,j_x,j_y,j_z) written by `janssen simulate` with output.contacts_at";
+    let rows: Vec<PairContactRow> = typed::read_csv(path, HINT)?;
+    rows.into_iter()
+        .map(|r| {
+            // a 2D snapshot has no z columns
+            let z = |v: Option<f64>, column: &str| {
+                v.ok_or_else(|| {
+                    Error::input(
+                        format!("{}:1", path.display()),
+                        format!("no column '{column}': not a 3D snapshot"),
+                        HINT,
+                    )
+                })
+            };
+            let (iz, jz) = (z(r.i_z, "i_z")?, z(r.j_z, "j_z")?);
+            Ok(PairContact {
+                i: r.i,
+                j: r.j,
+                f_n: r.f_n,
+                f_t: r.f_t,
+                pos_i: [r.i_x, r.i_y, iz],
+                pos_j: [r.j_x, r.j_y, jz],
+            })
         })
-        .collect())
+        .collect()
 }
 
 /// Indices of the strongest `frac` of `contacts` by |F|, strongest first: the ⌈frac·n⌉
@@ -541,7 +534,7 @@ mod tests {
         let e = read_pair_contacts(&path).unwrap_err();
         let msg = e.to_string();
         assert!(
-            msg.contains("contacts_h10.csv") && msg.contains("missing field `j_z`"),
+            msg.contains("contacts_h10.csv") && msg.contains("no column 'j_z'"),
             "{msg}"
         );
         assert_eq!(e.exit_code(), 2);

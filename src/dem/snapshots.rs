@@ -10,11 +10,11 @@
 use super::dim::{dot, Dim};
 use super::engine::EngineN;
 use super::protocols::deposit::InsertionRecord;
+use super::run_files::snapshot::{PairContactRow, WallSnapshotRow};
 use super::scene::Scene;
 use super::walls::{WallGeometry, BOTTOM};
 use crate::error::Result;
 use crate::io::write_atomic;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Columns of `readings.csv`.
@@ -158,7 +158,7 @@ impl Snapshots {
     ) -> Result<()> {
         for h in std::mem::take(&mut self.next_due) {
             let p = self.path("wall_contacts", h, "_next");
-            write_atomic(&p, wall_contacts_csv(eng, rec).as_bytes())?;
+            write_atomic(&p, wall_contacts_csv(eng, rec)?.as_bytes())?;
         }
         if !rec.relax.converged {
             return Ok(());
@@ -166,7 +166,7 @@ impl Snapshots {
         for h in self.wall_at.clone() {
             let p = self.path("wall_contacts", h, "");
             if rec.height >= h && self.due(0, h, &p) {
-                write_atomic(&p, wall_contacts_csv(eng, rec).as_bytes())?;
+                write_atomic(&p, wall_contacts_csv(eng, rec)?.as_bytes())?;
                 self.next_due.push(h);
                 self.done[0].push(h);
             }
@@ -174,7 +174,7 @@ impl Snapshots {
         for h in self.pairs_at.clone() {
             let p = self.path("contacts", h, "");
             if rec.height >= h && self.due(1, h, &p) {
-                write_atomic(&p, pair_contacts_csv(eng, rec).as_bytes())?;
+                write_atomic(&p, pair_contacts_csv(eng, rec)?.as_bytes())?;
                 self.done[1].push(h);
             }
         }
@@ -182,33 +182,22 @@ impl Snapshots {
     }
 }
 
-fn axes<D: Dim>(prefix: &str) -> String {
-    ["x", "y", "z"][..D::N]
-        .iter()
-        .map(|a| format!("{prefix}{a}"))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
-/// Every grain–side-wall contact of the state.
-pub fn wall_contacts_csv<D: WallGeometry>(eng: &EngineN<D>, rec: &InsertionRecord<D>) -> String {
+/// Every grain–side-wall contact of the state (rows
+/// [`crate::dem::run_files::snapshot::WallSnapshotRow`]).
+pub fn wall_contacts_csv<D: WallGeometry>(
+    eng: &EngineN<D>,
+    rec: &InsertionRecord<D>,
+) -> Result<String> {
     let mut t = format!(
-        "# simulated ({}D DEM): side-wall contacts after insertion {} (pile top {:.6} sigma, {} grains, settled={}); forces of the wall on the grain [Mg]; slip_t/slip_r = translational/rotational contact-point slip of one step [sigma]\n",
+        "# simulated ({}D DEM): side-wall contacts after insertion {} (pile top {:.6} sigma, {} grains, settled={}); forces of the wall on the grain [Mg]; slip_t/slip_r = translational/rotational contact-point slip of one step [sigma]\n{}\n",
         D::N,
         rec.n,
         rec.height,
         eng.n(),
-        rec.relax.converged
+        rec.relax.converged,
+        WallSnapshotRow::header(D::N)?
     );
-    let _ = writeln!(
-        t,
-        "id,{},radius,{},{},{},{}",
-        axes::<D>(""),
-        axes::<D>("fn_"),
-        axes::<D>("ft_"),
-        axes::<D>("slip_t_"),
-        axes::<D>("slip_r_")
-    );
+    let three = D::N == 3;
     for i in 0..eng.n() {
         for c in eng.wall_contacts_of(i) {
             if c.wall == BOTTOM {
@@ -225,55 +214,66 @@ pub fn wall_contacts_csv<D: WallGeometry>(eng: &EngineN<D>, rec: &InsertionRecor
                 D::W::default()
             };
             let vtr = D::slip(vt, c.del, wsum, 1.0 / rsq.sqrt());
-            let _ = write!(t, "{i}");
-            for k in 0..D::N {
-                let _ = write!(t, ",{:.9}", p[k]);
-            }
-            let _ = write!(t, ",{}", eng.radius[i]);
-            for q in [&c.fn_v, &c.ft_v] {
-                for k in 0..D::N {
-                    let _ = write!(t, ",{:.9e}", q[k]);
-                }
-            }
-            for k in 0..D::N {
-                let _ = write!(t, ",{:.6e}", vt[k] * eng.dt);
-            }
-            for k in 0..D::N {
-                let _ = write!(t, ",{:.6e}", (vtr[k] - vt[k]) * eng.dt);
-            }
+            let slip_t = |k: usize| vt[k] * eng.dt;
+            let slip_r = |k: usize| (vtr[k] - vt[k]) * eng.dt;
+            let row = WallSnapshotRow {
+                id: i,
+                x: p[0],
+                y: p[1],
+                z: three.then(|| p[2]),
+                radius: eng.radius[i],
+                fn_x: c.fn_v[0],
+                fn_y: c.fn_v[1],
+                fn_z: three.then(|| c.fn_v[2]),
+                ft_x: c.ft_v[0],
+                ft_y: c.ft_v[1],
+                ft_z: three.then(|| c.ft_v[2]),
+                slip_t_x: slip_t(0),
+                slip_t_y: slip_t(1),
+                slip_t_z: three.then(|| slip_t(2)),
+                slip_r_x: slip_r(0),
+                slip_r_y: slip_r(1),
+                slip_r_z: three.then(|| slip_r(2)),
+            };
+            t.push_str(&crate::io::typed::csv_line(&row)?);
             t.push('\n');
         }
     }
-    t
+    Ok(t)
 }
 
-/// Every grain–grain contact of the state: |F_n|, |F_t| and both centres.
-pub fn pair_contacts_csv<D: WallGeometry>(eng: &EngineN<D>, rec: &InsertionRecord<D>) -> String {
+/// Every grain–grain contact of the state: |F_n|, |F_t| and both centres (rows
+/// [`crate::dem::run_files::snapshot::PairContactRow`]).
+pub fn pair_contacts_csv<D: WallGeometry>(
+    eng: &EngineN<D>,
+    rec: &InsertionRecord<D>,
+) -> Result<String> {
     let mut t = format!(
-        "# simulated ({}D DEM): grain-grain contacts after insertion {} (pile top {:.6} sigma, {} grains); fn, ft = normal and tangential force magnitudes [Mg]\n",
+        "# simulated ({}D DEM): grain-grain contacts after insertion {} (pile top {:.6} sigma, {} grains); fn, ft = normal and tangential force magnitudes [Mg]\n{}\n",
         D::N,
         rec.n,
         rec.height,
-        eng.n()
+        eng.n(),
+        PairContactRow::header(D::N)?
     );
-    let _ = writeln!(t, "i,j,fn,ft,{},{}", axes::<D>("i_"), axes::<D>("j_"));
+    let three = D::N == 3;
     for c in eng.contacts() {
         let Some(j) = c.j else { continue };
         let (pi, pj) = (eng.pos(c.i), eng.pos(j));
-        let _ = write!(
-            t,
-            "{},{j},{:.9e},{:.9e}",
-            c.i,
-            dot::<D>(&c.fn_v, &c.fn_v).sqrt(),
-            dot::<D>(&c.ft_v, &c.ft_v).sqrt()
-        );
-        for k in 0..D::N {
-            let _ = write!(t, ",{:.6}", pi[k]);
-        }
-        for k in 0..D::N {
-            let _ = write!(t, ",{:.6}", pj[k]);
-        }
+        let row = PairContactRow {
+            i: c.i,
+            j,
+            f_n: dot::<D>(&c.fn_v, &c.fn_v).sqrt(),
+            f_t: dot::<D>(&c.ft_v, &c.ft_v).sqrt(),
+            i_x: pi[0],
+            i_y: pi[1],
+            i_z: three.then(|| pi[2]),
+            j_x: pj[0],
+            j_y: pj[1],
+            j_z: three.then(|| pj[2]),
+        };
+        t.push_str(&crate::io::typed::csv_line(&row)?);
         t.push('\n');
     }
-    t
+    Ok(t)
 }

@@ -6,10 +6,13 @@
 //! - [`record`]: `run.json`, what made a sweep's run and what it cost;
 //! - [`deposit`]: `deposit.csv`, `deposit_wall_contacts.csv`, `readings.csv`, one row per
 //!   insertion (per wall contact, per settled record);
-//! - [`wall_stream`]: `fw_bins.csv`, `wall_track.csv`, `fw_stream.csv`.
+//! - [`wall_stream`]: `fw_bins.csv`, `wall_track.csv`, `fw_stream.csv`;
+//! - [`snapshot`]: `wall_contacts_h{H}.csv`, `contacts_h{H}.csv`, every wall and grain–grain
+//!   contact at a fill height.
 
 pub mod deposit;
 pub mod record;
+pub mod snapshot;
 pub mod summary;
 pub mod wall_stream;
 
