@@ -457,12 +457,19 @@ pub fn reversals_by_share(a: &WallSnapshot, b: &WallSnapshot) -> ShareBins {
 
 /// Wall contacts per unit height n_c [1/σ] of each run at fill height `h` (contacts with
 /// centres between 1σ above the floor and 2σ below the pile top, over that span), then mean
-/// and standard error over seeds per D: CSV `diameter_sigma,n_c_per_sigma,n_c_se,seeds`
-/// (the input of `janssen ensemble nc`).
+/// and standard error over seeds per D: CSV rows [`crate::fit::nc::NcRow`]
+/// (`diameter_sigma,n_c_per_sigma,n_c_se,seeds,phi,phi_se`, the input of `janssen ensemble nc`).
 pub fn nc_points(dir: &Path, h: f64) -> Result<String> {
     let runs = ensemble_runs(dir)?;
-    let mut t = String::from(
-        "# simulated (3D DEM ensembles): side-wall contacts per unit height n_c (centres in [1, top - 2] sigma of the snapshot at the largest fill height) and the packing fraction phi (final.csv, centres in the same range, grain volume / column volume), mean and s.e. over seeds; columns with one seed are left out (no s.e.)\ndiameter_sigma,n_c_per_sigma,n_c_se,seeds,phi,phi_se\n",
+    let full = crate::fit::nc::NcRow {
+        seeds: Some(0),
+        phi: Some(0.0),
+        phi_se: Some(0.0),
+        ..Default::default()
+    };
+    let mut t = format!(
+        "# simulated (3D DEM ensembles): side-wall contacts per unit height n_c (centres in [1, top - 2] sigma of the snapshot at the largest fill height) and the packing fraction phi (final.csv, centres in the same range, grain volume / column volume), mean and s.e. over seeds; columns with one seed are left out (no s.e.)\n{}\n",
+        typed::csv_header(&full)?
     );
     let mut ds: Vec<f64> = runs.iter().map(|r| r.0).collect();
     ds.dedup();
@@ -499,10 +506,16 @@ pub fn nc_points(dir: &Path, h: f64) -> Result<String> {
         } else {
             (f64::NAN, f64::NAN)
         };
-        t.push_str(&format!(
-            "{d},{m:.6},{s:.6},{},{pm:.5},{ps:.5}\n",
-            per.len()
-        ));
+        let row = crate::fit::nc::NcRow {
+            diameter: d,
+            n_c: m,
+            se: s,
+            seeds: Some(per.len()),
+            phi: Some(pm),
+            phi_se: Some(ps),
+        };
+        t.push_str(&typed::csv_line(&row)?);
+        t.push('\n');
     }
     Ok(t)
 }
@@ -513,26 +526,21 @@ pub fn packing_fraction(path: &Path, d: f64, lo: f64, hi: f64) -> Result<Option<
     if !path.exists() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let (Some(cz), Some(cd)) = (
-        head.iter().position(|c| *c == "z"),
-        head.iter().position(|c| *c == "diameter"),
-    ) else {
-        return Err(bad(path, 1, "a 3D final.csv needs columns z and diameter"));
-    };
-    let mut vol = 0.0;
-    for (i, l) in lines.enumerate() {
-        let c: Vec<&str> = l.split(',').collect();
-        let num = |k: usize| c.get(k).and_then(|v| v.trim().parse::<f64>().ok());
-        let (Some(z), Some(dia)) = (num(cz), num(cd)) else {
-            return Err(bad(path, i + 2, "z or diameter is not a number"));
-        };
-        if z >= lo && z < hi {
-            vol += std::f64::consts::PI / 6.0 * dia.powi(3);
-        }
+    /// The columns of a 3D `final.csv` the packing fraction needs (the file has more).
+    #[derive(serde::Deserialize)]
+    struct GrainZd {
+        z: f64,
+        diameter: f64,
     }
+    let grains: Vec<GrainZd> = typed::read_csv(
+        path,
+        "final.csv is a 3D run's last state (id,x,y,z,...,diameter,mass)",
+    )?;
+    let vol: f64 = grains
+        .iter()
+        .filter(|g| g.z >= lo && g.z < hi)
+        .map(|g| std::f64::consts::PI / 6.0 * g.diameter.powi(3))
+        .sum();
     Ok(Some(vol / (std::f64::consts::PI * d * d / 4.0 * (hi - lo))))
 }
 

@@ -11,7 +11,8 @@
 use super::stats;
 use crate::continuum::{Column, Geometry};
 use crate::error::{Error, Result};
-use serde::Serialize;
+use crate::io::typed::{self, fmt};
+use serde::{Deserialize, Serialize};
 
 /// One measured wall-contact density.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -175,46 +176,62 @@ pub fn fit_nc(geometry: Geometry, pts: &[NcPoint]) -> Result<NcFit> {
     })
 }
 
-/// Reads `diameter_sigma,n_c_per_sigma,n_c_se` CSV text (`#` comments, a header line).
-pub fn parse_points(text: &str, origin: &str) -> Result<Vec<NcPoint>> {
-    let mut out = Vec::new();
-    let mut header: Option<Vec<String>> = None;
-    for (i, raw) in text.lines().enumerate() {
-        let t = raw.trim();
-        if t.is_empty() || t.starts_with('#') {
-            continue;
+/// One row of a measured wall-contact table (`nc.csv` of `janssen ensemble mechanism`, the
+/// input of `janssen ensemble nc` and `--nc`): written and read back through this struct. A
+/// table of one's own needs only the first three columns.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct NcRow {
+    /// Column size D \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::shortest")]
+    pub diameter: f64,
+    /// Wall contacts per unit height n_c \[1/σ\] (mean over seeds).
+    #[serde(rename = "n_c_per_sigma", serialize_with = "fmt::f6")]
+    pub n_c: f64,
+    /// Its standard error \[1/σ\].
+    #[serde(rename = "n_c_se", serialize_with = "fmt::f6")]
+    pub se: f64,
+    /// Seeds (written by `janssen ensemble mechanism`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<usize>,
+    /// Packing fraction φ over the same span (NaN with one seed).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "fmt::opt_f5"
+    )]
+    pub phi: Option<f64>,
+    /// Its standard error.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "fmt::opt_f5"
+    )]
+    pub phi_se: Option<f64>,
+}
+
+impl NcRow {
+    /// The point the fit uses.
+    pub fn point(&self) -> NcPoint {
+        NcPoint {
+            diameter: self.diameter,
+            n_c: self.n_c,
+            se: self.se,
         }
-        let cells: Vec<String> = t.split(',').map(|c| c.trim().to_string()).collect();
-        let Some(h) = &header else {
-            header = Some(cells);
-            continue;
-        };
-        let col = |name: &str| -> Result<f64> {
-            let j = h.iter().position(|c| c == name).ok_or_else(|| {
-                Error::input(
-                    origin,
-                    format!("missing column '{name}'"),
-                    "header: diameter_sigma,n_c_per_sigma,n_c_se",
-                )
-            })?;
-            cells
-                .get(j)
-                .and_then(|c| c.parse::<f64>().ok())
-                .ok_or_else(|| {
-                    Error::input(
-                        format!("{origin}:{}", i + 1),
-                        format!("column '{name}' is not a number"),
-                        "e.g. 4,9.1,0.2",
-                    )
-                })
-        };
-        out.push(NcPoint {
-            diameter: col("diameter_sigma")?,
-            n_c: col("n_c_per_sigma")?,
-            se: col("n_c_se")?,
-        });
     }
-    Ok(out)
+}
+
+/// What a wall-contact table needs.
+pub const NC_HINT: &str =
+    "header: diameter_sigma,n_c_per_sigma,n_c_se (e.g. 4,9.1,0.2), as janssen ensemble mechanism writes nc.csv";
+
+/// Reads `diameter_sigma,n_c_per_sigma,n_c_se` CSV text (`#` comments, a header line, more
+/// columns allowed) through [`NcRow`]: a missing column or a cell that is not a number is an
+/// input error naming `origin`, the line and the column.
+pub fn parse_points(text: &str, origin: &str) -> Result<Vec<NcPoint>> {
+    Ok(typed::parse_csv::<NcRow>(text, origin, NC_HINT)?
+        .iter()
+        .map(NcRow::point)
+        .collect())
 }
 
 /// The readable report.
@@ -287,6 +304,31 @@ mod tests {
         .unwrap();
         assert_eq!(p.len(), 2);
         assert_eq!(p[1].se, 0.3);
-        assert!(parse_points("diameter_sigma,n_c\n4,8\n", "t").is_err());
+        let e = parse_points("diameter_sigma,n_c\n4,8\n", "nc.csv").unwrap_err();
+        assert!(
+            e.to_string().contains("nc.csv") && e.to_string().contains("n_c_per_sigma"),
+            "{e}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        let e =
+            parse_points("diameter_sigma,n_c_per_sigma,n_c_se\n4,x,0.1\n", "nc.csv").unwrap_err();
+        assert!(
+            e.to_string().contains("nc.csv:2, column 'n_c_per_sigma'"),
+            "{e}"
+        );
+        // the shipped table (with seeds and φ) reads, and its rows write back as they are
+        let p =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/dem3d/mechanism/nc.csv");
+        let text = std::fs::read_to_string(&p).unwrap();
+        let rows: Vec<NcRow> = typed::parse_csv(&text, "nc.csv", NC_HINT).unwrap();
+        assert!(rows.len() >= 3 && rows.iter().all(|r| r.seeds.is_some()));
+        let lines: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .collect();
+        for (r, l) in rows.iter().zip(lines) {
+            assert_eq!(typed::csv_line(r).unwrap(), l);
+        }
     }
 }
