@@ -549,13 +549,14 @@ pub fn packing_fraction(path: &Path, d: f64, lo: f64, hi: f64) -> Result<Option<
 /// translation-dominated), with standard errors. CSV.
 /// (`rotation.csv`; all reversed, and the share of rotation-dominated contacts too).
 pub fn rotation_table(dir: &Path, heights: &[f64]) -> Result<String> {
-    Ok(rotation_rows(&seed_additions(dir, heights)?))
+    rotation_rows(&seed_additions(dir, heights)?)
 }
 
 /// [`rotation_table`] of already read additions.
-pub fn rotation_rows(runs: &[SeedAdditions]) -> String {
+pub fn rotation_rows(runs: &[SeedAdditions]) -> Result<String> {
     let mut t = format!(
-        "{ROTATION_NOTE}diameter_sigma,fill_height_sigma,seeds,matched_contacts,{STATS_HEADER}\n"
+        "{ROTATION_NOTE}{}\n",
+        keyed_header(&RotationKey::default())?
     );
     for d in diameters(runs) {
         let mut hs: Vec<f64> = runs
@@ -571,15 +572,16 @@ pub fn rotation_rows(runs: &[SeedAdditions]) -> String {
                 .filter(|r| r.diameter == d)
                 .filter_map(|r| r.per_height.iter().find(|x| x.0 == h).map(|x| x.1))
                 .collect();
-            t.push_str(&format!(
-                "{d},{h},{},{},{}\n",
-                per.len(),
-                per.iter().map(|r| r.matched).sum::<usize>(),
-                stats_cells(&per)
-            ));
+            let key = RotationKey {
+                diameter: d,
+                fill_height: h,
+                seeds: per.len(),
+                matched_contacts: per.iter().map(|r| r.matched).sum::<usize>(),
+            };
+            t.push_str(&keyed_line(&key, &RotationStats::of(&per))?);
         }
     }
-    t
+    Ok(t)
 }
 
 /// Mean and standard error over seeds of the finite values of `v` (s.e. NaN for fewer than
@@ -642,33 +644,165 @@ pub fn seed_additions(dir: &Path, heights: &[f64]) -> Result<Vec<SeedAdditions>>
 
 const ROTATION_NOTE: &str = "# simulated (3D DEM ensembles): side-wall contacts between the snapshot at fill height h (wall_contacts_h{h}.csv) and the next addition (_next.csv); share = |slip_r|/(|slip_t|+|slip_r|) of the tangential contact-point slip in the last step of that addition (the engine keeps no slip integrated over an addition); rotation-dominated = share > 0.5; reversed = vertical wall friction f_t,z changed sign (contacts on the wall in both snapshots); per seed a fraction over its contacts, then mean and standard error over the seeds where it is defined (se empty for one seed)\n";
 
-fn stats_cells(per: &[Reversals]) -> String {
-    let cols: [fn(&Reversals) -> f64; 5] = [
-        Reversals::share_mean,
-        Reversals::rotation_dominated_fraction,
-        Reversals::reversed_fraction,
-        Reversals::reversed_rot_fraction,
-        Reversals::reversed_trans_fraction,
-    ];
-    cols.iter()
-        .map(|f| {
-            let v: Vec<f64> = per.iter().map(f).collect();
-            let (m, se, _) = mean_se(&v);
-            format!("{},{}", cell(m), cell(se))
-        })
-        .collect::<Vec<_>>()
-        .join(",")
+/// The statistics columns of `rotation.csv` and `rotation_by_diameter.csv`, after each row's
+/// key ([`RotationKey`], [`RotationByDiameterKey`]): per seed a fraction over its contacts,
+/// then mean and standard error over the seeds where it is defined (an empty cell where it
+/// is not, or for one seed). A row is its key then these, read back by column name into both.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RotationStats {
+    /// Mean rotation share |s_r|/(|s_t| + |s_r|) of the wall slip.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub rotation_share_mean: Option<f64>,
+    /// Its standard error.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub rotation_share_se: Option<f64>,
+    /// Share of rotation-dominated contacts.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub rotation_dominated_fraction: Option<f64>,
+    /// Its standard error.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub rotation_dominated_fraction_se: Option<f64>,
+    /// Share of contacts whose f_t,z reversed.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_fraction: Option<f64>,
+    /// Its standard error.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_fraction_se: Option<f64>,
+    /// Reversed share of the rotation-dominated contacts.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_when_rotation_dominated: Option<f64>,
+    /// Its standard error.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_when_rotation_dominated_se: Option<f64>,
+    /// Reversed share of the translation-dominated contacts.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_when_translation_dominated: Option<f64>,
+    /// Its standard error.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_when_translation_dominated_se: Option<f64>,
 }
 
-fn cell(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:.4}")
-    } else {
-        String::new()
+impl RotationStats {
+    /// The statistics over the seeds' counts `per`.
+    pub fn of(per: &[Reversals]) -> RotationStats {
+        let stat = |f: fn(&Reversals) -> f64| {
+            let v: Vec<f64> = per.iter().map(f).collect();
+            let (m, se, _) = mean_se(&v);
+            (Some(m), Some(se))
+        };
+        let (rotation_share_mean, rotation_share_se) = stat(Reversals::share_mean);
+        let (rotation_dominated_fraction, rotation_dominated_fraction_se) =
+            stat(Reversals::rotation_dominated_fraction);
+        let (reversed_fraction, reversed_fraction_se) = stat(Reversals::reversed_fraction);
+        let (reversed_when_rotation_dominated, reversed_when_rotation_dominated_se) =
+            stat(Reversals::reversed_rot_fraction);
+        let (reversed_when_translation_dominated, reversed_when_translation_dominated_se) =
+            stat(Reversals::reversed_trans_fraction);
+        RotationStats {
+            rotation_share_mean,
+            rotation_share_se,
+            rotation_dominated_fraction,
+            rotation_dominated_fraction_se,
+            reversed_fraction,
+            reversed_fraction_se,
+            reversed_when_rotation_dominated,
+            reversed_when_rotation_dominated_se,
+            reversed_when_translation_dominated,
+            reversed_when_translation_dominated_se,
+        }
     }
 }
 
-const STATS_HEADER: &str = "rotation_share_mean,rotation_share_se,rotation_dominated_fraction,rotation_dominated_fraction_se,reversed_fraction,reversed_fraction_se,reversed_when_rotation_dominated,reversed_when_rotation_dominated_se,reversed_when_translation_dominated,reversed_when_translation_dominated_se";
+/// The key of a `rotation.csv` row (one D and fill height), before its [`RotationStats`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RotationKey {
+    /// Column diameter \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::shortest")]
+    pub diameter: f64,
+    /// Fill height of the snapshot \[σ\].
+    #[serde(rename = "fill_height_sigma", serialize_with = "fmt::shortest")]
+    pub fill_height: f64,
+    /// Seeds with both snapshots.
+    pub seeds: usize,
+    /// Wall contacts on the wall in both snapshots, over the seeds.
+    pub matched_contacts: usize,
+}
+
+/// The key of a `rotation_by_diameter.csv` row (one D, its fill heights pooled), before its
+/// [`RotationStats`].
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RotationByDiameterKey {
+    /// Column diameter \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::shortest")]
+    pub diameter: f64,
+    /// The fill heights pooled \[σ\], space-separated.
+    #[serde(rename = "fill_heights_sigma")]
+    pub fill_heights: String,
+    /// Seeds.
+    pub seeds: usize,
+    /// Matched wall contacts over the seeds.
+    pub matched_contacts: usize,
+}
+
+/// One row of `rotation_bins.csv`: the reversed fraction in one rotation-share bin of one D.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RotationBinRow {
+    /// Column diameter \[σ\].
+    #[serde(rename = "diameter_sigma", serialize_with = "fmt::shortest")]
+    pub diameter: f64,
+    /// Lower edge of the share bin.
+    #[serde(serialize_with = "fmt::f1")]
+    pub share_lo: f64,
+    /// Upper edge.
+    #[serde(serialize_with = "fmt::f1")]
+    pub share_hi: f64,
+    /// Seeds with contacts in the bin.
+    pub seeds: usize,
+    /// Contacts in the bin over the seeds.
+    pub contacts: usize,
+    /// Mean reversed fraction over seeds.
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_mean: Option<f64>,
+    /// Its standard error (empty for one seed).
+    #[serde(serialize_with = "fmt::fin_f4", deserialize_with = "typed::present")]
+    pub reversed_se: Option<f64>,
+}
+
+/// What to do about a damaged rotation table.
+pub const ROTATION_HINT: &str = "regenerate it with `janssen ensemble mechanism`";
+
+/// The header of a table whose rows are `key` then [`RotationStats`].
+fn keyed_header<K: serde::Serialize>(key: &K) -> Result<String> {
+    Ok(format!(
+        "{},{}",
+        typed::csv_header(key)?,
+        typed::csv_header(&RotationStats::default())?
+    ))
+}
+
+/// One row: `key` then `stats`.
+fn keyed_line<K: serde::Serialize>(key: &K, stats: &RotationStats) -> Result<String> {
+    Ok(format!(
+        "{},{}\n",
+        typed::csv_line(key)?,
+        typed::csv_line(stats)?
+    ))
+}
+
+/// Reads a table whose rows are a key `K` then [`RotationStats`] (`rotation.csv` with
+/// [`RotationKey`], `rotation_by_diameter.csv` with [`RotationByDiameterKey`]).
+pub fn read_keyed<K: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<(K, RotationStats)>> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let origin = path.display().to_string();
+    let keys: Vec<K> = typed::parse_csv(&text, &origin, ROTATION_HINT)?;
+    let stats: Vec<RotationStats> = typed::parse_csv(&text, &origin, ROTATION_HINT)?;
+    Ok(keys.into_iter().zip(stats).collect())
+}
+
+/// Reads `rotation_bins.csv` through [`RotationBinRow`].
+pub fn read_rotation_bins(path: &Path) -> Result<Vec<RotationBinRow>> {
+    typed::read_csv(path, ROTATION_HINT)
+}
 
 fn diameters(runs: &[SeedAdditions]) -> Vec<f64> {
     let mut ds: Vec<f64> = runs.iter().map(|r| r.diameter).collect();
@@ -679,12 +813,12 @@ fn diameters(runs: &[SeedAdditions]) -> Vec<f64> {
 /// The rotation study per D, each seed's additions pooled over the fill heights
 /// (`rotation_by_diameter.csv`).
 pub fn rotation_by_diameter(dir: &Path, heights: &[f64]) -> Result<String> {
-    Ok(rotation_by_diameter_rows(&seed_additions(dir, heights)?))
+    rotation_by_diameter_rows(&seed_additions(dir, heights)?)
 }
 
 /// [`rotation_by_diameter`] of already read additions.
-pub fn rotation_by_diameter_rows(runs: &[SeedAdditions]) -> String {
-    let mut t = format!("{ROTATION_NOTE}# each seed pools its additions over the fill heights listed (counts summed) before the mean over seeds\ndiameter_sigma,fill_heights_sigma,seeds,matched_contacts,{STATS_HEADER}\n");
+pub fn rotation_by_diameter_rows(runs: &[SeedAdditions]) -> Result<String> {
+    let mut t = format!("{ROTATION_NOTE}# each seed pools its additions over the fill heights listed (counts summed) before the mean over seeds\n{}\n", keyed_header(&RotationByDiameterKey::default())?);
     for d in diameters(runs) {
         let sel: Vec<&SeedAdditions> = runs.iter().filter(|r| r.diameter == d).collect();
         let mut hs: Vec<f64> = sel
@@ -694,30 +828,34 @@ pub fn rotation_by_diameter_rows(runs: &[SeedAdditions]) -> String {
         hs.sort_by(f64::total_cmp);
         hs.dedup();
         let per: Vec<Reversals> = sel.iter().map(|r| r.pooled()).collect();
-        t.push_str(&format!(
-            "{d},{},{},{},{}\n",
-            hs.iter()
+        let key = RotationByDiameterKey {
+            diameter: d,
+            fill_heights: hs
+                .iter()
                 .map(|h| h.to_string())
                 .collect::<Vec<_>>()
                 .join(" "),
-            per.len(),
-            per.iter().map(|r| r.matched).sum::<usize>(),
-            stats_cells(&per)
-        ));
+            seeds: per.len(),
+            matched_contacts: per.iter().map(|r| r.matched).sum::<usize>(),
+        };
+        t.push_str(&keyed_line(&key, &RotationStats::of(&per))?);
     }
-    t
+    Ok(t)
 }
 
 /// Reversed fraction against the rotation share of the slip, per D, in [`SHARE_BINS`] bins
 /// (`rotation_bins.csv`): per seed pooled over the fill heights, then mean and standard error
 /// over the seeds with contacts in the bin.
 pub fn rotation_bins(dir: &Path, heights: &[f64]) -> Result<String> {
-    Ok(rotation_bins_rows(&seed_additions(dir, heights)?))
+    rotation_bins_rows(&seed_additions(dir, heights)?)
 }
 
 /// [`rotation_bins`] of already read additions.
-pub fn rotation_bins_rows(runs: &[SeedAdditions]) -> String {
-    let mut t = format!("{ROTATION_NOTE}# per share bin; each seed pools its additions over the fill heights\ndiameter_sigma,share_lo,share_hi,seeds,contacts,reversed_mean,reversed_se\n");
+pub fn rotation_bins_rows(runs: &[SeedAdditions]) -> Result<String> {
+    let mut t = format!(
+        "{ROTATION_NOTE}# per share bin; each seed pools its additions over the fill heights\n{}\n",
+        typed::csv_header(&RotationBinRow::default())?
+    );
     for d in diameters(runs) {
         let sel: Vec<&SeedAdditions> = runs.iter().filter(|r| r.diameter == d).collect();
         for k in 0..SHARE_BINS {
@@ -735,17 +873,20 @@ pub fn rotation_bins_rows(runs: &[SeedAdditions]) -> String {
                 continue;
             }
             let w = 1.0 / SHARE_BINS as f64;
-            t.push_str(&format!(
-                "{d},{:.1},{:.1},{n},{},{},{}\n",
-                k as f64 * w,
-                (k + 1) as f64 * w,
-                counts.iter().map(|c| c.0).sum::<usize>(),
-                cell(m),
-                cell(se)
-            ));
+            let row = RotationBinRow {
+                diameter: d,
+                share_lo: k as f64 * w,
+                share_hi: (k + 1) as f64 * w,
+                seeds: n,
+                contacts: counts.iter().map(|c| c.0).sum::<usize>(),
+                reversed_mean: Some(m),
+                reversed_se: Some(se),
+            };
+            t.push_str(&typed::csv_line(&row)?);
+            t.push('\n');
         }
     }
-    t
+    Ok(t)
 }
 
 /// A run folder of an ensemble.

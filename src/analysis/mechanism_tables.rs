@@ -64,11 +64,11 @@ pub fn write_mechanism_tables(spec: &MechanismSpec) -> Result<MechanismTables> {
     let adds = mechanism::seed_additions(dir, heights)?;
     write_atomic(
         out.join("rotation_by_diameter.csv"),
-        mechanism::rotation_by_diameter_rows(&adds).as_bytes(),
+        mechanism::rotation_by_diameter_rows(&adds)?.as_bytes(),
     )?;
     write_atomic(
         out.join("rotation_bins.csv"),
-        mechanism::rotation_bins_rows(&adds).as_bytes(),
+        mechanism::rotation_bins_rows(&adds)?.as_bytes(),
     )?;
     let hmax = heights.iter().cloned().fold(0.0, f64::max);
     let nc = mechanism::nc_points(dir, hmax)?;

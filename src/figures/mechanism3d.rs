@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::plot::style::{e2s, render_svg, svg_string, FONT, SIZE};
 use crate::plot::xy::{Corner, Mark, Series, XyPlot};
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Viridis, sampled at 9 points (matplotlib's values), linearly interpolated: `t` in [0, 1].
 pub fn viridis(t: f64) -> RGBColor {
@@ -190,94 +190,6 @@ pub fn network_figure_of(run: &RunDir, diameter: f64, heights: &[f64], path: &Pa
     network_figure(&panels, diameter, run.seed, path)
 }
 
-/// A study table: its header and rows as numbers (an empty cell and `NaN` read as NaN). A cell
-/// that is not a number (the text column `fill_heights_sigma`) is kept as an error that the
-/// first use of its column returns, naming the file, line and column: a column read as numbers
-/// never hides text as a NaN.
-struct Numbers {
-    head: Vec<String>,
-    rows: Vec<Vec<f64>>,
-    /// The first cell of each column that is not a number: (column, line, text).
-    not_numbers: Vec<(usize, usize, String)>,
-    path: PathBuf,
-}
-
-impl Numbers {
-    fn read(path: &Path) -> Result<Numbers> {
-        let t = crate::io::csv::read(path)?;
-        t.check_field_counts()?;
-        let mut not_numbers: Vec<(usize, usize, String)> = vec![];
-        let mut rows = vec![];
-        for r in &t.rows {
-            let mut v = vec![];
-            for (c, f) in r.fields.iter().enumerate() {
-                // an empty cell is a value the table leaves out (one seed: no s.e.)
-                let x = if f.trim().is_empty() {
-                    Ok(f64::NAN)
-                } else {
-                    f.trim().parse::<f64>()
-                };
-                v.push(x.unwrap_or_else(|_| {
-                    if !not_numbers.iter().any(|b| b.0 == c) {
-                        not_numbers.push((c, r.line, f.clone()));
-                    }
-                    f64::NAN
-                }));
-            }
-            rows.push(v);
-        }
-        Ok(Numbers {
-            head: t.header.clone(),
-            rows,
-            not_numbers,
-            path: path.to_path_buf(),
-        })
-    }
-
-    fn col(&self, name: &str) -> Result<usize> {
-        let c = self.head.iter().position(|h| h == name).ok_or_else(|| {
-            Error::input(
-                self.path.display().to_string(),
-                format!("no column '{name}'"),
-                "regenerate it with `janssen ensemble mechanism`",
-            )
-        })?;
-        match self.not_numbers.iter().find(|b| b.0 == c) {
-            Some((_, line, f)) => Err(Error::input(
-                format!("{}:{line}, column '{name}'", self.path.display()),
-                format!("'{f}' is not a number"),
-                "regenerate it with `janssen ensemble mechanism`",
-            )),
-            None => Ok(c),
-        }
-    }
-
-    /// (x, y, y_err) of the rows that pass `keep`.
-    fn xye(
-        &self,
-        x: &str,
-        y: &str,
-        e: &str,
-        keep: impl Fn(&[f64]) -> bool,
-    ) -> Result<Vec<(f64, f64, f64)>> {
-        let (cx, cy, ce) = (self.col(x)?, self.col(y)?, self.col(e)?);
-        Ok(self
-            .rows
-            .iter()
-            .filter(|r| keep(r))
-            .map(|r| (r[cx], r[cy], r[ce]))
-            .collect())
-    }
-
-    fn distinct(&self, name: &str) -> Result<Vec<f64>> {
-        let c = self.col(name)?;
-        let mut v: Vec<f64> = self.rows.iter().map(|r| r[c]).collect();
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        Ok(v)
-    }
-}
-
 fn series(label: String, pts: &[(f64, f64, f64)], k: usize) -> Series {
     Series::new(
         label,
@@ -360,61 +272,74 @@ pub fn mobilisation_figure(fw_profile: &Path, heights: &[f64], path: &Path) -> R
 /// fractions of rotation- and translation-dominated contacts (`rotation_by_diameter.csv`),
 /// all with the s.e. over seeds.
 pub fn rotation_figure(bins: &Path, by_diameter: &Path, path: &Path) -> Result<()> {
-    let b = Numbers::read(bins)?;
-    let cd = b.col("diameter_sigma")?;
+    use crate::analysis::mechanism::{self, RotationByDiameterKey, RotationStats};
+    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let b = mechanism::read_rotation_bins(bins)?;
     let mut left = XyPlot::new(
         "Simulated (3D DEM): friction reversals vs rotation share",
         "rotation share of the wall slip |s_r| / (|s_t| + |s_r|)",
         "fraction of wall contacts with f_t,z reversed",
     );
-    for (k, d) in b.distinct("diameter_sigma")?.into_iter().enumerate() {
-        let (lo, hi) = (b.col("share_lo")?, b.col("share_hi")?);
-        let (m, e) = (b.col("reversed_mean")?, b.col("reversed_se")?);
-        let pts: Vec<(f64, f64, f64)> = b
-            .rows
+    let mut ds: Vec<f64> = b.iter().map(|r| r.diameter).collect();
+    ds.sort_by(f64::total_cmp);
+    ds.dedup();
+    for (k, d) in ds.into_iter().enumerate() {
+        let sel: Vec<_> = b.iter().filter(|r| r.diameter == d).collect();
+        let pts: Vec<(f64, f64, f64)> = sel
             .iter()
-            .filter(|r| r[cd] == d)
-            .map(|r| (0.5 * (r[lo] + r[hi]), r[m], r[e]))
+            .map(|r| {
+                (
+                    0.5 * (r.share_lo + r.share_hi),
+                    nan(r.reversed_mean),
+                    nan(r.reversed_se),
+                )
+            })
             .collect();
-        let cs = b.col("seeds")?;
-        let seeds = b
-            .rows
-            .iter()
-            .filter(|r| r[cd] == d)
-            .map(|r| r[cs])
-            .fold(0.0, f64::max);
+        let seeds = sel.iter().map(|r| r.seeds as f64).fold(0.0, f64::max);
         left.series
             .push(series(format!("D = {d}σ ({seeds} seeds)"), &pts, k));
     }
     left.x_range = Some((0.0, 1.0));
     left.y_range = Some((0.0, 1.0));
-    let t = Numbers::read(by_diameter)?;
+    let t: Vec<(RotationByDiameterKey, RotationStats)> = mechanism::read_keyed(by_diameter)?;
     let mut right = XyPlot::new(
         "Simulated (3D DEM): per diameter, fill heights pooled",
         "cylinder diameter D [σ]",
         "fraction, mean ± s.e. over seeds",
     );
-    for (k, (y, e, label)) in [
+    type Pick = fn(&RotationStats) -> (Option<f64>, Option<f64>);
+    let picks: [(Pick, &str); 3] = [
         (
-            "rotation_share_mean",
-            "rotation_share_se",
+            |s| (s.rotation_share_mean, s.rotation_share_se),
             "rotation share of the slip",
         ),
         (
-            "reversed_when_rotation_dominated",
-            "reversed_when_rotation_dominated_se",
+            |s| {
+                (
+                    s.reversed_when_rotation_dominated,
+                    s.reversed_when_rotation_dominated_se,
+                )
+            },
             "reversed | rotation dominates",
         ),
         (
-            "reversed_when_translation_dominated",
-            "reversed_when_translation_dominated_se",
+            |s| {
+                (
+                    s.reversed_when_translation_dominated,
+                    s.reversed_when_translation_dominated_se,
+                )
+            },
             "reversed | translation dominates",
         ),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let pts = t.xye("diameter_sigma", y, e, |_| true)?;
+    ];
+    for (k, (pick, label)) in picks.into_iter().enumerate() {
+        let pts: Vec<(f64, f64, f64)> = t
+            .iter()
+            .map(|(key, s)| {
+                let (y, e) = pick(s);
+                (key.diameter, nan(y), nan(e))
+            })
+            .collect();
         right.series.push(series(label.into(), &pts, k + 3));
     }
     right.y_range = Some((0.0, 1.0));
@@ -523,22 +448,25 @@ pub fn mechanism_figures(root: &Path, out: &Path) -> Vec<Made> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     #[test]
-    fn a_study_table_cell_that_is_not_a_number_names_file_and_column() {
+    fn a_rotation_table_cell_that_is_not_a_number_names_file_and_column() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("rotation_bins.csv");
-        std::fs::write(&path, "# c\ndiameter_sigma,seeds\n8,NaN\n,1\n").unwrap();
-        let t = Numbers::read(&path).unwrap();
-        assert!(t.rows[0][1].is_nan() && t.rows[1][0].is_nan());
-        assert_eq!(t.col("seeds").unwrap(), 1);
-        std::fs::write(&path, "# c\ndiameter_sigma,seeds\n8,x\n").unwrap();
-        let t = Numbers::read(&path).unwrap();
-        assert_eq!(t.col("diameter_sigma").unwrap(), 0);
-        let e = t.col("seeds").unwrap_err();
+        let head = "diameter_sigma,share_lo,share_hi,seeds,contacts,reversed_mean,reversed_se";
+        std::fs::write(&path, format!("# c\n{head}\n8,0.0,0.1,3,40,0.2500,\n")).unwrap();
+        let rows = crate::analysis::mechanism::read_rotation_bins(&path).unwrap();
+        assert_eq!((rows[0].seeds, rows[0].reversed_se), (3, None));
+        std::fs::write(&path, format!("# c\n{head}\n8,0.0,0.1,x,40,0.25,\n")).unwrap();
+        let e = crate::analysis::mechanism::read_rotation_bins(&path).unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains("rotation_bins.csv:3, column 'seeds'"), "{msg}");
         assert_eq!(e.exit_code(), 2);
+        let renamed = head.replace("reversed_se", "reversed_sd");
+        std::fs::write(&path, format!("{renamed}\n8,0.0,0.1,3,40,0.25,\n")).unwrap();
+        let e = crate::analysis::mechanism::read_rotation_bins(&path).unwrap_err();
+        assert!(
+            e.to_string().contains("rotation_bins.csv") && e.to_string().contains("reversed_se"),
+            "{e}"
+        );
     }
 }

@@ -104,7 +104,7 @@ fn per_diameter_table_averages_seeds() {
     std::fs::write(&p, t).unwrap();
     let adds = mechanism::seed_additions(dir.path(), &[10.0, 12.0]).unwrap();
     assert_eq!(adds.len(), 2);
-    let csv = mechanism::rotation_by_diameter_rows(&adds);
+    let csv = mechanism::rotation_by_diameter_rows(&adds).unwrap();
     let line = csv.lines().find(|l| l.starts_with("4,")).unwrap();
     // share 0.5 ± 0; rotation-dominated 1/3 ± 0; reversed 3/4 and 2/4: 0.625 ± 0.125;
     // reversed | rotation 1 and 0: 0.5 ± 0.5; reversed | translation 0.5 ± 0.
