@@ -30,17 +30,30 @@ pub enum Holds {
     Partial,
 }
 
+/// The one key of `summary.json` (`dem::run_files::RunSummary`) that says what a folder
+/// holds: whether the run finished. Absent in the oldest runs (not known to be complete); a
+/// summary that cannot be read says nothing either, so the folder counts as unfinished.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Deserialize)]
+struct Completion {
+    #[serde(default)]
+    complete: Option<bool>,
+}
+
+impl Completion {
+    fn of(dir: &Path) -> Completion {
+        std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|s| serde_json::from_str(&s).ok())
+            .unwrap_or_default()
+    }
+}
+
 /// What `dir` holds.
 pub fn holds(dir: &Path) -> Holds {
     if dir.join("checkpoint.bin").exists() {
         return Holds::Checkpoint;
     }
-    let complete = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
-        .and_then(|v| v.get("complete").and_then(|c| c.as_bool()))
-        == Some(true);
-    if complete {
+    if Completion::of(dir).complete == Some(true) {
         Holds::Finished
     } else if RUN_FILES.iter().any(|f| dir.join(f).exists()) {
         Holds::Partial
