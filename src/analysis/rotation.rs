@@ -165,7 +165,7 @@ pub fn add_and_decompose(
 }
 
 /// Summary of the rotation study.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RotationFinding {
     /// Persisting wall contacts analysed (over all additions).
     pub contacts: usize,

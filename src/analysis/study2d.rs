@@ -34,6 +34,70 @@ pub struct WedgeStudy {
     pub displacement_error: f64,
 }
 
+/// `summary.json` of the 2D wedge test (keys sorted, as every JSON of the project).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WedgeSummary {
+    /// `wedge`.
+    pub study: String,
+    /// What was simulated.
+    pub simulated: String,
+    /// Scene name.
+    pub scene: String,
+    /// Scene seed.
+    pub seed: u64,
+    /// Slot width \[σ\].
+    pub width_sigma: f64,
+    /// Disks before the addition.
+    pub disks: usize,
+    /// Id of the added disk.
+    pub added_disk: usize,
+    /// Where it came to rest (x, y) \[σ\].
+    pub added_at: [f64; 2],
+    /// Wall-touching disks.
+    pub wall_disks: usize,
+    /// Smallest rise that counts \[σ\].
+    pub rise_threshold_sigma: f64,
+    /// Largest displacement \[σ\].
+    pub max_displacement_sigma: f64,
+    /// FIRE residual force before the addition \[Mg\].
+    #[serde(rename = "fire_residual_before_Mg")]
+    pub fire_residual_before: f64,
+    /// After \[Mg\].
+    #[serde(rename = "fire_residual_after_Mg")]
+    pub fire_residual_after: f64,
+    /// The larger residual over the normal stiffness: the displacement error \[σ\].
+    pub displacement_error_sigma: f64,
+    /// The risen wall disks and their wedges.
+    pub risen: Vec<wedge::Rise>,
+    /// The finding in words.
+    pub finding: String,
+}
+
+/// `summary.json` of the 2D rotation study (keys sorted).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RotationSummary {
+    /// `rotation`.
+    pub study: String,
+    /// What was simulated.
+    pub simulated: String,
+    /// Scene name.
+    pub scene: String,
+    /// Scene seed.
+    pub seed: u64,
+    /// Slot width \[σ\].
+    pub width_sigma: f64,
+    /// Grain–grain friction coefficient.
+    pub mu: f64,
+    /// Grain–wall friction coefficient.
+    pub mu_wall: f64,
+    /// Grains added.
+    pub additions: usize,
+    /// Relaxations that did not meet their threshold.
+    pub relaxations_not_converged: usize,
+    /// The finding over every persisting wall contact.
+    pub finding: rotation::RotationFinding,
+}
+
 /// The frictionless add-one test of a 2D scene (FIRE): `out/wedge.csv`, `out/summary.json`.
 pub fn wedge_study(scene: &Scene, out: &Path) -> Result<WedgeStudy> {
     let mut eng = Engine::from_scene(scene)?;
@@ -52,29 +116,27 @@ pub fn wedge_study(scene: &Scene, out: &Path) -> Result<WedgeStudy> {
         out.join("wedge.csv"),
         wedge::csv(&f, added, eng.walls.width)?.as_bytes(),
     )?;
-    let summary = serde_json::json!({
-        "study": "wedge",
-        "simulated": "2D DEM, frictionless, FIRE",
-        "scene": scene.name,
-        "seed": scene.seed,
-        "width_sigma": eng.walls.width,
-        "disks": f.disks.len(),
-        "added_disk": f.added,
-        "added_at": [added.0, added.1],
-        "wall_disks": f.wall_disks,
-        "rise_threshold_sigma": f.threshold,
-        "max_displacement_sigma": f.max_displacement,
-        "fire_residual_before_Mg": f.residual_before,
-        "fire_residual_after_Mg": f.residual_after,
-        "displacement_error_sigma": f.residual_after.max(f.residual_before) / scene.material.kn,
-        "risen": f.risen,
-        "finding": wedge::finding_text(&f),
-    });
+    let summary = WedgeSummary {
+        study: "wedge".into(),
+        simulated: "2D DEM, frictionless, FIRE".into(),
+        scene: scene.name.clone(),
+        seed: scene.seed,
+        width_sigma: eng.walls.width,
+        disks: f.disks.len(),
+        added_disk: f.added,
+        added_at: [added.0, added.1],
+        wall_disks: f.wall_disks,
+        rise_threshold_sigma: f.threshold,
+        max_displacement_sigma: f.max_displacement,
+        fire_residual_before: f.residual_before,
+        fire_residual_after: f.residual_after,
+        displacement_error_sigma: f.residual_after.max(f.residual_before) / scene.material.kn,
+        risen: f.risen.clone(),
+        finding: wedge::finding_text(&f),
+    };
     write_atomic(
         out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)
-            .unwrap_or_default()
-            .as_bytes(),
+        crate::io::typed::json_text(&summary)?.as_bytes(),
     )?;
     let residual = f.residual_after.max(f.residual_before);
     Ok(WedgeStudy {
@@ -121,23 +183,21 @@ pub fn rotation_study(scene: &Scene, out: &Path) -> Result<RotationStudy> {
     let f = rotation::summarise(&rows);
     write_atomic(out.join("rotation.csv"), rotation::csv(&rows)?.as_bytes())?;
     let unconverged = reports.iter().filter(|r| !r.converged).count();
-    let summary = serde_json::json!({
-        "study": "rotation",
-        "simulated": "2D DEM, frictional (shear history), damped dynamics",
-        "scene": scene.name,
-        "seed": scene.seed,
-        "width_sigma": w,
-        "mu": scene.material.mu,
-        "mu_wall": scene.material.mu_wall(),
-        "additions": pr.n_insert.max(1),
-        "relaxations_not_converged": unconverged,
-        "finding": f,
-    });
+    let summary = RotationSummary {
+        study: "rotation".into(),
+        simulated: "2D DEM, frictional (shear history), damped dynamics".into(),
+        scene: scene.name.clone(),
+        seed: scene.seed,
+        width_sigma: w,
+        mu: scene.material.mu,
+        mu_wall: scene.material.mu_wall(),
+        additions: pr.n_insert.max(1),
+        relaxations_not_converged: unconverged,
+        finding: f.clone(),
+    };
     write_atomic(
         out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)
-            .unwrap_or_default()
-            .as_bytes(),
+        crate::io::typed::json_text(&summary)?.as_bytes(),
     )?;
     Ok(RotationStudy {
         finding: f,
@@ -241,66 +301,6 @@ impl NcFitFile {
     }
 }
 
-/// Closing the loop on a width sweep (`fits.csv`, `nc_fit.json`, per width `readings-W=…csv`,
-/// `fit-W=…json`, `fit-curve-W=…csv`).
-#[derive(Debug, Clone)]
-pub struct ClosingStudy {
-    /// a, b of σ n_c = 2a/(1 + bσ/W) and their standard errors (a, b, s.e. a, s.e. b).
-    pub nc_fit: (f64, f64, f64, f64),
-    /// Per fitted width: W and its `fits.csv` row.
-    pub rows: Vec<(f64, String)>,
-    /// Widths whose fit failed, with the reason.
-    pub notes: Vec<String>,
-}
-
-/// `x` to 6 decimals (the values the fits are fixed at, as the reports print them).
-fn round6(x: f64) -> f64 {
-    (x * 1e6).round() / 1e6
-}
-
-/// Per width of the sweep the seed-averaged readings, φ and n_c; σ n_c = 2a/(1 + bσ/W) fitted;
-/// the continuum model (slot) fitted per width through [`FitJob`] (φ, a, b fixed at the
-/// measured values).
-pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
-    let ws = closing::widths(sweep)?;
-    let mut nc_pts = vec![];
-    let mut per_w = vec![];
-    for &w in &ws {
-        let runs = closing::runs_of_width(sweep, w)?;
-        let ms: Vec<metrics::RunMetrics> = runs
-            .iter()
-            .map(|r| metrics::run_metrics(r))
-            .collect::<Result<_>>()?;
-        let (nc, nc_sd) = metrics::mean_std(&ms.iter().map(|m| m.n_c).collect::<Vec<_>>());
-        let (rows, phi) = closing::averaged_readings(&runs)?;
-        let file = out.join(format!("readings-W={w}.csv"));
-        write_atomic(
-            &file,
-            closing::readings_csv(w, &rows, runs.len()).as_bytes(),
-        )?;
-        // n_c = wall contacts / pile height includes the sparser top layers, so only the
-        // equally tall columns (≥ 25σ) enter the n_c(W) fit.
-        let (hmean, _) = metrics::mean_std(&ms.iter().map(|m| m.final_height).collect::<Vec<_>>());
-        if hmean >= 25.0 {
-            nc_pts.push((w, nc));
-        }
-        per_w.push((w, runs.len(), phi, nc, nc_sd, file));
-    }
-    let (a, b, sa, sb) = closing::fit_nc(&nc_pts);
-    let nc_file = NcFitFile {
-        simulated: "2D DEM width sweep".into(),
-        law: "sigma n_c = 2a/(1 + b sigma/W)".into(),
-        fitted_widths: nc_pts.iter().map(|p| p.0).collect(),
-        note: "n_c = side-wall contacts of the final pile / its height; only columns >= 25 sigma tall are fitted (shorter ones have a larger share of sparse top layers)".into(),
-        // a NaN is written null, as serde_json always wrote it
-        a,
-        a_se: Some(sa),
-        b,
-        b_se: Some(sb),
-        points: per_w
-            .iter()
-            .map(|p| NcFitPoint {
-                width: p.0,
 /// One row of `fits.csv` of the 2D closing-the-loop study: the continuum model fitted at one
 /// slot width, written and read back through this struct. A quantity that does not exist (h_d
 /// when m_a/m never returns to 1) or an error that cannot be propagated is an empty cell.
@@ -414,6 +414,66 @@ pub fn read_fits(path: &Path) -> Result<Vec<FitsRow>> {
     crate::io::typed::read_csv(path, FITS_HINT)
 }
 
+/// Closing the loop on a width sweep (`fits.csv`, `nc_fit.json`, per width `readings-W=…csv`,
+/// `fit-W=…json`, `fit-curve-W=…csv`).
+#[derive(Debug, Clone)]
+pub struct ClosingStudy {
+    /// a, b of σ n_c = 2a/(1 + bσ/W) and their standard errors (a, b, s.e. a, s.e. b).
+    pub nc_fit: (f64, f64, f64, f64),
+    /// Per fitted width: W and its `fits.csv` row.
+    pub rows: Vec<(f64, String)>,
+    /// Widths whose fit failed, with the reason.
+    pub notes: Vec<String>,
+}
+
+/// `x` to 6 decimals (the values the fits are fixed at, as the reports print them).
+fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
+/// Per width of the sweep the seed-averaged readings, φ and n_c; σ n_c = 2a/(1 + bσ/W) fitted;
+/// the continuum model (slot) fitted per width through [`FitJob`] (φ, a, b fixed at the
+/// measured values).
+pub fn closing_study(sweep: &Path, out: &Path) -> Result<ClosingStudy> {
+    let ws = closing::widths(sweep)?;
+    let mut nc_pts = vec![];
+    let mut per_w = vec![];
+    for &w in &ws {
+        let runs = closing::runs_of_width(sweep, w)?;
+        let ms: Vec<metrics::RunMetrics> = runs
+            .iter()
+            .map(|r| metrics::run_metrics(r))
+            .collect::<Result<_>>()?;
+        let (nc, nc_sd) = metrics::mean_std(&ms.iter().map(|m| m.n_c).collect::<Vec<_>>());
+        let (rows, phi) = closing::averaged_readings(&runs)?;
+        let file = out.join(format!("readings-W={w}.csv"));
+        write_atomic(
+            &file,
+            closing::readings_csv(w, &rows, runs.len()).as_bytes(),
+        )?;
+        // n_c = wall contacts / pile height includes the sparser top layers, so only the
+        // equally tall columns (≥ 25σ) enter the n_c(W) fit.
+        let (hmean, _) = metrics::mean_std(&ms.iter().map(|m| m.final_height).collect::<Vec<_>>());
+        if hmean >= 25.0 {
+            nc_pts.push((w, nc));
+        }
+        per_w.push((w, runs.len(), phi, nc, nc_sd, file));
+    }
+    let (a, b, sa, sb) = closing::fit_nc(&nc_pts);
+    let nc_file = NcFitFile {
+        simulated: "2D DEM width sweep".into(),
+        law: "sigma n_c = 2a/(1 + b sigma/W)".into(),
+        fitted_widths: nc_pts.iter().map(|p| p.0).collect(),
+        note: "n_c = side-wall contacts of the final pile / its height; only columns >= 25 sigma tall are fitted (shorter ones have a larger share of sparse top layers)".into(),
+        // a NaN is written null, as serde_json always wrote it
+        a,
+        a_se: Some(sa),
+        b,
+        b_se: Some(sb),
+        points: per_w
+            .iter()
+            .map(|p| NcFitPoint {
+                width: p.0,
                 seeds: p.1,
                 n_c: p.3,
                 n_c_std: Some(p.4),

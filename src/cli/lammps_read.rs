@@ -112,23 +112,14 @@ pub fn run_ingest(a: IngestArgs, quiet: bool) -> Result<()> {
         quiet,
     };
     if a.json {
-        let v = serde_json::json!({
-            "log": a.log.display().to_string(),
-            "series": series,
-            "geometry": log.deck.geometry,
-            "diameter_sigma": log.deck.diameter,
-            "mu": log.deck.mu,
-            "seed": log.deck.seed,
-            "done": log.done,
-            "lammps_version": log.version,
-            "summary": s,
-            "records_written": log.records.len(),
-            "dumps": dumps.as_ref().map(|d| d.len()),
-        });
-        crate::cli::util::print_out(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&v).expect("json")
-        ));
+        let v = ingest::IngestReport::new(
+            &a.log,
+            &log,
+            &series,
+            s.clone(),
+            dumps.as_ref().map(|d| d.len()),
+        );
+        crate::cli::util::print_out(&format!("{}\n", v.text()?));
     } else {
         text.result(&format!(
             "{}: {} records ({} settled), settled |base + wall − n|/n: median {:.2e}, max {:.2e}; {:.0} steps per grain; max m_a/m (settled) = {:.4} at h = {:.3} σ (n = {}){}{}\n",

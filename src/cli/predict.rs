@@ -210,10 +210,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             heights.len(),
             lab_grain,
         );
-        crate::cli::util::print_out(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&v).expect("json")
-        ));
+        crate::cli::util::print_out(&format!("{}\n", v.text()?));
     } else {
         text.result(&prediction::summary_text(
             &built,

@@ -103,18 +103,8 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         quiet,
     };
     if args.json {
-        let v = serde_json::json!({
-            "model": file.name,
-            "rows": rows,
-            "slope_all": slopes.all,
-            "slope_large_half": slopes.large_half,
-            "large_half_from": slopes.large_half_from,
-            "grain": lab_grain,
-        });
-        crate::cli::util::print_out(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&v).expect("json")
-        ));
+        let v = scaling::ScalingReport::new(&file.name, &rows, lab_grain);
+        crate::cli::util::print_out(&format!("{}\n", v.text()?));
     } else {
         text.result(&table_text(&rows, &slopes, lab_grain));
     }

@@ -6,10 +6,10 @@ use super::params::ModelFile;
 use super::solve::Solver;
 use super::Geometry;
 use crate::error::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One row of the scaling table.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// D/σ.
     pub diameter: f64,
@@ -86,7 +86,7 @@ pub fn loglog_slope(pts: &[(f64, f64)]) -> Option<f64> {
 
 /// The slopes `janssen scaling` reports: over every row, and over the large-D half (the rows
 /// from the middle on, whose smallest D is returned with it).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Slopes {
     /// Over all rows.
     pub all: Option<f64>,
@@ -104,6 +104,44 @@ pub fn slopes(rows: &[Row]) -> Slopes {
         all: loglog_slope(&pts),
         large_half: loglog_slope(half),
         large_half_from: half.first().map(|p| p.0),
+    }
+}
+
+/// What `janssen scaling --json` prints: the table and its slopes (keys sorted, as every
+/// JSON of the project).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScalingReport {
+    /// Model name.
+    pub model: String,
+    /// The table.
+    pub rows: Vec<Row>,
+    /// Log–log slope of the excess over all rows.
+    pub slope_all: Option<f64>,
+    /// Over the large-D half.
+    pub slope_large_half: Option<f64>,
+    /// Smallest D of the large-D half.
+    pub large_half_from: Option<f64>,
+    /// The grain of lab sizes (None for sizes in σ).
+    pub grain: Option<crate::units::Grain>,
+}
+
+impl ScalingReport {
+    /// The report of `rows` of the model `model`.
+    pub fn new(model: &str, rows: &[Row], grain: Option<crate::units::Grain>) -> ScalingReport {
+        let s = slopes(rows);
+        ScalingReport {
+            model: model.into(),
+            rows: rows.to_vec(),
+            slope_all: s.all,
+            slope_large_half: s.large_half,
+            large_half_from: s.large_half_from,
+            grain,
+        }
+    }
+
+    /// The JSON text.
+    pub fn text(&self) -> Result<String> {
+        crate::io::typed::json_text(self)
     }
 }
 

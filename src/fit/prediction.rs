@@ -2,9 +2,10 @@
 //! reports): the m_a/m(h) curve on a set of heights, the summary (h_a, h*, h_d, the maximum),
 //! and its CSV, JSON and text forms, in lab units too when a grain is given.
 
-use crate::continuum::{Built, Geometry, Model, Solution, Solver, Summary};
+use crate::continuum::{Built, Geometry, Model, Params, Solution, Solver, Summary};
 use crate::error::Result;
 use crate::units::Grain;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// The curve and summary of one column.
@@ -94,6 +95,88 @@ fn fmt_g(v: f64) -> String {
     super::readings::fmt_size(v)
 }
 
+/// The summary `janssen predict --json` prints (keys sorted, as every JSON of the project).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PredictionJson {
+    /// Model name.
+    pub model: String,
+    /// Geometry of the column.
+    pub geometry: Geometry,
+    /// Column size \[σ\].
+    pub diameter: f64,
+    /// The model's parameters.
+    pub params: Params,
+    /// Solver name.
+    pub solver: String,
+    /// Solver and its accuracy knob.
+    pub solver_settings: Solver,
+    /// max over h of m_a/m.
+    pub max_ratio: f64,
+    /// max(m_a/m) − 1.
+    pub excess: f64,
+    /// Eq. maxan.
+    pub excess_analytic: f64,
+    /// h_a \[σ\].
+    pub h_a: f64,
+    /// h* \[σ\].
+    pub h_star: f64,
+    /// h_d \[σ\] (None when m_a/m never returns to 1).
+    pub h_d: Option<f64>,
+    /// h_d as text (`none` without one).
+    pub h_d_text: String,
+    /// m∞ \[M\] (None when k = 0).
+    pub m_inf: Option<f64>,
+    /// Σ∞ (None when k = 0).
+    pub sigma_inf: Option<f64>,
+    /// Bulk density ρ.
+    pub rho: f64,
+    /// Wall contacts per unit height n_c \[1/σ\].
+    pub n_c: f64,
+    /// F_c set to 0 (column narrower than `anomaly_min_diameter`).
+    pub anomaly_suppressed: bool,
+    /// Heights solved.
+    pub points: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+    /// Solver steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected: u64,
+    /// The solver's error estimate.
+    pub error_estimate: Option<f64>,
+    /// Wall seconds of the solve (a timing).
+    pub seconds: f64,
+    /// Notes on how the model was built.
+    pub notes: Vec<String>,
+    /// The same in lab units (with a grain).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lab: Option<PredictionLab>,
+}
+
+/// Lab units of [`PredictionJson`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PredictionLab {
+    /// The grain.
+    pub grain: Grain,
+    /// Column size \[mm\].
+    pub diameter_mm: f64,
+    /// h_a \[mm\].
+    pub h_a_mm: f64,
+    /// h* \[mm\].
+    pub h_star_mm: f64,
+    /// h_d \[mm\].
+    pub h_d_mm: Option<f64>,
+    /// m∞ \[g\].
+    pub m_inf_g: Option<f64>,
+}
+
+impl PredictionJson {
+    /// The JSON text (keys sorted).
+    pub fn text(&self) -> Result<String> {
+        crate::io::typed::json_text(self)
+    }
+}
+
 /// The summary as JSON (`janssen predict --json`).
 pub fn summary_json(
     b: &Built,
@@ -103,45 +186,45 @@ pub fn summary_json(
     seconds: f64,
     n: usize,
     grain: Option<Grain>,
-) -> serde_json::Value {
-    let mut v = serde_json::json!({
-        "model": b.file.name,
-        "geometry": b.model.column.geometry.name(),
-        "diameter": b.model.column.size,
-        "params": b.model.params,
-        "solver": solver.name(),
-        "solver_settings": solver,
-        "max_ratio": s.max_ratio,
-        "excess": s.excess,
-        "excess_analytic": s.excess_analytic,
-        "h_a": s.h_a,
-        "h_star": s.h_star,
-        "h_d": s.h_d,
-        "h_d_text": s.h_d.map(|h| format!("{h}")).unwrap_or_else(|| "none".into()),
-        "m_inf": s.m_inf,
-        "sigma_inf": s.sigma_inf,
-        "rho": s.rho,
-        "n_c": s.n_c,
-        "anomaly_suppressed": s.anomaly_suppressed,
-        "points": n,
-        "evaluations": sol.work.evaluations,
-        "steps": sol.work.steps,
-        "rejected": sol.work.rejected,
-        "error_estimate": sol.error_estimate,
-        "seconds": seconds,
-        "notes": b.notes,
-    });
-    if let Some(g) = grain {
-        v["lab"] = serde_json::json!({
-            "grain": g,
-            "diameter_mm": g.sigma_to_mm(b.model.column.size),
-            "h_a_mm": g.sigma_to_mm(s.h_a),
-            "h_star_mm": g.sigma_to_mm(s.h_star),
-            "h_d_mm": s.h_d.map(|h| g.sigma_to_mm(h)),
-            "m_inf_g": s.m_inf.map(|m| g.m_to_g(m)),
-        });
+) -> PredictionJson {
+    PredictionJson {
+        model: b.file.name.clone(),
+        geometry: b.model.column.geometry,
+        diameter: b.model.column.size,
+        params: b.model.params,
+        solver: solver.name().into(),
+        solver_settings: *solver,
+        max_ratio: s.max_ratio,
+        excess: s.excess,
+        excess_analytic: s.excess_analytic,
+        h_a: s.h_a,
+        h_star: s.h_star,
+        h_d: s.h_d,
+        h_d_text: s
+            .h_d
+            .map(|h| format!("{h}"))
+            .unwrap_or_else(|| "none".into()),
+        m_inf: s.m_inf,
+        sigma_inf: s.sigma_inf,
+        rho: s.rho,
+        n_c: s.n_c,
+        anomaly_suppressed: s.anomaly_suppressed,
+        points: n,
+        evaluations: sol.work.evaluations,
+        steps: sol.work.steps,
+        rejected: sol.work.rejected,
+        error_estimate: sol.error_estimate,
+        seconds,
+        notes: b.notes.clone(),
+        lab: grain.map(|g| PredictionLab {
+            grain: g,
+            diameter_mm: g.sigma_to_mm(b.model.column.size),
+            h_a_mm: g.sigma_to_mm(s.h_a),
+            h_star_mm: g.sigma_to_mm(s.h_star),
+            h_d_mm: s.h_d.map(|h| g.sigma_to_mm(h)),
+            m_inf_g: s.m_inf.map(|m| g.m_to_g(m)),
+        }),
     }
-    v
 }
 
 /// The summary as the text `janssen predict` prints.

@@ -272,27 +272,92 @@ pub fn default_series(log: &Log) -> String {
     }
 }
 
-/// Summary numbers of a log.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+/// Summary numbers of a log (a NaN is written `null` and read back as NaN).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Summary {
     /// Number of records.
     pub records: usize,
     /// Records that met the KE threshold.
     pub settled: usize,
     /// Max relative force-balance error over settled records.
+    #[serde(deserialize_with = "crate::io::typed::null_as_nan")]
     pub max_balance_error: f64,
     /// Max relative force-balance error over all records.
+    #[serde(deserialize_with = "crate::io::typed::null_as_nan")]
     pub max_balance_error_all: f64,
     /// Median relative force-balance error over settled records (NaN if none).
+    #[serde(deserialize_with = "crate::io::typed::null_as_nan")]
     pub median_balance_error: f64,
     /// Mean steps per inserted grain.
+    #[serde(deserialize_with = "crate::io::typed::null_as_nan")]
     pub steps_per_grain: f64,
     /// Max of m_a/m over settled records (over all records if none settled).
+    #[serde(deserialize_with = "crate::io::typed::null_as_nan")]
     pub max_ratio: f64,
     /// Height (σ) of that record.
+    #[serde(deserialize_with = "crate::io::typed::null_as_nan")]
     pub max_ratio_height: f64,
     /// Grains in that record.
     pub max_ratio_n: usize,
+}
+
+/// What `janssen lammps ingest --json` prints about a log (keys sorted, as every JSON of the
+/// project).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct IngestReport {
+    /// The log file.
+    pub log: String,
+    /// The series name given to its readings.
+    pub series: String,
+    /// The deck's geometry.
+    pub geometry: Geometry,
+    /// Its column size \[σ\].
+    pub diameter_sigma: f64,
+    /// Its friction coefficient.
+    pub mu: f64,
+    /// Its insertion seed.
+    pub seed: u32,
+    /// The run reached its end.
+    pub done: bool,
+    /// The LAMMPS version the log names.
+    pub lammps_version: Option<String>,
+    /// The log's summary numbers.
+    pub summary: Summary,
+    /// Records written to the readings.
+    pub records_written: usize,
+    /// Dumps read (None without `--dumps`).
+    pub dumps: Option<usize>,
+}
+
+impl IngestReport {
+    /// The report of `log` (read from `path`) with its readings named `series` and `dumps`
+    /// dumps read.
+    pub fn new(
+        path: &Path,
+        log: &Log,
+        series: &str,
+        summary: Summary,
+        dumps: Option<usize>,
+    ) -> IngestReport {
+        IngestReport {
+            log: path.display().to_string(),
+            series: series.into(),
+            geometry: log.deck.geometry,
+            diameter_sigma: log.deck.diameter,
+            mu: log.deck.mu,
+            seed: log.deck.seed,
+            done: log.done,
+            lammps_version: log.version.clone(),
+            summary,
+            records_written: log.records.len(),
+            dumps,
+        }
+    }
+
+    /// The JSON text.
+    pub fn text(&self) -> Result<String> {
+        crate::io::typed::json_text(self)
+    }
 }
 
 /// Computes the summary of a log.

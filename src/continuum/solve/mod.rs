@@ -14,12 +14,12 @@ pub mod rk4;
 
 use super::profile::Profile;
 use crate::error::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
 /// Which solver to use, with its accuracy knob.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "solver", rename_all = "lowercase")]
 pub enum Solver {
     /// Closed form + integrating factor with adaptive quadrature to relative tolerance `rtol`.
