@@ -58,6 +58,7 @@ mod nc_fit_recovers_a_and_b;
 mod oblique_spinning_collision_matches_lammps;
 mod outputs_lose_nothing;
 mod predict_matches_closed_form;
+mod renamed_columns_are_input_errors;
 mod replicate_fit_flags_single_replicate;
 mod replicate_intervals_cover_truth;
 mod replicate_joint_fit_across_diameters;
