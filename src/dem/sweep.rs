@@ -160,6 +160,47 @@ pub fn run_dir(spec: &RunSpec, layout: Option<&str>) -> String {
     }
 }
 
+/// Refuses a layout that names anything but `{seed}` and the swept keys: such a placeholder
+/// would stay in the folder name as written (a `--set` value is the same for every run, so it
+/// belongs in the template as text).
+pub fn check_layout(layout: &str, params: &[(String, Vec<f64>)]) -> Result<()> {
+    let allowed: Vec<String> = std::iter::once("seed".to_string())
+        .chain(params.iter().map(|(k, _)| k.clone()))
+        .collect();
+    let list = allowed
+        .iter()
+        .map(|k| format!("{{{k}}}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut rest = layout;
+    while let Some(open) = rest.find(['{', '}']) {
+        let close = rest[open..].find('}').map(|c| open + c);
+        let name = match (rest.as_bytes()[open], close) {
+            (b'{', Some(c)) if !rest[open + 1..c].contains('{') => &rest[open + 1..c],
+            _ => {
+                return Err(Error::input(
+                    "--layout",
+                    format!("'{layout}' has an unmatched brace"),
+                    format!("write placeholders as {list}"),
+                ))
+            }
+        };
+        if !allowed.iter().any(|k| k == name) {
+            return Err(Error::input(
+                "--layout",
+                format!("'{layout}' names {{{name}}}, which is neither {{seed}} nor a --param key"),
+                format!(
+                    "the layout can name {list}; a value fixed with --set is the same for every \
+                     run, so write it into the name itself (e.g. 'mur0.1/seed{{seed}}'), or sweep \
+                     it with --param {name}=…"
+                ),
+            ));
+        }
+        rest = &rest[close.unwrap_or(open) + 1..];
+    }
+    Ok(())
+}
+
 /// Runs one job: simulate into a hidden temporary folder next to the run's (resuming a killed
 /// deposition), write `metrics.json` and `run.json`, then rename it into place.
 fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
@@ -323,6 +364,9 @@ pub fn sweep(
 /// Runs the sweep's share of jobs, skipping finished runs, and rewrites the summaries.
 pub fn run_sweep(cfg: &SweepConfig) -> Result<Outcome> {
     let (out, shard, jobs, quiet) = (&cfg.out, cfg.shard, cfg.jobs, cfg.quiet);
+    if let Some(layout) = &cfg.layout {
+        check_layout(layout, &cfg.params)?;
+    }
     if crate::io::run_folder::holds(out) != crate::io::run_folder::Holds::Nothing {
         return Err(Error::input(
             "--out",
@@ -575,6 +619,28 @@ pub fn write_summaries(out: &Path) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_layout_names_only_the_seed_and_swept_keys() {
+        let params = vec![("container.diameter".to_string(), vec![3.0, 4.0])];
+        assert!(check_layout("D{container.diameter}/seed{seed}", &params).is_ok());
+        assert!(check_layout("mur0.1/seed{seed}", &params).is_ok());
+        let e = check_layout("mur{material.mu_r}/seed{seed}", &params)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--layout") && e.contains("{material.mu_r}"),
+            "{e}"
+        );
+        assert!(
+            e.contains("{container.diameter}"),
+            "lists the allowed names: {e}"
+        );
+        for bad in ["D{container.diameter/seed{seed}", "seed}{seed", "D{seed"] {
+            let e = check_layout(bad, &params).unwrap_err().to_string();
+            assert!(e.contains("unmatched brace"), "{bad}: {e}");
+        }
+    }
+
     use super::*;
     use crate::dem::Scene;
 
