@@ -30,7 +30,7 @@ pub struct Args {
     /// than cores / jobs is clamped with a note).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Run-folder template, e.g. 'D{container.diameter}/seed{seed}' (default key=value,...,seed=S).
+    /// Run-folder template, e.g. 'D{container.diameter}/seed{seed}': it may name {seed} and the --param keys; write a --set value as text (default key=value,...,seed=S).
     #[arg(long)]
     pub layout: Option<String>,
     /// Run all parameter values at seed 1 first, then seed 2, … (useful partial results).
