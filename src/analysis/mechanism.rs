@@ -1058,6 +1058,6 @@ mod tests {
             FW_PROFILE_HINT,
         )
         .unwrap_err();
-        assert!(e.to_string().contains("missing field `fw_se`"), "{e}");
+        assert!(e.to_string().contains("no column 'fw_se'"), "{e}");
     }
 }

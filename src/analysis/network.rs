@@ -1,8 +1,9 @@
 //! Contact-force networks (paper Fig. 2c/d) from a run's `final.csv` and `contacts.csv`:
 //! disk–disk contacts as segments between centres with |F| = |F_n + F_t|, and the strongest 5 %.
 
+use crate::dem::run_files::contacts::ContactRow2;
 use crate::error::Result;
-use crate::io::csv::{self, Layout};
+use crate::io::{csv, typed};
 use std::path::Path;
 
 /// A disk of the final state.
@@ -26,14 +27,6 @@ pub struct Link {
     /// |F_n + F_t| \[Mg\].
     pub f: f64,
 }
-
-/// Columns of a 2D `contacts.csv` that the network needs (j is a disk index or a wall name).
-pub const CONTACTS_2D: Layout = Layout {
-    name: "2D contacts",
-    required: &["i", "j", "fn_x", "fn_y", "ft_x", "ft_y"],
-    one_of: &[],
-    optional: &["shear_x", "shear_y", "overlap"],
-};
 
 /// Disks (indexed by their `id`, else in file order) and disk–disk links (wall contacts,
 /// whose j is a wall name, are left out), read through the crate's CSV reader.
@@ -65,29 +58,19 @@ pub fn read(dir: &Path) -> Result<(Vec<Disk>, Vec<Link>)> {
             r: 0.5 * p.diameter,
         };
     }
-    let path = dir.join("contacts.csv");
-    let t = csv::read(&path)?;
-    let hint = "expected contacts.csv as `janssen simulate` writes it (i,j,fn_x,fn_y,ft_x,ft_y,…)";
-    t.require_header(hint)?;
-    let m = t.match_layout(&[CONTACTS_2D], hint)?;
-    t.check_field_counts()?;
-    let col = |n: &str| m.get(n).expect("required column");
+    let rows: Vec<ContactRow2> = typed::read_csv(
+        &dir.join("contacts.csv"),
+        "expected contacts.csv as `janssen simulate` writes it for a 2D scene (i,j,fn_x,fn_y,ft_x,ft_y,…)",
+    )?;
     let mut links = vec![];
-    for r in &t.rows {
+    for r in &rows {
         // A wall contact names its wall in j.
-        let Ok(j) = r.fields[col("j")].parse::<usize>() else {
+        let Ok(j) = r.j.parse::<usize>() else {
             continue;
         };
-        let num = |n: &str| {
-            csv::parse_number(
-                &r.fields[col(n)],
-                &format!("{}, column '{n}'", t.at(r.line)),
-            )
-        };
-        let i = num("i")? as usize;
-        let (fx, fy) = (num("fn_x")? + num("ft_x")?, num("fn_y")? + num("ft_y")?);
+        let (fx, fy) = (r.fn_x + r.ft_x, r.fn_y + r.ft_y);
         links.push(Link {
-            i,
+            i: r.i,
             j,
             f: fx.hypot(fy),
         });

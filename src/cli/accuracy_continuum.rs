@@ -86,20 +86,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         heights.len(),
         &source,
     ));
-    let mut csv =
-        String::from("solver,setting,max_rel_error,evaluations,steps,seconds_per_curve,repeats\n");
-    for e in &entries {
-        csv.push_str(&format!(
-            "{},{:e},{:e},{},{},{:e},{}\n",
-            e.solver,
-            e.setting,
-            e.max_rel_error,
-            e.evaluations,
-            e.steps,
-            e.seconds_per_curve,
-            e.repeats
-        ));
-    }
+    let csv = janssen::continuum::accuracy::table_csv(&entries)?;
     let mut items = Vec::new();
     if let Some(o) = &out {
         items.push((o, Ok(csv.into_bytes())));

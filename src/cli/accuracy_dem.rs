@@ -8,9 +8,8 @@ use crate::cli::util::Text;
 use indicatif::ProgressBar;
 use janssen::dem::accuracy::{dt_study, threshold_study, Row};
 use janssen::error::{Error, Result};
-use janssen::io::csv::{self, Layout};
 use janssen::io::output::{check_distinct, write_all, Output};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `janssen accuracy dem`.
 #[derive(Debug, clap::Args)]
@@ -26,50 +25,6 @@ pub struct Args {
     pub from: Option<PathBuf>,
 }
 
-const LAYOUT: [Layout; 1] = [Layout {
-    name: "janssen accuracy dem table",
-    required: &[
-        "study", "x_name", "x", "quantity", "value", "error", "seconds",
-    ],
-    one_of: &[],
-    optional: &[],
-}];
-
-/// Reads a table written by `janssen accuracy dem --out`.
-pub fn read_rows(path: &Path) -> Result<Vec<Row>> {
-    let t = csv::read(path)?;
-    let hint = "give a CSV written by janssen accuracy dem --out";
-    t.require_header(hint)?;
-    let m = t.match_layout(&LAYOUT, hint)?;
-    t.check_field_counts()?;
-    let col = |n: &str| m.get(n).expect("layout matched");
-    t.rows
-        .iter()
-        .map(|r| {
-            let num = |n: &str| {
-                csv::parse_number(
-                    &r.fields[col(n)],
-                    &format!("{}, column '{n}'", t.at(r.line)),
-                )
-            };
-            Ok(Row {
-                study: r.fields[col("study")].parse().map_err(|e| match e {
-                    Error::Input { message, hint, .. } => {
-                        Error::input(format!("{}, column 'study'", t.at(r.line)), message, hint)
-                    }
-                    e => e,
-                })?,
-                x_name: r.fields[col("x_name")].clone(),
-                x: num("x")?,
-                quantity: r.fields[col("quantity")].clone(),
-                value: num("value")?,
-                error: num("error")?,
-                seconds: num("seconds")?,
-            })
-        })
-        .collect()
-}
-
 /// Runs `janssen accuracy dem`.
 pub fn run(args: Args, quiet: bool) -> Result<()> {
     let out = Output::optional("--out", args.out.as_ref())?;
@@ -77,7 +32,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
     let outs: Vec<&Output> = out.iter().chain(svg.iter()).collect();
     check_distinct(&outs)?;
     let (rows, source) = match &args.from {
-        Some(p) => (read_rows(p)?, format!("drawn from {}", p.display())),
+        Some(p) => (
+            janssen::dem::accuracy::read_rows(p)?,
+            format!("drawn from {}", p.display()),
+        ),
         None => {
             let fractions = [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001];
             let thresholds = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
@@ -99,13 +57,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
             "give a CSV written by janssen accuracy dem --out",
         ));
     }
-    let mut table = String::from("study,x_name,x,quantity,value,error,seconds\n");
-    for r in &rows {
-        table.push_str(&format!(
-            "{},{},{:e},{},{:.12e},{:.4e},{:.4e}\n",
-            r.study, r.x_name, r.x, r.quantity, r.value, r.error, r.seconds
-        ));
-    }
+    let table = janssen::dem::accuracy::rows_csv(&rows)?;
     let text = Text {
         to_stderr: outs.iter().any(|o| o.is_stdout()),
         quiet,

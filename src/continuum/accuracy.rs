@@ -5,23 +5,28 @@
 
 use super::{Model, Solver};
 use crate::error::Result;
-use serde::Serialize;
+use crate::io::typed::{self, fmt};
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// One point of the work–precision table.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// One point of the work–precision table, and one row of the table `janssen accuracy
+/// continuum --out` writes ([`table_csv`]) and `--from` reads back ([`read_table`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Entry {
     /// exact, dopri5, dop853 or rk4.
     pub solver: super::SolverKind,
     /// rtol (exact, dopri5, dop853) or the step count (rk4).
+    #[serde(serialize_with = "fmt::e")]
     pub setting: f64,
     /// max over the curve of |m_a/m − reference| / reference.
+    #[serde(serialize_with = "fmt::e")]
     pub max_rel_error: f64,
     /// Evaluations (RHS or integrand) per curve.
     pub evaluations: u64,
     /// Steps (or quadrature panels) per curve.
     pub steps: u64,
     /// Mean wall time per curve (s).
+    #[serde(serialize_with = "fmt::e")]
     pub seconds_per_curve: f64,
     /// How many curves were timed.
     pub repeats: u32,
@@ -120,55 +125,22 @@ pub fn report(
         .collect()
 }
 
-/// Reads a table written by `janssen accuracy continuum --out`
-/// (`solver,setting,max_rel_error,evaluations,steps,seconds_per_curve,repeats`).
+/// The table `janssen accuracy continuum --out` writes, one [`Entry`] per row.
+pub fn table_csv(entries: &[Entry]) -> Result<String> {
+    let mut csv =
+        String::from("solver,setting,max_rel_error,evaluations,steps,seconds_per_curve,repeats\n");
+    for e in entries {
+        csv.push_str(&typed::csv_line(e)?);
+        csv.push('\n');
+    }
+    Ok(csv)
+}
+
+/// Reads a table written by `janssen accuracy continuum --out` ([`table_csv`]); a missing
+/// column or an unreadable cell is an input error naming the file, line and column.
 pub fn read_table(path: &std::path::Path) -> Result<Vec<Entry>> {
-    use crate::io::csv::{self, Layout};
-    const LAYOUT: [Layout; 1] = [Layout {
-        name: "janssen accuracy continuum table",
-        required: &[
-            "solver",
-            "setting",
-            "max_rel_error",
-            "evaluations",
-            "steps",
-            "seconds_per_curve",
-            "repeats",
-        ],
-        one_of: &[],
-        optional: &[],
-    }];
-    let hint = "give a CSV written by janssen accuracy continuum --out";
-    let t = csv::read(path)?;
-    t.require_header(hint)?;
-    let m = t.match_layout(&LAYOUT, hint)?;
-    t.check_field_counts()?;
-    let col = |n: &str| m.get(n).expect("layout matched");
-    t.rows
-        .iter()
-        .map(|r| {
-            let num = |n: &str| {
-                csv::parse_number(
-                    &r.fields[col(n)],
-                    &format!("{}, column '{n}'", t.at(r.line)),
-                )
-            };
-            Ok(Entry {
-                solver: r.fields[col("solver")].parse().map_err(|e| match e {
-                    crate::error::Error::Input { message, hint, .. } => crate::error::Error::input(
-                        format!("{}, column 'solver'", t.at(r.line)),
-                        message,
-                        hint,
-                    ),
-                    e => e,
-                })?,
-                setting: num("setting")?,
-                max_rel_error: num("max_rel_error")?,
-                evaluations: num("evaluations")? as u64,
-                steps: num("steps")? as u64,
-                seconds_per_curve: num("seconds_per_curve")?,
-                repeats: num("repeats")? as u32,
-            })
-        })
-        .collect()
+    typed::read_csv(
+        path,
+        "give a CSV written by janssen accuracy continuum --out",
+    )
 }

@@ -14,6 +14,7 @@ use super::scene::Scene;
 use super::walls::{BOTTOM, LEFT, RIGHT};
 use crate::dem::scene::Equilibrium;
 use crate::error::Result;
+use crate::io::typed::{self, fmt};
 use std::time::Instant;
 
 /// Which study a row of the report belongs to.
@@ -61,23 +62,44 @@ impl std::str::FromStr for Study {
     }
 }
 
-/// One row of the report.
-#[derive(Debug, Clone, serde::Serialize)]
+/// One row of the report, and of the table `janssen accuracy dem --out` writes
+/// ([`rows_csv`]) and `--from` reads back ([`read_rows`]).
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Row {
     /// `dt`, `relax` or `fire`.
     pub study: Study,
     /// Name of the controlled parameter.
     pub x_name: String,
     /// Its value.
+    #[serde(serialize_with = "fmt::e")]
     pub x: f64,
     /// The quantity whose error is reported.
     pub quantity: String,
     /// The measured value.
+    #[serde(serialize_with = "fmt::e12")]
     pub value: f64,
     /// Its error (relative unless stated in `quantity`).
+    #[serde(serialize_with = "fmt::e4")]
     pub error: f64,
     /// Wall time of the run \[s\].
+    #[serde(serialize_with = "fmt::e4")]
     pub seconds: f64,
+}
+
+/// The table `janssen accuracy dem --out` writes, one [`Row`] per line.
+pub fn rows_csv(rows: &[Row]) -> Result<String> {
+    let mut table = String::from("study,x_name,x,quantity,value,error,seconds\n");
+    for r in rows {
+        table.push_str(&typed::csv_line(r)?);
+        table.push('\n');
+    }
+    Ok(table)
+}
+
+/// Reads a table written by `janssen accuracy dem --out` ([`rows_csv`]); a missing column or
+/// an unreadable cell is an input error naming the file, line and column.
+pub fn read_rows(path: &std::path::Path) -> Result<Vec<Row>> {
+    typed::read_csv(path, "give a CSV written by janssen accuracy dem --out")
 }
 
 fn collision_scene(dt: f64) -> Result<Scene> {

@@ -250,7 +250,7 @@ mod tests {
         let e = cylinder_nc(dir.path(), 2.0).unwrap_err();
         let msg = e.to_string();
         assert!(
-            msg.contains("final.csv") && msg.contains("missing field `diameter`"),
+            msg.contains("final.csv") && msg.contains("no column 'diameter'"),
             "{msg}"
         );
         assert_eq!(e.exit_code(), 2);

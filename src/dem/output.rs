@@ -6,7 +6,7 @@ use super::dim::Dim;
 use super::engine::{EngineN, Snapshot};
 use super::walls::WallGeometry;
 use crate::error::{Error, Result};
-use crate::io::{write_atomic, AtomicWriter};
+use crate::io::{typed, write_atomic, AtomicWriter};
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
@@ -62,26 +62,45 @@ pub fn write_final<D: WallGeometry>(eng: &EngineN<D>, path: &Path) -> Result<()>
 /// Writes `contacts.csv`: every contact with its normal and tangential force on i, shear
 /// history and overlap (j = wall name for wall contacts).
 pub fn write_contacts<D: WallGeometry>(eng: &EngineN<D>, path: &Path) -> Result<()> {
-    let axes = ["x", "y", "z"];
-    let mut t = String::from("i,j");
-    for q in ["fn", "ft", "shear"] {
-        for a in &axes[..D::N] {
-            let _ = write!(t, ",{q}_{a}");
-        }
-    }
-    t.push_str(",overlap\n");
+    use super::run_files::contacts::{header, ContactRow2, ContactRow3};
+    let mut t = String::from(header(D::N));
+    t.push('\n');
     for c in eng.contacts() {
         let j = match c.j {
             Some(j) => j.to_string(),
             None => D::WALL_NAMES[c.wall].to_string(),
         };
-        let _ = write!(t, "{},{}", c.i, j);
-        for v in [&c.fn_v, &c.ft_v, &c.shear] {
-            for q in 0..D::N {
-                let _ = write!(t, ",{:.9e}", v[q]);
-            }
-        }
-        let _ = writeln!(t, ",{:.9e}", c.overlap);
+        let (f, s, h) = (&c.fn_v, &c.ft_v, &c.shear);
+        let line = if D::N == 2 {
+            typed::csv_line(&ContactRow2 {
+                i: c.i,
+                j,
+                fn_x: f[0],
+                fn_y: f[1],
+                ft_x: s[0],
+                ft_y: s[1],
+                shear_x: h[0],
+                shear_y: h[1],
+                overlap: c.overlap,
+            })?
+        } else {
+            typed::csv_line(&ContactRow3 {
+                i: c.i,
+                j,
+                fn_x: f[0],
+                fn_y: f[1],
+                fn_z: f[2],
+                ft_x: s[0],
+                ft_y: s[1],
+                ft_z: s[2],
+                shear_x: h[0],
+                shear_y: h[1],
+                shear_z: h[2],
+                overlap: c.overlap,
+            })?
+        };
+        t.push_str(&line);
+        t.push('\n');
     }
     write_atomic(path, t.as_bytes())
 }

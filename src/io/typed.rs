@@ -138,7 +138,9 @@ pub mod fmt {
         "Scientific, shortest round-trip mantissa (`1e-8`)."
     );
     format_fn!(e6, opt_e6, fin_e6, "{:.6e}", "Scientific, 6 decimals.");
+    format_fn!(e4, opt_e4, fin_e4, "{:.4e}", "Scientific, 4 decimals.");
     format_fn!(e9, opt_e9, fin_e9, "{:.9e}", "Scientific, 9 decimals.");
+    format_fn!(e12, opt_e12, fin_e12, "{:.12e}", "Scientific, 12 decimals.");
     format_fn!(
         shortest,
         opt_shortest,
@@ -306,8 +308,13 @@ fn csv_error(e: &csv::Error, origin: &str, header: &csv::StringRecord, hint: &st
                 .unwrap_or_default();
             let what = match err.kind() {
                 csv::DeserializeErrorKind::Message(m) if m.starts_with("missing field") => {
+                    // serde says "missing field `x`"; a CSV's fields are its columns.
+                    let name = m
+                        .trim_start_matches("missing field")
+                        .trim()
+                        .trim_matches('`');
                     format!(
-                        "{m} (the columns are: {})",
+                        "no column '{name}' (the columns are: {})",
                         header.iter().collect::<Vec<_>>().join(",")
                     )
                 }
@@ -336,7 +343,7 @@ mod tests {
         let e = parse_csv::<R>("a,c\n1.5,2\n", "t.csv", "h").unwrap_err();
         let msg = e.to_string();
         assert!(
-            msg.contains("t.csv") && msg.contains("missing field `b`"),
+            msg.contains("t.csv") && msg.contains("no column 'b' (the columns are: a,c)"),
             "{msg}"
         );
         assert_eq!(e.exit_code(), 2);

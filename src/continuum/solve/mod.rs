@@ -55,7 +55,7 @@ impl Default for Solver {
 }
 
 /// Solver names for flags (`--solver`) and tables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum SolverKind {
     /// [`Solver::Exact`].

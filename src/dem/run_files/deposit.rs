@@ -153,10 +153,7 @@ mod tests {
         .unwrap();
         let e = read_deposit(&p).unwrap_err();
         assert!(e.to_string().contains("deposit.csv"), "{e}");
-        assert!(
-            e.to_string().contains("missing field `height_sigma`"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("no column 'height_sigma'"), "{e}");
         assert_eq!(e.exit_code(), 2);
     }
 

@@ -7,9 +7,11 @@
 //! - [`deposit`]: `deposit.csv`, `deposit_wall_contacts.csv`, `readings.csv`, one row per
 //!   insertion (per wall contact, per settled record);
 //! - [`wall_stream`]: `fw_bins.csv`, `wall_track.csv`, `fw_stream.csv`;
+//! - [`contacts`]: `contacts.csv`, every contact of a run's final state;
 //! - [`snapshot`]: `wall_contacts_h{H}.csv`, `contacts_h{H}.csv`, every wall and grain–grain
 //!   contact at a fill height.
 
+pub mod contacts;
 pub mod deposit;
 pub mod record;
 pub mod snapshot;
