@@ -54,6 +54,7 @@ for r in $(seq "$REPEAT"); do
   t=$(cd "$T/mpi" && OMP_NUM_THREADS=1 timed mpirun "${MPIFLAGS[@]}" -np 2 lmp -in in.deck -log log.lammps -screen none)
   keep_best lmp2 $t
   for th in 1 2; do
+    rm -rf "$T/j$th" # the previous round's run (a finished run is never overwritten)
     t=$(timed "$B" --quiet simulate "$SCENE" --set "protocol.steps=$STEPS" --threads "$th" --out "$T/j$th")
     keep_best "j$th" $t
   done
