@@ -490,6 +490,8 @@ struct RunState {
     cpu0: f64,
     /// CPU and wall seconds of earlier processes (a resumed deposition).
     prior: (f64, f64),
+    /// Snapshots written before the checkpoint that a resumed run did not find on disk.
+    missing_snapshots: Vec<String>,
 }
 
 impl RunState {
@@ -501,6 +503,7 @@ impl RunState {
             t0: Instant::now(),
             cpu0: cpu_seconds(threads),
             prior: (0.0, 0.0),
+            missing_snapshots: vec![],
         }
     }
 
@@ -806,6 +809,22 @@ fn deposit_protocol<D: WallGeometry>(
     let mut snaps = snapshots::Snapshots::new(scene, out);
     if start > 0 {
         snaps.restore(&lengths);
+        st.missing_snapshots = snaps.missing();
+        if !st.missing_snapshots.is_empty() {
+            eprintln!(
+                "warning: {}: the checkpoint says {} written before it, but {} not on disk \
+                 (an unfinished run folder copied or committed without its new files?); the run \
+                 goes on and its summary.json lists them under missing_snapshots (start again \
+                 with --force for a complete folder)",
+                out.display(),
+                st.missing_snapshots.join(", "),
+                if st.missing_snapshots.len() == 1 {
+                    "it is"
+                } else {
+                    "they are"
+                }
+            );
+        }
     }
     let policy = opts.checkpoint;
     let mut since = (0usize, Instant::now());
@@ -966,6 +985,7 @@ fn run_summary<D: WallGeometry>(
         relaxations: st.reports.len(),
         relax_converged: st.reports.iter().all(|r| r.converged),
         capped: Some(st.reports.iter().filter(|r| !r.converged).count()),
+        missing_snapshots: st.missing_snapshots.clone(),
         // every kind states the rule and the chunk (the defaults where it has none)
         equilibrium: Some(RelaxParams::from_scene(scene).rule),
         chunk: Some(deposit::DepositParams::from_scene(scene).chunk),

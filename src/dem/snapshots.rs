@@ -136,6 +136,34 @@ impl Snapshots {
         self.by_files = entries.is_empty();
     }
 
+    /// The snapshot files that [`Snapshots::restore`] says were written but that are not on
+    /// disk (file names), `_next` files included once their state has been recorded.
+    pub fn missing(&self) -> Vec<String> {
+        let mut v = vec![];
+        if self.by_files {
+            return v;
+        }
+        let mut check = |p: PathBuf| {
+            if !p.exists() {
+                v.push(
+                    p.file_name()
+                        .map(|f| f.to_string_lossy().into_owned())
+                        .unwrap_or_default(),
+                );
+            }
+        };
+        for &h in &self.done[0] {
+            check(self.path("wall_contacts", h, ""));
+            if !self.next_due.contains(&h) {
+                check(self.path("wall_contacts", h, "_next"));
+            }
+        }
+        for &h in &self.done[1] {
+            check(self.path("contacts", h, ""));
+        }
+        v
+    }
+
     fn due(&self, k: usize, h: f64, p: &Path) -> bool {
         if self.by_files {
             !p.exists()

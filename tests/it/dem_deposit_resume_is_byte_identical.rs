@@ -116,6 +116,7 @@ fn kill_and_resume(extra: &[&str], records: usize, kill_at: usize) -> [serde_jso
         assert_eq!(a[key], b[key], "summary.json {key} after kill + resume");
     }
     assert!(b["cpu_seconds"].as_f64().unwrap() > 0.0);
+    assert!(b.get("missing_snapshots").is_none(), "nothing was lost");
     let csv = std::fs::read_to_string(full.join("deposit.csv")).unwrap();
     assert!(csv.starts_with("# janssen deposit: scene=deposit-small seed=11 (simulated, 2D DEM)\n# geometry=slot diameter_sigma=5\nn,height_sigma,added_mass_M,apparent_mass_M,wall_friction_M,kinetic_energy,steps\n"));
     [a, b]
@@ -176,4 +177,82 @@ fn resume_refuses_a_different_scene() {
         .unwrap();
     assert_eq!(st.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&st.stderr).contains("different scene"));
+}
+
+#[test]
+fn a_snapshot_lost_before_the_resume_is_reported_not_silently_skipped() {
+    // An unfinished folder committed without a snapshot written before its checkpoint: the
+    // resumed run cannot write it again (the state has moved on), so it says so on stderr and
+    // lists it in summary.json (a resumed folder with nothing lost has no such key: above).
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let extra = [
+        "--set=output.wall_contacts_at=[1]",
+        "--set=output.contacts_at=[]",
+        "--set=protocol.target_height=2.5",
+        "--checkpoint-every=1",
+    ];
+    let snap = out.join("wall_contacts_h1.csv");
+    let scene = |resume: bool| {
+        let mut c = Command::new(BIN);
+        c.args([
+            "--quiet",
+            "simulate",
+            "models/scenes/deposit3d-small.toml",
+            "--out",
+        ])
+        .arg(&out)
+        .args(extra);
+        if resume {
+            c.arg("--resume");
+        }
+        c
+    };
+    let mut child = scene(false).spawn().unwrap();
+    let t0 = Instant::now();
+    while !(out.join("wall_contacts_h1_next.csv").exists()
+        && rows(&out.join("deposit.csv")) >= rows_at_least(&snap) + 3)
+    {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "run did not progress"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !out.join("summary.json").exists(),
+        "finished before the kill"
+    );
+    std::fs::remove_file(&snap).unwrap();
+    let run = scene(true).output().unwrap();
+    assert!(run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("wall_contacts_h1.csv") && err.contains("missing_snapshots"),
+        "{err}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        s["missing_snapshots"],
+        serde_json::json!(["wall_contacts_h1.csv"])
+    );
+    assert!(
+        !snap.exists(),
+        "a snapshot of a later state must not stand in for it"
+    );
+}
+
+/// The insertion number recorded in a snapshot's comment line (0 while it is not written).
+fn rows_at_least(snap: &Path) -> usize {
+    std::fs::read_to_string(snap)
+        .ok()
+        .and_then(|t| {
+            let l = t.lines().next()?;
+            let rest = l.split("after insertion ").nth(1)?;
+            rest.split_whitespace().next()?.parse().ok()
+        })
+        .unwrap_or(usize::MAX - 3)
 }

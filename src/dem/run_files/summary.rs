@@ -98,6 +98,11 @@ pub struct RunSummary {
     /// Relaxations stopped at `protocol.max_steps`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub capped: Option<usize>,
+    /// Snapshot files a resumed run had written before its checkpoint but did not find on
+    /// disk (lost when the unfinished folder was copied or committed without them); absent
+    /// when none is missing.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub missing_snapshots: Vec<String>,
     /// The equilibrium rule.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub equilibrium: Option<Equilibrium>,
