@@ -62,8 +62,14 @@ pub fn read_csv<T: DeserializeOwned>(path: &Path, hint: &str) -> Result<Vec<T>> 
 
 /// One CSV line of `row` (no header, no line end), written by the csv crate.
 pub fn csv_line<T: Serialize>(row: &T) -> Result<String> {
+    row_line(row, csv::QuoteStyle::Necessary)
+}
+
+/// One CSV line of `row` with the given quoting (no header, no line end).
+fn row_line<T: Serialize>(row: &T, quote: csv::QuoteStyle) -> Result<String> {
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
+        .quote_style(quote)
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(vec![]);
     w.serialize(row)
@@ -204,19 +210,7 @@ pub fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Resul
 /// struct writes pre-quoted (a free-text column that has always been written in quotes)
 /// stays as it is. Only for rows whose other fields are numbers or plain words.
 pub fn csv_line_verbatim<T: Serialize>(row: &T) -> Result<String> {
-    let mut w = csv::WriterBuilder::new()
-        .has_headers(false)
-        .quote_style(csv::QuoteStyle::Never)
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_writer(vec![]);
-    w.serialize(row)
-        .map_err(|e| Error::runtime(format!("cannot write a CSV row: {e}")))?;
-    let bytes = w
-        .into_inner()
-        .map_err(|e| Error::runtime(format!("cannot write a CSV row: {e}")))?;
-    let mut s = String::from_utf8(bytes).map_err(|e| Error::runtime(e.to_string()))?;
-    s.pop(); // the terminator
-    Ok(s)
+    row_line(row, csv::QuoteStyle::Never)
 }
 
 /// A row of a table with leading columns named by the file ([`parse_csv_led`]): the leading
