@@ -259,6 +259,11 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             "give one of them",
         ));
     }
+    // the folder is held from here on: no second process reads or writes this run meanwhile
+    let mut hold = match out.is_dir() {
+        true => Some(crate::io::run_folder::lock(&out)?),
+        false => None,
+    };
     if opts.resume {
         if let Ok(old) = std::fs::read_to_string(out.join("scene.toml")) {
             if old != resolved {
@@ -306,6 +311,7 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
         crate::io::run_folder::replace(&out, |d| {
             write_atomic(d.join("scene.toml"), resolved.as_bytes())
         })?;
+        hold = Some(crate::io::run_folder::lock(&out)?);
     } else {
         if !opts.resume {
             if let Some(e) = crate::io::run_folder::refusal(&out, "janssen simulate", true) {
@@ -313,8 +319,12 @@ pub fn run_dim<D: WallGeometry>(scene: &Scene, opts: &SimOptions) -> Result<SimR
             }
         }
         std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
+        if hold.is_none() {
+            hold = Some(crate::io::run_folder::lock(&out)?);
+        }
         write_atomic(out.join("scene.toml"), resolved.as_bytes())?;
     }
+    let _hold = hold;
     eng.set_threads(opts.threads);
     let mut guard = Guard::from_scene(scene);
     let mut st = RunState::start(opts.threads);

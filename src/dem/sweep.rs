@@ -215,6 +215,10 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
         .unwrap_or_default();
     std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
     let tmp = parent.join(format!(".tmp-{leaf}"));
+    if !cfg.force && fin.join("metrics.json").exists() {
+        // finished meanwhile by another sweep over the same folder
+        return Ok(());
+    }
     let mut sets = cfg.set.clone();
     sets.extend(spec.overrides());
     let scene = crate::dem::Scene::load(&cfg.scene, &sets)?;
@@ -234,6 +238,8 @@ fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
             draw_snapshot: cfg.draw_snapshot,
         },
     )?;
+    // held again for the last files and the rename (the run itself held it while it ran)
+    let _hold = crate::io::run_folder::lock(&tmp)?;
     let _ = std::fs::remove_file(tmp.join("checkpoint.bin"));
     let m = metrics::run_metrics(&tmp)?;
     write_atomic(tmp.join("metrics.json"), m.to_json().as_bytes())?;

@@ -2,7 +2,8 @@
 //! `scene.toml`, `summary.json`, `checkpoint.bin`, ...) is refused unless the caller resumes it
 //! or replaces it; a replacement is built beside the old folder and swapped into place, so the
 //! old run's files do not survive next to the new run's, and a killed run's checkpoint is only
-//! discarded when asked to.
+//! discarded when asked to. While a run is being written its folder is held ([`lock`]), so a
+//! second process cannot write into it at the same time.
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -90,6 +91,42 @@ pub fn refusal(dir: &Path, command: &str, resume: bool) -> Option<Error> {
         format!("{shown} already holds {what}; {command} will not mix a new run into it"),
         hint,
     ))
+}
+
+/// An exclusive hold on a run folder, kept for as long as the value lives: while one process
+/// writes a run, a second one (another `janssen simulate --resume`, a second sweep over the
+/// same `--out`) is refused instead of writing into the same folder. It is an advisory
+/// `flock` on the folder itself (no file is added to the run), released when the process
+/// ends, however it ends. Where the platform or the file system has no such lock, the hold is
+/// empty and nothing is checked.
+#[derive(Debug)]
+pub struct RunLock {
+    _file: Option<std::fs::File>,
+}
+
+/// Takes the hold on the existing folder `dir`, or says that another process holds it.
+pub fn lock(dir: &Path) -> Result<RunLock> {
+    let file = match std::fs::File::open(dir) {
+        Ok(f) => f,
+        // a folder cannot be opened as a file on every platform: no lock there
+        Err(_) if !cfg!(unix) => return Ok(RunLock { _file: None }),
+        Err(e) => return Err(Error::io(dir, e)),
+    };
+    match file.try_lock() {
+        Ok(()) => Ok(RunLock { _file: Some(file) }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::input(
+            "--out",
+            format!(
+                "{} is in use: another janssen process is writing this run",
+                dir.display()
+            ),
+            "wait for that process to finish (or stop it) and run again; two processes never write one run folder",
+        )),
+        Err(std::fs::TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
+            Ok(RunLock { _file: None })
+        }
+        Err(std::fs::TryLockError::Error(e)) => Err(Error::io(dir, e)),
+    }
 }
 
 /// A fresh folder beside `dir` (same parent, so the final rename stays on one file system).

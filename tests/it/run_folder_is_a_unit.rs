@@ -154,3 +154,61 @@ fn sweep_checks_every_value_and_the_folder_before_running_anything() {
     assert_eq!(r.status.code(), Some(2), "{}", err(&r));
     assert!(err(&r).contains("single run"), "{}", err(&r));
 }
+
+#[test]
+fn a_folder_another_process_is_writing_is_refused_and_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let r = simulate(&out, &[]);
+    assert!(r.status.success(), "{}", err(&r));
+    let files = names(&out);
+    let before = std::fs::read(out.join("deposit.csv")).unwrap();
+
+    // this test process plays the other writer: it holds the folder
+    let hold = janssen::io::run_folder::lock(&out).unwrap();
+    for extra in [&["--resume"][..], &["--force", "--set", "seed=7"][..]] {
+        let r = simulate(&out, extra);
+        assert_eq!(r.status.code(), Some(2), "{extra:?}: {}", err(&r));
+        let e = err(&r);
+        assert!(
+            e.contains(out.to_str().unwrap()) && e.contains("in use"),
+            "{extra:?}: {e}"
+        );
+        assert_eq!(names(&out), files, "{extra:?}");
+        assert_eq!(std::fs::read(out.join("deposit.csv")).unwrap(), before);
+    }
+    drop(hold);
+    let r = simulate(&out, &["--resume"]);
+    assert!(r.status.success(), "{}", err(&r));
+
+    // a sweep whose unfinished run another process is writing: that run is not touched, the
+    // sweep says why and fails; once the folder is free, the same command finishes it
+    let sw = dir.path().join("sw");
+    let tmp = sw.join(".tmp-seed1");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let sweep = [
+        "sweep",
+        SCENE,
+        "--seeds",
+        "1",
+        "--layout",
+        "seed{seed}",
+        "--out",
+        sw.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "protocol.n_insert=2",
+        "--set",
+        "protocol.max_steps=20000",
+    ];
+    let hold = janssen::io::run_folder::lock(&tmp).unwrap();
+    let r = janssen(&sweep);
+    assert!(!r.status.success(), "{}", err(&r));
+    assert!(err(&r).contains("in use"), "{}", err(&r));
+    assert!(names(&tmp).is_empty(), "{:?}", names(&tmp));
+    assert!(!sw.join("seed1").exists());
+    drop(hold);
+    let r = janssen(&sweep);
+    assert!(r.status.success(), "{}", err(&r));
+    assert!(sw.join("seed1/metrics.json").exists());
+}
