@@ -2,7 +2,9 @@
 //! [--threads T] [--layout TEMPLATE] --out DIR`: runs a DEM scene over the product of
 //! parameter lists × seeds through [`janssen::dem::sweep::run_sweep`].
 
-use janssen::dem::sweep::{parse_params, parse_shard, run_sweep, SweepConfig};
+use janssen::dem::sweep::{
+    parse_params, parse_shard, run_sweep, sweep_status, RunState, SweepConfig,
+};
 use janssen::error::{Error, Result};
 use std::path::PathBuf;
 
@@ -47,6 +49,10 @@ pub struct Args {
     /// done), checkpoints discarded.
     #[arg(long)]
     pub force: bool,
+    /// Run nothing: say where each run of this share stands (finished, unfinished with its
+    /// height and whether it is running now, not started). Same flags as the sweep itself.
+    #[arg(long, conflicts_with = "force")]
+    pub status: bool,
 }
 
 /// Runs `janssen sweep`.
@@ -85,6 +91,10 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         command: std::env::args().collect::<Vec<_>>().join(" "),
         draw_snapshot: Some(janssen::plot::dem::snapshot),
     };
+    if args.status {
+        print_status(&sweep_status(&cfg)?);
+        return Ok(());
+    }
     let o = run_sweep(&cfg)?;
     println!(
         "sweep: {} runs made, {} already finished, {} left to other shards; wrote {}",
@@ -94,4 +104,53 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         args.out.display()
     );
     Ok(())
+}
+
+/// Prints `--status`: one line per run, then the counts.
+fn print_status(rows: &[janssen::dem::sweep::RunStatus]) {
+    let (mut fin, mut unf, mut running, mut todo) = (0, 0, 0, 0);
+    for r in rows {
+        let target = match r.target_height > 0.0 {
+            true => format!(" of {}σ", r.target_height),
+            false => String::new(),
+        };
+        let what = match &r.state {
+            RunState::Finished {
+                grains,
+                cpu_seconds,
+            } => {
+                fin += 1;
+                format!("finished: {grains} grains, {cpu_seconds:.0} CPU s")
+            }
+            RunState::Unfinished {
+                grains,
+                height,
+                checkpoint,
+                running: now,
+            } => {
+                unf += 1;
+                running += usize::from(*now);
+                format!(
+                    "unfinished: {grains} grains, at {height:.2}σ{target}; {}{}",
+                    match checkpoint {
+                        true => "resumes from its checkpoint",
+                        false => "no checkpoint (starts over)",
+                    },
+                    match now {
+                        true => "; running now (another process)",
+                        false => "",
+                    }
+                )
+            }
+            RunState::NotStarted => {
+                todo += 1;
+                "not started".to_string()
+            }
+        };
+        println!("{:<32} {what}", r.dir);
+    }
+    println!(
+        "status: {fin} finished, {unf} unfinished ({running} running now), {todo} not started; \
+         the same command without --status continues the sweep"
+    );
 }

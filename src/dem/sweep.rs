@@ -496,6 +496,105 @@ pub fn run_sweep(cfg: &SweepConfig) -> Result<Outcome> {
     Ok(outcome)
 }
 
+/// Where one run of a sweep stands ([`sweep_status`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunState {
+    /// Finished (`metrics.json` written): its grains and CPU seconds from `run.json`.
+    Finished {
+        /// Grains at the end.
+        grains: usize,
+        /// CPU seconds of the run (all its processes).
+        cpu_seconds: f64,
+    },
+    /// Started, not finished: the last insertion of its `deposit.csv` (0 grains when it has
+    /// none yet), whether a checkpoint lets it resume, and whether a process is writing it now.
+    Unfinished {
+        /// Grains inserted so far.
+        grains: usize,
+        /// Pile top at the last insertion \[σ\].
+        height: f64,
+        /// `checkpoint.bin` is there (the sweep resumes it; without one it starts over).
+        checkpoint: bool,
+        /// Another process holds the folder ([`crate::io::run_folder::lock`]).
+        running: bool,
+    },
+    /// Nothing of it yet.
+    NotStarted,
+}
+
+/// One run of a sweep and where it stands.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunStatus {
+    /// The run's folder, relative to the sweep's `--out`.
+    pub dir: String,
+    /// Its state.
+    pub state: RunState,
+    /// The scene's target fill height \[σ\] (deposition; 0 = none).
+    pub target_height: f64,
+}
+
+/// Where every run of the sweep's share stands, in execution order, without running anything
+/// (`janssen sweep … --status`): finished, unfinished (how far, resumable, running now) or not
+/// started. Reads only; a bad key or value in the sweep is refused as by [`run_sweep`].
+pub fn sweep_status(cfg: &SweepConfig) -> Result<Vec<RunStatus>> {
+    if let Some(layout) = &cfg.layout {
+        check_layout(layout, &cfg.params)?;
+    }
+    let mut rows = vec![];
+    for (i, r) in cfg.runs().iter().enumerate() {
+        if i % cfg.shard.1 != cfg.shard.0 - 1 {
+            continue;
+        }
+        let mut sets = cfg.set.clone();
+        sets.extend(r.overrides());
+        let scene = crate::dem::Scene::load(&cfg.scene, &sets)?;
+        let target_height = match &scene.protocol {
+            crate::dem::scene::Protocol::Deposit(d) => d.target_height,
+            _ => 0.0,
+        };
+        let rel = run_dir(r, cfg.layout.as_deref());
+        let fin = cfg.out.join(&rel);
+        let leaf = fin
+            .file_name()
+            .map(|f| f.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let tmp = fin
+            .parent()
+            .unwrap_or(&cfg.out)
+            .join(format!(".tmp-{leaf}"));
+        let state = if fin.join("metrics.json").exists() {
+            let rec = crate::dem::run_files::RunRecord::read(&fin)?;
+            RunState::Finished {
+                grains: rec.grains,
+                cpu_seconds: rec.cpu_seconds,
+            }
+        } else if tmp.is_dir() {
+            let dep = tmp.join("deposit.csv");
+            let last = match dep.exists() {
+                true => crate::dem::run_files::deposit::read_deposit(&dep)?
+                    .1
+                    .last()
+                    .copied(),
+                false => None,
+            };
+            RunState::Unfinished {
+                grains: last.map_or(0, |l| l.n),
+                height: last.map_or(0.0, |l| l.height),
+                checkpoint: tmp.join("checkpoint.bin").exists(),
+                running: matches!(crate::io::run_folder::lock(&tmp), Err(Error::Input { .. })),
+            }
+        } else {
+            RunState::NotStarted
+        };
+        rows.push(RunStatus {
+            dir: rel,
+            state,
+            target_height,
+        });
+    }
+    Ok(rows)
+}
+
 /// Parses a run folder name `key=value,...,seed=S` back into its spec.
 pub fn parse_name(name: &str) -> Option<RunSpec> {
     let mut values = vec![];

@@ -202,6 +202,29 @@ fn a_folder_another_process_is_writing_is_refused_and_left_alone() {
         "protocol.max_steps=20000",
     ];
     let hold = janssen::io::run_folder::lock(&tmp).unwrap();
+    let status = |seeds: &str| {
+        let mut a = sweep.to_vec();
+        a[3] = seeds;
+        a.push("--status");
+        let r = janssen(&a);
+        assert!(r.status.success(), "{}", err(&r));
+        String::from_utf8_lossy(&r.stdout).to_string()
+    };
+    let st = status("2");
+    assert!(
+        st.contains("seed1") && st.contains("unfinished: 0 grains") && st.contains("running now"),
+        "{st}"
+    );
+    assert!(st.contains("seed2") && st.contains("not started"), "{st}");
+    assert!(
+        st.contains("0 finished, 1 unfinished (1 running now), 1 not started"),
+        "{st}"
+    );
+    assert!(
+        names(&tmp).is_empty(),
+        "--status wrote into the run: {:?}",
+        names(&tmp)
+    );
     let r = janssen(&sweep);
     assert!(!r.status.success(), "{}", err(&r));
     assert!(err(&r).contains("in use"), "{}", err(&r));
@@ -211,4 +234,10 @@ fn a_folder_another_process_is_writing_is_refused_and_left_alone() {
     let r = janssen(&sweep);
     assert!(r.status.success(), "{}", err(&r));
     assert!(sw.join("seed1/metrics.json").exists());
+    let st = status("2");
+    assert!(
+        st.contains("1 finished, 0 unfinished (0 running now), 1 not started"),
+        "{st}"
+    );
+    assert!(!sw.join("seed2").exists() && !sw.join(".tmp-seed2").exists());
 }
