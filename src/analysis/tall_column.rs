@@ -823,7 +823,7 @@ impl TallStudy {
     pub fn report(&self) -> String {
         let s = &self.spec;
         let mut t = format!(
-            "Tall column (simulated): D = {}σ, fill height {}σ, {} seeds with a snapshot ({})\n",
+            "Tall column (simulated): D = {}σ, fill height {}σ, {} seed(s) with a snapshot ({})\n",
             s.diameter,
             s.height,
             self.seeds.len(),
@@ -833,12 +833,21 @@ impl TallStudy {
                 .collect::<Vec<_>>()
                 .join(",")
         );
+        // a seed error needs two seeds: with one, say so instead of printing NaN
+        let pm = |v: f64, se: f64, p: usize| match se.is_finite() {
+            true => format!("{v:.p$} ± {se:.p$}"),
+            false => format!("{v:.p$} (1 seed)"),
+        };
         match &self.zones {
             Some((b, z)) => {
                 let _ = writeln!(
                     t,
-                    "  ⟨F_w⟩ zones (measured band {}–{}σ deep): above {:.3} ± {:.3} Mg, band {:.3} ± {:.3} Mg, below {:.3} ± {:.3} Mg",
-                    b.lo, b.hi, z[0].fw, z[0].fw_se, z[1].fw, z[1].fw_se, z[2].fw, z[2].fw_se
+                    "  ⟨F_w⟩ zones (measured band {}–{}σ deep): above {} Mg, band {} Mg, below {} Mg",
+                    b.lo,
+                    b.hi,
+                    pm(z[0].fw, z[0].fw_se, 3),
+                    pm(z[1].fw, z[1].fw_se, 3),
+                    pm(z[2].fw, z[2].fw_se, 3)
                 );
             }
             None => t.push_str("  ⟨F_w⟩: no compressive band (no bin below zero)\n"),
@@ -847,9 +856,13 @@ impl TallStudy {
         if xn > 0 {
             let _ = writeln!(
                 t,
-                "  ξ of f_t,z/(μ|f_n|) below the band: {xm:.2} ± {xs:.2}σ over {xn} seeds (per-seed fits){}",
+                "  ξ of f_t,z/(μ|f_n|) below the band: {}σ over {xn} seed(s) (per-seed fits){}",
+                pm(xm, xs, 2),
                 self.xi_mean_profile
-                    .map(|f| format!("; seed-mean profile: ξ = {:.2}σ, plateau {:.3}", f.xi, f.r_inf))
+                    .map(|f| format!(
+                        "; seed-mean profile: ξ = {:.2}σ, plateau {:.3}",
+                        f.xi, f.r_inf
+                    ))
                     .unwrap_or_default()
             );
         } else {
@@ -867,8 +880,12 @@ impl TallStudy {
             let (ad, ads, _) = fr(&|x| x.all_down as f64 / x.contacts.max(1) as f64);
             let _ = writeln!(
                 t,
-                "  strongest 5 % below {}σ ({n} seeds): wall-up share {tu:.3} ± {tus:.3} (baseline {au:.3} ± {aus:.3}); wall-down {td:.3} ± {tds:.3} (baseline {ad:.3} ± {ads:.3})",
-                s.below
+                "  strongest 5 % below {}σ ({n} seed(s)): wall-up share {} (baseline {}); wall-down {} (baseline {})",
+                s.below,
+                pm(tu, tus, 3),
+                pm(au, aus, 3),
+                pm(td, tds, 3),
+                pm(ad, ads, 3)
             );
         }
         let b = &self.burial;
