@@ -203,18 +203,32 @@ pub fn check_layout(layout: &str, params: &[(String, Vec<f64>)]) -> Result<()> {
     Ok(())
 }
 
+/// A run's folder relative to `--out`, its final path, and the hidden folder `.tmp-NAME` beside
+/// it that holds the run until it is finished.
+fn run_paths(cfg: &SweepConfig, spec: &RunSpec) -> (String, PathBuf, PathBuf) {
+    let rel = run_dir(spec, cfg.layout.as_deref());
+    let fin = cfg.out.join(&rel);
+    let leaf = fin
+        .file_name()
+        .map(|f| f.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let tmp = fin
+        .parent()
+        .unwrap_or(&cfg.out)
+        .join(format!(".tmp-{leaf}"));
+    (rel, fin, tmp)
+}
+
 /// Runs one job: simulate into a hidden temporary folder next to the run's (resuming a killed
 /// deposition), write `metrics.json` and `run.json`, then rename it into place.
 fn run_one(cfg: &SweepConfig, spec: &RunSpec) -> Result<()> {
-    let rel = run_dir(spec, cfg.layout.as_deref());
-    let fin = cfg.out.join(&rel);
+    let (rel, fin, tmp) = run_paths(cfg, spec);
     let parent = fin.parent().unwrap_or(&cfg.out).to_path_buf();
     let leaf = fin
         .file_name()
         .map(|f| f.to_string_lossy().to_string())
         .unwrap_or_default();
     std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
-    let tmp = parent.join(format!(".tmp-{leaf}"));
     if !cfg.force && fin.join("metrics.json").exists() {
         // finished meanwhile by another sweep over the same folder
         return Ok(());
@@ -552,16 +566,7 @@ pub fn sweep_status(cfg: &SweepConfig) -> Result<Vec<RunStatus>> {
             crate::dem::scene::Protocol::Deposit(d) => d.target_height,
             _ => 0.0,
         };
-        let rel = run_dir(r, cfg.layout.as_deref());
-        let fin = cfg.out.join(&rel);
-        let leaf = fin
-            .file_name()
-            .map(|f| f.to_string_lossy().to_string())
-            .unwrap_or_default();
-        let tmp = fin
-            .parent()
-            .unwrap_or(&cfg.out)
-            .join(format!(".tmp-{leaf}"));
+        let (rel, fin, tmp) = run_paths(cfg, r);
         let state = if fin.join("metrics.json").exists() {
             let rec = crate::dem::run_files::RunRecord::read(&fin)?;
             RunState::Finished {
