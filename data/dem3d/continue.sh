@@ -8,8 +8,8 @@
 #   data/dem3d/continue.sh            # both lanes, until everything is made (tens of CPU hours)
 #   data/dem3d/continue.sh --status   # where every run stands, running nothing
 #
-# Lane 1, the long single-grain columns: tall-D8 (6 seeds to 25σ, about 4 CPU h each), then
-# D = 10σ and 12σ to 16σ (3 seeds each). Lane 2, the 25σ arms of the open question (chunks of
+# Lane 1, the long single-grain columns: tall-D8 to 3 seeds (25σ, about 4 CPU h each), D = 10σ
+# and 12σ to 16σ (3 seeds each), then tall-D8 seeds 4-6. Lane 2, the 25σ arms of the open question (chunks of
 # 12 with another wall friction or rolling resistance, 4 seeds each, under an hour each), then
 # friction at D = 8σ (5 values of μ, 4 seeds each to 16σ). The order is the issue's: partial
 # results answer something at every stage.
@@ -22,13 +22,18 @@ X=("$@")
 [ ${#X[@]} -eq 0 ] && X=(--quiet)
 one() { "$J" sweep "$S" "$@" --jobs 1 --threads 1 "${X[@]}"; }
 
-lane1() {
+tall() {
   one --set protocol.target_height=25 --set container.diameter=8 \
     --set 'output.wall_contacts_at=[1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25]' \
     --set 'output.contacts_at=[10,25]' --set output.wall_track_every=25 \
-    --seeds 6 --layout 'seed{seed}' --out data/dem3d/tall-D8
+    --seeds "$1" --layout 'seed{seed}' --out data/dem3d/tall-D8
+}
+
+lane1() { # the floor of 3 tall seeds first, then D = 10, 12σ, then the other 3 tall seeds
+  [ "${X[0]}" = --status ] || tall 3
   one --param container.diameter=10,12 --seeds 3 --seeds-first \
     --layout 'D{container.diameter}/seed{seed}' --out data/dem3d/sweep-diameter-balanced
+  tall 6
 }
 
 lane2() {
