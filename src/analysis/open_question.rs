@@ -215,9 +215,18 @@ fn cell(v: Option<f64>) -> String {
     fixed6(v.unwrap_or(f64::NAN))
 }
 
+/// `value ± s.e.` to `p` decimals; an s.e. that would print as zero gets the decimals of its
+/// first significant digit (and the value with it), so that "± 0.000" never hides an error.
 fn pm(e: Option<Est>, p: usize) -> String {
     match e {
-        Some(Est { value, se: Some(s) }) => format!("{value:.p$} ± {s:.p$}"),
+        Some(Est { value, se: Some(s) }) => {
+            let p = if s > 0.0 && s < 0.5 * 10f64.powi(-(p as i32)) {
+                (-s.log10()).ceil() as usize
+            } else {
+                p
+            };
+            format!("{value:.p$} ± {s:.p$}")
+        }
         Some(Est { value, se: None }) => format!("{value:.p$}"),
         None => "–".into(),
     }
@@ -314,5 +323,21 @@ impl OpenQuestion {
             );
         }
         t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{pm, Est};
+
+    #[test]
+    fn an_error_never_prints_as_zero() {
+        let e = |value, se| Some(Est { value, se });
+        assert_eq!(pm(e(0.059, Some(0.010)), 3), "0.059 ± 0.010");
+        assert_eq!(pm(e(-0.009228, Some(0.000385)), 3), "-0.0092 ± 0.0004");
+        assert_eq!(pm(e(5.2, Some(0.04)), 1), "5.20 ± 0.04");
+        assert_eq!(pm(e(1.0, Some(0.0)), 3), "1.000 ± 0.000");
+        assert_eq!(pm(e(0.029, None), 3), "0.029");
+        assert_eq!(pm(None, 3), "–");
     }
 }
