@@ -11,8 +11,10 @@
 # Lane 1, the long single-grain columns: tall-D8 to 3 seeds (25σ, about 4 CPU h each), D = 10σ
 # and 12σ to 16σ (3 seeds each), then tall-D8 seeds 4-6. Lane 2, the 25σ arms of the open question (chunks of
 # 12 with another wall friction or rolling resistance, 4 seeds each, under an hour each), then
-# friction at D = 8σ (5 values of μ, 4 seeds each to 16σ). The order is the issue's: partial
-# results answer something at every stage.
+# friction at D = 8σ (5 values of μ, 4 seeds each to 16σ, in chunks of 12 like the arms: about
+# 20 CPU minutes a seed instead of 1.6 CPU hours), then it joins lane 1's sweeps (a run the other
+# lane holds is refused and left to it, so the two lanes share the remaining seeds). The order
+# is the issue's: partial results answer something at every stage.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 J=${JANSSEN:-target/release/janssen}
@@ -29,10 +31,14 @@ tall() {
     --seeds "$1" --layout 'seed{seed}' --out data/dem3d/tall-D8
 }
 
-lane1() { # the floor of 3 tall seeds first, then D = 10, 12σ, then the other 3 tall seeds
-  [ "${X[0]}" = --status ] || tall 3
+dw() { # D = 10σ and 12σ to 16σ, 3 seeds each, one grain at a time like D = 3-8σ
   one --param container.diameter=10,12 --seeds 3 --seeds-first \
     --layout 'D{container.diameter}/seed{seed}' --out data/dem3d/sweep-diameter-balanced
+}
+
+lane1() { # the floor of 3 tall seeds first, then D = 10, 12σ, then the other 3 tall seeds
+  [ "${X[0]}" = --status ] || tall 3
+  dw
   tall 6
 }
 
@@ -46,8 +52,12 @@ lane2() {
     one "${b[@]}" --set effects.rolling=true --set material.mu_r=0.1 --seeds $n \
       --layout 'chunk12-rolling0.1/seed{seed}' "${o[@]}"
   done
-  one --set container.diameter=8 --param material.mu=0.05,0.1,0.2,0.4,0.8 --seeds 4 --seeds-first \
-    --layout 'mu{material.mu}/seed{seed}' --out data/dem3d/sweep-mu-D8
+  one --set container.diameter=8 --set protocol.chunk=12 --param material.mu=0.05,0.1,0.2,0.4,0.8 \
+    --seeds 4 --seeds-first --layout 'mu{material.mu}/seed{seed}' --out data/dem3d/sweep-mu-D8
+  [ "${X[0]}" = --status ] && return
+  # then lane 1's remaining runs (a sweep ends with an error naming the runs lane 1 holds)
+  dw || true
+  tall 6 || true
 }
 
 if [ "${X[0]}" = --status ]; then
