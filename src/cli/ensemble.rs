@@ -7,7 +7,7 @@
 //! `janssen fit --replicates` mode) and `ensemble_3d` (the 3D tables and figures).
 
 use crate::cli::ensemble_3d::{
-    AnatomyArgs, FiguresArgs, MechanismArgs, NetworkArgs, ThresholdArgs,
+    AnatomyArgs, FiguresArgs, FrictionArgs, MechanismArgs, NetworkArgs, ThresholdArgs,
 };
 use crate::cli::ensemble_fit::{CompareArgs, EnsembleFitArgs, SummaryArgs};
 use crate::cli::ensemble_twin::{NcArgs, TwinArgs};
@@ -49,7 +49,7 @@ pub enum Sub {
     Threshold(ThresholdArgs),
     /// The friction sweep: binned curves and maxima per μ from DIR/mu{μ}/seed{S}/
     /// (summary.csv, summary_bins.csv).
-    Friction(ThresholdArgs),
+    Friction(FrictionArgs),
     /// Where the steps of depositions go (fall, bounces, tail; candidate equilibrium rules;
     /// residual energy at the cap), from runs made with `--set output.anatomy=true`.
     Anatomy(AnatomyArgs),

@@ -24,6 +24,23 @@ pub struct ThresholdArgs {
     pub prefix: String,
 }
 
+/// Arguments of `janssen ensemble friction`.
+#[derive(Debug, clap::Args)]
+pub struct FrictionArgs {
+    /// Folder with mu{μ}/seed{S}/ runs (one diameter).
+    pub dir: PathBuf,
+    /// Height bins.
+    #[command(flatten)]
+    pub bins: BinArgs,
+    /// Output folder (default DIR).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Also draw friction-curves.svg (m_a/m vs h per μ) and friction-max.svg (the binned
+    /// maximum against μ) in the output folder.
+    #[arg(long)]
+    pub figures: bool,
+}
+
 /// Arguments of `janssen ensemble anatomy`.
 #[derive(Debug, clap::Args)]
 pub struct AnatomyArgs {
@@ -195,12 +212,13 @@ pub fn run_figures(a: FiguresArgs, quiet: bool) -> Result<()> {
 
 /// Writes a study's two tables into `--out` (default DIR) and prints the first.
 fn write_tables(
-    a: &ThresholdArgs,
+    dir: &std::path::Path,
+    out: Option<&std::path::Path>,
     names: [&str; 2],
     tables: (String, String),
     quiet: bool,
 ) -> Result<()> {
-    let out = a.out.clone().unwrap_or_else(|| a.dir.clone());
+    let out = out.unwrap_or(dir).to_path_buf();
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     write_atomic(out.join(names[0]), tables.0.as_bytes())?;
     write_atomic(out.join(names[1]), tables.1.as_bytes())?;
@@ -221,15 +239,39 @@ pub fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
         "ke_per_grain"
     };
     let tables = threshold::tables_named(&threshold::load_prefix(&a.dir, &a.prefix, &bins)?, name)?;
-    write_tables(&a, ["threshold.csv", "threshold_bins.csv"], tables, quiet)
+    write_tables(
+        &a.dir,
+        a.out.as_deref(),
+        ["threshold.csv", "threshold_bins.csv"],
+        tables,
+        quiet,
+    )
 }
 
 /// Runs `janssen ensemble friction`.
-pub fn run_friction(a: ThresholdArgs, quiet: bool) -> Result<()> {
+pub fn run_friction(a: FrictionArgs, quiet: bool) -> Result<()> {
     use janssen::analysis::friction;
     let bins = a.bins.bins()?;
-    let tables = friction::tables(&friction::load(&a.dir, &bins)?)?;
-    write_tables(&a, ["summary.csv", "summary_bins.csv"], tables, quiet)
+    let curves = friction::load(&a.dir, &bins)?;
+    let tables = friction::tables(&curves)?;
+    let out = a.out.as_deref();
+    write_tables(
+        &a.dir,
+        out,
+        ["summary.csv", "summary_bins.csv"],
+        tables,
+        quiet,
+    )?;
+    if a.figures {
+        let files =
+            janssen::figures::open_question::write_friction(&curves, out.unwrap_or(&a.dir))?;
+        if !quiet {
+            for f in files {
+                println!("wrote {}", f.display());
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Runs `janssen ensemble anatomy`.

@@ -1,6 +1,6 @@
 //! The figures of the paper's remaining 3D panels and of its open question: F_c(D)
 //! (`janssen ensemble fc`), the deposition arms (`janssen ensemble protocol`) and the tall
-//! column (`janssen ensemble tall`). Each `write_*` runs its study (which writes the tables),
+//! column (`janssen ensemble tall`), friction at one D (`janssen ensemble friction --figures`). Each `write_*` runs its study (which writes the tables),
 //! then draws the panels next to them with [`crate::plot::xy`]. Every panel is simulated data
 //! and says so in its title.
 
@@ -416,4 +416,65 @@ pub fn write_tall(spec: &TallSpec, out: &Path) -> Result<(TallStudy, Vec<PathBuf
         save(&fr, out, "tall-figS1-fraction.svg", &mut files)?;
     }
     Ok((s, files))
+}
+
+/// The friction sweep's panels (the paper's SM friction panel, `janssen ensemble friction
+/// --figures`): `friction-curves.svg` (m_a/m against h per μ, ± s.e. over seeds) and
+/// `friction-max.svg` (the binned maximum of m_a/m − 1 against μ, ± s.e. over seeds: the
+/// strength of the anomaly and whether it is monotonic in μ). `curves` are
+/// [`crate::analysis::friction::load`]'s, by increasing μ.
+pub fn write_friction(
+    curves: &[(f64, crate::fit::ensemble::BinnedCurve)],
+    out: &Path,
+) -> Result<Vec<PathBuf>> {
+    let mut files = vec![];
+    let d = curves.first().map(|c| c.1.diameter).unwrap_or(f64::NAN);
+    let mut c = XyPlot::new(
+        &format!(
+            "Simulated (3D DEM, D = {d}σ): m_a/m vs h per friction μ (grain–grain = wall), ± s.e. over seeds"
+        ),
+        "filling height h [σ]",
+        "m_a / m",
+    );
+    for (i, (mu, curve)) in curves.iter().enumerate() {
+        let pts: Vec<_> = curve
+            .stats
+            .iter()
+            .filter(|b| b.in_every_seed && b.mean.is_finite())
+            .collect();
+        c.series.push(
+            Series::new(
+                format!("μ = {mu} ({} seeds)", curve.seeds),
+                pts.iter().map(|b| (b.centre, b.mean)).collect(),
+                Mark::LinePoints,
+                i,
+            )
+            .with_errors(pts.iter().map(|b| b.se.unwrap_or(0.0)).collect()),
+        );
+    }
+    c.h_lines.push((1.0, "m_a = m".into()));
+    save(&c, out, "friction-curves.svg", &mut files)?;
+
+    let mut m = XyPlot::new(
+        &format!("Simulated (3D DEM, D = {d}σ): strength of the anomaly against friction μ"),
+        "friction coefficient μ (grain–grain = grain–wall)",
+        "binned max(m_a/m) − 1",
+    );
+    let maxima: Vec<_> = curves
+        .iter()
+        .filter_map(|(mu, c)| c.max().map(|b| (*mu, b)))
+        .collect();
+    m.series.push(
+        Series::new(
+            "mean over seeds ± s.e. (2σ bins every seed has)".to_string(),
+            maxima.iter().map(|(mu, b)| (*mu, b.mean)).collect(),
+            Mark::LinePoints,
+            0,
+        )
+        .with_errors(maxima.iter().map(|(_, b)| b.se.unwrap_or(0.0)).collect()),
+    );
+    m.x_log = true;
+    m.h_lines.push((0.0, "no anomaly".into()));
+    save(&m, out, "friction-max.svg", &mut files)?;
+    Ok(files)
 }
