@@ -98,6 +98,10 @@ pub struct SummaryArgs {
     /// Write the replicate fits' JSON report here.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Also draw m_a/m against h per diameter (seed means ± s.e., the bins every seed has)
+    /// into this SVG.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
     /// Fit options.
     #[command(flatten)]
     pub fit: FitOpts,
@@ -163,8 +167,12 @@ pub fn summary(a: SummaryArgs, quiet: bool) -> Result<()> {
         print!("{}", s.details());
     }
     print!("{}", s.table()?);
+    if let Some(svg) = &a.svg {
+        janssen::figures::ensemble3d::summary_figure(&ensemble_job::sibling(&out, "bins"), svg)?;
+    }
     if !quiet {
-        let names: Vec<String> = s.files.iter().map(|f| f.display().to_string()).collect();
+        let mut names: Vec<String> = s.files.iter().map(|f| f.display().to_string()).collect();
+        names.extend(a.svg.iter().map(|f| f.display().to_string()));
         println!("wrote {}", names.join(", "));
     }
     Ok(())

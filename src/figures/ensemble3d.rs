@@ -37,6 +37,23 @@ pub fn read_binned(path: &Path, source: &str) -> Result<Vec<BinnedCurve>> {
     Ok(out)
 }
 
+/// m_a/m against h per diameter from an ensemble's `summary_bins.csv` (`janssen ensemble
+/// summary --svg`): seed means ± s.e. over the bins every seed has (e.g. paper Fig. S5, D < 2σ).
+pub fn summary_figure(bins_csv: &Path, svg: &Path) -> Result<()> {
+    let curves = read_binned(bins_csv, "simulated")?;
+    let mut ds: Vec<String> = curves.iter().map(|c| format!("{}σ", c.diameter)).collect();
+    ds.dedup();
+    dem3d::ratio_vs_height(
+        &format!(
+            "Simulated (3D DEM): m_a/m vs h at D = {}, mean ± s.e. over seeds",
+            ds.join(", ")
+        ),
+        &curves,
+        &[],
+        svg,
+    )
+}
+
 /// Rows of `fw_profile.csv` at one fill height: per D, (depth bin centre, mean, se).
 pub fn read_fw(fw: &Path, fill_height: f64) -> Result<Vec<dem3d::DepthProfile>> {
     let rows = crate::analysis::mechanism::read_fw_profile(fw)?;

@@ -241,6 +241,15 @@ fn jobs() -> Vec<Job> {
             timing: false,
         },
         Job {
+            files: &["dem3d-narrow/figS5-ratio-vs-height.svg", "dem3d-narrow/summary.csv"],
+            panel: "Fig. S5 (3D)",
+            what: "simulated: m_a/m vs h for D = 1.5σ, 1.8σ, 2σ to 20σ (10 seeds each, every relaxation settled: step cap 2·10⁷), ± s.e. over seeds: no anomaly below 2σ",
+            make: Make::Command("ensemble summary data/dem3d/sweep-narrow-cap2e7 --bins 2:20:2 --no-fit --out {out}/dem3d-narrow/summary.csv --svg {out}/dem3d-narrow/figS5-ratio-vs-height.svg"),
+            quick: None,
+            needs: Some("data/dem3d/sweep-narrow-cap2e7/D2/seed1/run.json"),
+            timing: false,
+        },
+        Job {
             files: &["dem3d-friction-D4/friction-curves.svg", "dem3d-friction-D4/friction-max.svg"],
             panel: "SM friction (3D, D = 4σ)",
             what: "simulated: m_a/m vs h per friction μ at D = 4σ (one grain at a time) and the binned maximum against μ, ± s.e. over seeds",
