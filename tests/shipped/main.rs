@@ -5,5 +5,5 @@
 
 mod lammps_d4_ensemble_halves_agree;
 mod lammps_shipped_data_reingests;
-mod native_and_lammps_d4_ensembles_agree;
 mod narrow_columns_settle_without_anomaly;
+mod native_and_lammps_d4_ensembles_agree;

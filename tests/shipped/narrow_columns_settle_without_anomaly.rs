@@ -44,10 +44,20 @@ fn no_bin_reaches_the_added_mass() {
         assert_eq!(e.replicates.len(), 10, "D = {}", e.diameter);
         let c = ensemble::binned_curve(e, &bins);
         for b in &c.stats {
-            assert!(b.in_every_seed, "D = {}: bin [{}, {})", e.diameter, b.lo, b.hi);
+            assert!(
+                b.in_every_seed,
+                "D = {}: bin [{}, {})",
+                e.diameter, b.lo, b.hi
+            );
             let se = b.se.unwrap();
             // the seed scatter of 10 settled narrow columns is a few 0.01 at most
-            assert!(se < 0.02, "D = {}: bin [{}, {}) se {se}", e.diameter, b.lo, b.hi);
+            assert!(
+                se < 0.02,
+                "D = {}: bin [{}, {}) se {se}",
+                e.diameter,
+                b.lo,
+                b.hi
+            );
             assert!(
                 b.mean + 2.0 * se < 1.0,
                 "D = {}: bin [{}, {}): {} ± {se}",
