@@ -2,7 +2,9 @@
 # Rebuilds every derived table of the 3D ensembles from the shipped runs (simulated data):
 #   sweep-diameter/summary*.csv, fits_per_diameter.json, joint_fit.{json,txt},
 #   compare-native-lammps-D4.{csv,txt}, mechanism/{fw_profile,fw_profile_mu,fw_band,rotation*,nc,network*}.csv,
-#   sweep-mu/summary*.csv, threshold/threshold*.csv.
+#   sweep-mu/summary*.csv, threshold/threshold*.csv; from the runs at the default rule
+#   sweep-diameter-balanced/fc*, protocol-D8/protocol*, tall-D8/tall*, sweep-narrow-cap2e7/summary*,
+#   sweep-mu-D8/summary*.
 # Takes a minute or two (the cluster bootstraps). Run from the repository root:
 #   data/dem3d/derive.sh            (uses `cargo run --release`)
 #   JANSSEN=/path/to/janssen data/dem3d/derive.sh
@@ -60,5 +62,16 @@ if [ -e $D/tall-D8/seed1/run.json ]; then
   $J --quiet ensemble tall $D/tall-D8 > $D/tall-D8/tall.txt
 else
   echo "tall columns: no finished tall-D8 run yet, skipped"
+fi
+# the same F_c(D) over one band of depths for every D (0-9σ, fills to 16σ): the test of the
+# premise that compares like with like (docs/studies-3d.md)
+mkdir -p $B/fc-band0-9
+$J --quiet ensemble fc $B --seeds-of 8=$D/tall-D8 --band 0:9 --window 0:16 --out $B/fc-band0-9 \
+  > $B/fc-band0-9/fc_by_diameter.txt
+# 8. D < 2σ with every relaxation settled (step cap 2·10⁷): the Fig. S5 table
+$J --quiet ensemble summary $D/sweep-narrow-cap2e7 --bins 2:20:2 > /dev/null
+# friction at D = 8σ, once its first run has landed
+if [ -e $D/sweep-mu-D8/mu0.05/seed1/run.json ]; then
+  $J --quiet ensemble friction $D/sweep-mu-D8 > /dev/null
 fi
 echo "phi = $PHI; derived tables rebuilt under $D"
