@@ -7,9 +7,10 @@
 //! `janssen fit --replicates` mode) and `ensemble_3d` (the 3D tables and figures).
 
 use crate::cli::ensemble_3d::{
-    AnatomyArgs, FiguresArgs, FrictionArgs, MechanismArgs, NetworkArgs, ThresholdArgs,
+    AnatomyArgs, FiguresArgs, MechanismArgs, NetworkArgs, ThresholdArgs,
 };
 use crate::cli::ensemble_fit::{CompareArgs, EnsembleFitArgs, SummaryArgs};
+use crate::cli::ensemble_friction::{self, FrictionArgs};
 use crate::cli::ensemble_twin::{NcArgs, TwinArgs};
 use crate::cli::ensemble_wall::{FcArgs, ProtocolArgs, TallArgs};
 use crate::cli::{ensemble_3d, ensemble_fit, ensemble_twin, ensemble_wall};
@@ -78,7 +79,7 @@ pub fn run(args: Args, quiet: bool) -> Result<()> {
         Sub::Mechanism(a) => ensemble_3d::run_mechanism(a, quiet),
         Sub::Figures(a) => ensemble_3d::run_figures(a, quiet),
         Sub::Threshold(a) => ensemble_3d::run_threshold(a, quiet),
-        Sub::Friction(a) => ensemble_3d::run_friction(a, quiet),
+        Sub::Friction(a) => ensemble_friction::run_friction(a, quiet),
         Sub::Anatomy(a) => ensemble_3d::run_anatomy(a),
         Sub::Fc(a) => ensemble_wall::run_fc(a, quiet),
         Sub::Protocol(a) => ensemble_wall::run_protocol(a, quiet),

@@ -1,4 +1,4 @@
-//! `janssen ensemble mechanism`, `network`, `figures`, `threshold`, `friction` and `anatomy`:
+//! `janssen ensemble mechanism`, `network`, `figures`, `threshold` and `anatomy`:
 //! the 3D studies ([`janssen::analysis`]) and their figures ([`janssen::figures`]).
 
 use crate::cli::ensemble_bins::BinArgs;
@@ -7,10 +7,10 @@ use janssen::error::{Error, Result};
 use janssen::io::write_atomic;
 use std::path::PathBuf;
 
-/// Arguments of `janssen ensemble threshold` and `janssen ensemble friction`.
+/// Arguments of `janssen ensemble threshold`.
 #[derive(Debug, clap::Args)]
 pub struct ThresholdArgs {
-    /// Folder with ke{KE}/seed{S}/ (threshold) or mu{μ}/seed{S}/ (friction) runs.
+    /// Folder with ke{KE}/seed{S}/ (or, with `--prefix tol`, tol{TOL}/seed{S}/) runs.
     pub dir: PathBuf,
     /// Height bins.
     #[command(flatten)]
@@ -22,23 +22,6 @@ pub struct ThresholdArgs {
     /// rules' tol{TOL}/).
     #[arg(long, default_value = "ke")]
     pub prefix: String,
-}
-
-/// Arguments of `janssen ensemble friction`.
-#[derive(Debug, clap::Args)]
-pub struct FrictionArgs {
-    /// Folder with mu{μ}/seed{S}/ runs (one diameter).
-    pub dir: PathBuf,
-    /// Height bins.
-    #[command(flatten)]
-    pub bins: BinArgs,
-    /// Output folder (default DIR).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Also draw friction-curves.svg (m_a/m vs h per μ) and friction-max.svg (the binned
-    /// maximum against μ) in the output folder.
-    #[arg(long)]
-    pub figures: bool,
 }
 
 /// Arguments of `janssen ensemble anatomy`.
@@ -246,32 +229,6 @@ pub fn run_threshold(a: ThresholdArgs, quiet: bool) -> Result<()> {
         tables,
         quiet,
     )
-}
-
-/// Runs `janssen ensemble friction`.
-pub fn run_friction(a: FrictionArgs, quiet: bool) -> Result<()> {
-    use janssen::analysis::friction;
-    let bins = a.bins.bins()?;
-    let curves = friction::load(&a.dir, &bins)?;
-    let tables = friction::tables(&curves)?;
-    let out = a.out.as_deref();
-    write_tables(
-        &a.dir,
-        out,
-        ["summary.csv", "summary_bins.csv"],
-        tables,
-        quiet,
-    )?;
-    if a.figures {
-        let files =
-            janssen::figures::open_question::write_friction(&curves, out.unwrap_or(&a.dir))?;
-        if !quiet {
-            for f in files {
-                println!("wrote {}", f.display());
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Runs `janssen ensemble anatomy`.

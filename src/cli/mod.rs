@@ -7,6 +7,7 @@ pub mod ensemble;
 pub mod ensemble_3d;
 pub mod ensemble_bins;
 pub mod ensemble_fit;
+pub mod ensemble_friction;
 pub mod ensemble_twin;
 pub mod ensemble_wall;
 pub mod figures_cmd;

@@ -20,6 +20,7 @@ use super::walls::{WallGeometry, BOTTOM};
 use crate::error::{Error, Result};
 use crate::io::write_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -86,6 +87,8 @@ fn bar(len: u64, quiet: bool, what: &str) -> ProgressBar {
 struct DepositBar {
     pb: ProgressBar,
     target: f64,
+    /// A plain line at every update (stderr not a terminal and `JANSSEN_LOG_EVERY=0`).
+    log_each: Option<Instant>,
 }
 
 impl DepositBar {
@@ -94,6 +97,7 @@ impl DepositBar {
             return DepositBar {
                 pb: bar(n_insert as u64, quiet, "deposit"),
                 target,
+                log_each: None,
             };
         }
         let pb = if quiet {
@@ -106,10 +110,18 @@ impl DepositBar {
                 )
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
             );
-            log_lines(&pb, "deposit");
+            if log_every().is_some() {
+                log_lines(&pb, "deposit");
+            }
             pb
         };
-        DepositBar { pb, target }
+        let log_each = (!quiet && log_every().is_none() && !std::io::stderr().is_terminal())
+            .then(Instant::now);
+        DepositBar {
+            pb,
+            target,
+            log_each,
+        }
     }
 
     fn set(&self, grains: usize, height: f64) {
@@ -120,30 +132,39 @@ impl DepositBar {
         let len = self.pb.length().unwrap_or(0);
         self.pb
             .set_position(((height * 100.0).round().max(0.0) as u64).min(len));
-        self.pb.set_message(format!(
-            "pile top {height:.2}σ of {}σ, {grains} grains",
-            self.target
-        ));
+        let msg = format!("pile top {height:.2}σ of {}σ, {grains} grains", self.target);
+        if let Some(t0) = self.log_each {
+            eprintln!("deposit: {msg} after {:.0} s", t0.elapsed().as_secs_f64());
+        }
+        self.pb.set_message(msg);
     }
 }
 
 /// Seconds between progress lines when stderr is a log file, not a terminal (environment
-/// variable `JANSSEN_LOG_EVERY` overrides it).
+/// variable `JANSSEN_LOG_EVERY` overrides it; `0`: a deposition prints a line at every record).
 pub const LOG_EVERY_SECONDS: u64 = 10;
+
+/// `JANSSEN_LOG_EVERY` in seconds: `Some(seconds)`, or `None` for `0` (a line per update).
+fn log_every() -> Option<u64> {
+    match std::env::var("JANSSEN_LOG_EVERY")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        Some(0) => None,
+        Some(v) => Some(v),
+        None => Some(LOG_EVERY_SECONDS),
+    }
+}
 
 /// When stderr is not a terminal (a log file, a batch job), the bar draws nothing: print a
 /// plain line with position, length and elapsed time every [`LOG_EVERY_SECONDS`] instead,
 /// until the bar is finished or dropped.
 fn log_lines(pb: &ProgressBar, what: &str) {
-    use std::io::IsTerminal;
     if std::io::stderr().is_terminal() {
         return;
     }
-    let every = std::env::var("JANSSEN_LOG_EVERY")
-        .ok()
-        .and_then(|v| v.parse::<u64>().ok())
-        .filter(|v| *v > 0)
-        .unwrap_or(LOG_EVERY_SECONDS);
+    // `0`: the deposition prints its own line per record ([`DepositBar`]); others every 10 s
+    let every = log_every().unwrap_or(LOG_EVERY_SECONDS);
     let weak = pb.downgrade();
     let what = what.to_string();
     std::thread::spawn(move || {

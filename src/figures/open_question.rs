@@ -418,6 +418,28 @@ pub fn write_tall(spec: &TallSpec, out: &Path) -> Result<(TallStudy, Vec<PathBuf
     Ok((s, files))
 }
 
+/// `janssen ensemble friction`: the binned curve of every `dir/mu{μ}` ensemble, written as
+/// `summary.csv` and `summary_bins.csv` into `out` ([`crate::analysis::friction::tables`]),
+/// and with `figures` the panels of [`write_friction`]. Returns `summary.csv`'s text and the
+/// files written.
+pub fn friction_job(
+    dir: &Path,
+    bins: &Bins,
+    out: &Path,
+    figures: bool,
+) -> Result<(String, Vec<PathBuf>)> {
+    let curves = crate::analysis::friction::load(dir, bins)?;
+    let (summary, by_bin) = crate::analysis::friction::tables(&curves)?;
+    std::fs::create_dir_all(out).map_err(|e| crate::error::Error::io(out, e))?;
+    let mut files = vec![out.join("summary.csv"), out.join("summary_bins.csv")];
+    crate::io::write_atomic(&files[0], summary.as_bytes())?;
+    crate::io::write_atomic(&files[1], by_bin.as_bytes())?;
+    if figures {
+        files.extend(write_friction(&curves, out)?);
+    }
+    Ok((summary, files))
+}
+
 /// The friction sweep's panels (the paper's SM friction panel, `janssen ensemble friction
 /// --figures`): `friction-curves.svg` (m_a/m against h per μ, ± s.e. over seeds) and
 /// `friction-max.svg` (the binned maximum of m_a/m − 1 against μ, ± s.e. over seeds: the

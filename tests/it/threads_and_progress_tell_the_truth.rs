@@ -64,7 +64,7 @@ fn a_run_logging_to_a_file_prints_progress_lines() {
             "--threads",
             "1",
             "--set",
-            "protocol.steps=40000",
+            "protocol.steps=60000",
             "--out",
         ])
         .arg(dir.path().join("c"))
@@ -74,7 +74,7 @@ fn a_run_logging_to_a_file_prints_progress_lines() {
     let err = String::from_utf8_lossy(&r.stderr);
     let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("run: ")).collect();
     assert!(!lines.is_empty(), "no progress line in: {err}");
-    assert!(lines[0].contains("/40000 after"), "{err}");
+    assert!(lines[0].contains("/60000 after"), "{err}");
 }
 
 #[test]
@@ -154,7 +154,8 @@ fn a_deposition_counts_its_progress_towards_the_target_height() {
     let dir = tempfile::tempdir().unwrap();
     let r = Command::new(env!("CARGO_BIN_EXE_janssen"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("JANSSEN_LOG_EVERY", "1")
+        // a line per record (not per second: on a fast machine the run ends within a second)
+        .env("JANSSEN_LOG_EVERY", "0")
         .args([
             "simulate",
             "models/scenes/deposit-small.toml",
