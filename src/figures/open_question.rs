@@ -26,6 +26,25 @@ fn finite(v: f64) -> f64 {
     }
 }
 
+/// A binned seed-mean curve as a line with ± s.e. bars, over the bins every seed has.
+fn seed_mean_series(
+    label: String,
+    stats: &[crate::fit::ensemble::BinStat],
+    color: usize,
+) -> Series {
+    let pts: Vec<_> = stats
+        .iter()
+        .filter(|b| b.in_every_seed && b.mean.is_finite())
+        .collect();
+    Series::new(
+        label,
+        pts.iter().map(|b| (b.centre, b.mean)).collect(),
+        Mark::LinePoints,
+        color,
+    )
+    .with_errors(pts.iter().map(|b| b.se.unwrap_or(0.0)).collect())
+}
+
 fn save(p: &XyPlot, out: &Path, name: &str, files: &mut Vec<PathBuf>) -> Result<()> {
     let f = out.join(name);
     p.save(&f)?;
@@ -145,21 +164,8 @@ pub fn write_protocol(
         "m_a / m",
     );
     for (i, a) in q.arms.iter().enumerate() {
-        let pts: Vec<_> = a
-            .curve
-            .stats
-            .iter()
-            .filter(|b| b.in_every_seed && b.mean.is_finite())
-            .collect();
-        c.series.push(
-            Series::new(
-                format!("{} ({} seeds)", a.name, a.seeds),
-                pts.iter().map(|b| (b.centre, b.mean)).collect(),
-                Mark::LinePoints,
-                i,
-            )
-            .with_errors(pts.iter().map(|b| b.se.unwrap_or(0.0)).collect()),
-        );
+        let label = format!("{} ({} seeds)", a.name, a.seeds);
+        c.series.push(seed_mean_series(label, &a.curve.stats, i));
     }
     for (k, p) in q.paper.iter().enumerate() {
         c.series.push(Series::new(
@@ -459,20 +465,8 @@ pub fn write_friction(
         "m_a / m",
     );
     for (i, (mu, curve)) in curves.iter().enumerate() {
-        let pts: Vec<_> = curve
-            .stats
-            .iter()
-            .filter(|b| b.in_every_seed && b.mean.is_finite())
-            .collect();
-        c.series.push(
-            Series::new(
-                format!("μ = {mu} ({} seeds)", curve.seeds),
-                pts.iter().map(|b| (b.centre, b.mean)).collect(),
-                Mark::LinePoints,
-                i,
-            )
-            .with_errors(pts.iter().map(|b| b.se.unwrap_or(0.0)).collect()),
-        );
+        let label = format!("μ = {mu} ({} seeds)", curve.seeds);
+        c.series.push(seed_mean_series(label, &curve.stats, i));
     }
     c.h_lines.push((1.0, "m_a = m".into()));
     save(&c, out, "friction-curves.svg", &mut files)?;
