@@ -8,21 +8,45 @@ use crate::io::typed::{self, fmt};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The binned curve of every `mu{μ}` folder of `dir`, by increasing μ.
-pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<(f64, BinnedCurve)>> {
-    let mut out: Vec<(f64, BinnedCurve)> = ensemble::load_by_prefix(dir, "mu", "friction")?
+/// The friction sweep as [`load`] reads it.
+#[derive(Debug, Default)]
+pub struct FrictionSweep {
+    /// The binned curve of every `mu{μ}` folder with a finished run, by increasing μ.
+    pub curves: Vec<(f64, BinnedCurve)>,
+    /// The `mu{μ}` folders left out because none of their runs has finished yet.
+    pub unfinished: Vec<std::path::PathBuf>,
+}
+
+/// The binned curve of every `mu{μ}` folder of `dir`, by increasing μ. A folder whose runs
+/// are all unfinished (a sweep still running) is left out and named in
+/// [`FrictionSweep::unfinished`]; no finished folder at all is an error.
+pub fn load(dir: &Path, bins: &Bins) -> Result<FrictionSweep> {
+    let by = ensemble::load_by_prefix(dir, "mu", "friction")?;
+    let mut curves: Vec<(f64, BinnedCurve)> = by
+        .found
         .into_iter()
         .map(|(mu, _, e)| (mu, ensemble::binned_curve(&e, bins)))
         .collect();
-    if out.is_empty() {
+    if curves.is_empty() {
+        let what = if by.unfinished.is_empty() {
+            "no mu{μ} folders".to_string()
+        } else {
+            format!(
+                "no finished run: {} mu{{μ}} folders hold only unfinished runs",
+                by.unfinished.len()
+            )
+        };
         return Err(Error::input(
             dir.display().to_string(),
-            "no mu{μ} folders",
-            "expected DIR/mu{μ}/seed{S}/readings.csv",
+            what,
+            "expected DIR/mu{μ}/seed{S}/readings.csv (let the sweep finish a run first)",
         ));
     }
-    out.sort_by(|a, b| a.0.total_cmp(&b.0));
-    Ok(out)
+    curves.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(FrictionSweep {
+        curves,
+        unfinished: by.unfinished,
+    })
 }
 
 /// What to do about a damaged friction-sweep table.

@@ -49,7 +49,7 @@ pub fn load(dir: &Path, bins: &Bins) -> Result<Vec<Threshold>> {
 /// the energy rules, `tol` for the force-balance rules), loosest first.
 pub fn load_prefix(dir: &Path, prefix: &str, bins: &Bins) -> Result<Vec<Threshold>> {
     let mut out = Vec::new();
-    for (ke, p, ens) in ensemble::load_by_prefix(dir, prefix, "threshold")? {
+    for (ke, p, ens) in ensemble::load_by_prefix(dir, prefix, "threshold")?.found {
         let curve = ensemble::binned_curve(&ens, bins);
         let mut costs = Vec::new();
         for r in &ens.replicates {

@@ -26,11 +26,16 @@ pub struct FrictionArgs {
 pub fn run_friction(a: FrictionArgs, quiet: bool) -> Result<()> {
     let out = a.out.clone().unwrap_or_else(|| a.dir.clone());
     let bins = a.bins.bins()?;
-    let (table, files) =
-        janssen::figures::open_question::friction_job(&a.dir, &bins, &out, a.figures)?;
-    print!("{table}");
+    let job = janssen::figures::open_question::friction_job(&a.dir, &bins, &out, a.figures)?;
+    for d in &job.unfinished {
+        eprintln!(
+            "left out {}: none of its runs has finished yet",
+            d.display()
+        );
+    }
+    print!("{}", job.summary);
     if !quiet {
-        for f in files {
+        for f in job.files {
             println!("wrote {}", f.display());
         }
     }

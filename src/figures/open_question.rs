@@ -426,15 +426,11 @@ pub fn write_tall(spec: &TallSpec, out: &Path) -> Result<(TallStudy, Vec<PathBuf
 
 /// `janssen ensemble friction`: the binned curve of every `dir/mu{μ}` ensemble, written as
 /// `summary.csv` and `summary_bins.csv` into `out` ([`crate::analysis::friction::tables`]),
-/// and with `figures` the panels of [`write_friction`]. Returns `summary.csv`'s text and the
-/// files written.
-pub fn friction_job(
-    dir: &Path,
-    bins: &Bins,
-    out: &Path,
-    figures: bool,
-) -> Result<(String, Vec<PathBuf>)> {
-    let curves = crate::analysis::friction::load(dir, bins)?;
+/// and with `figures` the panels of [`write_friction`]. A `mu{μ}` folder with no finished
+/// run yet is left out and named in [`FrictionJob::unfinished`].
+pub fn friction_job(dir: &Path, bins: &Bins, out: &Path, figures: bool) -> Result<FrictionJob> {
+    let sweep = crate::analysis::friction::load(dir, bins)?;
+    let curves = sweep.curves;
     let (summary, by_bin) = crate::analysis::friction::tables(&curves)?;
     std::fs::create_dir_all(out).map_err(|e| crate::error::Error::io(out, e))?;
     let mut files = vec![out.join("summary.csv"), out.join("summary_bins.csv")];
@@ -443,7 +439,22 @@ pub fn friction_job(
     if figures {
         files.extend(write_friction(&curves, out)?);
     }
-    Ok((summary, files))
+    Ok(FrictionJob {
+        summary,
+        files,
+        unfinished: sweep.unfinished,
+    })
+}
+
+/// What [`friction_job`] made.
+#[derive(Debug)]
+pub struct FrictionJob {
+    /// `summary.csv`'s text.
+    pub summary: String,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+    /// The `mu{μ}` folders left out: none of their runs has finished.
+    pub unfinished: Vec<PathBuf>,
 }
 
 /// The friction sweep's panels (the paper's SM friction panel, `janssen ensemble friction

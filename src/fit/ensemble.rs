@@ -151,16 +151,26 @@ pub fn load_dir(dir: &Path) -> Result<Vec<Ensemble>> {
     Ok(out)
 }
 
+/// The `{prefix}{value}` folders of `dir` (e.g. `mu0.05`, `ke1e-8`) of a study, as
+/// [`load_by_prefix`] reads them.
+#[derive(Debug, Default)]
+pub struct PrefixEnsembles {
+    /// Each folder with a finished run, one ensemble of `seed{S}` runs of one column:
+    /// (value, folder, ensemble), in directory order.
+    pub found: Vec<(f64, PathBuf, Ensemble)>,
+    /// The folders with no finished `seed{S}/readings.csv` yet (a sweep still running, whose
+    /// only run is an unfinished `.tmp-seed{S}`): left out, in directory order.
+    pub unfinished: Vec<PathBuf>,
+}
+
 /// The `{prefix}{value}` folders of `dir` (e.g. `mu0.05`, `ke1e-8`), each one ensemble of
-/// `seed{S}` runs of one column: (value, folder, ensemble), in directory order. `what` names
-/// the study in the error of a folder holding several columns.
-pub fn load_by_prefix(
-    dir: &Path,
-    prefix: &str,
-    what: &str,
-) -> Result<Vec<(f64, PathBuf, Ensemble)>> {
+/// `seed{S}` runs of one column. A folder without a finished `seed{S}` run is listed in
+/// [`PrefixEnsembles::unfinished`] rather than failing the study. `what` names the study in
+/// the error of a folder holding several columns.
+pub fn load_by_prefix(dir: &Path, prefix: &str, what: &str) -> Result<PrefixEnsembles> {
     let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
     let mut out = Vec::new();
+    let mut unfinished = Vec::new();
     for e in rd {
         let e = e.map_err(|e| Error::io(dir, e))?;
         let name = e.file_name().to_string_lossy().into_owned();
@@ -171,6 +181,10 @@ pub fn load_by_prefix(
             continue;
         };
         let p = e.path();
+        if !has_finished_seed(&p)? {
+            unfinished.push(p);
+            continue;
+        }
         let mut ens = load_dir(&p)?;
         if ens.len() != 1 {
             return Err(Error::input(
@@ -181,7 +195,19 @@ pub fn load_by_prefix(
         }
         out.push((v, p, ens.remove(0)));
     }
-    Ok(out)
+    unfinished.sort();
+    Ok(PrefixEnsembles {
+        found: out,
+        unfinished,
+    })
+}
+
+/// Whether `dir` holds a finished `seed{S}/readings.csv`.
+fn has_finished_seed(dir: &Path) -> Result<bool> {
+    Ok(sorted_dirs(dir)?.iter().any(|p| {
+        name_of(p).and_then(|n| number_after(&n, "seed")).is_some()
+            && p.join("readings.csv").is_file()
+    }))
 }
 
 fn name_of(p: &Path) -> Option<String> {

@@ -38,6 +38,7 @@ mod fit_says_what_it_did;
 mod fit_twin_experiment;
 mod fit_weights_cover_the_truth;
 mod force_network_3d_wall_down_by_hand;
+mod friction_sweep_skips_unfinished_folders;
 mod hard_cases_stay_stable;
 mod lab_fit_reports_mm_and_g;
 mod labels_are_true_to_the_run;

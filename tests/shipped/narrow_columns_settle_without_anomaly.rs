@@ -5,14 +5,8 @@
 //! cap let capped records through, or an engine that made narrow columns overshoot, would fail
 //! once the runs were regenerated; so would a docs table that no longer matched the runs.
 
+use crate::data;
 use janssen::fit::ensemble::{self, Bins};
-use std::path::PathBuf;
-
-fn data(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("data/dem3d")
-        .join(p)
-}
 
 #[test]
 fn every_relaxation_settled_before_the_cap() {

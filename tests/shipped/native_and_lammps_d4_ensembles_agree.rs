@@ -5,14 +5,8 @@
 //! A native engine whose contact law, integration or deposition protocol drifted from LAMMPS
 //! by more than the seed scatter would fail the first test once its runs were regenerated.
 
+use crate::data;
 use janssen::fit::ensemble::{self, Bins};
-use std::path::PathBuf;
-
-fn data(p: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("data/dem3d")
-        .join(p)
-}
 
 #[test]
 fn native_and_lammps_agree_bin_by_bin_at_d4() {
