@@ -351,6 +351,9 @@ fn constancy(rows: &[FcRow], min_diameter: f64) -> Option<FcTest> {
     })
 }
 
+/// A weighted ln-ln slope: (slope, its s.e., points used).
+pub type Slope = (f64, f64, usize);
+
 /// A set of runs of one diameter in `seed{S}/` folders (for columns made outside a diameter
 /// sweep, e.g. the tall D = 8σ columns).
 #[derive(Debug, Clone, PartialEq)]
@@ -487,6 +490,24 @@ impl FcStudy {
         t
     }
 
+    /// The weighted ln-ln slopes of the predicted (Eq. maxan from the wall) and the binned
+    /// maximum excess against D, over the rows with D ≥ `min_diameter`, a positive excess and
+    /// a seed error ([`power_law`]): ("predicted", (slope, s.e., points)), ("binned", …).
+    pub fn excess_slopes(&self, min_diameter: f64) -> [(&'static str, Option<Slope>); 2] {
+        let rows = || self.rows.iter().filter(move |r| r.diameter >= min_diameter);
+        let predicted: Vec<(f64, f64, f64)> = rows()
+            .map(|r| (r.diameter, r.predicted_excess, r.predicted_excess_se))
+            .collect();
+        let binned: Vec<(f64, f64, f64)> = rows()
+            .filter_map(|r| {
+                let (m, se) = r.binned_max?;
+                Some((r.diameter, m, se?))
+            })
+            .collect();
+        let fit = |p: &[(f64, f64, f64)]| power_law(p).map(|(_, s, se, n)| (s, se, n));
+        [("predicted", fit(&predicted)), ("binned", fit(&binned))]
+    }
+
     /// The table and the test, for the terminal.
     pub fn report(&self) -> String {
         let mut t = format!(
@@ -496,7 +517,7 @@ impl FcStudy {
             self.window.hi
         );
         t.push_str(
-            "  D [σ]  band [σ]  seeds   F_c [Mg]            n_c [1/σ]        predicted max − 1\n",
+            "  D [σ]  band [σ]  seeds   F_c [Mg]            n_c [1/σ]        predicted max − 1   binned max − 1\n",
         );
         let pm = |v: f64, se: f64, p: usize| {
             if se.is_finite() {
@@ -532,6 +553,15 @@ impl FcStudy {
                         t,
                         "  slope of ln|F_c| on ln D = {s:.2} ± {se:.2} (0 for a D-independent F_c, the premise of 1/D)"
                     );
+                }
+                for (what, s) in self.excess_slopes(x.min_diameter) {
+                    if let Some((s, se, n)) = s {
+                        let _ = writeln!(
+                            t,
+                            "  slope of ln({what} max − 1) on ln D = {s:.2} ± {se:.2} over {n} diameters ≥ {}σ with a positive excess (−1 for the 1/D law)",
+                            x.min_diameter
+                        );
+                    }
                 }
             }
             None => {
@@ -594,6 +624,39 @@ mod tests {
         // below min_diameter rows are left out
         let t = constancy(&rows, 3.0).unwrap();
         assert_eq!(t.points, 2);
+    }
+
+    #[test]
+    fn excess_falling_as_one_over_d_gives_slope_minus_one() {
+        // predicted 0.12/D (5 % errors) and binned 0.2/D (10 %) from D = 3σ; D = 2σ, whose
+        // excess is negative and below the cut, and a row without a seed error are left out
+        let mut rows: Vec<FcRow> = [2.0, 3.0, 4.0, 6.0, 12.0]
+            .iter()
+            .map(|&d| {
+                let mut r = row(d, -0.1, 0.01);
+                r.predicted_excess = 0.12 / d;
+                r.predicted_excess_se = 0.05 * 0.12 / d;
+                r.binned_max = Some((0.2 / d, Some(0.02 / d)));
+                r
+            })
+            .collect();
+        rows[0].binned_max = Some((-0.05, Some(0.01)));
+        rows[4].binned_max = Some((0.2 / 12.0, None));
+        let study = FcStudy {
+            band: BandChoice::Measured,
+            window: Window::ALL,
+            seeds: vec![],
+            rows,
+            test: None,
+        };
+        let [(pw, p), (bw, b)] = study.excess_slopes(3.0);
+        assert_eq!((pw, bw), ("predicted", "binned"));
+        let (s, _, n) = p.unwrap();
+        assert!((s + 1.0).abs() < 1e-9 && n == 4, "{s} over {n}");
+        let (s, _, n) = b.unwrap();
+        assert!((s + 1.0).abs() < 1e-9 && n == 3, "{s} over {n}");
+        let [(_, p), _] = study.excess_slopes(12.0);
+        assert!(p.is_none(), "one diameter has no slope");
     }
 
     fn bin(lo: f64, fw: f64, contacts: u64) -> FwBin {
