@@ -58,6 +58,6 @@ pub mod tangential;
 pub mod wall_stream;
 pub mod walls;
 
-pub use engine::{Engine, Engine3, EngineN, Term};
+pub use engine::{ContactKernel, Engine, Engine3, EngineN, Term};
 pub use scene::Dimension;
 pub use scene::Scene;

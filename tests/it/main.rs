@@ -51,6 +51,7 @@ mod lammps_deposit_balances;
 mod lammps_ingest_roundtrip;
 mod lammps_scene_deck_reruns_scene;
 mod lammps_scene_deck_reruns_scene_3d;
+mod lane_kernel_gives_scalar_bits;
 mod layers_point_one_way;
 mod lmp_tests_use_the_one_gate;
 mod mechanism_figures_skip_missing_data;

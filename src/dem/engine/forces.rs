@@ -3,7 +3,7 @@
 //! observers use ([`EngineN::contacts`]): the same geometry ([`pair_geometry`],
 //! [`WallGeometry`]) and the same kernel, evaluated without updating any history.
 
-use super::{pos_of, EngineN};
+use super::{batch, pos_of, EngineN};
 use crate::dem::contact::{contact, ContactForce, NormalParams};
 use crate::dem::dim::{dot, Dim};
 use crate::dem::tangential::TangentialParams;
@@ -169,69 +169,94 @@ impl<D: WallGeometry> EngineN<D> {
         assert!(!R || (om.len() == n && tq.len() == n));
         assert!(x.len() == n && y.len() == n && (D::N == 2 || z.len() == n));
         assert!(vx.len() == n && vy.len() == n && (D::N == 2 || vz.len() == n));
-        for i in 0..n {
-            let radi = rad[i];
-            let omi = if R { om[i] } else { D::W::default() };
-            let vi = pos_of::<D>(vx, vy, vz, i);
-            let mut fi = pos_of::<D>(fx, fy, fz, i);
-            let mut tqi = if R { tq[i] } else { D::W::default() };
-            let (a, b) = (list.start[i] as usize, list.start[i + 1] as usize);
-            for k in a..b {
-                let j = list.nbr[k] as usize;
-                let (del, rsq, radsum) = pair_geometry::<D>(x, y, z, rad, i, j);
-                if rsq >= radsum * radsum {
-                    if F && list.touch[k] {
-                        list.touch[k] = false;
-                        list.shear[k] = D::V::default();
+        if D::N == 3 && F && R && DA && self.kernel.blocks() {
+            let rows = batch::Rows::<D> {
+                x: [x, y, z],
+                v: [vx, vy, vz],
+                omega: om,
+                radius: rad,
+                start: &list.start,
+                nbr: &list.nbr,
+                meff: &list.meff,
+                shear: list.shear.as_mut_ptr(),
+                touch: list.touch.as_mut_ptr(),
+                out: std::ptr::null_mut(),
+                sum: Some(batch::Sums {
+                    f: [fx.as_mut_ptr(), fy.as_mut_ptr(), fz.as_mut_ptr()],
+                    torque: tq.as_mut_ptr(),
+                }),
+            };
+            assert!(list.shear.len() == list.nbr.len() && list.touch.len() == list.nbr.len());
+            assert!(list.start.len() == n + 1 && list.meff.len() == list.nbr.len());
+            assert!(fz.len() == n && tq.len() == n);
+            // SAFETY: the list arrays have one entry per list entry and the grain arrays n
+            // (asserted), the neighbours are below n (list invariant); one thread.
+            unsafe { batch::rows_into(&rows, &np, &tp, 0..n, update, self.kernel.avx2()) };
+        } else {
+            for i in 0..n {
+                let radi = rad[i];
+                let omi = if R { om[i] } else { D::W::default() };
+                let vi = pos_of::<D>(vx, vy, vz, i);
+                let mut fi = pos_of::<D>(fx, fy, fz, i);
+                let mut tqi = if R { tq[i] } else { D::W::default() };
+                let (a, b) = (list.start[i] as usize, list.start[i + 1] as usize);
+                for k in a..b {
+                    let j = list.nbr[k] as usize;
+                    let (del, rsq, radsum) = pair_geometry::<D>(x, y, z, rad, i, j);
+                    if rsq >= radsum * radsum {
+                        if F && list.touch[k] {
+                            list.touch[k] = false;
+                            list.shear[k] = D::V::default();
+                        }
+                        continue;
                     }
-                    continue;
+                    // SAFETY: j < n (checked in pair_geometry); the velocity arrays have n entries.
+                    let vj = unsafe { pos_at::<D>(vx, vy, vz, j) };
+                    let vr = D::vec(|c| vi[c] - vj[c]);
+                    let wsum = if R {
+                        D::wsum(radi, omi, rad[j], om[j])
+                    } else {
+                        D::W::default()
+                    };
+                    let shear = if F {
+                        list.touch[k] = true;
+                        &mut list.shear[k]
+                    } else {
+                        &mut dummy
+                    };
+                    let c = contact::<D, F, R, DA>(
+                        &np,
+                        &tp,
+                        &del,
+                        rsq,
+                        radsum,
+                        &vr,
+                        wsum,
+                        list.meff[k],
+                        shear,
+                        update,
+                    );
+                    for q in 0..D::N {
+                        fi[q] += c.f[q];
+                    }
+                    fx[j] -= c.f[0];
+                    fy[j] -= c.f[1];
+                    if D::N == 3 {
+                        fz[j] -= c.f[2];
+                    }
+                    if R {
+                        D::sub_torque(&mut tqi, radi, c.tor);
+                        D::sub_torque(&mut tq[j], rad[j], c.tor);
+                    }
                 }
-                // SAFETY: j < n (checked in pair_geometry); the velocity arrays have n entries.
-                let vj = unsafe { pos_at::<D>(vx, vy, vz, j) };
-                let vr = D::vec(|c| vi[c] - vj[c]);
-                let wsum = if R {
-                    D::wsum(radi, omi, rad[j], om[j])
-                } else {
-                    D::W::default()
-                };
-                let shear = if F {
-                    list.touch[k] = true;
-                    &mut list.shear[k]
-                } else {
-                    &mut dummy
-                };
-                let c = contact::<D, F, R, DA>(
-                    &np,
-                    &tp,
-                    &del,
-                    rsq,
-                    radsum,
-                    &vr,
-                    wsum,
-                    list.meff[k],
-                    shear,
-                    update,
-                );
-                for q in 0..D::N {
-                    fi[q] += c.f[q];
-                }
-                fx[j] -= c.f[0];
-                fy[j] -= c.f[1];
+                fx[i] = fi[0];
+                fy[i] = fi[1];
                 if D::N == 3 {
-                    fz[j] -= c.f[2];
+                    fz[i] = fi[2];
                 }
                 if R {
-                    D::sub_torque(&mut tqi, radi, c.tor);
-                    D::sub_torque(&mut tq[j], rad[j], c.tor);
+                    tq[i] = tqi;
                 }
-            }
-            fx[i] = fi[0];
-            fy[i] = fi[1];
-            if D::N == 3 {
-                fz[i] = fi[2];
-            }
-            if R {
-                tq[i] = tqi;
             }
         }
         if self.flags.gravity {
@@ -246,7 +271,51 @@ impl<D: WallGeometry> EngineN<D> {
             }
         }
         self.wall_totals = Default::default();
-        if self.walls.side || self.walls.bottom {
+        if (self.walls.side || self.walls.bottom)
+            && D::N == 3
+            && WF
+            && R
+            && DA
+            && self.kernel.blocks()
+        {
+            let mut totals: [WallTotal<D>; 3] = Default::default();
+            let n = self.n();
+            let rows = batch::WallRows::<D> {
+                x: [&self.x, &self.y, &self.z],
+                v: [&self.vx, &self.vy, &self.vz],
+                omega: &self.omega,
+                radius: &self.radius,
+                mass: &self.mass,
+                cand: &self.wall_cand,
+                walls: self.walls,
+                side_hist: self.side_hist.as_mut_ptr(),
+                floor_hist: self.floor_hist.as_mut_ptr(),
+            };
+            assert!(self.x.len() == n && self.z.len() == n && self.vz.len() == n);
+            assert!(self.omega.len() == n && self.mass.len() == n);
+            assert!(self.side_hist.len() == n && self.floor_hist.len() == n);
+            assert!(self.wall_cand.iter().all(|&i| (i as usize) < n));
+            let (fx, fy, fz) = (&mut self.fx, &mut self.fy, &mut self.fz);
+            let (tq, rad) = (&mut self.torque, &self.radius);
+            let tpw = self.tangential_wall;
+            let avx2 = self.kernel.avx2();
+            // SAFETY: the candidates and the arrays are checked above; one thread.
+            unsafe {
+                batch::walls_into(&rows, &np, &tpw, 0..rows.cand.len(), update, avx2, |h| {
+                    fx[h.i] += h.f[0];
+                    fy[h.i] += h.f[1];
+                    fz[h.i] += h.f[2];
+                    D::sub_torque(&mut tq[h.i], rad[h.i], D::from_w3(h.tor));
+                    let tot = &mut totals[h.which];
+                    for q in 0..D::N {
+                        tot.force[q] += h.f[q];
+                        tot.tangential[q] += h.fs[q];
+                    }
+                    tot.contacts += 1;
+                })
+            };
+            self.wall_totals = totals;
+        } else if self.walls.side || self.walls.bottom {
             let mut totals: [WallTotal<D>; 3] = Default::default();
             for c in 0..self.wall_cand.len() {
                 let i = self.wall_cand[c] as usize;

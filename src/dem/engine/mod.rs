@@ -7,10 +7,12 @@
 //!
 //! Private submodules:
 //! - `forces`: the pair and wall loops, and the contact visitor the observers use;
+//! - `batch`: the 3D pair contacts in SIMD lanes, with the scalar kernel's bits;
 //! - `parallel`: the same step on several threads, bit for bit;
 //! - `snapshot`: copies of the full state and exact restore;
 //! - `packing`: generated packings and particle files.
 
+mod batch;
 mod forces;
 mod granular;
 mod packing;
@@ -35,6 +37,28 @@ use std::time::Instant;
 pub type Engine = EngineN<Two>;
 /// The 3D sphere engine.
 pub type Engine3 = EngineN<Three>;
+
+/// How the contacts of 3D scenes with friction, rotation and damping are evaluated. All give
+/// the same bits (the block kernel does the scalar kernel's operations in its order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ContactKernel {
+    /// Blocks of contacts in SIMD lanes, AVX2 when the CPU has it (the default).
+    #[default]
+    Auto,
+    /// Blocks of contacts with the instructions every x86-64 has (SSE2: two lanes).
+    Baseline,
+    /// One contact at a time through the scalar kernel.
+    Scalar,
+}
+
+impl ContactKernel {
+    pub(crate) fn blocks(self) -> bool {
+        self != ContactKernel::Scalar
+    }
+    pub(crate) fn avx2(self) -> bool {
+        self == ContactKernel::Auto && batch::has_avx2()
+    }
+}
 
 /// One step in this many is timed per stage.
 const TIMER_EVERY: u64 = 16;
@@ -169,6 +193,8 @@ pub struct EngineN<D: WallGeometry> {
     pub walls: Walls,
     /// Neighbour list with pair history.
     pub list: NeighbourList<D>,
+    /// How the contacts are evaluated where the block kernel applies.
+    kernel: ContactKernel,
     pub(crate) side_hist: Vec<D::V>,
     pub(crate) floor_hist: Vec<D::V>,
     /// The `pair granular` law (only with rolling or twisting resistance).
@@ -328,6 +354,7 @@ impl<D: WallGeometry> EngineN<D> {
                 l.twisting = e.twisting;
                 l
             },
+            kernel: ContactKernel::Auto,
             side_hist: vec![],
             floor_hist: vec![],
             granular,
@@ -416,6 +443,12 @@ impl<D: WallGeometry> EngineN<D> {
         self.threads = threads.max(1);
         self.list.transpose = self.threads > 1;
         self.list.invalidate();
+    }
+
+    /// How contacts are evaluated in 3D scenes with friction, rotation and damping (every
+    /// kind gives the same bits; the switch exists so that tests and benchmarks can show it).
+    pub fn set_contact_kernel(&mut self, kernel: ContactKernel) {
+        self.kernel = kernel;
     }
 
     /// Threads used by [`EngineN::run`].

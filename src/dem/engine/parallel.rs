@@ -20,10 +20,10 @@
 //! raw pointers below are valid for the whole run because nothing is resized except by
 //! thread 0 while the others wait at a barrier, after which the pointers are re-read.
 
+use super::batch::{self, PairOut};
 use super::forces::{pair_geometry, wall_kernel};
 use super::{EngineN, TIMER_EVERY};
 use crate::dem::contact::contact;
-use crate::dem::dim::Dim;
 use crate::dem::walls::{WallGeometry, WallTotal};
 use std::cell::UnsafeCell;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -63,14 +63,6 @@ impl Barrier {
             }
         }
     }
-}
-
-/// One list entry's contribution: force on i (j gets −f) and the torque factor.
-#[derive(Clone, Copy, Default)]
-struct PairOut<D: Dim> {
-    f: D::V,
-    tor: D::W,
-    active: bool,
 }
 
 /// Work split: grains `grains[t]..grains[t+1]`, list rows `rows[t]..rows[t+1]`, wall
@@ -266,7 +258,28 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
             };
             let (np, tp) = (eng.normal, eng.tangential);
             let mut dummy = D::V::default();
-            for i in r0..r1 {
+            let lanes = D::N == 3 && F && R && DA && eng.kernel.blocks();
+            if lanes {
+                let rows = batch::Rows::<D> {
+                    x: [x, y, z],
+                    v: [
+                        std::slice::from_raw_parts(p.v[0], n),
+                        std::slice::from_raw_parts(p.v[1], n),
+                        std::slice::from_raw_parts(p.v[2], n),
+                    ],
+                    omega: std::slice::from_raw_parts(p.omega, n),
+                    radius: &eng.radius,
+                    start: &list.start,
+                    nbr: &list.nbr,
+                    meff: &list.meff,
+                    shear,
+                    touch,
+                    out,
+                    sum: None,
+                };
+                batch::rows_into(&rows, &np, &tp, r0..r1, true, eng.kernel.avx2());
+            }
+            for i in (r0..r1).filter(|_| !lanes) {
                 let radi = eng.radius[i];
                 let vi = D::vec(|k| *p.v[k].add(i));
                 let omi = if R { *p.omega.add(i) } else { D::W::default() };
@@ -360,7 +373,54 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
                     *p.torque.add(i) = tq;
                 }
             }
-            if eng.walls.side || eng.walls.bottom {
+            let wall_lanes = D::N == 3 && WF && R && DA && eng.kernel.blocks();
+            if (eng.walls.side || eng.walls.bottom) && wall_lanes {
+                let parts = p.wall_parts;
+                let n = eng.n();
+                let rows = batch::WallRows::<D> {
+                    x: [
+                        std::slice::from_raw_parts(p.x[0], n),
+                        std::slice::from_raw_parts(p.x[1], n),
+                        std::slice::from_raw_parts(p.x[2], n),
+                    ],
+                    v: [
+                        std::slice::from_raw_parts(p.v[0], n),
+                        std::slice::from_raw_parts(p.v[1], n),
+                        std::slice::from_raw_parts(p.v[2], n),
+                    ],
+                    omega: std::slice::from_raw_parts(p.omega, n),
+                    radius: &eng.radius,
+                    mass: &eng.mass,
+                    cand: &eng.wall_cand,
+                    walls: eng.walls,
+                    side_hist: p.side_hist,
+                    floor_hist: p.floor_hist,
+                };
+                let (c0, c1) = (sp.cands[id], sp.cands[id + 1]);
+                for c in c0..c1 {
+                    *parts.add(eng.wall_cand[c] as usize) = Default::default();
+                }
+                batch::walls_into(
+                    &rows,
+                    &eng.normal,
+                    &eng.tangential_wall,
+                    c0..c1,
+                    true,
+                    eng.kernel.avx2(),
+                    |h| {
+                        for k in 0..D::N {
+                            *p.f[k].add(h.i) += h.f[k];
+                        }
+                        D::sub_torque(&mut *p.torque.add(h.i), eng.radius[h.i], D::from_w3(h.tor));
+                        // side slot: contacts = 1 + wall index (2D left/right), floor: 1
+                        (*parts.add(h.i))[h.slot] = WallTotal {
+                            force: D::vec(|k| h.f[k]),
+                            tangential: D::vec(|k| h.fs[k]),
+                            contacts: if h.slot == 0 { h.which + 1 } else { 1 },
+                        };
+                    },
+                );
+            } else if eng.walls.side || eng.walls.bottom {
                 let parts = p.wall_parts;
                 for c in sp.cands[id]..sp.cands[id + 1] {
                     let i = eng.wall_cand[c] as usize;
