@@ -19,6 +19,8 @@ use crate::dem::walls::{WallGeometry, Walls, BOTTOM};
 thread_local! {
     /// Each thread's block (the serial step and every thread of the team).
     static BLOCK_BUF: std::cell::RefCell<Box<Block>> = std::cell::RefCell::new(Block::new());
+    /// Each thread's wall contacts of the last call.
+    static WALL_HITS: std::cell::RefCell<Vec<WallHit>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// Contacts per block: gathered, evaluated in one vectorisable loop, scattered.
@@ -47,6 +49,9 @@ struct Block {
     f: [B; 3],
     fs: [B; 3],
     tor: [B; 3],
+    /// For the cap: |F_t|², μ|F_n|, |s|², m_eff γ_t, F_n/r, 1/r.
+    cap: [B; 6],
+    check: [bool; BLOCK],
     entry: [usize; BLOCK],
     pair: [(u32, u32); BLOCK],
 }
@@ -65,6 +70,8 @@ impl Block {
             f: [z; 3],
             fs: [z; 3],
             tor: [z; 3],
+            cap: [z; 6],
+            check: [false; BLOCK],
             entry: [0; BLOCK],
             pair: [(0, 0); BLOCK],
         })
@@ -96,8 +103,10 @@ pub(crate) struct Sums<D: Dim> {
 }
 
 /// The scalar kernel (`contact::<Three, true, true, true>`) on the first `m` contacts of
-/// the block, one loop iteration per contact and no branch (the Coulomb cap's two outcomes
-/// are both computed and one is selected), so that the loop vectorises.
+/// the block, in two loops: the first, branch-free so that it vectorises, evaluates every
+/// contact as if it were inside the Coulomb cone and flags those that may not be (the scalar
+/// kernel's own fast test); the second takes the flagged ones one by one through the scalar
+/// cap (square root, rescaled history and force) and recomputes their force and torque.
 #[inline(always)]
 fn kernel(np: &NormalParams, tp: &TangentialParams, b: &mut Block, m: usize, update: bool) {
     let m = m.min(BLOCK);
@@ -150,20 +159,9 @@ fn kernel(np: &NormalParams, tp: &TangentialParams, b: &mut Block, m: usize, upd
         ];
         let fsq = fs[0] * fs[0] + fs[1] * fs[1] + fs[2] * fs[2];
         let fnc = tp.mu * fn_abs;
-        let fmag = fsq.sqrt();
+        // inside the cone for sure: the squared test of the scalar kernel
         let inside = (fnc > 1e-150) & (fsq < fnc * fnc * (1.0 - 1e-12));
-        let capped = !inside & (fmag > fnc);
-        let keep = !capped | (shrmag2 == 0.0);
-        let scale = fnc / fmag;
-        let mut fo = [0.0; 3];
-        for k in 0..3 {
-            let c = mg * vtr[k] / tp.kt;
-            let rescaled = scale * (s[k] + c) - c;
-            s[k] = if keep { s[k] } else { rescaled };
-            let scaled = if shrmag2 != 0.0 { fs[k] * scale } else { 0.0 };
-            fo[k] = if capped { scaled } else { fs[k] };
-        }
-        let fs = fo;
+        b.check[l] = !inside;
         b.tor[0][l] = rinv * (d[1] * fs[2] - d[2] * fs[1]);
         b.tor[1][l] = rinv * (d[2] * fs[0] - d[0] * fs[2]);
         b.tor[2][l] = rinv * (d[0] * fs[1] - d[1] * fs[0]);
@@ -171,6 +169,42 @@ fn kernel(np: &NormalParams, tp: &TangentialParams, b: &mut Block, m: usize, upd
             b.f[k][l] = d[k] * ccel + fs[k];
             b.fs[k][l] = fs[k];
             b.s[k][l] = s[k];
+            b.vr[k][l] = vtr[k];
+        }
+        b.cap[0][l] = fsq;
+        b.cap[1][l] = fnc;
+        b.cap[2][l] = shrmag2;
+        b.cap[3][l] = mg;
+        b.cap[4][l] = ccel;
+        b.cap[5][l] = rinv;
+    }
+    for l in 0..m {
+        if !b.check[l] {
+            continue;
+        }
+        let [fsq, fnc, shrmag2, mg, ccel, rinv] = std::array::from_fn(|q| b.cap[q][l]);
+        let f = fsq.sqrt();
+        let capped = f > fnc;
+        if !capped {
+            continue;
+        }
+        let d = [b.del[0][l], b.del[1][l], b.del[2][l]];
+        let mut fs = [b.fs[0][l], b.fs[1][l], b.fs[2][l]];
+        if shrmag2 != 0.0 {
+            for (k, fk) in fs.iter_mut().enumerate() {
+                let c = mg * b.vr[k][l] / tp.kt;
+                b.s[k][l] = (fnc / f) * (b.s[k][l] + c) - c;
+                *fk *= fnc / f;
+            }
+        } else {
+            fs = [0.0; 3];
+        }
+        b.tor[0][l] = rinv * (d[1] * fs[2] - d[2] * fs[1]);
+        b.tor[1][l] = rinv * (d[2] * fs[0] - d[0] * fs[2]);
+        b.tor[2][l] = rinv * (d[0] * fs[1] - d[1] * fs[0]);
+        for k in 0..3 {
+            b.f[k][l] = d[k] * ccel + fs[k];
+            b.fs[k][l] = fs[k];
         }
     }
 }
@@ -320,7 +354,7 @@ pub(crate) struct WallRows<'a, D: Dim> {
     pub floor_hist: *mut D::V,
 }
 
-/// One wall contact's result, handed to the caller's sink in the scalar loop's order
+/// One wall contact's result, handed to the caller in the scalar loop's order
 /// (candidates in order, the side wall before the floor).
 pub(crate) struct WallHit {
     pub i: usize,
@@ -344,14 +378,14 @@ unsafe fn flush_walls<D: Dim>(
     update: bool,
     b: &mut Block,
     m: usize,
-    sink: &mut impl FnMut(WallHit),
+    hits: &mut Vec<WallHit>,
 ) {
     kernel(np, tp, b, m, update);
     for l in 0..m {
         let (i, (slot, which)) = (b.entry[l], b.pair[l]);
         let h = if slot == 0 { p.side_hist } else { p.floor_hist };
         *h.add(i) = D::vec(|k| b.s[k][l]);
-        sink(WallHit {
+        hits.push(WallHit {
             i,
             slot: slot as usize,
             which: which as usize,
@@ -377,7 +411,7 @@ unsafe fn walls_into_impl<D: WallGeometry>(
     cands: std::ops::Range<usize>,
     update: bool,
     b: &mut Block,
-    sink: &mut impl FnMut(WallHit),
+    hits: &mut Vec<WallHit>,
 ) {
     let [x, y, z] = p.x;
     let [vx, vy, vz] = p.v;
@@ -420,13 +454,13 @@ unsafe fn walls_into_impl<D: WallGeometry>(
             b.pair[m0] = (slot as u32, which as u32);
             m += 1;
             if m == BLOCK {
-                flush_walls(p, np, tp, update, b, m, sink);
+                flush_walls(p, np, tp, update, b, m, hits);
                 m = 0;
             }
         }
     }
     if m > 0 {
-        flush_walls(p, np, tp, update, b, m, sink);
+        flush_walls(p, np, tp, update, b, m, hits);
     }
 }
 
@@ -440,9 +474,9 @@ unsafe fn walls_into_avx2<D: WallGeometry>(
     cands: std::ops::Range<usize>,
     update: bool,
     b: &mut Block,
-    sink: &mut impl FnMut(WallHit),
+    hits: &mut Vec<WallHit>,
 ) {
-    walls_into_impl(p, np, tp, cands, update, b, sink)
+    walls_into_impl(p, np, tp, cands, update, b, hits)
 }
 
 /// Evaluates the wall contacts of candidates `cands` and hands each to `sink`, in the
@@ -457,17 +491,22 @@ pub(crate) unsafe fn walls_into<D: WallGeometry>(
     cands: std::ops::Range<usize>,
     update: bool,
     avx2: bool,
-    mut sink: impl FnMut(WallHit),
+    mut sink: impl FnMut(&WallHit),
 ) {
     assert!(D::N == 3);
     #[cfg(not(target_arch = "x86_64"))]
     let _ = avx2;
-    BLOCK_BUF.with_borrow_mut(|b| {
-        #[cfg(target_arch = "x86_64")]
-        if avx2 && has_avx2() {
-            return walls_into_avx2(p, np, tp, cands, update, b, &mut sink);
-        }
-        walls_into_impl(p, np, tp, cands, update, b, &mut sink)
+    WALL_HITS.with_borrow_mut(|hits| {
+        hits.clear();
+        BLOCK_BUF.with_borrow_mut(|b| {
+            #[cfg(target_arch = "x86_64")]
+            if avx2 && has_avx2() {
+                return walls_into_avx2(p, np, tp, cands, update, b, hits);
+            }
+            walls_into_impl(p, np, tp, cands, update, b, hits)
+        });
+        // the caller's sums, outside the AVX2 function so that they inline
+        hits.iter().for_each(&mut sink);
     })
 }
 
