@@ -1,7 +1,8 @@
 //! The contacts of 3D scenes with friction, rotation and damping (every deposition), in
 //! blocks: the pair loop and the wall loop gather up to 64 touching contacts, evaluate them in
 //! one branch-free loop that the compiler turns into SIMD instructions (four doubles at a time
-//! with AVX2, detected at run time; two with the SSE2 every x86-64 has), and scatter the
+//! with AVX2, detected at run time; on a CPU without it the engine keeps the one-at-a-time
+//! loop, which beats two-lane SSE2 blocks: `benches/contact_kernel.rs`), and scatter the
 //! results: the history back to its entry, the forces into the grains' sums in the order of
 //! the one-at-a-time loop (or, on the threaded step, into the per-entry buffer).
 //!

@@ -42,7 +42,9 @@ pub type Engine3 = EngineN<Three>;
 /// the same bits (the block kernel does the scalar kernel's operations in its order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ContactKernel {
-    /// Blocks of contacts in SIMD lanes, AVX2 when the CPU has it (the default).
+    /// Blocks of contacts in AVX2 lanes when the CPU has AVX2, else one at a time (the
+    /// default: with two lanes only, the blocks are slower than the scalar loop,
+    /// `benches/contact_kernel.rs`).
     #[default]
     Auto,
     /// Blocks of contacts with the instructions every x86-64 has (SSE2: two lanes).
@@ -53,7 +55,11 @@ pub enum ContactKernel {
 
 impl ContactKernel {
     pub(crate) fn blocks(self) -> bool {
-        self != ContactKernel::Scalar
+        match self {
+            ContactKernel::Auto => batch::has_avx2(),
+            ContactKernel::Baseline => true,
+            ContactKernel::Scalar => false,
+        }
     }
     pub(crate) fn avx2(self) -> bool {
         self == ContactKernel::Auto && batch::has_avx2()
