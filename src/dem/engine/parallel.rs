@@ -262,11 +262,7 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
             if lanes {
                 let rows = batch::Rows::<D> {
                     x: [x, y, z],
-                    v: [
-                        std::slice::from_raw_parts(p.v[0], n),
-                        std::slice::from_raw_parts(p.v[1], n),
-                        std::slice::from_raw_parts(p.v[2], n),
-                    ],
+                    v: p.slices(&p.v, n),
                     omega: std::slice::from_raw_parts(p.omega, n),
                     radius: &eng.radius,
                     start: &list.start,
@@ -378,16 +374,8 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
                 let parts = p.wall_parts;
                 let n = eng.n();
                 let rows = batch::WallRows::<D> {
-                    x: [
-                        std::slice::from_raw_parts(p.x[0], n),
-                        std::slice::from_raw_parts(p.x[1], n),
-                        std::slice::from_raw_parts(p.x[2], n),
-                    ],
-                    v: [
-                        std::slice::from_raw_parts(p.v[0], n),
-                        std::slice::from_raw_parts(p.v[1], n),
-                        std::slice::from_raw_parts(p.v[2], n),
-                    ],
+                    x: p.slices(&p.x, n),
+                    v: p.slices(&p.v, n),
                     omega: std::slice::from_raw_parts(p.omega, n),
                     radius: &eng.radius,
                     mass: &eng.mass,
@@ -509,6 +497,14 @@ struct Ptrs<D: WallGeometry> {
 }
 
 impl<D: WallGeometry> Ptrs<D> {
+    /// The three component arrays behind `c` (positions or velocities) as slices of `n`.
+    ///
+    /// # Safety
+    /// The arrays have `n` entries, and no thread writes them while the slices are used.
+    unsafe fn slices<'a>(&self, c: &[*mut f64; 3], n: usize) -> [&'a [f64]; 3] {
+        c.map(|a| std::slice::from_raw_parts(a as *const f64, n))
+    }
+
     /// Pointers into the engine's buffers, taken with exclusive access.
     fn of(eng: &mut EngineN<D>) -> Self {
         Ptrs {
