@@ -38,7 +38,9 @@ dw() { # D = 10σ and 12σ to 16σ, 3 seeds each, one grain at a time like D = 3
 
 lane1() { # the floor of 3 tall seeds first, then D = 10, 12σ, then the other 3 tall seeds
   [ "${X[0]}" = --status ] || tall 3
-  dw
+  # (lane 2 shares these runs: a sweep ends with an error naming the runs the other lane holds,
+  # which must not stop this lane before its next sweep)
+  dw || [ "${X[0]}" = --status ]
   tall 6
 }
 
