@@ -2,8 +2,9 @@
 //! μ = 0.2, about 1000 pair and 300 wall contacts; `models/scenes/column500.toml`): 1000 steps
 //! of `EngineN::run` on one thread with the contacts evaluated one at a time (`Scalar`, the
 //! kernel before the block kernel), in blocks with the instructions every x86-64 has
-//! (`Baseline`: SSE2, two lanes) and in blocks with AVX2 (`Auto`, the default: on a CPU
-//! without AVX2 it is the scalar loop). All three give the same bits (`tests/it/lane_kernel_gives_scalar_bits.rs`);
+//! (`Baseline`: SSE2, two lanes), in blocks with AVX2 (`Avx2`, four lanes) and in blocks with
+//! the widest lanes the CPU has (`Auto`, the default: AVX-512, eight lanes, where the CPU has
+//! it; on a CPU without AVX2 it is the scalar loop). All give the same bits (`tests/it/lane_kernel_gives_scalar_bits.rs`);
 //! the benchmark says what the blocks buy. Run: `cargo bench --bench contact_kernel`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -26,7 +27,8 @@ fn bench(c: &mut Criterion) {
     for (name, kernel) in [
         ("scalar", ContactKernel::Scalar),
         ("blocks_sse2", ContactKernel::Baseline),
-        ("blocks_auto_avx2", ContactKernel::Auto),
+        ("blocks_avx2", ContactKernel::Avx2),
+        ("blocks_auto_widest", ContactKernel::Auto),
     ] {
         let mut e = engine(kernel);
         g.bench_function(name, |b| b.iter(|| e.run(steps)));

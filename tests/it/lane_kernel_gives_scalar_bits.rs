@@ -5,7 +5,8 @@
 //! history yet (where the tangential force is zero, LAMMPS's `shrmag != 0` test). A mixed,
 //! violently moving packing of polydisperse spheres exercises all three; the forces of the
 //! first evaluation (history not updated, as LAMMPS's setup) and the whole state after 3000
-//! steps are compared bit for bit, serial and on two threads.
+//! steps are compared bit for bit, serial and on two threads, for every width of lanes the CPU
+//! has (`Auto` takes the widest: AVX-512 or AVX2).
 
 use janssen::dem::{ContactKernel, Engine3, Scene};
 
@@ -111,7 +112,11 @@ fn first_evaluation_has_scalar_bits_in_every_branch_of_the_law() {
         pairs.len()
     );
     assert!(scalar.fx.iter().any(|f| *f != 0.0));
-    for kernel in [ContactKernel::Auto, ContactKernel::Baseline] {
+    for kernel in [
+        ContactKernel::Auto,
+        ContactKernel::Avx2,
+        ContactKernel::Baseline,
+    ] {
         let mut lanes = engine(kernel, 1, 2.0);
         lanes.compute_forces(false);
         assert_eq!(state(&lanes), state(&scalar), "{kernel:?}");
@@ -170,6 +175,8 @@ fn three_thousand_steps_have_scalar_bits_serial_and_threaded() {
     for (kernel, threads) in [
         (ContactKernel::Auto, 1),
         (ContactKernel::Auto, 2),
+        (ContactKernel::Avx2, 1),
+        (ContactKernel::Avx2, 2),
         (ContactKernel::Baseline, 1),
     ] {
         let mut lanes = kicked_column(kernel, threads);

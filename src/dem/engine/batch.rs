@@ -1,8 +1,9 @@
 //! The contacts of 3D scenes with friction, rotation and damping (every deposition), in
 //! blocks: the pair loop and the wall loop gather up to 64 touching contacts, evaluate them in
-//! one branch-free loop that the compiler turns into SIMD instructions (four doubles at a time
-//! with AVX2, detected at run time; on a CPU without it the engine keeps the one-at-a-time
-//! loop, which beats two-lane SSE2 blocks: `benches/contact_kernel.rs`), and scatter the
+//! one branch-free loop that the compiler turns into SIMD instructions (eight doubles at a
+//! time with AVX-512, four with AVX2, detected at run time; on a CPU with neither the engine
+//! keeps the one-at-a-time loop, which beats two-lane SSE2 blocks: `benches/contact_kernel.rs`),
+//! and scatter the
 //! results: the history back to its entry, the forces into the grains' sums in the order of
 //! the one-at-a-time loop (or, on the threaded step, into the per-entry buffer).
 //!
@@ -480,6 +481,21 @@ unsafe fn walls_into_avx2<D: WallGeometry>(
     walls_into_impl(p, np, tp, cands, update, b, hits)
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl,avx512bw")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn walls_into_avx512<D: WallGeometry>(
+    p: &WallRows<D>,
+    np: &NormalParams,
+    tp: &TangentialParams,
+    cands: std::ops::Range<usize>,
+    update: bool,
+    b: &mut Block,
+    hits: &mut Vec<WallHit>,
+) {
+    walls_into_impl(p, np, tp, cands, update, b, hits)
+}
+
 /// Evaluates the wall contacts of candidates `cands` and hands each to `sink`, in the
 /// scalar loop's order (see [`walls_into_impl`]).
 ///
@@ -491,20 +507,18 @@ pub(crate) unsafe fn walls_into<D: WallGeometry>(
     tp: &TangentialParams,
     cands: std::ops::Range<usize>,
     update: bool,
-    avx2: bool,
+    lanes: Lanes,
     mut sink: impl FnMut(&WallHit),
 ) {
     assert!(D::N == 3);
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = avx2;
     WALL_HITS.with_borrow_mut(|hits| {
         hits.clear();
-        BLOCK_BUF.with_borrow_mut(|b| {
+        BLOCK_BUF.with_borrow_mut(|b| match lanes.available() {
             #[cfg(target_arch = "x86_64")]
-            if avx2 && has_avx2() {
-                return walls_into_avx2(p, np, tp, cands, update, b, hits);
-            }
-            walls_into_impl(p, np, tp, cands, update, b, hits)
+            Lanes::Avx512 => walls_into_avx512(p, np, tp, cands, update, b, hits),
+            #[cfg(target_arch = "x86_64")]
+            Lanes::Avx2 => walls_into_avx2(p, np, tp, cands, update, b, hits),
+            _ => walls_into_impl(p, np, tp, cands, update, b, hits),
         });
         // the caller's sums, outside the AVX2 function so that they inline
         hits.iter().for_each(&mut sink);
@@ -524,16 +538,62 @@ unsafe fn rows_into_avx2<D: Dim>(
     rows_into_impl(p, np, tp, rows, update, b)
 }
 
-/// Whether this CPU runs the AVX2 version (checked once).
-pub(crate) fn has_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *AVX2.get_or_init(|| std::is_x86_feature_detected!("avx2"))
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512dq,avx512vl,avx512bw")]
+unsafe fn rows_into_avx512<D: Dim>(
+    p: &Rows<D>,
+    np: &NormalParams,
+    tp: &TangentialParams,
+    rows: std::ops::Range<usize>,
+    update: bool,
+    b: &mut Block,
+) {
+    rows_into_impl(p, np, tp, rows, update, b)
+}
+
+/// The instruction set a block is evaluated with. Every choice gives the same bits: lanes
+/// do per contact exactly the scalar operations, and IEEE addition, multiplication, division
+/// and square root are correctly rounded whatever the vector width.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Lanes {
+    /// The instructions every x86-64 has (SSE2: two doubles at a time), or plain code elsewhere.
+    Baseline,
+    /// AVX2, four doubles at a time.
+    Avx2,
+    /// AVX-512 (F, DQ, VL, BW), eight doubles at a time.
+    Avx512,
+}
+
+impl Lanes {
+    /// The widest set this CPU has (checked once).
+    pub(crate) fn widest() -> Option<Lanes> {
+        static WIDEST: std::sync::OnceLock<Option<Lanes>> = std::sync::OnceLock::new();
+        *WIDEST.get_or_init(|| {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::is_x86_feature_detected!("avx512f")
+                    && std::is_x86_feature_detected!("avx512dq")
+                    && std::is_x86_feature_detected!("avx512vl")
+                    && std::is_x86_feature_detected!("avx512bw")
+                    && std::is_x86_feature_detected!("avx2")
+                {
+                    return Some(Lanes::Avx512);
+                }
+                if std::is_x86_feature_detected!("avx2") {
+                    return Some(Lanes::Avx2);
+                }
+            }
+            None
+        })
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+
+    /// This set if the CPU has it, else the widest it has (never wider than asked).
+    fn available(self) -> Lanes {
+        match (self, Lanes::widest()) {
+            (Lanes::Baseline, _) | (_, None) => Lanes::Baseline,
+            (Lanes::Avx512, Some(w)) => w,
+            (Lanes::Avx2, Some(_)) => Lanes::Avx2,
+        }
     }
 }
 
@@ -548,16 +608,14 @@ pub(crate) unsafe fn rows_into<D: Dim>(
     tp: &TangentialParams,
     rows: std::ops::Range<usize>,
     update: bool,
-    avx2: bool,
+    lanes: Lanes,
 ) {
     assert!(D::N == 3);
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = avx2;
-    BLOCK_BUF.with_borrow_mut(|b| {
+    BLOCK_BUF.with_borrow_mut(|b| match lanes.available() {
         #[cfg(target_arch = "x86_64")]
-        if avx2 && has_avx2() {
-            return rows_into_avx2(p, np, tp, rows, update, b);
-        }
-        rows_into_impl(p, np, tp, rows, update, b)
+        Lanes::Avx512 => rows_into_avx512(p, np, tp, rows, update, b),
+        #[cfg(target_arch = "x86_64")]
+        Lanes::Avx2 => rows_into_avx2(p, np, tp, rows, update, b),
+        _ => rows_into_impl(p, np, tp, rows, update, b),
     })
 }

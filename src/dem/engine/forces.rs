@@ -169,7 +169,7 @@ impl<D: WallGeometry> EngineN<D> {
         assert!(!R || (om.len() == n && tq.len() == n));
         assert!(x.len() == n && y.len() == n && (D::N == 2 || z.len() == n));
         assert!(vx.len() == n && vy.len() == n && (D::N == 2 || vz.len() == n));
-        if D::N == 3 && F && R && DA && self.kernel.blocks() {
+        if let (3, true, true, true, Some(lanes)) = (D::N, F, R, DA, self.kernel.lanes()) {
             let rows = batch::Rows::<D> {
                 x: [x, y, z],
                 v: [vx, vy, vz],
@@ -191,7 +191,7 @@ impl<D: WallGeometry> EngineN<D> {
             assert!(fz.len() == n && tq.len() == n);
             // SAFETY: the list arrays have one entry per list entry and the grain arrays n
             // (asserted), the neighbours are below n (list invariant); one thread.
-            unsafe { batch::rows_into(&rows, &np, &tp, 0..n, update, self.kernel.avx2()) };
+            unsafe { batch::rows_into(&rows, &np, &tp, 0..n, update, lanes) };
         } else {
             for i in 0..n {
                 let radi = rad[i];
@@ -276,7 +276,7 @@ impl<D: WallGeometry> EngineN<D> {
             && WF
             && R
             && DA
-            && self.kernel.blocks()
+            && self.kernel.lanes().is_some()
         {
             let mut totals: [WallTotal<D>; 3] = Default::default();
             let n = self.n();
@@ -298,10 +298,10 @@ impl<D: WallGeometry> EngineN<D> {
             let (fx, fy, fz) = (&mut self.fx, &mut self.fy, &mut self.fz);
             let (tq, rad) = (&mut self.torque, &self.radius);
             let tpw = self.tangential_wall;
-            let avx2 = self.kernel.avx2();
+            let lanes = self.kernel.lanes().unwrap_or(batch::Lanes::Baseline);
             // SAFETY: the candidates and the arrays are checked above; one thread.
             unsafe {
-                batch::walls_into(&rows, &np, &tpw, 0..rows.cand.len(), update, avx2, |h| {
+                batch::walls_into(&rows, &np, &tpw, 0..rows.cand.len(), update, lanes, |h| {
                     fx[h.i] += h.f[0];
                     fy[h.i] += h.f[1];
                     fz[h.i] += h.f[2];

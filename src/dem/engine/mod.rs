@@ -42,11 +42,14 @@ pub type Engine3 = EngineN<Three>;
 /// the same bits (the block kernel does the scalar kernel's operations in its order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ContactKernel {
-    /// Blocks of contacts in AVX2 lanes when the CPU has AVX2, else one at a time (the
-    /// default: with two lanes only, the blocks are slower than the scalar loop,
-    /// `benches/contact_kernel.rs`).
+    /// Blocks of contacts in the widest lanes the CPU has, AVX-512 (eight doubles) or AVX2
+    /// (four), else one at a time (the default: with two lanes only, the blocks are slower
+    /// than the scalar loop, `benches/contact_kernel.rs`).
     #[default]
     Auto,
+    /// Blocks of contacts in AVX2 lanes even when the CPU has AVX-512 (one at a time without
+    /// AVX2).
+    Avx2,
     /// Blocks of contacts with the instructions every x86-64 has (SSE2: two lanes).
     Baseline,
     /// One contact at a time through the scalar kernel.
@@ -54,15 +57,14 @@ pub enum ContactKernel {
 }
 
 impl ContactKernel {
-    pub(crate) fn blocks(self) -> bool {
+    /// The lanes of the block kernel, or `None` for one contact at a time.
+    pub(crate) fn lanes(self) -> Option<batch::Lanes> {
         match self {
-            ContactKernel::Auto => batch::has_avx2(),
-            ContactKernel::Baseline => true,
-            ContactKernel::Scalar => false,
+            ContactKernel::Auto => batch::Lanes::widest(),
+            ContactKernel::Avx2 => batch::Lanes::widest().map(|_| batch::Lanes::Avx2),
+            ContactKernel::Baseline => Some(batch::Lanes::Baseline),
+            ContactKernel::Scalar => None,
         }
-    }
-    pub(crate) fn avx2(self) -> bool {
-        self == ContactKernel::Auto && batch::has_avx2()
     }
 }
 

@@ -258,8 +258,10 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
             };
             let (np, tp) = (eng.normal, eng.tangential);
             let mut dummy = D::V::default();
-            let lanes = D::N == 3 && F && R && DA && eng.kernel.blocks();
-            if lanes {
+            let lanes = (D::N == 3 && F && R && DA)
+                .then(|| eng.kernel.lanes())
+                .flatten();
+            if let Some(lanes) = lanes {
                 let rows = batch::Rows::<D> {
                     x: [x, y, z],
                     v: p.slices(&p.v, n),
@@ -273,9 +275,9 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
                     out,
                     sum: None,
                 };
-                batch::rows_into(&rows, &np, &tp, r0..r1, true, eng.kernel.avx2());
+                batch::rows_into(&rows, &np, &tp, r0..r1, true, lanes);
             }
-            for i in (r0..r1).filter(|_| !lanes) {
+            for i in (r0..r1).filter(|_| lanes.is_none()) {
                 let radi = eng.radius[i];
                 let vi = D::vec(|k| *p.v[k].add(i));
                 let omi = if R { *p.omega.add(i) } else { D::W::default() };
@@ -369,8 +371,10 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
                     *p.torque.add(i) = tq;
                 }
             }
-            let wall_lanes = D::N == 3 && WF && R && DA && eng.kernel.blocks();
-            if (eng.walls.side || eng.walls.bottom) && wall_lanes {
+            let wall_lanes = (D::N == 3 && WF && R && DA)
+                .then(|| eng.kernel.lanes())
+                .flatten();
+            if let (true, Some(lanes)) = (eng.walls.side || eng.walls.bottom, wall_lanes) {
                 let parts = p.wall_parts;
                 let n = eng.n();
                 let rows = batch::WallRows::<D> {
@@ -394,7 +398,7 @@ unsafe fn team<D: WallGeometry, const F: bool, const WF: bool, const R: bool, co
                     &eng.tangential_wall,
                     c0..c1,
                     true,
-                    eng.kernel.avx2(),
+                    lanes,
                     |h| {
                         for k in 0..D::N {
                             *p.f[k].add(h.i) += h.f[k];
