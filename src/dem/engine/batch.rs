@@ -3,9 +3,8 @@
 //! one branch-free loop that the compiler turns into SIMD instructions (eight doubles at a
 //! time with AVX-512, four with AVX2, detected at run time; on a CPU with neither the engine
 //! keeps the one-at-a-time loop, which beats two-lane SSE2 blocks: `benches/contact_kernel.rs`),
-//! and scatter the
-//! results: the history back to its entry, the forces into the grains' sums in the order of
-//! the one-at-a-time loop (or, on the threaded step, into the per-entry buffer).
+//! and scatter the results: the history back to its entry, the forces into the grains' sums in
+//! the order of the one-at-a-time loop (or, on the threaded step, into the per-entry buffer).
 //!
 //! Every contact goes through the operations of [`crate::dem::contact::contact`] in its
 //! order (no fused multiply-add, no reassociation; the two outcomes of the Coulomb cap are
@@ -520,7 +519,7 @@ pub(crate) unsafe fn walls_into<D: WallGeometry>(
             Lanes::Avx2 => walls_into_avx2(p, np, tp, cands, update, b, hits),
             _ => walls_into_impl(p, np, tp, cands, update, b, hits),
         });
-        // the caller's sums, outside the AVX2 function so that they inline
+        // the caller's sums, outside the lane functions so that they inline
         hits.iter().for_each(&mut sink);
     })
 }
