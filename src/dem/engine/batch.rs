@@ -465,28 +465,6 @@ unsafe fn walls_into_impl<D: WallGeometry>(
     }
 }
 
-/// [`walls_into_impl`] compiled for an instruction set of x86-64.
-macro_rules! walls_into_with {
-    ($name:ident, $features:literal) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        #[allow(clippy::too_many_arguments)]
-        unsafe fn $name<D: WallGeometry>(
-            p: &WallRows<D>,
-            np: &NormalParams,
-            tp: &TangentialParams,
-            cands: std::ops::Range<usize>,
-            update: bool,
-            b: &mut Block,
-            hits: &mut Vec<WallHit>,
-        ) {
-            walls_into_impl(p, np, tp, cands, update, b, hits)
-        }
-    };
-}
-walls_into_with!(walls_into_avx2, "avx2");
-walls_into_with!(walls_into_avx512, "avx2,avx512f,avx512dq,avx512vl,avx512bw");
-
 /// Evaluates the wall contacts of candidates `cands` and hands each to `sink`, in the
 /// scalar loop's order (see [`walls_into_impl`]).
 ///
@@ -516,12 +494,12 @@ pub(crate) unsafe fn walls_into<D: WallGeometry>(
     })
 }
 
-/// [`rows_into_impl`] compiled for an instruction set of x86-64.
-macro_rules! rows_into_with {
-    ($name:ident, $features:literal) => {
+/// [`rows_into_impl`] and [`walls_into_impl`] compiled for an instruction set of x86-64.
+macro_rules! compiled_for {
+    ($rows:ident, $walls:ident, $features:literal) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name<D: Dim>(
+        unsafe fn $rows<D: Dim>(
             p: &Rows<D>,
             np: &NormalParams,
             tp: &TangentialParams,
@@ -531,10 +509,29 @@ macro_rules! rows_into_with {
         ) {
             rows_into_impl(p, np, tp, rows, update, b)
         }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn $walls<D: WallGeometry>(
+            p: &WallRows<D>,
+            np: &NormalParams,
+            tp: &TangentialParams,
+            cands: std::ops::Range<usize>,
+            update: bool,
+            b: &mut Block,
+            hits: &mut Vec<WallHit>,
+        ) {
+            walls_into_impl(p, np, tp, cands, update, b, hits)
+        }
     };
 }
-rows_into_with!(rows_into_avx2, "avx2");
-rows_into_with!(rows_into_avx512, "avx2,avx512f,avx512dq,avx512vl,avx512bw");
+compiled_for!(rows_into_avx2, walls_into_avx2, "avx2");
+compiled_for!(
+    rows_into_avx512,
+    walls_into_avx512,
+    "avx2,avx512f,avx512dq,avx512vl,avx512bw"
+);
 
 /// The instruction set a block is evaluated with. Every choice gives the same bits: lanes
 /// do per contact exactly the scalar operations, and IEEE addition, multiplication, division
