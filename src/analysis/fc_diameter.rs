@@ -351,8 +351,25 @@ fn constancy(rows: &[FcRow], min_diameter: f64) -> Option<FcTest> {
     })
 }
 
-/// A weighted ln-ln slope: (slope, its s.e., points used).
-pub type Slope = (f64, f64, usize);
+/// A weighted power law excess = c·D^slope fitted over some diameters ([`power_law`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowerLaw {
+    /// Amplitude c (the excess at D = 1σ).
+    pub c: f64,
+    /// Exponent: −1 for the 1/D law.
+    pub slope: f64,
+    /// Standard error of the exponent.
+    pub se: f64,
+    /// Diameters used.
+    pub points: usize,
+}
+
+impl PowerLaw {
+    /// The fitted excess at diameter `d`.
+    pub fn at(&self, d: f64) -> f64 {
+        self.c * d.powf(self.slope)
+    }
+}
 
 /// A set of runs of one diameter in `seed{S}/` folders (for columns made outside a diameter
 /// sweep, e.g. the tall D = 8σ columns).
@@ -429,6 +446,20 @@ pub fn fixed6(x: f64) -> String {
 }
 
 impl FcStudy {
+    /// The band and the fill window in a few words, for a figure title.
+    pub fn band_label(&self) -> String {
+        let w = self.window;
+        let fills = match (w.lo.is_finite(), w.hi.is_finite()) {
+            (false, false) => String::new(),
+            (_, true) => format!(", fills {}–{}σ", w.lo.max(0.0), w.hi),
+            (true, false) => format!(", fills from {}σ", w.lo),
+        };
+        match self.band {
+            BandChoice::Fixed(b) => format!("band {}–{}σ deep{fills}", b.lo, b.hi),
+            BandChoice::Measured => format!("each D's own band{fills}"),
+        }
+    }
+
     fn band_text(&self) -> String {
         match self.band {
             BandChoice::Fixed(b) => format!("depth [{}, {}) sigma below the pile top", b.lo, b.hi),
@@ -492,8 +523,8 @@ impl FcStudy {
 
     /// The weighted ln-ln slopes of the predicted (Eq. maxan from the wall) and the binned
     /// maximum excess against D, over the rows with D ≥ `min_diameter`, a positive excess and
-    /// a seed error ([`power_law`]): ("predicted", (slope, s.e., points)), ("binned", …).
-    pub fn excess_slopes(&self, min_diameter: f64) -> [(&'static str, Option<Slope>); 2] {
+    /// a seed error ([`power_law`]): ("predicted", fit), ("binned", fit).
+    pub fn excess_slopes(&self, min_diameter: f64) -> [(&'static str, Option<PowerLaw>); 2] {
         let rows = || self.rows.iter().filter(move |r| r.diameter >= min_diameter);
         let predicted: Vec<(f64, f64, f64)> = rows()
             .map(|r| (r.diameter, r.predicted_excess, r.predicted_excess_se))
@@ -504,7 +535,14 @@ impl FcStudy {
                 Some((r.diameter, m, se?))
             })
             .collect();
-        let fit = |p: &[(f64, f64, f64)]| power_law(p).map(|(_, s, se, n)| (s, se, n));
+        let fit = |p: &[(f64, f64, f64)]| {
+            power_law(p).map(|(c, slope, se, points)| PowerLaw {
+                c,
+                slope,
+                se,
+                points,
+            })
+        };
         [("predicted", fit(&predicted)), ("binned", fit(&binned))]
     }
 
@@ -554,8 +592,14 @@ impl FcStudy {
                         "  slope of ln|F_c| on ln D = {s:.2} ± {se:.2} (0 for a D-independent F_c, the premise of 1/D)"
                     );
                 }
-                for (what, s) in self.excess_slopes(x.min_diameter) {
-                    if let Some((s, se, n)) = s {
+                for (what, fit) in self.excess_slopes(x.min_diameter) {
+                    if let Some(PowerLaw {
+                        slope: s,
+                        se,
+                        points: n,
+                        ..
+                    }) = fit
+                    {
                         let _ = writeln!(
                             t,
                             "  slope of ln({what} max − 1) on ln D = {s:.2} ± {se:.2} over {n} diameters ≥ {}σ with a positive excess (−1 for the 1/D law)",
@@ -651,10 +695,15 @@ mod tests {
         };
         let [(pw, p), (bw, b)] = study.excess_slopes(3.0);
         assert_eq!((pw, bw), ("predicted", "binned"));
-        let (s, _, n) = p.unwrap();
-        assert!((s + 1.0).abs() < 1e-9 && n == 4, "{s} over {n}");
-        let (s, _, n) = b.unwrap();
-        assert!((s + 1.0).abs() < 1e-9 && n == 3, "{s} over {n}");
+        let p = p.unwrap();
+        assert!((p.slope + 1.0).abs() < 1e-9 && p.points == 4, "{p:?}");
+        assert!(
+            (p.c - 0.12).abs() < 1e-9 && (p.at(6.0) - 0.02).abs() < 1e-9,
+            "{p:?}"
+        );
+        let b = b.unwrap();
+        assert!((b.slope + 1.0).abs() < 1e-9 && b.points == 3, "{b:?}");
+        assert!((b.c - 0.2).abs() < 1e-9, "{b:?}");
         let [(_, p), _] = study.excess_slopes(12.0);
         assert!(p.is_none(), "one diameter has no slope");
     }

@@ -223,6 +223,15 @@ fn jobs() -> Vec<Job> {
             timing: false,
         },
         Job {
+            files: &["dem3d-fc-band0-9/fc-vs-diameter.svg", "dem3d-fc-band0-9/fc-predicted-excess.svg", "dem3d-fc-band0-9/fc_by_diameter.csv"],
+            panel: "premise of Fig. 4 (3D), the test",
+            what: "simulated: the same over the same depths at every D (0–9σ below the pile top, fills up to 16σ as at D ≤ 6σ): the test of a D-independent F_c that matches the model, with the fitted power laws of both excesses",
+            make: Make::Command("ensemble fc data/dem3d/sweep-diameter-balanced --seeds-of 8=data/dem3d/tall-D8 --band 0:9 --window 0:16 --out {out}/dem3d-fc-band0-9"),
+            quick: None,
+            needs: Some("data/dem3d/sweep-diameter-balanced/D3/seed1/fw_bins.csv"),
+            timing: false,
+        },
+        Job {
             files: &["dem3d-protocol/protocol-curves.svg", "dem3d-protocol/protocol-excess.svg", "dem3d-protocol/protocol-fc.svg", "dem3d-protocol/protocol.csv"],
             panel: "the open question (3D)",
             what: "simulated: m_a/m per deposition arm at D = 8σ to 25σ (one grain at a time, chunks, wall friction, rolling resistance), fitted h_a, h*, h_d, ξ, F_c, k and F_c at the wall, beside the paper's simulation and experimental sets",

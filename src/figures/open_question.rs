@@ -69,14 +69,21 @@ pub fn write_fc(
         .iter()
         .filter(|r| r.diameter >= min_diameter)
         .collect();
+    let label = study.band_label();
+    // a diameter with one seed has no error bar and stays out of the χ² and the fits
+    let single = if rows.iter().any(|r| !r.f_c_se.is_finite()) {
+        " (no bar: one seed, not in χ² or fits)"
+    } else {
+        ""
+    };
     let mut p = XyPlot::new(
-        "F_c(D) measured at the wall (simulated, 3D DEM)",
+        &format!("F_c(D) measured at the wall, {label} (simulated, 3D DEM)"),
         "column diameter D [σ]",
         "band mean wall friction per contact F_c [Mg]",
     );
     p.series.push(
         Series::new(
-            "measured band, mean ± s.e. over seeds",
+            format!("measured band, mean ± s.e. over seeds{single}"),
             rows.iter().map(|r| (r.diameter, r.f_c)).collect(),
             Mark::Points,
             0,
@@ -98,13 +105,13 @@ pub fn write_fc(
     save(&p, out, "fc-vs-diameter.svg", &mut files)?;
 
     let mut q = XyPlot::new(
-        "max(m_a/m) − 1 from the wall (Eq. maxan) and on the scale (simulated)",
+        &format!("max(m_a/m) − 1, wall (Eq. maxan) and scale, {label} (simulated)"),
         "column diameter D [σ]",
         "max(m_a/m) − 1",
     );
     q.series.push(
         Series::new(
-            "Eq. maxan with the measured F_c, n_c, band",
+            format!("Eq. maxan with the measured F_c, n_c, band{single}"),
             rows.iter()
                 .map(|r| (r.diameter, r.predicted_excess))
                 .collect(),
@@ -132,6 +139,28 @@ pub fn write_fc(
                     .collect(),
             ),
         );
+    }
+    // the weighted power laws of both (the slopes of the report), over the diameters they use
+    let (d_lo, d_hi) = rows.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
+        (lo.min(r.diameter), hi.max(r.diameter))
+    });
+    for (color, (what, fit)) in study.excess_slopes(min_diameter).into_iter().enumerate() {
+        let Some(fit) = fit else { continue };
+        let curve = (0..=40)
+            .map(|i| {
+                let d = d_lo * (d_hi / d_lo).powf(i as f64 / 40.0);
+                (d, fit.at(d))
+            })
+            .collect();
+        q.series.push(Series::new(
+            format!(
+                "{what}: fitted ∝ D^({:.2} ± {:.2}), {} diameters (1/D: −1)",
+                fit.slope, fit.se, fit.points
+            ),
+            curve,
+            Mark::Dashed,
+            color,
+        ));
     }
     q.h_lines.push((0.0, String::new()));
     save(&q, out, "fc-predicted-excess.svg", &mut files)?;
