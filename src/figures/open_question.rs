@@ -140,7 +140,7 @@ pub fn write_fc(
             ),
         );
     }
-    // the weighted power laws of both (the slopes of the report), over the diameters they use
+    // the weighted power laws of both (the slopes of the report), drawn over the diameters shown
     let (d_lo, d_hi) = rows.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
         (lo.min(r.diameter), hi.max(r.diameter))
     });
