@@ -838,16 +838,21 @@ impl TallStudy {
             true => format!("{v:.p$} ± {se:.p$}"),
             false => format!("{v:.p$} (1 seed)"),
         };
+        // a zone no seed has a contact in (the band reaching the top): say so, not NaN
+        let zone = |z: &Zone| match z.fw.is_nan() {
+            true => "none (no contacts in it)".to_string(),
+            false => format!("{} Mg", pm(z.fw, z.fw_se, 3)),
+        };
         match &self.zones {
             Some((b, z)) => {
                 let _ = writeln!(
                     t,
-                    "  ⟨F_w⟩ zones (measured band {}–{}σ deep): above {} Mg, band {} Mg, below {} Mg",
+                    "  ⟨F_w⟩ zones (measured band {}–{}σ deep): above {}, band {}, below {}",
                     b.lo,
                     b.hi,
-                    pm(z[0].fw, z[0].fw_se, 3),
-                    pm(z[1].fw, z[1].fw_se, 3),
-                    pm(z[2].fw, z[2].fw_se, 3)
+                    zone(&z[0]),
+                    zone(&z[1]),
+                    zone(&z[2])
                 );
             }
             None => t.push_str("  ⟨F_w⟩: no compressive band (no bin below zero)\n"),
@@ -932,6 +937,7 @@ impl TallStudy {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::mechanism::WallRow;
 
     #[test]
     fn fit_xi_recovers_the_decay_length_of_an_exact_rise() {
@@ -947,6 +953,51 @@ mod tests {
         // a flat profile has no decay length inside the range
         let flat: Vec<(f64, f64, f64)> = (0..10).map(|i| (10.0 + i as f64, 0.5, 1.0)).collect();
         assert!(fit_xi(&flat, 9.0).is_none());
+    }
+
+    /// A snapshot with pile top 10σ and one contact at each depth `d` (centre at 10 − d − 0.5)
+    /// with vertical friction `f`.
+    fn snapshot(fw: &[(f64, f64)]) -> WallSnapshot {
+        WallSnapshot {
+            top: 10.0,
+            rows: fw
+                .iter()
+                .enumerate()
+                .map(|(id, &(d, f))| WallRow {
+                    id,
+                    z: 10.0 - d - 0.5,
+                    f_n: 1.0,
+                    ft_z: f,
+                    f_t: f.abs(),
+                    slip_t: 0.0,
+                    slip_r: 0.0,
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn zones_split_the_profile_at_the_measured_band_and_an_empty_zone_stays_empty() {
+        // ≈ 0 in the top two bins, compressive at 2–4σ, supportive below
+        let s = snapshot(&[
+            (0.0, 0.01),
+            (1.0, 0.02),
+            (2.0, -0.1),
+            (3.0, -0.3),
+            (4.0, -0.2),
+            (5.0, 1.0),
+            (6.0, 1.2),
+        ]);
+        let (b, z) = zones(&[(1, s)], 0.2).unwrap();
+        assert_eq!((b.lo, b.hi), (2.0, 5.0));
+        assert!((z[0].fw - 0.015).abs() < 1e-12, "{z:?}");
+        assert!((z[1].fw + 0.2).abs() < 1e-12, "{z:?}");
+        assert!((z[2].fw - 1.1).abs() < 1e-12, "{z:?}");
+        // a band that reaches the top leaves no zone above it: NaN, not a number from nothing
+        let s = snapshot(&[(0.0, -0.01), (1.0, -0.3), (2.0, 0.5)]);
+        let (b, z) = zones(&[(1, s)], 0.2).unwrap();
+        assert_eq!((b.lo, b.hi), (0.0, 2.0));
+        assert!(z[0].fw.is_nan());
     }
 
     fn track(points: &[(f64, f64)]) -> Track {
